@@ -1,0 +1,8 @@
+//! umbra's cases: the scene IR, scene files, and the scenes built from the lecture.
+
+pub mod ir;
+pub mod limits;
+pub mod load;
+pub mod validate;
+
+pub use load::{load_file, parse, to_ron, LoadError};

@@ -1,0 +1,72 @@
+//! What the oracle predicts for: the spec (every allowed value) or one named driver (bit-exact),
+//! under GL or Vulkan semantics.
+
+use serde::{Deserialize, Serialize};
+
+/// A named implementation modelled bit for bit (see ../shared/notes/drivers-and-spec.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Driver {
+    /// Mesa llvmpipe (GL).
+    Llvmpipe,
+    /// Mesa softpipe (GL).
+    Softpipe,
+    /// Mesa zink over lavapipe (GL).
+    Zink,
+    /// Mesa lavapipe as seen through wgpu (Vulkan).
+    Lavapipe,
+}
+
+/// Which API's rules apply where GL and Vulkan differ (the stencil reference, for one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Api {
+    Gl,
+    Vulkan,
+}
+
+/// Spec mode or a driver profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Mode {
+    /// Every value the spec allows.
+    Spec,
+    /// The named driver's value.
+    Profile(Driver),
+}
+
+/// The target of a prediction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Model {
+    pub mode: Mode,
+    pub api: Api,
+}
+
+impl Model {
+    /// GL spec mode.
+    pub const GL_SPEC: Model = Model {
+        mode: Mode::Spec,
+        api: Api::Gl,
+    };
+
+    /// The profile of a driver under the API it is reached through.
+    pub fn profile(driver: Driver) -> Model {
+        let api = match driver {
+            Driver::Lavapipe => Api::Vulkan,
+            _ => Api::Gl,
+        };
+        Model {
+            mode: Mode::Profile(driver),
+            api,
+        }
+    }
+
+    /// The driver, in profile mode.
+    pub fn driver(self) -> Option<Driver> {
+        match self.mode {
+            Mode::Spec => None,
+            Mode::Profile(d) => Some(d),
+        }
+    }
+
+    pub fn is_spec(self) -> bool {
+        self.mode == Mode::Spec
+    }
+}

@@ -1,0 +1,110 @@
+//! The value type of the oracle: a closed interval of reals.
+//!
+//! In a driver profile every interval is a single point (the value the driver computes, bit for
+//! bit); in spec mode an interval is every value the spec allows. Binary32, binary16 and every
+//! fixed-point integer the pipeline stores are exactly representable in an f64, so one type
+//! carries them all.
+
+use serde::{Deserialize, Serialize};
+
+/// The closed interval `[lo, hi]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Range {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Range {
+    /// The single value `v`.
+    pub const fn exact(v: f64) -> Range {
+        Range { lo: v, hi: v }
+    }
+
+    /// `[lo, hi]`; the bounds may come in either order.
+    pub fn new(a: f64, b: f64) -> Range {
+        Range {
+            lo: a.min(b),
+            hi: a.max(b),
+        }
+    }
+
+    /// True when the interval holds one value.
+    pub fn is_exact(self) -> bool {
+        self.lo == self.hi
+    }
+
+    /// The value of an exact interval.
+    pub fn value(self) -> Option<f64> {
+        self.is_exact().then_some(self.lo)
+    }
+
+    pub fn contains(self, v: f64) -> bool {
+        self.lo <= v && v <= self.hi
+    }
+
+    /// Smallest interval holding both.
+    pub fn hull(self, other: Range) -> Range {
+        Range {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
+    }
+
+    /// Applies a monotonically non-decreasing function to both bounds.
+    pub fn map_monotonic(self, f: impl Fn(f64) -> f64) -> Range {
+        Range::new(f(self.lo), f(self.hi))
+    }
+
+    /// Clamps both bounds to `[lo, hi]`.
+    pub fn clamp(self, lo: f64, hi: f64) -> Range {
+        Range {
+            lo: self.lo.clamp(lo, hi),
+            hi: self.hi.clamp(lo, hi),
+        }
+    }
+
+    /// Widens by `e` on both sides.
+    pub fn widen(self, e: f64) -> Range {
+        Range {
+            lo: self.lo - e,
+            hi: self.hi + e,
+        }
+    }
+
+    pub fn add(self, o: Range) -> Range {
+        Range::new(self.lo + o.lo, self.hi + o.hi)
+    }
+
+    pub fn sub(self, o: Range) -> Range {
+        Range::new(self.lo - o.hi, self.hi - o.lo)
+    }
+
+    pub fn mul(self, o: Range) -> Range {
+        let p = [
+            self.lo * o.lo,
+            self.lo * o.hi,
+            self.hi * o.lo,
+            self.hi * o.hi,
+        ];
+        Range {
+            lo: p.iter().copied().fold(f64::INFINITY, f64::min),
+            hi: p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    pub fn min(self, o: Range) -> Range {
+        Range::new(self.lo.min(o.lo), self.hi.min(o.hi))
+    }
+
+    pub fn max(self, o: Range) -> Range {
+        Range::new(self.lo.max(o.lo), self.hi.max(o.hi))
+    }
+}
+
+/// A colour value, four channels (r, g, b, a).
+pub type Rgba = [Range; 4];
+
+/// Four exact channels.
+pub fn rgba_exact(c: [f32; 4]) -> Rgba {
+    c.map(|v| Range::exact(v as f64))
+}
