@@ -91,3 +91,15 @@ pub trait Backend {
     /// Runs a validated scene from a clean state.
     fn run(&mut self, scene: &Scene) -> Outcome;
 }
+
+pub mod gl;
+pub mod wgpu;
+
+/// Opens the backend of `stack` in this process. The process environment must already select
+/// the driver (see [`Stack::env`]); one process holds one stack.
+pub fn open(stack: Stack) -> Result<Box<dyn Backend>, String> {
+    match stack {
+        Stack::GlLlvmpipe | Stack::GlSoftpipe | Stack::GlZink => gl::open(stack),
+        Stack::WgpuVulkan | Stack::WgpuGl => wgpu::open(stack),
+    }
+}
