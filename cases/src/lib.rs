@@ -3,6 +3,7 @@
 pub mod ir;
 pub mod limits;
 pub mod load;
+pub mod scenes;
 pub mod validate;
 
 pub use load::{load_file, parse, to_ron, LoadError};

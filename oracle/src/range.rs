@@ -15,6 +15,12 @@ pub struct Range {
 }
 
 impl Range {
+    /// Every real: a value the spec leaves entirely open.
+    pub const ANY: Range = Range {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+
     /// The single value `v`.
     pub const fn exact(v: f64) -> Range {
         Range { lo: v, hi: v }
@@ -79,12 +85,15 @@ impl Range {
         Range::new(self.lo - o.hi, self.hi - o.lo)
     }
 
+    /// Product; an unbounded side times an exact zero is zero (the values are finite, only
+    /// their bounds are unknown).
     pub fn mul(self, o: Range) -> Range {
+        let m = |a: f64, b: f64| if a == 0.0 || b == 0.0 { 0.0 } else { a * b };
         let p = [
-            self.lo * o.lo,
-            self.lo * o.hi,
-            self.hi * o.lo,
-            self.hi * o.hi,
+            m(self.lo, o.lo),
+            m(self.lo, o.hi),
+            m(self.hi, o.lo),
+            m(self.hi, o.hi),
         ];
         Range {
             lo: p.iter().copied().fold(f64::INFINITY, f64::min),

@@ -35,6 +35,11 @@ pub enum Rule {
     IncompleteFramebuffer,
     /// Too many alternatives for one texel: merged into their hull.
     MergedAlternatives,
+    /// GL 4.6 §8.5 / §9.2.4: new texture and renderbuffer storage (and a new pbuffer) has
+    /// undefined contents until written.
+    UndefinedContents,
+    /// The oracle does not model this case (it names what) and predicts nothing for it.
+    Unmodelled,
 }
 
 impl Rule {
@@ -54,6 +59,8 @@ impl Rule {
             Rule::FeedbackLoop => "GL 4.6 §9.3.1: rendering feedback loop, results undefined",
             Rule::IncompleteFramebuffer => "GL 4.6 §9.4.4: framebuffer incomplete, results undefined",
             Rule::MergedAlternatives => "more alternatives than the oracle tracks per texel; merged into their hull",
+            Rule::UndefinedContents => "GL 4.6 §8.5: storage never written has undefined contents",
+            Rule::Unmodelled => "outside what the oracle models (see the lint)",
         }
     }
 }
@@ -91,7 +98,7 @@ impl Rules {
     }
 }
 
-const ALL_RULES: [Rule; 13] = [
+const ALL_RULES: [Rule; 15] = [
     Rule::FillRuleTie,
     Rule::FloatPrecision,
     Rule::NormalizedConversion,
@@ -105,4 +112,6 @@ const ALL_RULES: [Rule; 13] = [
     Rule::FeedbackLoop,
     Rule::IncompleteFramebuffer,
     Rule::MergedAlternatives,
+    Rule::UndefinedContents,
+    Rule::Unmodelled,
 ];

@@ -1,0 +1,12 @@
+//! Scene builders: the lecture's techniques as scenes, matrices applied on the CPU with glam.
+
+pub mod geometry;
+pub mod lecture_stencil;
+
+use crate::ir::Scene;
+
+/// Every built-in scene, at its default size.
+pub fn all() -> Vec<Scene> {
+    let stencil = lecture_stencil::StencilScene::default();
+    vec![stencil.receiver_scene(), stencil.shadow_scene()]
+}

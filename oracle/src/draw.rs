@@ -1,0 +1,575 @@
+//! A draw call through the pipeline in the spec's order: primitive assembly, culling (GL 4.6
+//! §14.6.1), rasterization, scissor (§14.9.2), fragment program (§15), stencil (§17.3.3), depth
+//! (§17.3.4), blending (§17.3.6) and the masked write (§17.4.2).
+
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+
+use umbra_cases::ir::{CullFace, Draw, FrontFace, Program, Source, StencilFace};
+
+use crate::blend;
+use crate::convert;
+use crate::depth::{self, Outcome};
+use crate::execute::Executor;
+use crate::framebuffer;
+use crate::fragment;
+use crate::interpolate::Interpolator;
+use crate::lint::LintKind;
+use crate::memory::ImageId;
+use crate::range::{Range, Rgba};
+use crate::raster::{self, Coverage, Facing};
+use crate::rule::{Rule, Rules};
+use crate::scissor;
+use crate::stencil;
+use crate::store::{Aspect, Origin, Sample, Texel};
+use crate::transform;
+
+/// The images a draw writes.
+struct Targets {
+    /// By draw buffer index.
+    color: Vec<Option<ImageId>>,
+    depth: Option<ImageId>,
+    stencil: Option<ImageId>,
+    default_framebuffer: bool,
+}
+
+/// One fragment that reached the per-fragment operations.
+struct Fragment {
+    x: i64,
+    y: i64,
+    face: StencilFace,
+    /// The fragment may not exist (a fill-rule tie, an unknown facing, a framebuffer that may be
+    /// incomplete): the rules that say so.
+    maybe: Rules,
+    /// Window depth and the geometry it came from.
+    depth: Range,
+    origin: Origin,
+    outputs: Vec<Rgba>,
+    output_rules: Rules,
+}
+
+impl Executor<'_> {
+    /// Runs `draw` (command `index`); `maybe` is non-empty when the framebuffer may be
+    /// incomplete, in which case the draw may not happen at all.
+    pub(crate) fn draw(&mut self, index: usize, draw: &Draw, maybe: Rules) {
+        let fb = self.ctx.draw_framebuffer;
+        let scene = self.scene;
+        let (width, height) = framebuffer::size(scene, &self.memory, fb);
+        let targets = Targets {
+            color: self
+                .ctx
+                .draw_buffers_of(fb)
+                .iter()
+                .map(|b| framebuffer::color_image(scene, fb, *b))
+                .collect(),
+            depth: framebuffer::depth_image(scene, fb),
+            stencil: framebuffer::stencil_image(scene, fb),
+            default_framebuffer: fb == umbra_cases::ir::FramebufferRef::Default,
+        };
+        let feedback = self.feedback_loop(index, &draw.program);
+        self.lint_stencil_reference(index);
+        let mut equal_not_invariant = 0;
+        for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {
+            let tri = [&tri[0], &tri[1], &tri[2]];
+            if tri.iter().any(|v| v.position[3] <= 0.0) {
+                self.lint(
+                    index,
+                    LintKind::Unmodelled {
+                        what: format!("triangle {t} has a vertex with w <= 0 (homogeneous clipping)"),
+                    },
+                );
+                self.unmodelled_draw(&targets);
+                continue;
+            }
+            let window = tri.map(|v| {
+                transform::to_window(self.model, v, self.ctx.viewport, self.ctx.depth.range)
+            });
+            let Some(setup) = raster::setup(self.model, &window, targets.default_framebuffer) else {
+                continue;
+            };
+            let facing = setup.facing(self.ctx.raster.front_face == FrontFace::Ccw);
+            // GL 4.6 §14.6.1: culling discards front, back or both faces.
+            let culled = |f: Facing| match (self.ctx.raster.cull, f) {
+                (None, _) => false,
+                (Some(CullFace::FrontAndBack), _) => true,
+                (Some(CullFace::Front), Facing::Front) | (Some(CullFace::Back), Facing::Back) => {
+                    true
+                }
+                _ => false,
+            };
+            let faces: Vec<(StencilFace, Rules)> = match facing {
+                Facing::Either => [Facing::Front, Facing::Back]
+                    .into_iter()
+                    .filter(|f| !culled(*f))
+                    .map(|f| (self.face_state(f), Rules::one(Rule::FillRuleTie)))
+                    .collect(),
+                f if culled(f) => vec![],
+                f => vec![(self.face_state(f), Rules::NONE)],
+            };
+            if faces.is_empty() {
+                continue;
+            }
+            let slack = if self.model.is_spec() { 1.0 / 32.0 } else { 0.0 };
+            let interp = Interpolator::new(self.model, &window, tri, slack);
+            let origin = self.origin(tri);
+            let z_clip = z_clipping(tri);
+            let vp = self.ctx.viewport;
+            let [bx0, by0, bx1, by1] = setup.bounds;
+            let x0 = bx0.max(vp.x as i64).max(0);
+            let y0 = by0.max(vp.y as i64).max(0);
+            let x1 = bx1.min(vp.x as i64 + vp.width as i64).min(width as i64);
+            let y1 = by1.min(vp.y as i64 + vp.height as i64).min(height as i64);
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let Some(coverage) = setup.coverage(x, y) else {
+                        continue;
+                    };
+                    // GL 4.6 §14.9.2.
+                    if !scissor::passes(self.ctx.scissor, x, y) {
+                        continue;
+                    }
+                    let mut maybe = maybe;
+                    if coverage == Coverage::Tie {
+                        maybe = maybe.with(Rule::FillRuleTie);
+                    }
+                    let z = interp.depth(x, y);
+                    // GL 4.6 §13.7: primitives are clipped to 0 <= z_c <= w_c.
+                    if let Some(clip) = z_clip {
+                        match clip.test(&interp, x, y, z, self.ctx.depth.range) {
+                            Some(false) => continue,
+                            Some(true) => {}
+                            None => maybe = maybe.with(Rule::FloatPrecision),
+                        }
+                    }
+                    let (mut outputs, mut output_rules) =
+                        fragment::shade(self.model, scene, &draw.program, &self.memory, &interp, x, y);
+                    if feedback {
+                        outputs = vec![[Range::ANY; 4]; outputs.len().max(1)];
+                        output_rules = output_rules.with(Rule::FeedbackLoop);
+                    }
+                    for (face, face_rules) in &faces {
+                        let fragment = Fragment {
+                            x,
+                            y,
+                            face: *face,
+                            maybe: maybe.union(*face_rules),
+                            depth: z,
+                            origin,
+                            outputs: outputs.clone(),
+                            output_rules,
+                        };
+                        if self.fragment_ops(index, t, &targets, &fragment) {
+                            equal_not_invariant += 1;
+                        }
+                    }
+                }
+            }
+        }
+        if equal_not_invariant > 0 {
+            self.lint(
+                index,
+                LintKind::DepthEqualNotInvariant {
+                    pixels: equal_not_invariant,
+                },
+            );
+        }
+    }
+
+    fn face_state(&self, f: Facing) -> StencilFace {
+        match f {
+            Facing::Back => self.ctx.stencil.back,
+            _ => self.ctx.stencil.front,
+        }
+    }
+
+    /// Identity of a triangle's depth under the current state, for the invariance rule.
+    fn origin(&self, tri: [&umbra_cases::ir::Vertex; 3]) -> Origin {
+        let mut h = DefaultHasher::new();
+        for v in tri {
+            for c in v.position {
+                c.to_bits().hash(&mut h);
+            }
+        }
+        self.ctx.viewport.hash(&mut h);
+        self.ctx.depth.range.map(f32::to_bits).hash(&mut h);
+        Origin(h.finish() | 1)
+    }
+
+    /// A triangle the oracle cannot rasterize: every pixel of every target may be anything.
+    fn unmodelled_draw(&mut self, targets: &Targets) {
+        let ids = targets
+            .color
+            .iter()
+            .flatten()
+            .chain(targets.depth.iter())
+            .chain(targets.stencil.iter())
+            .copied()
+            .collect::<Vec<_>>();
+        for id in ids {
+            let image = self.memory.image_mut(id);
+            for plane in [&mut image.color, &mut image.depth, &mut image.stencil]
+                .into_iter()
+                .flatten()
+            {
+                for texel in &mut plane.texels {
+                    texel.push(Sample {
+                        value: [Range::ANY; 4],
+                        origin: Origin::default(),
+                    });
+                    texel.rules = texel.rules.with(Rule::Unmodelled);
+                }
+            }
+        }
+    }
+
+    /// GL 4.6 §9.3.1: does the program sample an image attached to the draw framebuffer?
+    fn feedback_loop(&mut self, index: usize, program: &Program) -> bool {
+        let attached = framebuffer::all_images(self.scene, self.ctx.draw_framebuffer);
+        let sampled: Vec<(u32, u32)> = match program {
+            Program::Outputs(s) => s
+                .iter()
+                .filter_map(|s| match s {
+                    Source::Texture { texture, level, .. } => Some((*texture, *level)),
+                    _ => None,
+                })
+                .collect(),
+            Program::DepthOfField(d) => vec![(d.color, 0), (d.depth, 0)],
+            Program::MotionBlur(m) => vec![(m.color, 0), (m.velocity, 0)],
+        };
+        let mut found = false;
+        for (texture, level) in sampled {
+            if attached.contains(&ImageId::Texture { texture, level }) {
+                self.lint(index, LintKind::FeedbackLoop { texture, level });
+                found = true;
+            }
+        }
+        found
+    }
+
+    fn lint_stencil_reference(&mut self, index: usize) {
+        if !self.ctx.stencil.enabled {
+            return;
+        }
+        let bits = framebuffer::stencil_image(self.scene, self.ctx.draw_framebuffer)
+            .map(|id| self.memory.image(id).format.stencil_bits())
+            .unwrap_or(0);
+        if bits == 0 {
+            return;
+        }
+        for face in [self.ctx.stencil.front, self.ctx.stencil.back] {
+            if face.reference < 0 || face.reference > (1 << bits) - 1 {
+                self.lint(
+                    index,
+                    LintKind::StencilReferenceOutOfRange {
+                        reference: face.reference,
+                        bits,
+                    },
+                );
+                return;
+            }
+        }
+    }
+
+    /// Stencil test, depth test, stencil and depth writes and colour writes for one fragment.
+    /// Returns true when a depth EQUAL/NOTEQUAL test compared against other geometry.
+    fn fragment_ops(&mut self, index: usize, tri: usize, targets: &Targets, f: &Fragment) -> bool {
+        let model = self.model;
+        let (x, y) = (f.x as u32, f.y as u32);
+        let stencil_state = self.ctx.stencil;
+        let depth_state = self.ctx.depth;
+        let traced = self.traced(x, y);
+        let mut notes: Vec<String> = Vec::new();
+
+        // Stencil: the stored values it may hold, or None (test disabled or no buffer: GL 4.6
+        // §17.3.3 "the test always passes" and nothing is written).
+        let stencil_target = targets
+            .stencil
+            .filter(|_| stencil_state.enabled)
+            .map(|id| (id, self.memory.image(id).format.stencil_bits()));
+        let stencil_values: Vec<Option<u32>> = match stencil_target {
+            Some((id, bits)) => stencil_alternatives(plane_texel(self, id, Aspect::Stencil, x, y), bits),
+            None => vec![None],
+        };
+        let bits = stencil_target.map_or(8, |(_, b)| b);
+        let reference = stencil::effective_reference(model.api, f.face.reference, bits);
+
+        // Depth: the incoming value in the buffer's format.
+        let depth_target = targets.depth.filter(|_| depth_state.enabled);
+        let (incoming, incoming_rules) = match depth_target {
+            Some(id) => {
+                let format = self.memory.image(id).format;
+                // GL 4.6 §17.3.4: fixed-point depth buffers see z_w clamped to [0, 1].
+                convert::encode_depth(model, format, f.depth.clamp(0.0, 1.0))
+            }
+            None => (Range::exact(0.0), Rules::NONE),
+        };
+        let depth_values: Vec<Option<Sample>> = match depth_target {
+            Some(id) => plane_texel(self, id, Aspect::Depth, x, y)
+                .alternatives
+                .iter()
+                .map(|s| Some(*s))
+                .collect(),
+            None => vec![None],
+        };
+
+        let mut new_stencil: Vec<u32> = Vec::new();
+        let mut new_depth: Vec<Sample> = Vec::new();
+        let mut writes_color = false;
+        let mut skips_color = false;
+        let mut either_rules = Rules::NONE;
+        let mut equal_other_geometry = false;
+        for s in &stencil_values {
+            // GL 4.6 §17.3.3.
+            let stencil_pass = match s {
+                Some(stored) => stencil::compare(f.face.func, reference, *stored, f.face.value_mask),
+                None => true,
+            };
+            for d in &depth_values {
+                let outcome = match (stencil_pass, d) {
+                    (false, _) => Outcome::Fail,
+                    (true, None) => Outcome::Pass,
+                    (true, Some(stored)) => {
+                        let same = stored.origin == f.origin;
+                        let o = depth::test(depth_state.func, incoming, stored.value[0], same);
+                        if o == Outcome::Either {
+                            either_rules = either_rules.with(if stored.origin != Origin::default() {
+                                Rule::DepthNotInvariant
+                            } else {
+                                Rule::DepthConversion
+                            });
+                        }
+                        if !same
+                            && stored.origin != Origin::default()
+                            && matches!(depth_state.func, umbra_cases::ir::CompareFunc::Equal | umbra_cases::ir::CompareFunc::NotEqual)
+                        {
+                            equal_other_geometry = true;
+                        }
+                        o
+                    }
+                };
+                let depth_passes: &[bool] = match outcome {
+                    Outcome::Pass => &[true],
+                    Outcome::Fail => &[false],
+                    Outcome::Either => &[true, false],
+                };
+                for &depth_pass in depth_passes {
+                    if let Some(stored) = s {
+                        let op = stencil::op_for(&f.face, stencil_pass, depth_pass);
+                        let new = stencil::apply_op(op, *stored, reference, bits);
+                        let written = stencil::write(*stored, new, f.face.write_mask, bits);
+                        if traced {
+                            notes.push(format!(
+                                "stencil {:?} ref {} & {:#x} vs stored {} -> {}; op {:?} gives {}",
+                                f.face.func,
+                                reference,
+                                f.face.value_mask,
+                                stored,
+                                if stencil_pass { "pass" } else { "fail" },
+                                op,
+                                written
+                            ));
+                        }
+                        push_unique(&mut new_stencil, written);
+                    }
+                    if let Some(stored) = d {
+                        let write = stencil_pass && depth_pass && depth_state.write;
+                        if traced && stencil_pass {
+                            notes.push(format!(
+                                "depth {:?}: incoming {} vs stored {} -> {}",
+                                depth_state.func,
+                                show(incoming),
+                                show(stored.value[0]),
+                                if depth_pass { "pass" } else { "fail" }
+                            ));
+                        }
+                        let value = if write {
+                            Sample {
+                                value: [incoming, Range::exact(0.0), Range::exact(0.0), Range::exact(1.0)],
+                                origin: f.origin,
+                            }
+                        } else {
+                            *stored
+                        };
+                        if !new_depth.contains(&value) {
+                            new_depth.push(value);
+                        }
+                    }
+                    if stencil_pass && depth_pass {
+                        writes_color = true;
+                    } else {
+                        skips_color = true;
+                    }
+                }
+            }
+        }
+        let maybe = f.maybe;
+        if let Some((id, _)) = stencil_target {
+            let values = new_stencil
+                .iter()
+                .map(|v| Sample {
+                    value: [Range::exact(*v as f64), Range::exact(0.0), Range::exact(0.0), Range::exact(0.0)],
+                    origin: Origin::default(),
+                })
+                .collect();
+            self.update(id, Aspect::Stencil, x, y, values, maybe.union(either_rules), !maybe.is_empty());
+        }
+        if let Some(id) = depth_target {
+            let keep_old = !maybe.is_empty();
+            self.update(id, Aspect::Depth, x, y, new_depth, maybe.union(either_rules).union(incoming_rules), keep_old);
+        }
+        if writes_color {
+            let color_maybe = if skips_color { maybe.union(either_rules) } else { maybe };
+            self.write_color(targets, f, color_maybe, traced.then_some(&mut notes));
+        }
+        if traced {
+            let coverage = if maybe.is_empty() {
+                "covered".to_string()
+            } else {
+                format!(
+                    "maybe covered ({})",
+                    maybe.iter().map(|r| format!("{r:?}")).collect::<Vec<_>>().join(", ")
+                )
+            };
+            self.trace(
+                index,
+                format!("triangle {tri} at ({x},{y}): {coverage}; {}", notes.join("; ")),
+            );
+        }
+        equal_other_geometry
+    }
+
+    /// Blends and writes the fragment's outputs into every draw buffer.
+    fn write_color(&mut self, targets: &Targets, f: &Fragment, maybe: Rules, mut notes: Option<&mut Vec<String>>) {
+        let (x, y) = (f.x as u32, f.y as u32);
+        for (i, id) in targets.color.iter().enumerate() {
+            let Some(id) = *id else { continue };
+            let image = self.memory.image(id);
+            let Some(plane) = image.plane(Aspect::Color) else { continue };
+            let format = plane.format;
+            // GL 4.6 §17.4.1: a draw buffer with no shader output receives undefined values.
+            let (src, src_rules) = match f.outputs.get(i) {
+                Some(c) => (*c, f.output_rules),
+                None => ([Range::ANY; 4], f.output_rules.with(Rule::UndefinedContents)),
+            };
+            let mask = self.ctx.color_mask[i];
+            let state = self.ctx.blend[i];
+            let old = plane.texel(x, y).clone();
+            let mut values = Vec::new();
+            let mut rules = src_rules.union(maybe);
+            for alt in &old.alternatives {
+                let (blended, r) = blend::output(self.model, format, &state, src, alt.value, self.ctx.blend_color);
+                rules = rules.union(r);
+                // GL 4.6 §17.4.2: masked channels keep their value.
+                let value = [0, 1, 2, 3].map(|c| if mask[c] { blended[c] } else { alt.value[c] });
+                values.push(Sample {
+                    value,
+                    origin: Origin::default(),
+                });
+            }
+            if let Some(notes) = notes.as_deref_mut() {
+                notes.push(format!(
+                    "draw buffer {i}: source {}, stored {} -> {}",
+                    show4(src),
+                    show4(old.hull()),
+                    show4(values[0].value)
+                ));
+            }
+            self.update(id, Aspect::Color, x, y, values, rules, !maybe.is_empty());
+        }
+    }
+
+    /// Replaces (or, when `keep_old`, extends) the alternatives of a texel.
+    #[allow(clippy::too_many_arguments)]
+    fn update(&mut self, id: ImageId, aspect: Aspect, x: u32, y: u32, values: Vec<Sample>, rules: Rules, keep_old: bool) {
+        let Some(plane) = self.memory.image_mut(id).plane_mut(aspect) else {
+            return;
+        };
+        let texel = plane.texel_mut(x, y);
+        let mut next = if keep_old {
+            texel.clone()
+        } else {
+            Texel {
+                alternatives: Vec::new(),
+                rules: Rules::NONE,
+            }
+        };
+        let widened = values.len() > 1 || values.iter().any(|s| !s.value.iter().all(|r| r.is_exact()));
+        for v in values {
+            next.push(v);
+        }
+        if keep_old || widened {
+            next.rules = next.rules.union(rules);
+        }
+        *texel = next;
+    }
+}
+
+fn plane_texel<'a>(e: &'a Executor<'_>, id: ImageId, aspect: Aspect, x: u32, y: u32) -> &'a Texel {
+    e.memory
+        .image(id)
+        .plane(aspect)
+        .expect("the target has this aspect")
+        .texel(x, y)
+}
+
+/// The stencil indices a texel may hold (every index of an open range).
+fn stencil_alternatives(t: &Texel, bits: u8) -> Vec<Option<u32>> {
+    let max = ((1u32 << bits) - 1) as f64;
+    let mut out = Vec::new();
+    for s in &t.alternatives {
+        let lo = s.value[0].lo.max(0.0) as u32;
+        let hi = s.value[0].hi.min(max) as u32;
+        for v in lo..=hi {
+            if !out.contains(&Some(v)) {
+                out.push(Some(v));
+            }
+        }
+    }
+    out
+}
+
+fn push_unique(v: &mut Vec<u32>, x: u32) {
+    if !v.contains(&x) {
+        v.push(x);
+    }
+}
+
+/// A range in words: "0.5" or "[0.49, 0.51]".
+pub fn show(r: Range) -> String {
+    if r.is_exact() {
+        format!("{}", r.lo)
+    } else {
+        format!("[{}, {}]", r.lo, r.hi)
+    }
+}
+
+pub fn show4(c: Rgba) -> String {
+    format!("({})", c.map(show).join(", "))
+}
+
+/// Clip-space z clipping (GL 4.6 §13.7) when a vertex lies outside 0 <= z_c <= w_c.
+#[derive(Debug, Clone, Copy)]
+struct ZClip;
+
+fn z_clipping(tri: [&umbra_cases::ir::Vertex; 3]) -> Option<ZClip> {
+    tri.iter()
+        .any(|v| v.position[2] < 0.0 || v.position[2] > v.position[3])
+        .then_some(ZClip)
+}
+
+impl ZClip {
+    /// Whether the fragment survives clipping: `None` when the spec leaves it open. The
+    /// window depth is affine in z_ndc, so the test is on z_w against the depth range.
+    fn test(&self, _interp: &Interpolator, _x: i64, _y: i64, z: Range, range: [f32; 2]) -> Option<bool> {
+        let n = range[0].clamp(0.0, 1.0) as f64;
+        let f = range[1].clamp(0.0, 1.0) as f64;
+        let (lo, hi) = (n.min(f), n.max(f));
+        if z.lo >= lo && z.hi <= hi {
+            Some(true)
+        } else if z.hi < lo || z.lo > hi {
+            Some(false)
+        } else {
+            None
+        }
+    }
+}

@@ -1,0 +1,553 @@
+//! The command interpreter: runs a scene's commands in order against the oracle's context and
+//! memory, predicting GL errors (GL 4.6 §2.3.1) and framebuffer statuses (§9.4) on the way.
+
+use umbra_cases::ir::{
+    Blit, Clear, ColorBuffer, Command, Diagnostic, Filter, FramebufferRef, FramebufferStatus,
+    GlError, ReadBuffer, Scene,
+};
+
+use crate::blit;
+use crate::completeness;
+use crate::context::Context;
+use crate::convert;
+use crate::framebuffer;
+use crate::lint::{Lint, LintKind};
+use crate::memory::{ImageId, Memory};
+use crate::mipmap;
+use crate::model::Model;
+use crate::prediction::{ExpectedDiagnostics, ExpectedReadback, Prediction, TraceEvent};
+use crate::range::Range;
+use crate::rule::{Rule, Rules};
+use crate::scissor;
+use crate::stencil;
+use crate::store::{Aspect, Origin, Sample, Texel};
+
+/// The oracle's running state for one scene.
+pub(crate) struct Executor<'a> {
+    pub scene: &'a Scene,
+    pub model: Model,
+    pub ctx: Context,
+    pub memory: Memory,
+    pub prediction: Prediction,
+    pub trace_pixel: Option<(u32, u32)>,
+}
+
+/// Predicts every read-back, diagnostic and lint of `scene` under `model`.
+pub fn predict(scene: &Scene, model: Model) -> Prediction {
+    run(scene, model, None)
+}
+
+/// Like [`predict`], and also traces every event at pixel `(x, y)` of any image.
+pub fn explain(scene: &Scene, model: Model, x: u32, y: u32) -> Prediction {
+    run(scene, model, Some((x, y)))
+}
+
+fn run(scene: &Scene, model: Model, trace_pixel: Option<(u32, u32)>) -> Prediction {
+    let mut e = Executor {
+        scene,
+        model,
+        ctx: Context::new(scene),
+        memory: Memory::new(scene),
+        prediction: Prediction::default(),
+        trace_pixel,
+    };
+    for (i, c) in scene.commands.iter().enumerate() {
+        e.command(i, c);
+    }
+    e.prediction
+}
+
+/// How a framebuffer's possible statuses bear on a command that needs it complete.
+enum Readiness {
+    Complete,
+    Incomplete,
+    /// The implementation may report either (implementation-dependent support).
+    Either,
+}
+
+impl Executor<'_> {
+    pub(crate) fn lint(&mut self, command: usize, kind: LintKind) {
+        let lint = Lint { command, kind };
+        if !self.prediction.lints.contains(&lint) {
+            self.prediction.lints.push(lint);
+        }
+    }
+
+    pub(crate) fn traced(&self, x: u32, y: u32) -> bool {
+        self.trace_pixel == Some((x, y))
+    }
+
+    pub(crate) fn trace(&mut self, command: usize, text: String) {
+        self.prediction.trace.push(TraceEvent { command, text });
+    }
+
+    fn expect(&mut self, command: usize, alternatives: Vec<Vec<Diagnostic>>) {
+        if alternatives == vec![Vec::<Diagnostic>::new()] {
+            return;
+        }
+        match self.prediction.diagnostics.iter_mut().find(|d| d.command == command) {
+            Some(d) => {
+                // Two sources of diagnostics on one command: every combination, in order.
+                let mut combined = Vec::new();
+                for a in &d.alternatives {
+                    for b in &alternatives {
+                        let mut c = a.clone();
+                        c.extend(b.iter().cloned());
+                        if !combined.contains(&c) {
+                            combined.push(c);
+                        }
+                    }
+                }
+                d.alternatives = combined;
+            }
+            None => self.prediction.diagnostics.push(ExpectedDiagnostics {
+                command,
+                alternatives,
+            }),
+        }
+    }
+
+    fn error(&mut self, command: usize, e: GlError) {
+        self.expect(command, vec![vec![Diagnostic::Error(e)]]);
+    }
+
+    /// Checks a framebuffer that a command needs complete (GL 4.6 §9.4.4).
+    fn readiness(&mut self, command: usize, fb: FramebufferRef) -> Readiness {
+        let statuses = completeness::status(self.model, self.scene, fb);
+        let complete = statuses.contains(&FramebufferStatus::Complete);
+        let incomplete = statuses.iter().any(|s| *s != FramebufferStatus::Complete);
+        let error = Diagnostic::Error(GlError::InvalidFramebufferOperation);
+        match (complete, incomplete) {
+            (true, false) => Readiness::Complete,
+            (false, _) => {
+                self.lint(
+                    command,
+                    LintKind::IncompleteFramebuffer {
+                        detail: format!("{fb:?} is {statuses:?}"),
+                    },
+                );
+                self.expect(command, vec![vec![error]]);
+                Readiness::Incomplete
+            }
+            (true, true) => {
+                self.lint(
+                    command,
+                    LintKind::IncompleteFramebuffer {
+                        detail: format!("{fb:?} may be {statuses:?} (implementation-dependent)"),
+                    },
+                );
+                self.expect(command, vec![vec![], vec![error]]);
+                Readiness::Either
+            }
+        }
+    }
+
+    /// Runs `f`, which may or may not happen: every texel it changed keeps its old values as
+    /// alternatives too.
+    fn perhaps(&mut self, rule: Rule, f: impl FnOnce(&mut Self)) {
+        let before = self.memory.clone();
+        f(self);
+        let after = &mut self.memory;
+        let pairs = [
+            (&before.default_color, &mut after.default_color),
+            (&before.default_depth_stencil, &mut after.default_depth_stencil),
+        ];
+        let mut images: Vec<(&crate::memory::Image, &mut crate::memory::Image)> = pairs.into_iter().collect();
+        for (b, a) in before.textures.iter().zip(after.textures.iter_mut()) {
+            images.extend(b.iter().zip(a.iter_mut()));
+        }
+        images.extend(before.renderbuffers.iter().zip(after.renderbuffers.iter_mut()));
+        for (b, a) in images {
+            for aspect in [Aspect::Color, Aspect::Depth, Aspect::Stencil] {
+                let (Some(pb), Some(pa)) = (b.plane(aspect), a.plane_mut(aspect)) else {
+                    continue;
+                };
+                for (tb, ta) in pb.texels.iter().zip(pa.texels.iter_mut()) {
+                    if tb != ta {
+                        for s in &tb.alternatives {
+                            ta.push(*s);
+                        }
+                        ta.rules = ta.rules.union(tb.rules).with(rule);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Runs `f` if the framebuffer is (or may be) complete.
+    fn when_ready(&mut self, command: usize, fbs: &[FramebufferRef], f: impl FnOnce(&mut Self)) {
+        let mut either = false;
+        for fb in fbs {
+            match self.readiness(command, *fb) {
+                Readiness::Complete => {}
+                Readiness::Incomplete => return,
+                Readiness::Either => either = true,
+            }
+        }
+        if either {
+            self.perhaps(Rule::IncompleteFramebuffer, f);
+        } else {
+            f(self);
+        }
+    }
+
+    fn bind_status(&mut self, command: usize, fb: FramebufferRef, draw: bool) {
+        let statuses = completeness::status(self.model, self.scene, fb);
+        let alternatives = statuses
+            .into_iter()
+            .map(|s| match (s, draw) {
+                (FramebufferStatus::Complete, _) => vec![],
+                (s, true) => vec![Diagnostic::DrawFramebufferStatus(s)],
+                (s, false) => vec![Diagnostic::ReadFramebufferStatus(s)],
+            })
+            .collect();
+        self.expect(command, alternatives);
+    }
+
+    fn command(&mut self, i: usize, c: &Command) {
+        match c {
+            Command::BindDrawFramebuffer(fb) => {
+                self.ctx.draw_framebuffer = *fb;
+                self.bind_status(i, *fb, true);
+            }
+            Command::BindReadFramebuffer(fb) => {
+                self.ctx.read_framebuffer = *fb;
+                self.bind_status(i, *fb, false);
+            }
+            Command::BindFramebuffer(fb) => {
+                self.ctx.draw_framebuffer = *fb;
+                self.ctx.read_framebuffer = *fb;
+                self.bind_status(i, *fb, true);
+                self.bind_status(i, *fb, false);
+            }
+            Command::DrawBuffers(bufs) => self.draw_buffers(i, bufs),
+            Command::ReadBuffer(b) => {
+                let fb = self.ctx.read_framebuffer;
+                // GL 4.6 §18.2.1: BACK names the default framebuffer's buffer, COLOR_ATTACHMENTi
+                // a framebuffer object's.
+                let valid = matches!(
+                    (fb, b),
+                    (_, ColorBuffer::None)
+                        | (FramebufferRef::Default, ColorBuffer::Back)
+                        | (FramebufferRef::Fbo(_), ColorBuffer::Attachment(_))
+                );
+                if valid {
+                    self.ctx.read_buffers.insert(fb, *b);
+                } else {
+                    self.error(i, GlError::InvalidOperation);
+                }
+            }
+            Command::Viewport(r) => self.ctx.viewport = *r,
+            Command::Scissor(s) => self.ctx.scissor = *s,
+            Command::Clear(clear) => {
+                let fb = self.ctx.draw_framebuffer;
+                self.when_ready(i, &[fb], |e| e.clear(i, clear, None));
+            }
+            Command::ClearColorBuffer { draw_buffer, color } => {
+                let fb = self.ctx.draw_framebuffer;
+                let clear = Clear {
+                    color: Some(*color),
+                    depth: None,
+                    stencil: None,
+                };
+                let only = Some(*draw_buffer as usize);
+                self.when_ready(i, &[fb], |e| e.clear(i, &clear, only));
+            }
+            Command::Stencil(s) => self.ctx.stencil = *s,
+            Command::Depth(d) => self.ctx.depth = *d,
+            Command::Blend { draw_buffer, state } => match draw_buffer {
+                Some(b) => self.ctx.blend[*b as usize] = *state,
+                None => self.ctx.blend = [*state; 8],
+            },
+            Command::BlendColor(c) => self.ctx.blend_color = *c,
+            Command::ColorMask { draw_buffer, mask } => match draw_buffer {
+                Some(b) => self.ctx.color_mask[*b as usize] = *mask,
+                None => self.ctx.color_mask = [*mask; 8],
+            },
+            Command::Raster(r) => self.ctx.raster = *r,
+            Command::Draw(draw) => {
+                let fb = self.ctx.draw_framebuffer;
+                self.when_ready(i, &[fb], |e| e.draw(i, draw, Rules::NONE));
+            }
+            Command::Blit(b) => self.blit(i, b),
+            Command::GenerateMipmap(t) => self.generate_mipmap(i, *t),
+            Command::ReadBack(buffer) => self.read_back(i, *buffer),
+        }
+    }
+
+    /// glDrawBuffers / glDrawBuffer (GL 4.6 §17.4.1). A one-element list is glDrawBuffer.
+    fn draw_buffers(&mut self, i: usize, bufs: &[ColorBuffer]) {
+        let fb = self.ctx.draw_framebuffer;
+        let valid = match fb {
+            FramebufferRef::Default => {
+                bufs.len() == 1 && matches!(bufs[0], ColorBuffer::Back | ColorBuffer::None)
+                    || bufs.iter().all(|b| *b == ColorBuffer::None)
+            }
+            FramebufferRef::Fbo(_) => {
+                let attachments: Vec<_> = bufs.iter().filter(|b| **b != ColorBuffer::None).collect();
+                bufs.iter().all(|b| *b != ColorBuffer::Back)
+                    && attachments
+                        .iter()
+                        .enumerate()
+                        .all(|(k, b)| !attachments[..k].contains(b))
+            }
+        };
+        if valid {
+            self.ctx.draw_buffers.insert(fb, bufs.to_vec());
+        } else {
+            // GL 4.6 §17.4.1: BACK in a list, or a name that does not belong to the bound
+            // framebuffer, is INVALID_ENUM for glDrawBuffers and INVALID_OPERATION otherwise.
+            self.expect(
+                i,
+                vec![
+                    vec![Diagnostic::Error(GlError::InvalidOperation)],
+                    vec![Diagnostic::Error(GlError::InvalidEnum)],
+                ],
+            );
+        }
+    }
+
+    /// glClear / glClearBufferfv (GL 4.6 §17.4.3): honours the scissor and the write masks.
+    fn clear(&mut self, i: usize, clear: &Clear, only: Option<usize>) {
+        let fb = self.ctx.draw_framebuffer;
+        let scene = self.scene;
+        let (w, h) = framebuffer::size(scene, &self.memory, fb);
+        let pixels: Vec<(u32, u32)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| scissor::passes(self.ctx.scissor, x as i64, y as i64))
+            .collect();
+        if let Some(color) = clear.color {
+            for (k, b) in self.ctx.draw_buffers_of(fb).iter().enumerate() {
+                if only.is_some_and(|o| o != k) {
+                    continue;
+                }
+                let Some(id) = framebuffer::color_image(scene, fb, *b) else {
+                    continue;
+                };
+                let mask = self.ctx.color_mask[k];
+                let format = self.memory.image(id).format;
+                let (value, rules) =
+                    convert::encode_color(self.model, format, color.map(|c| Range::exact(c as f64)));
+                self.fill(id, Aspect::Color, &pixels, |old| {
+                    [0, 1, 2, 3].map(|c| if mask[c] { value[c] } else { old[c] })
+                }, rules);
+            }
+        }
+        if let (Some(depth), Some(id)) = (clear.depth, framebuffer::depth_image(scene, fb)) {
+            if self.ctx.depth.write {
+                let format = self.memory.image(id).format;
+                // GL 4.6 §17.4.3: the depth clear value is clamped to [0, 1].
+                let (value, rules) = convert::encode_depth(
+                    self.model,
+                    format,
+                    Range::exact(depth.clamp(0.0, 1.0) as f64),
+                );
+                self.fill(id, Aspect::Depth, &pixels, |_| [value, Range::exact(0.0), Range::exact(0.0), Range::exact(1.0)], rules);
+            }
+        }
+        if let (Some(s), Some(id)) = (clear.stencil, framebuffer::stencil_image(scene, fb)) {
+            let bits = self.memory.image(id).format.stencil_bits();
+            // GL 4.6 §17.4.3: the clear value is masked to s bits; the front write mask applies.
+            let value = s as u32 & ((1u32 << bits) - 1);
+            let mask = self.ctx.stencil.front.write_mask;
+            self.fill_stencil(id, &pixels, value, mask, bits);
+        }
+        if let Some((x, y)) = self.trace_pixel {
+            if pixels.contains(&(x, y)) {
+                self.trace(i, format!("cleared at ({x},{y}) with {clear:?}"));
+            }
+        }
+    }
+
+    fn fill(
+        &mut self,
+        id: ImageId,
+        aspect: Aspect,
+        pixels: &[(u32, u32)],
+        value: impl Fn(crate::range::Rgba) -> crate::range::Rgba,
+        rules: Rules,
+    ) {
+        let Some(plane) = self.memory.image_mut(id).plane_mut(aspect) else {
+            return;
+        };
+        for &(x, y) in pixels {
+            let t = plane.texel_mut(x, y);
+            let mut next = Texel {
+                alternatives: Vec::new(),
+                rules,
+            };
+            for s in &t.alternatives {
+                next.push(Sample {
+                    value: value(s.value),
+                    origin: Origin::default(),
+                });
+            }
+            if next.alternatives.len() > 1 {
+                next.rules = next.rules.union(t.rules);
+            }
+            *t = next;
+        }
+    }
+
+    fn fill_stencil(&mut self, id: ImageId, pixels: &[(u32, u32)], value: u32, mask: u32, bits: u8) {
+        let Some(plane) = self.memory.image_mut(id).plane_mut(Aspect::Stencil) else {
+            return;
+        };
+        let full = (1u32 << bits) - 1;
+        for &(x, y) in pixels {
+            let t = plane.texel_mut(x, y);
+            let mut next = Texel {
+                alternatives: Vec::new(),
+                rules: Rules::NONE,
+            };
+            for s in &t.alternatives {
+                let r = s.value[0];
+                let values: Vec<f64> = if mask & full == full {
+                    vec![value as f64]
+                } else if r.is_exact() {
+                    vec![stencil::write(r.lo as u32, value, mask, bits) as f64]
+                } else {
+                    (r.lo.max(0.0) as u32..=r.hi.min(full as f64) as u32)
+                        .map(|old| stencil::write(old, value, mask, bits) as f64)
+                        .collect()
+                };
+                for v in values {
+                    next.push(Sample {
+                        value: [Range::exact(v), Range::exact(0.0), Range::exact(0.0), Range::exact(0.0)],
+                        origin: Origin::default(),
+                    });
+                }
+            }
+            if next.alternatives.len() > 1 {
+                next.rules = t.rules;
+            }
+            *t = next;
+        }
+    }
+
+    /// glBlitFramebuffer (GL 4.6 §18.3.1): errors first, then each buffer.
+    fn blit(&mut self, i: usize, b: &Blit) {
+        let scene = self.scene;
+        let (read, draw) = (self.ctx.read_framebuffer, self.ctx.draw_framebuffer);
+        // GL 4.6 §18.3.1: LINEAR is INVALID_OPERATION with depth or stencil.
+        if b.filter == Filter::Linear && (b.mask.depth || b.mask.stencil) {
+            self.error(i, GlError::InvalidOperation);
+            return;
+        }
+        // GL 4.6 §18.3.1: depth and stencil formats must match when both buffers exist.
+        let mismatch = |src: Option<ImageId>, dst: Option<ImageId>| match (src, dst) {
+            (Some(s), Some(d)) => self.memory.image(s).format != self.memory.image(d).format,
+            _ => false,
+        };
+        if (b.mask.depth
+            && mismatch(framebuffer::depth_image(scene, read), framebuffer::depth_image(scene, draw)))
+            || (b.mask.stencil
+                && mismatch(
+                    framebuffer::stencil_image(scene, read),
+                    framebuffer::stencil_image(scene, draw),
+                ))
+        {
+            self.error(i, GlError::InvalidOperation);
+            return;
+        }
+        let blit = *b;
+        self.when_ready(i, &[read, draw], move |e| e.blit_pixels(&blit));
+    }
+
+    fn blit_pixels(&mut self, b: &Blit) {
+        let scene = self.scene;
+        let (read, draw) = (self.ctx.read_framebuffer, self.ctx.draw_framebuffer);
+        let mut jobs: Vec<(ImageId, ImageId, Aspect)> = Vec::new();
+        if b.mask.color {
+            if let Some(src) = framebuffer::color_image(scene, read, self.ctx.read_buffer_of(read)) {
+                for buf in self.ctx.draw_buffers_of(draw) {
+                    if let Some(dst) = framebuffer::color_image(scene, draw, buf) {
+                        jobs.push((src, dst, Aspect::Color));
+                    }
+                }
+            }
+        }
+        if b.mask.depth {
+            if let (Some(s), Some(d)) = (framebuffer::depth_image(scene, read), framebuffer::depth_image(scene, draw)) {
+                jobs.push((s, d, Aspect::Depth));
+            }
+        }
+        if b.mask.stencil {
+            if let (Some(s), Some(d)) = (framebuffer::stencil_image(scene, read), framebuffer::stencil_image(scene, draw)) {
+                jobs.push((s, d, Aspect::Stencil));
+            }
+        }
+        for (src, dst, aspect) in jobs {
+            let Some(source) = self.memory.image(src).plane(aspect).cloned() else {
+                continue;
+            };
+            let scissor = self.ctx.scissor;
+            let model = self.model;
+            if let Some(target) = self.memory.image_mut(dst).plane_mut(aspect) {
+                blit::blit(model, &source, b.src, target, b.dst, b.filter, scissor);
+            }
+        }
+    }
+
+    /// glGenerateMipmap (GL 4.6 §8.14.4).
+    fn generate_mipmap(&mut self, i: usize, t: u32) {
+        let format = self.scene.textures[t as usize].format;
+        // GL 4.6 §8.14.4: the base level must be colour-renderable and filterable.
+        if !format.is_color() {
+            self.error(i, GlError::InvalidOperation);
+            return;
+        }
+        let model = self.model;
+        let levels = &mut self.memory.textures[t as usize];
+        let mut planes: Vec<_> = levels.iter_mut().filter_map(|l| l.color.take()).collect();
+        if planes.len() > 1 {
+            mipmap::generate(model, &mut planes);
+        }
+        for (l, p) in levels.iter_mut().zip(planes) {
+            l.color = Some(p);
+        }
+    }
+
+    /// glReadPixels of a whole buffer (GL 4.6 §18.2).
+    fn read_back(&mut self, i: usize, buffer: ReadBuffer) {
+        let fb = self.ctx.read_framebuffer;
+        let scene = self.scene;
+        match self.readiness(i, fb) {
+            Readiness::Complete => {}
+            Readiness::Incomplete => return,
+            Readiness::Either => {
+                self.lint(
+                    i,
+                    LintKind::Unmodelled {
+                        what: "a read-back from a framebuffer that may be incomplete".into(),
+                    },
+                );
+                return;
+            }
+        }
+        let (id, aspect) = match buffer {
+            ReadBuffer::Color => (framebuffer::color_image(scene, fb, self.ctx.read_buffer_of(fb)), Aspect::Color),
+            ReadBuffer::Depth => (framebuffer::depth_image(scene, fb), Aspect::Depth),
+            ReadBuffer::Stencil => (framebuffer::stencil_image(scene, fb), Aspect::Stencil),
+        };
+        // GL 4.6 §18.2.? : reading a buffer that does not exist is INVALID_OPERATION.
+        let Some(plane) = id.and_then(|id| self.memory.image(id).plane(aspect)).cloned() else {
+            self.error(i, GlError::InvalidOperation);
+            return;
+        };
+        if plane.texels.iter().any(|t| t.rules.contains(Rule::UndefinedContents)) {
+            self.lint(
+                i,
+                LintKind::ReadsUndefined {
+                    what: format!("{buffer:?} texels of {fb:?}"),
+                },
+            );
+        }
+        self.prediction.readbacks.push(ExpectedReadback {
+            command: i,
+            buffer,
+            format: plane.format,
+            plane,
+        });
+    }
+}

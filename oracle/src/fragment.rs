@@ -1,0 +1,152 @@
+//! The fragment program (GL 4.6 §15): the fixed set of programs a scene may use, evaluated for
+//! one fragment.
+
+use umbra_cases::ir::{DepthOfField, MotionBlur, Program, Scene, Source};
+
+use crate::interpolate::Interpolator;
+use crate::memory::{ImageId, Memory};
+use crate::model::Model;
+use crate::range::{Range, Rgba};
+use crate::rule::Rules;
+use crate::sampling;
+use crate::store::{Aspect, Plane};
+
+/// The plane a texture lookup reads: level `level` of texture `t`, colour or else depth.
+pub fn texture_plane(memory: &Memory, t: u32, level: u32) -> &Plane {
+    let image = memory.image(ImageId::Texture { texture: t, level });
+    image
+        .plane(Aspect::Color)
+        .or(image.plane(Aspect::Depth))
+        .expect("validated scenes sample colour or depth textures")
+}
+
+/// The fragment's outputs by location, as reals, and the rules that widened them.
+pub fn shade(
+    model: Model,
+    scene: &Scene,
+    program: &Program,
+    memory: &Memory,
+    interp: &Interpolator,
+    x: i64,
+    y: i64,
+) -> (Vec<Rgba>, Rules) {
+    let _ = scene;
+    let mut rules = Rules::NONE;
+    let outputs = match program {
+        Program::Outputs(sources) => sources
+            .iter()
+            .map(|s| {
+                let (v, r) = source(model, *s, memory, interp, x, y);
+                rules = rules.union(r);
+                v
+            })
+            .collect(),
+        Program::DepthOfField(d) => vec![depth_of_field(memory, d, x, y)],
+        Program::MotionBlur(m) => vec![motion_blur(memory, m, x, y)],
+    };
+    (outputs, rules)
+}
+
+fn varying(interp: &Interpolator, i: u8, x: i64, y: i64) -> Rgba {
+    [0, 1, 2, 3].map(|c| interp.varying(i as usize * 4 + c, x, y))
+}
+
+fn source(
+    model: Model,
+    s: Source,
+    memory: &Memory,
+    interp: &Interpolator,
+    x: i64,
+    y: i64,
+) -> (Rgba, Rules) {
+    match s {
+        Source::Constant(c) => (c.map(|v| Range::exact(v as f64)), Rules::NONE),
+        Source::Varying(i) => (varying(interp, i, x, y), Rules::NONE),
+        Source::Texture {
+            texture,
+            level,
+            filter,
+            coord,
+        } => {
+            let c = varying(interp, coord, x, y);
+            sampling::sample(
+                model,
+                texture_plane(memory, texture, level),
+                [c[0], c[1]],
+                filter,
+            )
+        }
+    }
+}
+
+/// `round(255 * c)` of a UNORM colour channel read as a real: the stored integer.
+fn unorm8(c: Range) -> Range {
+    c.map_monotonic(|v| (v.clamp(0.0, 1.0) * 255.0).round())
+}
+
+/// `(sum + n/2) / n` in integers, written as `mean / 255`.
+fn rounded_mean(sum: Range, n: u32) -> Range {
+    let n = n as f64;
+    sum.map_monotonic(|s| ((s + (n / 2.0).floor()) / n).floor() / 255.0)
+}
+
+/// `DepthOfField` as its IR doc comment defines it.
+fn depth_of_field(memory: &Memory, d: &DepthOfField, x: i64, y: i64) -> Rgba {
+    let color = texture_plane(memory, d.color, 0);
+    let depth = sampling::fetch(texture_plane(memory, d.depth, 0), x, y)[0];
+    let radius = |z: f64| -> u32 {
+        let r = ((z as f32 - d.focal_depth).abs() * d.radius_per_depth).floor();
+        (r.max(0.0) as u32).min(d.max_radius)
+    };
+    let (r_lo, r_hi) = {
+        let (a, b) = (radius(depth.lo), radius(depth.hi));
+        let focal_inside = depth.contains(d.focal_depth as f64);
+        (if focal_inside { 0 } else { a.min(b) }, a.max(b))
+    };
+    let mut out: Option<Rgba> = None;
+    for r in r_lo..=r_hi {
+        let r = r as i64;
+        let mut sum = [Range::exact(0.0); 4];
+        let mut n = 0;
+        for j in (y - r).max(0)..=(y + r).min(color.height as i64 - 1) {
+            for i in (x - r).max(0)..=(x + r).min(color.width as i64 - 1) {
+                let t = sampling::fetch(color, i, j);
+                for c in 0..4 {
+                    sum[c] = sum[c].add(unorm8(t[c]));
+                }
+                n += 1;
+            }
+        }
+        let mean = sum.map(|s| rounded_mean(s, n));
+        out = Some(match out {
+            None => mean,
+            Some(o) => [0, 1, 2, 3].map(|c| o[c].hull(mean[c])),
+        });
+    }
+    out.unwrap_or([Range::ANY; 4])
+}
+
+/// `MotionBlur` as its IR doc comment defines it.
+fn motion_blur(memory: &Memory, m: &MotionBlur, x: i64, y: i64) -> Rgba {
+    let color = texture_plane(memory, m.color, 0);
+    let v = sampling::fetch(texture_plane(memory, m.velocity, 0), x, y);
+    let (Some(vx), Some(vy)) = (v[0].value(), v[1].value()) else {
+        // A velocity the spec leaves open blurs anywhere.
+        return [Range::ANY; 4];
+    };
+    let vx = (vx as f32 + 0.5).floor() as i64;
+    let vy = (vy as f32 + 0.5).floor() as i64;
+    let n = m.samples as i64;
+    let d = 2 * (n - 1);
+    let mut sum = [Range::exact(0.0); 4];
+    for k in 0..n {
+        let t = 2 * k - (n - 1);
+        let sx = (x + (vx * t).div_euclid(d)).clamp(0, color.width as i64 - 1);
+        let sy = (y + (vy * t).div_euclid(d)).clamp(0, color.height as i64 - 1);
+        let c = sampling::fetch(color, sx, sy);
+        for ch in 0..4 {
+            sum[ch] = sum[ch].add(unorm8(c[ch]));
+        }
+    }
+    sum.map(|s| rounded_mean(s, m.samples))
+}

@@ -1,0 +1,65 @@
+//! Which images a framebuffer's buffers are (GL 4.6 §9.2, §17.4.1, §18.2.1).
+
+use umbra_cases::ir::{AttachmentPoint, ColorBuffer, FramebufferRef, Scene};
+
+use crate::memory::{ImageId, Memory};
+
+/// The image behind a colour buffer selection of `fb`, if any.
+pub fn color_image(scene: &Scene, fb: FramebufferRef, buffer: ColorBuffer) -> Option<ImageId> {
+    match (fb, buffer) {
+        (_, ColorBuffer::None) => None,
+        (FramebufferRef::Default, ColorBuffer::Back) => Some(ImageId::DefaultColor),
+        (FramebufferRef::Fbo(i), ColorBuffer::Attachment(c)) => attached(scene, i, AttachmentPoint::Color(c)),
+        _ => None,
+    }
+}
+
+fn attached(scene: &Scene, fbo: u32, point: AttachmentPoint) -> Option<ImageId> {
+    scene.framebuffers[fbo as usize]
+        .attachments
+        .iter()
+        .find(|(p, _)| *p == point)
+        .map(|(_, a)| ImageId::of(*a))
+}
+
+/// The depth image of `fb` (DEPTH, else DEPTH_STENCIL attachment).
+pub fn depth_image(scene: &Scene, fb: FramebufferRef) -> Option<ImageId> {
+    match fb {
+        FramebufferRef::Default => Some(ImageId::DefaultDepthStencil),
+        FramebufferRef::Fbo(i) => attached(scene, i, AttachmentPoint::Depth)
+            .or_else(|| attached(scene, i, AttachmentPoint::DepthStencil)),
+    }
+}
+
+/// The stencil image of `fb` (STENCIL, else DEPTH_STENCIL attachment).
+pub fn stencil_image(scene: &Scene, fb: FramebufferRef) -> Option<ImageId> {
+    match fb {
+        FramebufferRef::Default => Some(ImageId::DefaultDepthStencil),
+        FramebufferRef::Fbo(i) => attached(scene, i, AttachmentPoint::Stencil)
+            .or_else(|| attached(scene, i, AttachmentPoint::DepthStencil)),
+    }
+}
+
+/// Every image attached to `fb`.
+pub fn all_images(scene: &Scene, fb: FramebufferRef) -> Vec<ImageId> {
+    match fb {
+        FramebufferRef::Default => vec![ImageId::DefaultColor, ImageId::DefaultDepthStencil],
+        FramebufferRef::Fbo(i) => scene.framebuffers[i as usize]
+            .attachments
+            .iter()
+            .map(|(_, a)| ImageId::of(*a))
+            .collect(),
+    }
+}
+
+/// The framebuffer's size: the smallest width and height of its attachments (GL 4.6 §9.4.2,
+/// rendering is limited to the intersection).
+pub fn size(scene: &Scene, memory: &Memory, fb: FramebufferRef) -> (u32, u32) {
+    all_images(scene, fb)
+        .into_iter()
+        .map(|id| {
+            let image = memory.image(id);
+            (image.width, image.height)
+        })
+        .fold((u32::MAX, u32::MAX), |(w, h), (iw, ih)| (w.min(iw), h.min(ih)))
+}

@@ -1,0 +1,201 @@
+//! Attribute and depth interpolation across a triangle (GL 4.6 §14.6.1, eq. 14.9 for
+//! perspective-correct varyings, eq. 14.10 for window depth).
+
+use umbra_cases::ir::Vertex;
+
+use crate::model::{Driver, Model};
+use crate::range::Range;
+use crate::transform::WindowVertex;
+
+/// Relative accuracy of floating-point results (GL 4.6 §2.3.4.1: "about 1 part in 10^5").
+pub const FLOAT_ACCURACY: f64 = 1e-5;
+
+/// Number of operations in the interpolation formula whose errors add up (numerator,
+/// denominator, division, plus the barycentric weights).
+const INTERPOLATION_OPS: f64 = 8.0;
+
+/// Interpolation set up for one triangle: depth and every varying channel.
+#[derive(Debug, Clone)]
+pub struct Interpolator {
+    kind: Kind,
+}
+
+#[derive(Debug, Clone)]
+enum Kind {
+    /// Spec mode: real barycentrics, results widened by the rounding the spec allows.
+    Real {
+        v: [WindowVertex; 3],
+        /// varyings[channel][vertex]; channel = 4 * varying + component.
+        varyings: Vec<[f64; 3]>,
+        /// Extra width from vertex positions the spec does not fix (snapping).
+        position_slack: f64,
+    },
+    /// Drivers: binary32 plane equations a(x, y) = a0 + dadx * x + dady * y over integer
+    /// pixel coordinates (centres at +0.5 folded into a0), as llvmpipe's lp_state_setup.c.
+    Planes {
+        depth: Plane,
+        inv_w: Plane,
+        /// Planes of varying / w (perspective-correct).
+        varyings: Vec<Plane>,
+        fused: bool,
+    },
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Plane {
+    a0: f32,
+    dadx: f32,
+    dady: f32,
+}
+
+impl Plane {
+    /// lp_state_setup.c: dadx = da01 * dy20/area - da20 * dy01/area, dady = da20 * dx01/area -
+    /// da01 * dx20/area, a0 = a_v0 - (dadx * (x0 - 1/2) + dady * (y0 - 1/2)); binary32, unfused.
+    fn new(p: &[[f32; 2]; 3], a: [f32; 3]) -> Plane {
+        let dx01 = p[0][0] - p[1][0];
+        let dy01 = p[0][1] - p[1][1];
+        let dx20 = p[2][0] - p[0][0];
+        let dy20 = p[2][1] - p[0][1];
+        let ooa = 1.0 / (dx01 * dy20 - dx20 * dy01);
+        let (dx01, dy01, dx20, dy20) = (dx01 * ooa, dy01 * ooa, dx20 * ooa, dy20 * ooa);
+        let da01 = a[0] - a[1];
+        let da20 = a[2] - a[0];
+        let dadx = da01 * dy20 - da20 * dy01;
+        let dady = da20 * dx01 - da01 * dx20;
+        let x0 = p[0][0] - 0.5;
+        let y0 = p[0][1] - 0.5;
+        let a0 = a[0] - (dadx * x0 + dady * y0);
+        Plane { a0, dadx, dady }
+    }
+
+    /// llvmpipe evaluates fma(dady, y, fma(dadx, x, a0)); softpipe a0 + dadx * x + dady * y.
+    fn at(&self, x: i64, y: i64, fused: bool) -> f32 {
+        let (x, y) = (x as f32, y as f32);
+        if fused {
+            self.dady.mul_add(y, self.dadx.mul_add(x, self.a0))
+        } else {
+            self.a0 + self.dadx * x + self.dady * y
+        }
+    }
+}
+
+impl Interpolator {
+    /// Sets up interpolation of `vertices` (their window positions `window`).
+    pub fn new(
+        model: Model,
+        window: &[WindowVertex; 3],
+        vertices: [&Vertex; 3],
+        position_slack: f64,
+    ) -> Interpolator {
+        let channels = vertices[0].varyings.len() * 4;
+        let channel = |v: &Vertex, c: usize| v.varyings[c / 4][c % 4];
+        match model.driver() {
+            None => Interpolator {
+                kind: Kind::Real {
+                    v: *window,
+                    varyings: (0..channels)
+                        .map(|c| vertices.map(|v| channel(v, c) as f64))
+                        .collect(),
+                    position_slack,
+                },
+            },
+            Some(d) => {
+                let p = window.map(|w| [w.x as f32, w.y as f32]);
+                let inv_w = window.map(|w| w.inv_w as f32);
+                let plane = |a: [f32; 3]| Plane::new(&p, a);
+                Interpolator {
+                    kind: Kind::Planes {
+                        depth: plane(window.map(|w| w.z as f32)),
+                        inv_w: plane(inv_w),
+                        varyings: (0..channels)
+                            .map(|c| {
+                                let a = [0, 1, 2].map(|k| channel(vertices[k], c) * inv_w[k]);
+                                plane(a)
+                            })
+                            .collect(),
+                        fused: d != Driver::Softpipe,
+                    },
+                }
+            }
+        }
+    }
+
+    /// Window depth at the centre of pixel (x, y), before clamping.
+    pub fn depth(&self, x: i64, y: i64) -> Range {
+        match &self.kind {
+            Kind::Real {
+                v, position_slack, ..
+            } => {
+                let z = v.map(|w| w.z);
+                let (l, gradient) = barycentric(v, x, y);
+                let value = l[0] * z[0] + l[1] * z[1] + l[2] * z[2];
+                let magnitude = z.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+                Range::exact(value)
+                    .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
+                    .widen(gradient_slack(gradient, z, *position_slack))
+            }
+            Kind::Planes { depth, fused, .. } => {
+                Range::exact(depth.at(x, y, *fused) as f64)
+            }
+        }
+    }
+
+    /// Varying channel `c` (4 * varying + component) at the centre of pixel (x, y).
+    pub fn varying(&self, c: usize, x: i64, y: i64) -> Range {
+        match &self.kind {
+            Kind::Real {
+                v,
+                varyings,
+                position_slack,
+            } => {
+                let a = varyings[c];
+                let (l, gradient) = barycentric(v, x, y);
+                let q = [0, 1, 2].map(|k| l[k] * v[k].inv_w);
+                let value = (q[0] * a[0] + q[1] * a[1] + q[2] * a[2]) / (q[0] + q[1] + q[2]);
+                let magnitude = a.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+                Range::exact(value)
+                    .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
+                    .widen(gradient_slack(gradient, a, *position_slack))
+            }
+            Kind::Planes {
+                inv_w,
+                varyings,
+                fused,
+                ..
+            } => {
+                let w = 1.0 / inv_w.at(x, y, *fused);
+                Range::exact((varyings[c].at(x, y, *fused) * w) as f64)
+            }
+        }
+    }
+}
+
+/// Barycentric weights of the centre of pixel (x, y) and the screen-space size of the weights'
+/// gradient (per pixel of vertex movement).
+fn barycentric(v: &[WindowVertex; 3], x: i64, y: i64) -> ([f64; 3], f64) {
+    let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+    let area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
+    let e = |a: &WindowVertex, b: &WindowVertex| {
+        ((b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x)) / area
+    };
+    let l = [e(&v[1], &v[2]), e(&v[2], &v[0]), e(&v[0], &v[1])];
+    let span = [0, 1, 2]
+        .map(|k| {
+            let a = &v[(k + 1) % 3];
+            let b = &v[(k + 2) % 3];
+            ((b.x - a.x).abs() + (b.y - a.y).abs()) / area.abs()
+        })
+        .iter()
+        .fold(0.0f64, |m, s| m.max(*s));
+    (l, span)
+}
+
+/// How far a linearly interpolated value can move when each vertex moves by `slack` pixels.
+fn gradient_slack(gradient: f64, a: [f64; 3], slack: f64) -> f64 {
+    if slack == 0.0 {
+        return 0.0;
+    }
+    let lo = a.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = a.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (hi - lo) * gradient * slack * 6.0
+}

@@ -1,0 +1,102 @@
+//! What the oracle predicts for a scene: expected read-backs, GL diagnostics, lints and traces.
+
+use umbra_cases::ir::{Diagnostic, Format, ReadBuffer};
+
+use crate::lint::Lint;
+use crate::store::Plane;
+
+/// The expected content of one `ReadBack`.
+#[derive(Debug, Clone)]
+pub struct ExpectedReadback {
+    pub command: usize,
+    pub buffer: ReadBuffer,
+    pub format: Format,
+    pub plane: Plane,
+}
+
+/// The diagnostic lists a command may produce (each alternative complete and in order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExpectedDiagnostics {
+    pub command: usize,
+    pub alternatives: Vec<Vec<Diagnostic>>,
+}
+
+/// One event in the life of a traced pixel, in words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceEvent {
+    pub command: usize,
+    pub text: String,
+}
+
+/// Everything predicted for a scene.
+#[derive(Debug, Clone, Default)]
+pub struct Prediction {
+    pub readbacks: Vec<ExpectedReadback>,
+    /// Commands whose diagnostics are anything but "none"; every other command must report
+    /// nothing.
+    pub diagnostics: Vec<ExpectedDiagnostics>,
+    pub lints: Vec<Lint>,
+    /// Events at the traced pixel, when one was asked for.
+    pub trace: Vec<TraceEvent>,
+}
+
+impl Prediction {
+    /// The diagnostic alternatives of command `i` (`[[]]` when it must report nothing).
+    pub fn diagnostics_of(&self, i: usize) -> Vec<Vec<Diagnostic>> {
+        self.diagnostics
+            .iter()
+            .find(|d| d.command == i)
+            .map(|d| d.alternatives.clone())
+            .unwrap_or_else(|| vec![vec![]])
+    }
+}
+
+/// The texels of an exactly known plane, in the read-back representation of its format.
+pub fn exact_texels(plane: &Plane) -> Option<umbra_cases::ir::Texels> {
+    use umbra_cases::ir::{ChannelType, Texels};
+    let channels = plane.channels();
+    let mut values = Vec::with_capacity(plane.texels.len() * channels);
+    for t in &plane.texels {
+        if !t.is_exact() {
+            return None;
+        }
+        values.extend(t.alternatives[0].value[..channels].iter().map(|r| r.lo));
+    }
+    let ty = match plane.aspect {
+        crate::store::Aspect::Color => plane.format.color_type(),
+        crate::store::Aspect::Depth => plane.format.depth_type(),
+        crate::store::Aspect::Stencil => return Some(Texels::Stencil(values.iter().map(|v| *v as u8).collect())),
+    };
+    Some(match ty {
+        Some(ChannelType::Unorm(_)) => Texels::Unorm(values.iter().map(|v| *v as u32).collect()),
+        Some(ChannelType::Snorm(_)) => Texels::Snorm(values.iter().map(|v| *v as i32).collect()),
+        _ => Texels::Float(values.iter().map(|v| *v as f32).collect()),
+    })
+}
+
+impl Prediction {
+    /// This prediction as an implementation's output, when every value is exact (a driver
+    /// profile's); `None` when some texel is open.
+    pub fn as_run_output(&self) -> Option<umbra_cases::ir::RunOutput> {
+        let mut out = umbra_cases::ir::RunOutput::default();
+        for r in &self.readbacks {
+            out.readbacks.push(umbra_cases::ir::Readback {
+                command: r.command,
+                buffer: r.buffer,
+                format: r.format,
+                image: umbra_cases::ir::Image {
+                    width: r.plane.width,
+                    height: r.plane.height,
+                    channels: r.plane.channels() as u8,
+                    texels: exact_texels(&r.plane)?,
+                },
+            });
+        }
+        for d in &self.diagnostics {
+            for diag in d.alternatives.first()? {
+                out.diagnostics.push((d.command, diag.clone()));
+            }
+        }
+        Some(out)
+    }
+}

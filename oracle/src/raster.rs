@@ -1,0 +1,242 @@
+//! Polygon rasterization (GL 4.6 §14.6.1): vertex snapping, facing, and which pixel centres a
+//! triangle covers. Interpolation is in `interpolate.rs`.
+
+use crate::model::{Driver, Model};
+use crate::transform::WindowVertex;
+
+/// Whether a pixel centre is covered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coverage {
+    Inside,
+    /// The spec lets the implementation go either way (Rule::FillRuleTie).
+    Tie,
+}
+
+/// Which face a triangle presents (GL 4.6 §14.6.1, eq. 14.8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Facing {
+    Front,
+    Back,
+    /// The signed area is too close to zero for the spec to fix the sign.
+    Either,
+}
+
+/// A triangle ready for coverage queries.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    edges: Edges,
+    /// Counter-clockwise in window coordinates (y up), i.e. positive signed area.
+    pub ccw: Option<bool>,
+    /// Pixel bounds that can be covered: x0..x1, y0..y1 (exclusive ends).
+    pub bounds: [i64; 4],
+}
+
+#[derive(Debug, Clone)]
+enum Edges {
+    /// Spec mode: vertex boxes, real arithmetic.
+    Interval { v: [[(f64, f64); 2]; 3] },
+    /// llvmpipe, zink, lavapipe: 8 subpixel bits, integer edge functions, a tie rule.
+    Fixed { v: [[i64; 2]; 3], tie: TieRule },
+    /// softpipe: float scanline spans.
+    Spans { v: [[f32; 2]; 3] },
+}
+
+/// Which edges own pixel centres exactly on them, in GL window coordinates (y up).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TieRule {
+    LeftBottom,
+    LeftTop,
+}
+
+/// The subpixel step below which the spec fixes nothing: GL 4.6 Table 23.? requires
+/// SUBPIXEL_BITS >= 4, so a vertex may move by up to half of 1/16 pixel when snapped.
+const MIN_SUBPIXEL_HALF_STEP: f64 = 1.0 / 32.0;
+
+/// Sets up a triangle for `model`; `default_framebuffer` selects drivers' pbuffer tie rules.
+/// Returns `None` when the triangle produces no fragments.
+pub fn setup(model: Model, v: &[WindowVertex; 3], default_framebuffer: bool) -> Option<Setup> {
+    let (edges, ccw) = match model.driver() {
+        None => spec_edges(v),
+        Some(Driver::Softpipe) => {
+            let p = v.map(|w| [w.x as f32, w.y as f32]);
+            let area = signed_area_f32(&p);
+            if area == 0.0 {
+                return None;
+            }
+            (Edges::Spans { v: p }, Some(area > 0.0))
+        }
+        Some(d) => {
+            // lp_setup_tri.c: RNE((x_w - 0.5) * 256) in binary32: pixel centres at integers.
+            let snap = |c: f64| (((c as f32) - 0.5) * 256.0).round_ties_even() as i64;
+            let p = v.map(|w| [snap(w.x), snap(w.y)]);
+            let area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1])
+                - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+            if area == 0 {
+                return None;
+            }
+            let tie = match (d, default_framebuffer) {
+                (Driver::Lavapipe, _) | (Driver::Zink, true) => TieRule::LeftTop,
+                _ => TieRule::LeftBottom,
+            };
+            (Edges::Fixed { v: p, tie }, Some(area > 0))
+        }
+    };
+    let xs = v.map(|w| w.x);
+    let ys = v.map(|w| w.y);
+    let margin = 1.0;
+    let lo = |a: [f64; 3]| (a.iter().copied().fold(f64::INFINITY, f64::min) - margin).floor() as i64;
+    let hi = |a: [f64; 3]| (a.iter().copied().fold(f64::NEG_INFINITY, f64::max) + margin).ceil() as i64;
+    Some(Setup {
+        edges,
+        ccw,
+        bounds: [lo(xs), lo(ys), hi(xs), hi(ys)],
+    })
+}
+
+fn signed_area_f32(p: &[[f32; 2]; 3]) -> f32 {
+    (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1])
+}
+
+/// GL 4.6 §14.6.1 with SUBPIXEL_BITS >= 4: each window coordinate is known to within its own
+/// rounding; coordinates off the 1/16 grid may snap anywhere within half a 1/16 step.
+fn spec_edges(v: &[WindowVertex; 3]) -> (Edges, Option<bool>) {
+    let boxed = |c: f64| -> (f64, f64) {
+        let on_grid = (c * 16.0).fract() == 0.0 && (c as f32) as f64 == c;
+        let e = if on_grid { 0.0 } else { MIN_SUBPIXEL_HALF_STEP };
+        (c - e, c + e)
+    };
+    let b = v.map(|w| [boxed(w.x), boxed(w.y)]);
+    let area = interval_area(&b);
+    let ccw = if area.0 > 0.0 {
+        Some(true)
+    } else if area.1 < 0.0 {
+        Some(false)
+    } else {
+        None
+    };
+    (Edges::Interval { v: b }, ccw)
+}
+
+type Iv = (f64, f64);
+
+fn isub(a: Iv, b: Iv) -> Iv {
+    (a.0 - b.1, a.1 - b.0)
+}
+
+fn imul(a: Iv, b: Iv) -> Iv {
+    let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
+    (
+        p.iter().copied().fold(f64::INFINITY, f64::min),
+        p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    )
+}
+
+fn interval_area(b: &[[Iv; 2]; 3]) -> Iv {
+    let [p0, p1, p2] = b;
+    isub(
+        imul(isub(p1[0], p0[0]), isub(p2[1], p0[1])),
+        imul(isub(p2[0], p0[0]), isub(p1[1], p0[1])),
+    )
+}
+
+impl Setup {
+    /// Facing under glFrontFace (`front_is_ccw`).
+    pub fn facing(&self, front_is_ccw: bool) -> Facing {
+        match self.ccw {
+            Some(ccw) if ccw == front_is_ccw => Facing::Front,
+            Some(_) => Facing::Back,
+            None => Facing::Either,
+        }
+    }
+
+    /// Coverage of the centre of pixel (x, y), or `None` when outside.
+    pub fn coverage(&self, x: i64, y: i64) -> Option<Coverage> {
+        match &self.edges {
+            Edges::Interval { v } => interval_coverage(v, self.ccw, x, y),
+            Edges::Fixed { v, tie } => fixed_coverage(v, *tie, x, y),
+            Edges::Spans { v } => span_coverage(v, x, y),
+        }
+    }
+}
+
+/// Edge test in real arithmetic over the vertex boxes: inside when every edge function is
+/// positive for every position in the boxes, outside when one is negative for all of them.
+fn interval_coverage(v: &[[Iv; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Option<Coverage> {
+    let p = (x as f64 + 0.5, y as f64 + 0.5);
+    let Some(ccw) = ccw else {
+        return Some(Coverage::Tie);
+    };
+    let order: [usize; 3] = if ccw { [0, 1, 2] } else { [0, 2, 1] };
+    let mut tie = false;
+    for k in 0..3 {
+        let a = v[order[k]];
+        let b = v[order[(k + 1) % 3]];
+        let e = isub(
+            imul(isub(b[0], a[0]), isub((p.1, p.1), a[1])),
+            imul(isub(b[1], a[1]), isub((p.0, p.0), a[0])),
+        );
+        if e.1 < 0.0 {
+            return None;
+        }
+        if e.0 <= 0.0 {
+            tie = true;
+        }
+    }
+    Some(if tie { Coverage::Tie } else { Coverage::Inside })
+}
+
+/// llvmpipe's integer edge functions (lp_setup_tri.c, lp_rast_tri.c) with its tie rule.
+fn fixed_coverage(v: &[[i64; 2]; 3], tie: TieRule, x: i64, y: i64) -> Option<Coverage> {
+    let area = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
+    let order: [usize; 3] = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
+    let (px, py) = (x * 256, y * 256);
+    for k in 0..3 {
+        let a = v[order[k]];
+        let b = v[order[(k + 1) % 3]];
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let e = dx * (py - a[1]) - dy * (px - a[0]);
+        if e < 0 {
+            return None;
+        }
+        if e == 0 {
+            // Interior on the left of each directed edge (counter-clockwise, y up): a left edge
+            // runs downwards, a bottom edge rightwards, a top edge leftwards.
+            let owns = dy < 0
+                || match tie {
+                    TieRule::LeftBottom => dy == 0 && dx > 0,
+                    TieRule::LeftTop => dy == 0 && dx < 0,
+                };
+            if !owns {
+                return None;
+            }
+        }
+    }
+    Some(Coverage::Inside)
+}
+
+/// softpipe's scanline spans (sp_setup.c): on the row through the pixel centre, the span
+/// `[(int)(xl + 0.5), (int)(xr + 0.5))` in binary32.
+fn span_coverage(v: &[[f32; 2]; 3], x: i64, y: i64) -> Option<Coverage> {
+    let yc = y as f32 + 0.5;
+    let ymin = v.iter().map(|p| p[1]).fold(f32::INFINITY, f32::min);
+    let ymax = v.iter().map(|p| p[1]).fold(f32::NEG_INFINITY, f32::max);
+    if !(yc >= ymin && yc < ymax) {
+        return None;
+    }
+    let mut xl = f32::INFINITY;
+    let mut xr = f32::NEG_INFINITY;
+    for k in 0..3 {
+        let a = v[k];
+        let b = v[(k + 1) % 3];
+        let (lo, hi) = if a[1] < b[1] { (a, b) } else { (b, a) };
+        if yc >= lo[1] && yc < hi[1] {
+            let t = (yc - lo[1]) / (hi[1] - lo[1]);
+            let xe = lo[0] + t * (hi[0] - lo[0]);
+            xl = xl.min(xe);
+            xr = xr.max(xe);
+        }
+    }
+    let start = (xl + 0.5) as i64;
+    let end = (xr + 0.5) as i64;
+    (start <= x && x < end).then_some(Coverage::Inside)
+}

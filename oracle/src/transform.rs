@@ -1,0 +1,63 @@
+//! Coordinate transformations (GL 4.6 §13.8): clip coordinates to window coordinates, with
+//! glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE), the convention of every umbra backend.
+
+use umbra_cases::ir::{Rect, Vertex};
+
+use crate::model::{Driver, Model};
+
+/// A vertex after the viewport transformation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowVertex {
+    /// Window x, y (pixel centres at half-integers) and depth z_w.
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    /// 1 / w_c, for perspective-correct interpolation (GL 4.6 §14.6.1, eq. 14.9).
+    pub inv_w: f64,
+}
+
+/// The viewport transformation of one vertex (GL 4.6 §13.8.1, eq. 13.2 with the ZERO_TO_ONE
+/// depth mode: x_w = (p_x/2) x_d + o_x, y_w = (p_y/2) y_d + o_y, z_w = (f - n) z_d + n).
+pub fn to_window(model: Model, v: &Vertex, viewport: Rect, depth_range: [f32; 2]) -> WindowVertex {
+    let [xc, yc, zc, wc] = v.position;
+    let half_w = viewport.width as f32 / 2.0;
+    let half_h = viewport.height as f32 / 2.0;
+    let ox = viewport.x as f32 + half_w;
+    let oy = viewport.y as f32 + half_h;
+    // GL 4.6 §13.8.1: the depth range is clamped to [0, 1].
+    let n = depth_range[0].clamp(0.0, 1.0);
+    let f = depth_range[1].clamp(0.0, 1.0);
+    match model.driver() {
+        // llvmpipe, zink and lavapipe share Mesa's draw module: fma(x * (1/w), scale, trans) in
+        // binary32 (../shared/notes/drivers-and-spec.md, "Window x on llvmpipe").
+        Some(Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe) => {
+            let inv_w = 1.0 / wc;
+            WindowVertex {
+                x: (xc * inv_w).mul_add(half_w, ox) as f64,
+                y: (yc * inv_w).mul_add(half_h, oy) as f64,
+                z: (zc * inv_w).mul_add(f - n, n) as f64,
+                inv_w: inv_w as f64,
+            }
+        }
+        // softpipe: the same draw module without fused multiply-add.
+        Some(Driver::Softpipe) => {
+            let inv_w = 1.0 / wc;
+            WindowVertex {
+                x: (xc * inv_w * half_w + ox) as f64,
+                y: (yc * inv_w * half_h + oy) as f64,
+                z: (zc * inv_w * (f - n) + n) as f64,
+                inv_w: inv_w as f64,
+            }
+        }
+        // Spec: the real-valued transformation; its rounding is accounted for in rasterization.
+        None => {
+            let inv_w = 1.0 / wc as f64;
+            WindowVertex {
+                x: xc as f64 * inv_w * half_w as f64 + ox as f64,
+                y: yc as f64 * inv_w * half_h as f64 + oy as f64,
+                z: zc as f64 * inv_w * (f as f64 - n as f64) + n as f64,
+                inv_w,
+            }
+        }
+    }
+}
