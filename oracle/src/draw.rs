@@ -33,6 +33,68 @@ struct Targets {
     default_framebuffer: bool,
 }
 
+/// A fragment found by rasterization, before the per-fragment operations.
+struct Candidate {
+    triangle: usize,
+    /// The one edge whose tie makes coverage open, as a key shared by both triangles on it.
+    shared_edge: Option<EdgeKey>,
+    /// Folded into the candidate of the other triangle on the same shared edge.
+    merged: bool,
+    fragment: Fragment,
+}
+
+type EdgeKey = [[u32; 4]; 2];
+
+/// An edge by its endpoints' clip coordinates, in either direction.
+fn edge_key(a: &umbra_cases::ir::Vertex, b: &umbra_cases::ir::Vertex) -> EdgeKey {
+    let (a, b) = (a.position.map(f32::to_bits), b.position.map(f32::to_bits));
+    if a <= b {
+        [a, b]
+    } else {
+        [b, a]
+    }
+}
+
+/// GL 4.6 §14.6.1: a pixel centre on an edge shared by two triangles of a draw is covered by
+/// exactly one of them. Two tie candidates on the same shared edge with the same face become one
+/// certain fragment whose values are the hull of both (the spec does not say which it is).
+fn pair_shared_edges(candidates: &mut [Candidate]) {
+    use std::collections::HashMap;
+    let mut by_key: HashMap<(i64, i64, EdgeKey), Vec<usize>> = HashMap::new();
+    for (i, c) in candidates.iter().enumerate() {
+        if let Some(k) = c.shared_edge {
+            by_key.entry((c.fragment.x, c.fragment.y, k)).or_default().push(i);
+        }
+    }
+    for ids in by_key.values() {
+        let &[a, b] = ids.as_slice() else { continue };
+        let (fa, fb) = (&candidates[a].fragment, &candidates[b].fragment);
+        if candidates[a].triangle == candidates[b].triangle
+            || fa.face != fb.face
+            || fa.outputs.len() != fb.outputs.len()
+            || fa.maybe != Rules::one(Rule::FillRuleTie)
+            || fb.maybe != Rules::one(Rule::FillRuleTie)
+        {
+            continue;
+        }
+        let depth = fa.depth.hull(fb.depth);
+        let outputs: Vec<Rgba> = fa
+            .outputs
+            .iter()
+            .zip(&fb.outputs)
+            .map(|(p, q)| [0, 1, 2, 3].map(|c| p[c].hull(q[c])))
+            .collect();
+        let rules = fa.output_rules.union(fb.output_rules);
+        let first = a.min(b);
+        let f = &mut candidates[first].fragment;
+        f.depth = depth;
+        f.outputs = outputs;
+        f.output_rules = rules;
+        f.maybe = Rules::NONE;
+        candidates[a.max(b)].merged = true;
+    }
+}
+
 /// One fragment that reached the per-fragment operations.
 struct Fragment {
     x: i64,
@@ -49,9 +111,8 @@ struct Fragment {
 }
 
 impl Executor<'_> {
-    /// Runs `draw` (command `index`); `maybe` is non-empty when the framebuffer may be
-    /// incomplete, in which case the draw may not happen at all.
-    pub(crate) fn draw(&mut self, index: usize, draw: &Draw, maybe: Rules) {
+    /// Runs `draw` (command `index`) on the bound draw framebuffer.
+    pub(crate) fn draw(&mut self, index: usize, draw: &Draw) {
         let fb = self.ctx.draw_framebuffer;
         let scene = self.scene;
         let (width, height) = framebuffer::size(scene, &self.memory, fb);
@@ -68,7 +129,8 @@ impl Executor<'_> {
         };
         let feedback = self.feedback_loop(index, &draw.program);
         self.lint_stencil_reference(index);
-        let mut equal_not_invariant = 0;
+        let origin = self.origin(&draw.vertices);
+        let mut candidates: Vec<Candidate> = Vec::new();
         for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {
             let tri = [&tri[0], &tri[1], &tri[2]];
             if tri.iter().any(|v| v.position[3] <= 0.0) {
@@ -81,88 +143,13 @@ impl Executor<'_> {
                 self.unmodelled_draw(&targets);
                 continue;
             }
-            let window = tri.map(|v| {
-                transform::to_window(self.model, v, self.ctx.viewport, self.ctx.depth.range)
-            });
-            let Some(setup) = raster::setup(self.model, &window, targets.default_framebuffer) else {
-                continue;
-            };
-            let facing = setup.facing(self.ctx.raster.front_face == FrontFace::Ccw);
-            // GL 4.6 §14.6.1: culling discards front, back or both faces.
-            let culled = |f: Facing| match (self.ctx.raster.cull, f) {
-                (None, _) => false,
-                (Some(CullFace::FrontAndBack), _) => true,
-                (Some(CullFace::Front), Facing::Front) | (Some(CullFace::Back), Facing::Back) => {
-                    true
-                }
-                _ => false,
-            };
-            let faces: Vec<(StencilFace, Rules)> = match facing {
-                Facing::Either => [Facing::Front, Facing::Back]
-                    .into_iter()
-                    .filter(|f| !culled(*f))
-                    .map(|f| (self.face_state(f), Rules::one(Rule::FillRuleTie)))
-                    .collect(),
-                f if culled(f) => vec![],
-                f => vec![(self.face_state(f), Rules::NONE)],
-            };
-            if faces.is_empty() {
-                continue;
-            }
-            let slack = if self.model.is_spec() { 1.0 / 32.0 } else { 0.0 };
-            let interp = Interpolator::new(self.model, &window, tri, slack);
-            let origin = self.origin(tri);
-            let z_clip = z_clipping(tri);
-            let vp = self.ctx.viewport;
-            let [bx0, by0, bx1, by1] = setup.bounds;
-            let x0 = bx0.max(vp.x as i64).max(0);
-            let y0 = by0.max(vp.y as i64).max(0);
-            let x1 = bx1.min(vp.x as i64 + vp.width as i64).min(width as i64);
-            let y1 = by1.min(vp.y as i64 + vp.height as i64).min(height as i64);
-            for y in y0..y1 {
-                for x in x0..x1 {
-                    let Some(coverage) = setup.coverage(x, y) else {
-                        continue;
-                    };
-                    // GL 4.6 §14.9.2.
-                    if !scissor::passes(self.ctx.scissor, x, y) {
-                        continue;
-                    }
-                    let mut maybe = maybe;
-                    if coverage == Coverage::Tie {
-                        maybe = maybe.with(Rule::FillRuleTie);
-                    }
-                    let z = interp.depth(x, y);
-                    // GL 4.6 §13.7: primitives are clipped to 0 <= z_c <= w_c.
-                    if let Some(clip) = z_clip {
-                        match clip.test(&interp, x, y, z, self.ctx.depth.range) {
-                            Some(false) => continue,
-                            Some(true) => {}
-                            None => maybe = maybe.with(Rule::FloatPrecision),
-                        }
-                    }
-                    let (mut outputs, mut output_rules) =
-                        fragment::shade(self.model, scene, &draw.program, &self.memory, &interp, x, y);
-                    if feedback {
-                        outputs = vec![[Range::ANY; 4]; outputs.len().max(1)];
-                        output_rules = output_rules.with(Rule::FeedbackLoop);
-                    }
-                    for (face, face_rules) in &faces {
-                        let fragment = Fragment {
-                            x,
-                            y,
-                            face: *face,
-                            maybe: maybe.union(*face_rules),
-                            depth: z,
-                            origin,
-                            outputs: outputs.clone(),
-                            output_rules,
-                        };
-                        if self.fragment_ops(index, t, &targets, &fragment) {
-                            equal_not_invariant += 1;
-                        }
-                    }
-                }
+            self.rasterize(t, tri, &targets, (width, height), &draw.program, feedback, origin, &mut candidates);
+        }
+        pair_shared_edges(&mut candidates);
+        let mut equal_not_invariant = 0;
+        for c in candidates.iter().filter(|c| !c.merged) {
+            if self.fragment_ops(index, c.triangle, &targets, &c.fragment) {
+                equal_not_invariant += 1;
             }
         }
         if equal_not_invariant > 0 {
@@ -175,6 +162,103 @@ impl Executor<'_> {
         }
     }
 
+    /// Rasterizes one triangle and shades its fragments (GL 4.6 §14.6.1, §14.9.2, §15).
+    #[allow(clippy::too_many_arguments)]
+    fn rasterize(
+        &mut self,
+        t: usize,
+        tri: [&umbra_cases::ir::Vertex; 3],
+        targets: &Targets,
+        (width, height): (u32, u32),
+        program: &Program,
+        feedback: bool,
+        origin: Origin,
+        out: &mut Vec<Candidate>,
+    ) {
+        let window = tri.map(|v| transform::to_window(self.model, v, self.ctx.viewport, self.ctx.depth.range));
+        let Some(setup) = raster::setup(self.model, &window, targets.default_framebuffer) else {
+            return;
+        };
+        let facing = setup.facing(self.ctx.raster.front_face == FrontFace::Ccw);
+        // GL 4.6 §14.6.1: culling discards front, back or both faces.
+        let culled = |f: Facing| match (self.ctx.raster.cull, f) {
+            (None, _) => false,
+            (Some(CullFace::FrontAndBack), _) => true,
+            (Some(CullFace::Front), Facing::Front) | (Some(CullFace::Back), Facing::Back) => true,
+            _ => false,
+        };
+        let faces: Vec<(StencilFace, Rules)> = match facing {
+            Facing::Either => [Facing::Front, Facing::Back]
+                .into_iter()
+                .filter(|f| !culled(*f))
+                .map(|f| (self.face_state(f), Rules::one(Rule::FillRuleTie)))
+                .collect(),
+            f if culled(f) => vec![],
+            f => vec![(self.face_state(f), Rules::NONE)],
+        };
+        if faces.is_empty() {
+            return;
+        }
+        let slack = if self.model.is_spec() { 1.0 / 32.0 } else { 0.0 };
+        let interp = Interpolator::new(self.model, &window, tri, slack);
+        let z_clip = z_clipping(tri);
+        let vp = self.ctx.viewport;
+        let [bx0, by0, bx1, by1] = setup.bounds;
+        let x0 = bx0.max(vp.x as i64).max(0);
+        let y0 = by0.max(vp.y as i64).max(0);
+        let x1 = bx1.min(vp.x as i64 + vp.width as i64).min(width as i64);
+        let y1 = by1.min(vp.y as i64 + vp.height as i64).min(height as i64);
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let Some(coverage) = setup.coverage(x, y) else {
+                    continue;
+                };
+                // GL 4.6 §14.9.2.
+                if !scissor::passes(self.ctx.scissor, x, y) {
+                    continue;
+                }
+                let mut maybe = Rules::NONE;
+                let mut shared_edge = None;
+                if let Coverage::Tie { edge } = coverage {
+                    maybe = maybe.with(Rule::FillRuleTie);
+                    shared_edge = edge.map(|(a, b)| edge_key(tri[a], tri[b]));
+                }
+                let z = interp.depth(x, y);
+                // GL 4.6 §13.7: primitives are clipped to 0 <= z_c <= w_c.
+                if let Some(clip) = z_clip {
+                    match clip.test(z, self.ctx.depth.range) {
+                        Some(false) => continue,
+                        Some(true) => {}
+                        None => maybe = maybe.with(Rule::FloatPrecision),
+                    }
+                }
+                let (mut outputs, mut output_rules) =
+                    fragment::shade(self.model, self.scene, program, &self.memory, &interp, x, y);
+                if feedback {
+                    outputs = vec![[Range::ANY; 4]; outputs.len().max(1)];
+                    output_rules = output_rules.with(Rule::FeedbackLoop);
+                }
+                for (face, face_rules) in &faces {
+                    out.push(Candidate {
+                        triangle: t,
+                        shared_edge: if faces.len() == 1 { shared_edge } else { None },
+                        merged: false,
+                        fragment: Fragment {
+                            x,
+                            y,
+                            face: *face,
+                            maybe: maybe.union(*face_rules),
+                            depth: z,
+                            origin,
+                            outputs: outputs.clone(),
+                            output_rules,
+                        },
+                    });
+                }
+            }
+        }
+    }
+
     fn face_state(&self, f: Facing) -> StencilFace {
         match f {
             Facing::Back => self.ctx.stencil.back,
@@ -182,10 +266,11 @@ impl Executor<'_> {
         }
     }
 
-    /// Identity of a triangle's depth under the current state, for the invariance rule.
-    fn origin(&self, tri: [&umbra_cases::ir::Vertex; 3]) -> Origin {
+    /// Identity of a draw's depth under the current state, for the invariance rule: the same
+    /// vertices under the same viewport and depth range rasterize the same (GL 4.6 Appendix A).
+    fn origin(&self, vertices: &[umbra_cases::ir::Vertex]) -> Origin {
         let mut h = DefaultHasher::new();
-        for v in tri {
+        for v in vertices {
             for c in v.position {
                 c.to_bits().hash(&mut h);
             }
@@ -560,7 +645,7 @@ fn z_clipping(tri: [&umbra_cases::ir::Vertex; 3]) -> Option<ZClip> {
 impl ZClip {
     /// Whether the fragment survives clipping: `None` when the spec leaves it open. The
     /// window depth is affine in z_ndc, so the test is on z_w against the depth range.
-    fn test(&self, _interp: &Interpolator, _x: i64, _y: i64, z: Range, range: [f32; 2]) -> Option<bool> {
+    fn test(&self, z: Range, range: [f32; 2]) -> Option<bool> {
         let n = range[0].clamp(0.0, 1.0) as f64;
         let f = range[1].clamp(0.0, 1.0) as f64;
         let (lo, hi) = (n.min(f), n.max(f));

@@ -267,7 +267,7 @@ impl Executor<'_> {
             Command::Raster(r) => self.ctx.raster = *r,
             Command::Draw(draw) => {
                 let fb = self.ctx.draw_framebuffer;
-                self.when_ready(i, &[fb], |e| e.draw(i, draw, Rules::NONE));
+                self.when_ready(i, &[fb], |e| e.draw(i, draw));
             }
             Command::Blit(b) => self.blit(i, b),
             Command::GenerateMipmap(t) => self.generate_mipmap(i, *t),

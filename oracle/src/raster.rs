@@ -8,8 +8,10 @@ use crate::transform::WindowVertex;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Coverage {
     Inside,
-    /// The spec lets the implementation go either way (Rule::FillRuleTie).
-    Tie,
+    /// The spec lets the implementation go either way (Rule::FillRuleTie). `edge` names the
+    /// edge (its two vertex indices) when it alone is in doubt: a pixel centre on an edge shared
+    /// with another triangle is then covered by exactly one of the two (GL 4.6 §14.6.1).
+    Tie { edge: Option<(usize, usize)> },
 }
 
 /// Which face a triangle presents (GL 4.6 §14.6.1, eq. 14.8).
@@ -164,10 +166,10 @@ impl Setup {
 fn interval_coverage(v: &[[Iv; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Option<Coverage> {
     let p = (x as f64 + 0.5, y as f64 + 0.5);
     let Some(ccw) = ccw else {
-        return Some(Coverage::Tie);
+        return Some(Coverage::Tie { edge: None });
     };
     let order: [usize; 3] = if ccw { [0, 1, 2] } else { [0, 2, 1] };
-    let mut tie = false;
+    let mut ties = Vec::new();
     for k in 0..3 {
         let a = v[order[k]];
         let b = v[order[(k + 1) % 3]];
@@ -179,10 +181,14 @@ fn interval_coverage(v: &[[Iv; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Opt
             return None;
         }
         if e.0 <= 0.0 {
-            tie = true;
+            ties.push((order[k], order[(k + 1) % 3]));
         }
     }
-    Some(if tie { Coverage::Tie } else { Coverage::Inside })
+    Some(match ties.as_slice() {
+        [] => Coverage::Inside,
+        [edge] => Coverage::Tie { edge: Some(*edge) },
+        _ => Coverage::Tie { edge: None },
+    })
 }
 
 /// llvmpipe's integer edge functions (lp_setup_tri.c, lp_rast_tri.c) with its tie rule.

@@ -94,7 +94,8 @@ impl StencilScene {
             ..StencilFace::default()
         };
         let [x0, y0, x1, y1] = self.occluder;
-        let shadow = shadow_matrix(Vec4::new(0.0, 0.0, 1.0, 0.0), self.light.extend(0.0));
+        // The shadow matrix wants the homogeneous position of the light: towards it, w = 0.
+        let shadow = shadow_matrix(Vec4::new(0.0, 0.0, 1.0, 0.0), (-self.light).extend(0.0));
         vec![
             Command::Depth(DepthState {
                 enabled: true,
