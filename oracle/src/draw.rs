@@ -36,8 +36,8 @@ struct Targets {
 /// A fragment found by rasterization, before the per-fragment operations.
 struct Candidate {
     triangle: usize,
-    /// The one edge whose tie makes coverage open, as a key shared by both triangles on it.
-    shared_edge: Option<EdgeKey>,
+    /// The edges whose ties make coverage open, as keys shared by both triangles on them.
+    tie_edges: Vec<EdgeKey>,
     /// Folded into the candidate of the other triangle on the same shared edge.
     merged: bool,
     fragment: Fragment,
@@ -56,27 +56,35 @@ fn edge_key(a: &umbra_cases::ir::Vertex, b: &umbra_cases::ir::Vertex) -> EdgeKey
 }
 
 /// GL 4.6 §14.6.1: a pixel centre on an edge shared by two triangles of a draw is covered by
-/// exactly one of them. Two tie candidates on the same shared edge with the same face become one
-/// certain fragment whose values are the hull of both (the spec does not say which it is).
+/// exactly one of them. Two tie candidates sharing a tied edge, with the same face, become one
+/// fragment whose values are the hull of both (the spec does not say which it is): certain when
+/// that edge was each one's only doubt, still open (but never twice) at a shared vertex.
 fn pair_shared_edges(candidates: &mut [Candidate]) {
     use std::collections::HashMap;
     let mut by_key: HashMap<(i64, i64, EdgeKey), Vec<usize>> = HashMap::new();
     for (i, c) in candidates.iter().enumerate() {
-        if let Some(k) = c.shared_edge {
-            by_key.entry((c.fragment.x, c.fragment.y, k)).or_default().push(i);
+        for k in &c.tie_edges {
+            by_key.entry((c.fragment.x, c.fragment.y, *k)).or_default().push(i);
         }
     }
-    for ids in by_key.values() {
+    let mut keys: Vec<_> = by_key.into_iter().collect();
+    keys.sort_by_key(|(k, _)| *k);
+    for (_, ids) in keys {
         let &[a, b] = ids.as_slice() else { continue };
+        if candidates[a].merged || candidates[b].merged {
+            continue;
+        }
         let (fa, fb) = (&candidates[a].fragment, &candidates[b].fragment);
+        let tie_only = Rules::one(Rule::FillRuleTie);
         if candidates[a].triangle == candidates[b].triangle
             || fa.face != fb.face
             || fa.outputs.len() != fb.outputs.len()
-            || fa.maybe != Rules::one(Rule::FillRuleTie)
-            || fb.maybe != Rules::one(Rule::FillRuleTie)
+            || fa.maybe != tie_only
+            || fb.maybe != tie_only
         {
             continue;
         }
+        let exactly_once = candidates[a].tie_edges.len() == 1 && candidates[b].tie_edges.len() == 1;
         let depth = fa.depth.hull(fb.depth);
         let outputs: Vec<Rgba> = fa
             .outputs
@@ -90,7 +98,7 @@ fn pair_shared_edges(candidates: &mut [Candidate]) {
         f.depth = depth;
         f.outputs = outputs;
         f.output_rules = rules;
-        f.maybe = Rules::NONE;
+        f.maybe = if exactly_once { Rules::NONE } else { tie_only };
         candidates[a.max(b)].merged = true;
     }
 }
@@ -218,10 +226,10 @@ impl Executor<'_> {
                     continue;
                 }
                 let mut maybe = Rules::NONE;
-                let mut shared_edge = None;
-                if let Coverage::Tie { edge } = coverage {
+                let mut tie_edges = Vec::new();
+                if let Coverage::Tie { edges } = &coverage {
                     maybe = maybe.with(Rule::FillRuleTie);
-                    shared_edge = edge.map(|(a, b)| edge_key(tri[a], tri[b]));
+                    tie_edges = edges.iter().map(|&(a, b)| edge_key(tri[a], tri[b])).collect();
                 }
                 let z = interp.depth(x, y);
                 // GL 4.6 §13.7: primitives are clipped to 0 <= z_c <= w_c.
@@ -241,7 +249,7 @@ impl Executor<'_> {
                 for (face, face_rules) in &faces {
                     out.push(Candidate {
                         triangle: t,
-                        shared_edge: if faces.len() == 1 { shared_edge } else { None },
+                        tie_edges: if faces.len() == 1 { tie_edges.clone() } else { vec![] },
                         merged: false,
                         fragment: Fragment {
                             x,

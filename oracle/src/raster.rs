@@ -5,13 +5,14 @@ use crate::model::{Driver, Model};
 use crate::transform::WindowVertex;
 
 /// Whether a pixel centre is covered.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Coverage {
     Inside,
-    /// The spec lets the implementation go either way (Rule::FillRuleTie). `edge` names the
-    /// edge (its two vertex indices) when it alone is in doubt: a pixel centre on an edge shared
-    /// with another triangle is then covered by exactly one of the two (GL 4.6 §14.6.1).
-    Tie { edge: Option<(usize, usize)> },
+    /// The spec lets the implementation go either way (Rule::FillRuleTie). `edges` names the
+    /// edges in doubt (their vertex indices; empty when the facing itself is): a pixel centre on
+    /// an edge shared with another triangle is covered by one of the two, never both
+    /// (GL 4.6 §14.6.1).
+    Tie { edges: Vec<(usize, usize)> },
 }
 
 /// Which face a triangle presents (GL 4.6 §14.6.1, eq. 14.8).
@@ -166,7 +167,7 @@ impl Setup {
 fn interval_coverage(v: &[[Iv; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Option<Coverage> {
     let p = (x as f64 + 0.5, y as f64 + 0.5);
     let Some(ccw) = ccw else {
-        return Some(Coverage::Tie { edge: None });
+        return Some(Coverage::Tie { edges: vec![] });
     };
     let order: [usize; 3] = if ccw { [0, 1, 2] } else { [0, 2, 1] };
     let mut ties = Vec::new();
@@ -184,10 +185,10 @@ fn interval_coverage(v: &[[Iv; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Opt
             ties.push((order[k], order[(k + 1) % 3]));
         }
     }
-    Some(match ties.as_slice() {
-        [] => Coverage::Inside,
-        [edge] => Coverage::Tie { edge: Some(*edge) },
-        _ => Coverage::Tie { edge: None },
+    Some(if ties.is_empty() {
+        Coverage::Inside
+    } else {
+        Coverage::Tie { edges: ties }
     })
 }
 

@@ -1,0 +1,248 @@
+//! glBlitFramebuffer: mapping, ties, clipping, LINEAR clamp, conversion, raw copies, scissor.
+//! Every expectation is derived in its comment from u = s0 + (i + 1/2 - d0) (s1 - s0) / (d1 - d0).
+
+use umbra_cases::ir::{Filter, Format, Rect};
+use umbra_oracle::blit::blit;
+use umbra_oracle::model::{Driver, Model};
+use umbra_oracle::range::{Range, Rgba};
+use umbra_oracle::rule::Rule;
+use umbra_oracle::store::{Aspect, Plane, Texel};
+
+const UNTOUCHED: f64 = 238.0;
+
+fn rgba8(v: f64) -> Rgba {
+    [v, 0.0, 0.0, 255.0].map(Range::exact)
+}
+
+/// An RGBA8 `w` x `h` plane whose red channel is `f(x, y)`.
+fn plane(w: u32, h: u32, f: impl Fn(u32, u32) -> f64) -> Plane {
+    let mut p = Plane::filled(Format::Rgba8, Aspect::Color, w, h, rgba8(0.0));
+    for y in 0..h {
+        for x in 0..w {
+            *p.texel_mut(x, y) = Texel::exact(rgba8(f(x, y)));
+        }
+    }
+    p
+}
+
+fn untouched(w: u32, h: u32) -> Plane {
+    plane(w, h, |_, _| UNTOUCHED)
+}
+
+/// Red channel of every texel of row `y`, for exact texels.
+fn row(p: &Plane, y: u32) -> Vec<f64> {
+    (0..p.width)
+        .map(|x| {
+            let t = p.texel(x, y);
+            assert!(t.is_exact(), "texel ({x}, {y}) not exact: {t:?}");
+            t.alternatives[0].value[0].lo
+        })
+        .collect()
+}
+
+fn run(model: Model, src: &Plane, s: [i32; 4], dst: &Plane, d: [i32; 4], f: Filter) -> Plane {
+    let mut out = dst.clone();
+    blit(model, src, s, &mut out, d, f, None);
+    out
+}
+
+const GALLIVM: [Driver; 2] = [Driver::Llvmpipe, Driver::Zink];
+
+#[test]
+fn nearest_16_to_6_ties_per_driver() {
+    // u = (2i + 1) * 16 / 12 = 1.33, 4, 6.67, 9.33, 12, 14.67: ties at i = 1 (u = 4) and i = 4
+    // (u = 12). Measured (blit.rs docs): llvmpipe/zink 1 3 6 9 12 14, softpipe 1 4 6 9 12 14.
+    let src = plane(16, 1, |x, _| x as f64);
+    let dst = untouched(6, 1);
+    let (s, d) = ([0, 0, 16, 1], [0, 0, 6, 1]);
+    for drv in GALLIVM {
+        let out = run(Model::profile(drv), &src, s, &dst, d, Filter::Nearest);
+        assert_eq!(row(&out, 0), [1.0, 3.0, 6.0, 9.0, 12.0, 14.0], "{drv:?}");
+    }
+    let out = run(Model::profile(Driver::Softpipe), &src, s, &dst, d, Filter::Nearest);
+    assert_eq!(row(&out, 0), [1.0, 4.0, 6.0, 9.0, 12.0, 14.0]);
+    // Spec: both neighbours at the ties, exactly floor(u) elsewhere.
+    let out = run(Model::GL_SPEC, &src, s, &dst, d, Filter::Nearest);
+    for (i, want) in [(0, vec![1.0]), (1, vec![3.0, 4.0]), (2, vec![6.0]), (4, vec![11.0, 12.0])] {
+        let t = out.texel(i, 0);
+        let got: Vec<f64> = t.alternatives.iter().map(|s| s.value[0].lo).collect();
+        let mut got_sorted = got.clone();
+        got_sorted.sort_by(f64::total_cmp);
+        assert_eq!(got_sorted, want, "pixel {i}");
+        assert_eq!(t.rules.contains(Rule::BlitNearestTie), want.len() == 2, "pixel {i}");
+    }
+}
+
+#[test]
+fn nearest_scale_up_and_down() {
+    // Up 4 -> 8: u = (i + 1/2) / 2 = 0.25, 0.75, 1.25, ...: texel floor(i / 2), no ties.
+    // Down 9 -> 3: u = (i + 1/2) * 3 = 1.5, 4.5, 7.5: texels 1, 4, 7, no ties.
+    let models = [Model::GL_SPEC, Model::profile(Driver::Llvmpipe), Model::profile(Driver::Softpipe), Model::profile(Driver::Lavapipe)];
+    for m in models {
+        let out = run(m, &plane(4, 1, |x, _| x as f64), [0, 0, 4, 1], &untouched(8, 1), [0, 0, 8, 1], Filter::Nearest);
+        assert_eq!(row(&out, 0), [0.0, 0.0, 1.0, 1.0, 2.0, 2.0, 3.0, 3.0], "{m:?}");
+        let out = run(m, &plane(9, 1, |x, _| x as f64), [0, 0, 9, 1], &untouched(3, 1), [0, 0, 3, 1], Filter::Nearest);
+        assert_eq!(row(&out, 0), [1.0, 4.0, 7.0], "{m:?}");
+    }
+}
+
+#[test]
+fn reversed_rectangles_flip() {
+    // x reversed, 16 -> 8: u = 16 + (i + 1/2) * (-16) / 8 = 15 - 2i, a tie at every pixel:
+    // spec allows 14 - 2i and 15 - 2i; Mesa measured 15, 13, ..., 1 (and the profile, outside
+    // its measured tie class, admits both).
+    let src = plane(16, 1, |x, _| x as f64);
+    for m in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe)] {
+        let out = run(m, &src, [16, 0, 0, 1], &untouched(8, 1), [0, 0, 8, 1], Filter::Nearest);
+        for i in 0..8u32 {
+            let t = out.texel(i, 0);
+            let hi = 15.0 - 2.0 * i as f64;
+            assert!(t.admits(&[hi], 1) && t.admits(&[hi - 1.0], 1), "{m:?} pixel {i}: {t:?}");
+            assert!(!t.admits(&[hi + 1.0], 1));
+        }
+    }
+    // y reversed by the destination, 3 -> 3 unscaled: v = 3 + (j + 1/2 - 3) * 3 / (-3) = 2.5 - j
+    // after simplification (s0 = 0, s1 = 3, d0 = 3, d1 = 0): v = 0 + (j + 1/2 - 3) * 3 / -3 =
+    // 2.5 - j: row j takes source row 2 - j, no ties.
+    let src = plane(1, 3, |_, y| 10.0 * y as f64);
+    for m in [Model::GL_SPEC, Model::profile(Driver::Softpipe), Model::profile(Driver::Lavapipe)] {
+        let out = run(m, &src, [0, 0, 1, 3], &untouched(1, 3), [0, 3, 1, 0], Filter::Nearest);
+        let col: Vec<f64> = (0..3).map(|y| row(&out, y)[0]).collect();
+        assert_eq!(col, [20.0, 10.0, 0.0], "{m:?}");
+    }
+}
+
+#[test]
+fn source_outside_the_read_buffer() {
+    // src rect [-4, 12) of an 8-wide buffer onto [0, 16), unscaled: u = i - 4 + 1/2, texel
+    // i - 4: pixels 0..4 and 12..16 read outside. Profiles leave them untouched (Mesa measured
+    // 238 238 238 238 0 1 ... 7 238 ...); spec admits anything there.
+    let src = plane(8, 1, |x, _| x as f64);
+    let dst = untouched(16, 1);
+    let out = run(Model::profile(Driver::Llvmpipe), &src, [-4, 0, 12, 1], &dst, [0, 0, 16, 1], Filter::Nearest);
+    let mut want = vec![UNTOUCHED; 4];
+    want.extend((0..8).map(|v| v as f64));
+    want.extend([UNTOUCHED; 4]);
+    assert_eq!(row(&out, 0), want);
+    let out = run(Model::GL_SPEC, &src, [-4, 0, 12, 1], &dst, [0, 0, 16, 1], Filter::Nearest);
+    assert!(out.texel(0, 0).admits(&[17.0], 1) && out.texel(15, 0).admits(&[UNTOUCHED], 1));
+    assert_eq!(row_exact(&out, 4..12), (0..8).map(|v| v as f64).collect::<Vec<_>>());
+}
+
+fn row_exact(p: &Plane, xs: std::ops::Range<u32>) -> Vec<f64> {
+    xs.map(|x| {
+        let t = p.texel(x, 0);
+        assert!(t.is_exact(), "pixel {x}: {t:?}");
+        t.alternatives[0].value[0].lo
+    })
+    .collect()
+}
+
+#[test]
+fn destination_outside_the_draw_buffer() {
+    // dst rect [-2, 6) of a 4-wide buffer from src [0, 8): u = i + 2 + 1/2: pixel x takes
+    // texel x + 2; scaling is as if nothing were clipped.
+    let src = plane(8, 1, |x, _| x as f64);
+    for m in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe), Model::profile(Driver::Lavapipe)] {
+        let out = run(m, &src, [0, 0, 8, 1], &untouched(4, 1), [-2, 0, 6, 1], Filter::Nearest);
+        assert_eq!(row(&out, 0), [2.0, 3.0, 4.0, 5.0], "{m:?}");
+    }
+}
+
+#[test]
+fn linear_rectangle_clamp_is_optional() {
+    // src row r = 20 i (12 texels), src rect [4, 8) onto [0, 10): u = 4 + (i + 1/2) * 0.4.
+    // Pixel 0: u = 4.2, llvmpipe s = rne(4.2 * 256) - 128 = 1075 - 128 = 947: i0 = 3, w = 179,
+    // 60 + ((179 * 20 + 128) >> 8) = 60 + 14 = 74 (measured 74); clamped to the rectangle both
+    // taps are texel 4: 80. Pixel 9: u = 7.8, s = 1997 - 128 = 1869: i0 = 7, w = 77,
+    // 140 + ((77 * 20 + 128) >> 8) = 146 (measured); clamped: 140. Pixel 5: u = 6.2, taps 5 and
+    // 6 inside: one alternative, 100 + 0.7 * 20 = 114 (llvmpipe w = 179: 100 + 14 = 114).
+    let src = plane(12, 1, |x, _| 20.0 * x as f64);
+    let dst = untouched(10, 1);
+    let (s, d) = ([4, 0, 8, 1], [0, 0, 10, 1]);
+    let out = run(Model::profile(Driver::Llvmpipe), &src, s, &dst, d, Filter::Linear);
+    let r = row(&out, 0);
+    assert_eq!((r[0], r[5], r[9]), (74.0, 114.0, 146.0));
+    let spec = run(Model::GL_SPEC, &src, s, &dst, d, Filter::Linear);
+    for (i, clamped) in [(0u32, 80.0), (9, 140.0)] {
+        let t = spec.texel(i, 0);
+        assert!(t.admits(&[r[i as usize]], 1) && t.admits(&[clamped], 1), "pixel {i}: {t:?}");
+        assert!(t.rules.contains(Rule::BlitLinearClamp));
+    }
+    let t = spec.texel(5, 0);
+    assert!(!t.rules.contains(Rule::BlitLinearClamp) && t.admits(&[114.0], 1));
+    // Spec at pixel 5: alpha = 0.7 lies in [11/16, 12/16], so 100 + 20 * [0.6875, 0.75] =
+    // [113.75, 115]; quantized outward and converted: 113 ..= 115, never 112 or 116.
+    assert!(!t.admits(&[112.0], 1) && !t.admits(&[116.0], 1), "{t:?}");
+}
+
+#[test]
+fn format_converting_blit() {
+    // RGBA32F 0.5 to RGBA8: 0.5 * 255 = 127.5, RNE gives 128 on llvmpipe (and softpipe); the
+    // spec allows either neighbour, 127 or 128.
+    let mut src = Plane::filled(Format::Rgba32f, Aspect::Color, 1, 1, [0.5, 0.25, 1.0, 1.0].map(Range::exact));
+    src.texel_mut(0, 0).rules = Default::default();
+    let dst = untouched(2, 1);
+    let out = run(Model::profile(Driver::Llvmpipe), &src, [0, 0, 1, 1], &dst, [0, 0, 2, 1], Filter::Nearest);
+    let t = out.texel(1, 0);
+    assert_eq!(t.alternatives[0].value.map(|r| r.lo), [128.0, 64.0, 255.0, 255.0]);
+    let out = run(Model::GL_SPEC, &src, [0, 0, 1, 1], &dst, [0, 0, 2, 1], Filter::Nearest);
+    let t = out.texel(0, 0);
+    assert!(t.admits(&[127.0, 63.0, 255.0, 255.0], 4) && t.admits(&[128.0, 64.0, 255.0, 255.0], 4));
+    assert!(!t.admits(&[126.0, 64.0, 255.0, 255.0], 4));
+}
+
+#[test]
+fn depth_and_stencil_copy_raw() {
+    // D24 raw 0x123456 and stencil 0xA5 copy unchanged (2 -> 4 NEAREST: texel floor(i / 2)).
+    for (fmt, aspect, a, b) in [
+        (Format::Depth24Stencil8, Aspect::Depth, 0x123456 as f64, 0xFFFFFF as f64),
+        (Format::Depth24Stencil8, Aspect::Stencil, 0xA5 as f64, 0x5A as f64),
+    ] {
+        let mut src = Plane::filled(fmt, aspect, 2, 1, [Range::exact(a); 4]);
+        *src.texel_mut(1, 0) = Texel::exact([Range::exact(b); 4]);
+        let dst = Plane::filled(fmt, aspect, 4, 1, [Range::exact(0.0); 4]);
+        for m in [Model::GL_SPEC, Model::profile(Driver::Softpipe)] {
+            let out = run(m, &src, [0, 0, 2, 1], &dst, [0, 0, 4, 1], Filter::Nearest);
+            assert_eq!(row(&out, 0), [a, a, b, b], "{m:?} {aspect:?}");
+        }
+    }
+}
+
+#[test]
+fn scissor_bounds_the_destination() {
+    // Unscaled 8 -> 8 with the scissor x in [2, 5): only pixels 2, 3, 4 change.
+    let src = plane(8, 1, |x, _| x as f64);
+    let mut out = untouched(8, 1);
+    let sc = Rect { x: 2, y: 0, width: 3, height: 1 };
+    blit(Model::GL_SPEC, &src, [0, 0, 8, 1], &mut out, [0, 0, 8, 1], Filter::Nearest, Some(sc));
+    let u = UNTOUCHED;
+    assert_eq!(row(&out, 0), [u, u, 2.0, 3.0, 4.0, u, u, u]);
+}
+
+#[test]
+fn spec_admits_every_profile() {
+    // Sweep of sizes, offsets and flips (source inside the read buffer), both filters: every
+    // profile's value is one the spec allows.
+    let models = [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe];
+    let src = plane(7, 5, |x, y| ((x * 37 + y * 91) % 256) as f64);
+    let rects = [[0, 0, 7, 5], [1, 1, 6, 4], [7, 5, 0, 0], [2, 4, 5, 1]];
+    let dsts = [[0, 0, 9, 6], [8, 1, 1, 7], [0, 0, 3, 2], [-2, -1, 11, 4], [1, 0, 6, 5]];
+    for f in [Filter::Nearest, Filter::Linear] {
+        for s in rects {
+            for d in dsts {
+                let base = untouched(9, 7);
+                let spec = run(Model::GL_SPEC, &src, s, &base, d, f);
+                for drv in models {
+                    let p = run(Model::profile(drv), &src, s, &base, d, f);
+                    for (i, (ts, tp)) in spec.texels.iter().zip(&p.texels).enumerate() {
+                        for a in &tp.alternatives {
+                            let v = a.value.map(|r| r.lo);
+                            assert!(ts.admits(&v, 4), "{f:?} {s:?} {d:?} {drv:?} texel {i}: {v:?} not in {ts:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

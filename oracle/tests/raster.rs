@@ -1,0 +1,142 @@
+//! Rasterization (GL 4.6 §14.6.1): shared edges covered exactly once, ties reported, and each
+//! driver's tie rule.
+
+mod common_scenes;
+
+use common_scenes::{flat, quad, scene};
+use umbra_cases::ir::*;
+use umbra_oracle::rule::Rule;
+use umbra_oracle::{predict, Driver, Model};
+
+/// An 8x8 framebuffer; the quad [2.5, 5.5]^2 (two triangles sharing the diagonal) increments
+/// the stencil where it covers.
+fn counted_quad() -> Scene {
+    let incr = StencilFace {
+        dppass: StencilOp::Incr,
+        ..StencilFace::default()
+    };
+    scene(
+        8,
+        8,
+        vec![
+            Command::Clear(Clear {
+                stencil: Some(0),
+                ..Clear::default()
+            }),
+            Command::Stencil(StencilState {
+                enabled: true,
+                front: incr,
+                back: incr,
+            }),
+            flat(quad(8, 8, [2.5, 2.5, 5.5, 5.5], 0.5, false), [1.0; 4]),
+            Command::ReadBack(ReadBuffer::Stencil),
+        ],
+    )
+}
+
+fn coverage(model: Model) -> Vec<Vec<f64>> {
+    let p = predict(&counted_quad(), model);
+    let plane = &p.readbacks[0].plane;
+    (0..8)
+        .map(|y| {
+            (0..8)
+                .map(|x| {
+                    let t = plane.texel(x, y);
+                    assert!(t.is_exact(), "{model:?} ({x},{y}) {t:?}");
+                    t.alternatives[0].value[0].lo
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn llvmpipe_owns_left_and_bottom_edges_exactly_once() {
+    // Centres 2.5 lie on the left and bottom edges (owned), 5.5 on the right and top (not):
+    // pixels 2..=4 in both axes, each exactly once (the diagonal is shared).
+    let c = coverage(Model::profile(Driver::Llvmpipe));
+    for y in 0..8 {
+        for x in 0..8 {
+            let inside = (2..=4).contains(&x) && (2..=4).contains(&y);
+            assert_eq!(c[y][x], if inside { 1.0 } else { 0.0 }, "({x},{y})");
+        }
+    }
+}
+
+#[test]
+fn lavapipe_owns_left_and_top_edges() {
+    // Top-left in framebuffer rows becomes left-top after wgpu's flip: rows 3..=5.
+    let c = coverage(Model::profile(Driver::Lavapipe));
+    for y in 0..8 {
+        for x in 0..8 {
+            let inside = (2..=4).contains(&x) && (3..=5).contains(&y);
+            assert_eq!(c[y][x], if inside { 1.0 } else { 0.0 }, "({x},{y})");
+        }
+    }
+}
+
+#[test]
+fn spec_mode_reports_edge_ties_and_fixes_the_rest() {
+    let p = predict(&counted_quad(), Model::GL_SPEC);
+    let plane = &p.readbacks[0].plane;
+    for y in 0..8u32 {
+        for x in 0..8u32 {
+            let t = plane.texel(x, y);
+            let on_edge = (x == 2 || x == 5) && (2..=5).contains(&y) || (y == 2 || y == 5) && (2..=5).contains(&x);
+            let inside = (3..=4).contains(&x) && (3..=4).contains(&y);
+            if on_edge {
+                assert!(t.admits(&[0.0], 1) && t.admits(&[1.0], 1), "({x},{y}) {t:?}");
+                assert!(!t.admits(&[2.0], 1), "never twice: ({x},{y}) {t:?}");
+                assert!(t.rules.contains(Rule::FillRuleTie), "({x},{y}) {t:?}");
+            } else if inside {
+                // Including (3,3) and (4,4) on the shared diagonal: covered exactly once.
+                assert!(t.is_exact() && t.admits(&[1.0], 1), "({x},{y}) {t:?}");
+            } else {
+                assert!(t.is_exact() && t.admits(&[0.0], 1), "({x},{y}) {t:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_profile_conforms_on_the_tie_quad() {
+    let spec = predict(&counted_quad(), Model::GL_SPEC);
+    for d in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe] {
+        let out = predict(&counted_quad(), Model::profile(d)).as_run_output().expect("exact");
+        let v = umbra_oracle::verdict::judge(&spec, &out);
+        assert!(v.passed(), "{d:?}: {v:?}");
+    }
+}
+
+#[test]
+fn culling_discards_the_named_face() {
+    let s = |cull| {
+        scene(
+            2,
+            1,
+            vec![
+                Command::Clear(Clear {
+                    color: Some([0.0; 4]),
+                    ..Clear::default()
+                }),
+                Command::Raster(RasterState {
+                    cull: Some(cull),
+                    front_face: FrontFace::Ccw,
+                }),
+                flat(quad(2, 1, [0.0, 0.0, 1.0, 1.0], 0.5, false), [1.0; 4]),
+                flat(quad(2, 1, [1.0, 0.0, 2.0, 1.0], 0.5, true), [1.0; 4]),
+                Command::ReadBack(ReadBuffer::Color),
+            ],
+        )
+    };
+    for (cull, left, right) in [
+        (CullFace::Back, 255.0, 0.0),
+        (CullFace::Front, 0.0, 255.0),
+        (CullFace::FrontAndBack, 0.0, 0.0),
+    ] {
+        let p = predict(&s(cull), Model::GL_SPEC);
+        let plane = &p.readbacks[0].plane;
+        assert!(plane.texel(0, 0).admits(&[left; 4], 4), "{cull:?}");
+        assert!(plane.texel(1, 0).admits(&[right; 4], 4), "{cull:?}");
+    }
+}

@@ -1,0 +1,191 @@
+//! Stencil test and operations (GL 4.6 §17.3.3), checked against values worked out by hand.
+
+mod common_scenes;
+
+use common_scenes::{flat, quad, scene};
+use umbra_cases::ir::*;
+use umbra_oracle::stencil::{apply_op, compare, effective_reference, write};
+use umbra_oracle::{predict, Api, Driver, Model};
+
+/// stored 0xA5 = 1010_0101, ref 0x5A = 0101_1010.
+#[test]
+fn every_op_on_a_byte_by_hand() {
+    let cases = [
+        (StencilOp::Keep, 0xA5),
+        (StencilOp::Zero, 0x00),
+        (StencilOp::Replace, 0x5A),
+        (StencilOp::Incr, 0xA6),
+        (StencilOp::Decr, 0xA4),
+        (StencilOp::Invert, 0x5A),
+        (StencilOp::IncrWrap, 0xA6),
+        (StencilOp::DecrWrap, 0xA4),
+    ];
+    for (op, expected) in cases {
+        assert_eq!(apply_op(op, 0xA5, 0x5A, 8), expected, "{op:?}");
+    }
+    // Saturation and wrapping at the ends of [0, 255].
+    assert_eq!(apply_op(StencilOp::Incr, 0xFF, 0, 8), 0xFF);
+    assert_eq!(apply_op(StencilOp::IncrWrap, 0xFF, 0, 8), 0x00);
+    assert_eq!(apply_op(StencilOp::Decr, 0x00, 0, 8), 0x00);
+    assert_eq!(apply_op(StencilOp::DecrWrap, 0x00, 0, 8), 0xFF);
+}
+
+/// Write mask 0x3C keeps bits 0xC3 of the old value: 0xA5 & 0xC3 = 0x81.
+#[test]
+fn write_mask_by_hand() {
+    assert_eq!(write(0xA5, 0x00, 0x3C, 8), 0x81); // ZERO
+    assert_eq!(write(0xA5, 0x5A, 0x3C, 8), 0x99); // REPLACE / INVERT: 0x5A & 0x3C = 0x18
+    assert_eq!(write(0xA5, 0xA6, 0x3C, 8), 0xA5); // INCR: 0xA6 & 0x3C = 0x24
+    assert_eq!(write(0xA5, 0x5A, 0xFFFF_FF00, 8), 0xA5); // only bits above s: nothing
+}
+
+/// ref 0x5A, stored 0xA5: with mask 0x0F, 0x0A against 0x05; with 0xF0, 0x50 against 0xA0.
+#[test]
+fn every_func_with_masks_by_hand() {
+    use CompareFunc::*;
+    let low = [
+        (Never, false),
+        (Less, false),
+        (Equal, false),
+        (LessEqual, false),
+        (Greater, true),
+        (NotEqual, true),
+        (GreaterEqual, true),
+        (Always, true),
+    ];
+    for (func, expected) in low {
+        assert_eq!(compare(func, 0x5A, 0xA5, 0x0F), expected, "{func:?} mask 0x0F");
+    }
+    let high = [(Less, true), (Greater, false), (Equal, false), (LessEqual, true)];
+    for (func, expected) in high {
+        assert_eq!(compare(func, 0x5A, 0xA5, 0xF0), expected, "{func:?} mask 0xF0");
+    }
+    // Equal under a mask that hides the differing bits: 0x5A & 0x00 == 0xA5 & 0x00.
+    assert!(compare(Equal, 0x5A, 0xA5, 0x00));
+}
+
+#[test]
+fn reference_out_of_range_clamps_in_gl_and_truncates_in_vulkan() {
+    assert_eq!(effective_reference(Api::Gl, 300, 8), 255);
+    assert_eq!(effective_reference(Api::Gl, -5, 8), 0);
+    assert_eq!(effective_reference(Api::Vulkan, 300, 8), 44);
+    assert_eq!(effective_reference(Api::Vulkan, -1, 8), 255);
+}
+
+fn face(func: CompareFunc, op: StencilOp, value_mask: u32, write_mask: u32) -> StencilFace {
+    StencilFace {
+        func,
+        reference: 0x5A,
+        value_mask,
+        write_mask,
+        sfail: op,
+        dpfail: StencilOp::Keep,
+        dppass: op,
+    }
+}
+
+/// A front-facing quad over the left half and a back-facing (clockwise) quad over the right
+/// half of a 4x2 framebuffer whose stencil is 0xA5; each face has its own state.
+fn two_faced(front: StencilFace, back: StencilFace, front_face: FrontFace) -> Scene {
+    scene(
+        4,
+        2,
+        vec![
+            Command::Clear(Clear {
+                stencil: Some(0xA5),
+                ..Clear::default()
+            }),
+            Command::Raster(RasterState {
+                cull: None,
+                front_face,
+            }),
+            Command::Stencil(StencilState {
+                enabled: true,
+                front,
+                back,
+            }),
+            flat(quad(4, 2, [0.0, 0.0, 2.0, 2.0], 0.5, false), [1.0; 4]),
+            flat(quad(4, 2, [2.0, 0.0, 4.0, 2.0], 0.5, true), [1.0; 4]),
+            Command::ReadBack(ReadBuffer::Stencil),
+        ],
+    )
+}
+
+fn stencil_row(model: Model, s: &Scene) -> Vec<f64> {
+    let p = predict(s, model);
+    let plane = &p.readbacks[0].plane;
+    (0..4)
+        .map(|x| {
+            let t = plane.texel(x, 0);
+            assert!(t.is_exact(), "stencil is exact by spec: {t:?}");
+            t.alternatives[0].value[0].lo
+        })
+        .collect()
+}
+
+#[test]
+fn front_and_back_state_apply_to_their_faces() {
+    // Front: GREATER passes under mask 0x0F (0x0A > 0x05); INVERT through write mask 0x3C:
+    // 0x99. Back: LESS fails under 0x0F; sfail INCR with a full mask: 0xA6.
+    let s = two_faced(
+        face(CompareFunc::Greater, StencilOp::Invert, 0x0F, 0x3C),
+        face(CompareFunc::Less, StencilOp::Incr, 0x0F, 0xFF),
+        FrontFace::Ccw,
+    );
+    for model in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe), Model::profile(Driver::Softpipe)] {
+        assert_eq!(stencil_row(model, &s), vec![153.0, 153.0, 166.0, 166.0], "{model:?}");
+    }
+}
+
+#[test]
+fn front_face_cw_swaps_which_state_applies() {
+    // With glFrontFace(GL_CW) the counter-clockwise left quad is back-facing: LESS fails, INCR
+    // gives 0xA6; the clockwise right quad is front-facing: GREATER passes, INVERT gives 0x99.
+    let s = two_faced(
+        face(CompareFunc::Greater, StencilOp::Invert, 0x0F, 0x3C),
+        face(CompareFunc::Less, StencilOp::Incr, 0x0F, 0xFF),
+        FrontFace::Cw,
+    );
+    assert_eq!(stencil_row(Model::GL_SPEC, &s), vec![166.0, 166.0, 153.0, 153.0]);
+}
+
+#[test]
+fn every_func_and_op_through_the_pipeline() {
+    // For each func and op, the pipeline's result is the by-hand rule: the mask-0x0F
+    // comparison of 0x0A against 0x05 decides sfail or dppass; the op's result goes through
+    // write mask 0x3C onto 0xA5. Expected results per op (after the mask) from the tables above.
+    let masked = |op: StencilOp| -> f64 {
+        match op {
+            StencilOp::Keep | StencilOp::Incr | StencilOp::Decr | StencilOp::IncrWrap | StencilOp::DecrWrap => 0xA5 as f64,
+            StencilOp::Zero => 0x81 as f64,
+            StencilOp::Replace | StencilOp::Invert => 0x99 as f64,
+        }
+    };
+    for func in CompareFunc::ALL {
+        for op in StencilOp::ALL {
+            let front = StencilFace {
+                sfail: StencilOp::Keep,
+                ..face(func, op, 0x0F, 0x3C)
+            };
+            let passes = compare(func, 0x5A, 0xA5, 0x0F);
+            let back = face(CompareFunc::Never, StencilOp::Zero, 0xFF, 0xFF);
+            let s = two_faced(front, back, FrontFace::Ccw);
+            let row = stencil_row(Model::GL_SPEC, &s);
+            let left = if passes { masked(op) } else { 0xA5 as f64 };
+            assert_eq!(row, vec![left, left, 0.0, 0.0], "{func:?} {op:?}");
+        }
+    }
+}
+
+#[test]
+fn out_of_range_reference_is_linted() {
+    let mut f = face(CompareFunc::Equal, StencilOp::Keep, 0xFF, 0xFF);
+    f.reference = 300;
+    let s = two_faced(f, f, FrontFace::Ccw);
+    let p = predict(&s, Model::GL_SPEC);
+    assert!(
+        p.lints.iter().any(|l| l.to_string().contains("stencil reference 300")),
+        "{:?}",
+        p.lints
+    );
+}
