@@ -1,8 +1,13 @@
-//! The umbra command line: conformance runs, and the worker mode the harness starts per stack.
+//! The umbra command line: the conformance run (the default), explain, and the worker mode the
+//! harness starts per stack.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::{Parser, Subcommand};
+use umbra::harness::{report, run};
+use umbra_backends::Stack;
 
 #[derive(Parser)]
 #[command(name = "umbra", version, about = "Differential conformance for per-fragment operations")]
@@ -13,6 +18,28 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The conformance run on every stack found: matrix printed, report written (the default).
+    Run {
+        /// Stacks to run, comma-separated (default: all).
+        #[arg(long, value_delimiter = ',')]
+        stacks: Vec<String>,
+        /// Report directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seconds a worker may take for one case.
+        #[arg(long, default_value_t = 20)]
+        timeout: u64,
+    },
+    /// Trace every fragment that reaches a pixel of a scene, in words.
+    Explain {
+        file: PathBuf,
+        /// The pixel, "x,y".
+        #[arg(long)]
+        pixel: String,
+        /// spec, or a driver profile: llvmpipe, softpipe, zink, lavapipe.
+        #[arg(long, default_value = "spec")]
+        model: String,
+    },
     /// Serve scenes for one driver stack over stdin/stdout (started by the harness).
     Worker {
         /// Stack name (gl-llvmpipe, gl-softpipe, gl-zink, wgpu-vulkan, wgpu-gl).
@@ -26,16 +53,136 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
-        Some(Command::Worker { stack, test_hooks }) => {
-            let Some(stack) = umbra_backends::Stack::from_name(&stack) else {
+    let command = cli.command.unwrap_or(Command::Run {
+        stacks: vec![],
+        out: None,
+        timeout: 20,
+    });
+    match command {
+        Command::Run { stacks, out, timeout } => conformance_run(stacks, out, timeout),
+        Command::Explain { file, pixel, model } => explain(&file, &pixel, &model),
+        Command::Worker { stack, test_hooks } => {
+            let Some(stack) = Stack::from_name(&stack) else {
                 eprintln!("umbra worker: unknown stack '{stack}'");
                 return ExitCode::from(2);
             };
-            let _ = test_hooks;
-            eprintln!("umbra worker: {} not built yet", stack.name());
-            ExitCode::from(2)
+            ExitCode::from(umbra_backends::worker::serve(stack, test_hooks) as u8)
         }
-        None => ExitCode::SUCCESS,
     }
+}
+
+fn parse_stacks(names: &[String]) -> Result<Vec<Stack>, String> {
+    if names.is_empty() {
+        return Ok(Stack::ALL.to_vec());
+    }
+    names
+        .iter()
+        .map(|n| {
+            Stack::from_name(n).ok_or_else(|| {
+                let all: Vec<_> = Stack::ALL.iter().map(|s| s.name()).collect();
+                format!("unknown stack '{n}' (stacks: {})", all.join(", "))
+            })
+        })
+        .collect()
+}
+
+fn conformance_run(stacks: Vec<String>, out: Option<PathBuf>, timeout: u64) -> ExitCode {
+    let stacks = match parse_stacks(&stacks) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("umbra: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let exe = match std::env::current_exe() {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("umbra: cannot find its own executable to start workers: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let options = run::RunOptions {
+        exe,
+        stacks,
+        out: out.unwrap_or_else(report::default_dir),
+        timeout: Duration::from_secs(timeout),
+    };
+    let summary = match run::run(&options) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("umbra: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    println!("{}", summary.matrix);
+    for (stack, why) in &summary.missing {
+        println!("stack {} not available: {why}", stack.name());
+    }
+    for lint in &summary.lints {
+        println!("lint: {lint}");
+    }
+    let bad = summary.bad();
+    for r in &bad {
+        println!("{} {} on {}: {}", r.status, r.scene, r.column, r.detail.lines().next().unwrap_or(""));
+    }
+    let findings = summary.reports.iter().filter(|r| r.profile_finding.is_some()).count();
+    if findings > 0 {
+        println!("{findings} profile findings (bit-exact mismatches with the driver profile); see the report");
+    }
+    println!("report: {}", options.out.join("summary.txt").display());
+    if bad.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+fn explain(file: &std::path::Path, pixel: &str, model: &str) -> ExitCode {
+    let scene = match umbra_cases::load_file(file) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("umbra explain: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let Some((x, y)) = pixel
+        .split_once(',')
+        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
+    else {
+        eprintln!("umbra explain: --pixel '{pixel}' is not 'x,y'");
+        return ExitCode::from(2);
+    };
+    let model = match model {
+        "spec" => umbra_oracle::Model::GL_SPEC,
+        "llvmpipe" => umbra_oracle::Model::profile(umbra_oracle::Driver::Llvmpipe),
+        "softpipe" => umbra_oracle::Model::profile(umbra_oracle::Driver::Softpipe),
+        "zink" => umbra_oracle::Model::profile(umbra_oracle::Driver::Zink),
+        "lavapipe" => umbra_oracle::Model::profile(umbra_oracle::Driver::Lavapipe),
+        other => {
+            eprintln!("umbra explain: --model '{other}' is not spec, llvmpipe, softpipe, zink or lavapipe");
+            return ExitCode::from(2);
+        }
+    };
+    let p = umbra_oracle::explain(&scene, model, x, y);
+    for e in &p.trace {
+        println!("command {}: {}", e.command, e.text);
+    }
+    for r in &p.readbacks {
+        if x < r.plane.width && y < r.plane.height {
+            let t = r.plane.texel(x, y);
+            let values: Vec<String> = t
+                .alternatives
+                .iter()
+                .map(|s| umbra_oracle::draw::show4(s.value))
+                .collect();
+            println!("read-back at command {} ({:?}): {}", r.command, r.buffer, values.join(" or "));
+            for rule in t.rules.iter() {
+                println!("  open because {}", rule.describe());
+            }
+        }
+    }
+    for l in &p.lints {
+        println!("lint: {l}");
+    }
+    ExitCode::SUCCESS
 }

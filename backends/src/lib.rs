@@ -103,3 +103,5 @@ pub fn open(stack: Stack) -> Result<Box<dyn Backend>, String> {
         Stack::WgpuVulkan | Stack::WgpuGl => wgpu::open(stack),
     }
 }
+
+pub mod worker;

@@ -1,16 +1,26 @@
 //! Blending (GL 4.6 §17.3.6) and the colour write that ends the per-fragment pipeline.
-//! STUB: signatures fixed; bodies to be written.
+//!
+//! Spec mode: spec.rs (every value the precision rule allows). Profiles: gallivm.rs (llvmpipe,
+//! zink, lavapipe), softpipe.rs; SNORM targets in snorm.rs.
 
-use umbra_cases::ir::{BlendState, Format};
+pub mod factor;
+pub mod gallivm;
+pub mod snorm;
+pub mod softpipe;
+pub mod spec;
 
-use crate::model::Model;
-use crate::range::Rgba;
+use umbra_cases::ir::{BlendState, ChannelType, Format};
+
+use crate::convert::encode_color;
+use crate::model::{Driver, Model};
+use crate::range::{Range, Rgba};
 use crate::rule::Rules;
 
 /// The raw value stored in a `format` texel holding `dst_raw` when a fragment of colour `src`
 /// (shader output, unclamped reals) is written with `state` (blending disabled: converted as is)
 /// and blend constant `constant` (as given to glBlendColor, unclamped). Colour masks are applied
-/// by the caller.
+/// by the caller. Channels the format lacks are 0. A profile evaluates exact inputs; an input
+/// interval is evaluated at its two ends and the results joined.
 pub fn output(
     model: Model,
     format: Format,
@@ -19,6 +29,30 @@ pub fn output(
     dst_raw: Rgba,
     constant: [f32; 4],
 ) -> (Rgba, Rules) {
-    let _ = (model, format, state, src, dst_raw, constant);
-    unimplemented!("blend::output")
+    if !state.enabled {
+        return encode_color(model, format, src);
+    }
+    let Some(ty) = format.color_type() else {
+        return ([Range::exact(0.0); 4], Rules::NONE);
+    };
+    let Some(driver) = model.driver() else {
+        return spec::output(format, ty, state, src, dst_raw, constant);
+    };
+    let n = format.color_channels();
+    let at = |pick: fn(Range) -> f64| {
+        let (s, d) = (src.map(pick), dst_raw.map(pick));
+        match (driver, ty) {
+            (Driver::Softpipe, ChannelType::Unorm(_)) => softpipe::unorm8(state, n, s, d, constant),
+            (Driver::Softpipe, ChannelType::Snorm(_)) => snorm::softpipe(state, n, s, d, constant),
+            (Driver::Softpipe, _) => softpipe::float(state, ty, n, s, d, constant),
+            (_, ChannelType::Unorm(_)) => gallivm::unorm8(state, n, s, d, constant),
+            (_, ChannelType::Snorm(_)) => snorm::gallivm(driver, state, n, s, d, constant),
+            (_, _) => gallivm::float(state, ty, n, s, d, constant),
+        }
+    };
+    let (lo, hi) = (at(|r| r.lo), at(|r| r.hi));
+    (
+        std::array::from_fn(|c| Range::new(lo[c], hi[c])),
+        Rules::NONE,
+    )
 }

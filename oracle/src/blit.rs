@@ -1,10 +1,58 @@
-//! glBlitFramebuffer (GL 4.6 §18.3.1). STUB: signatures fixed; bodies to be written.
+//! glBlitFramebuffer (GL 4.6 §18.3.1), pixel by pixel over the destination rectangle.
+//!
+//! Mapping: axis.rs, exact. NEAREST reads texel `floor(u)`; at an integer `u` the spec does not
+//! fix the texel (Rule::BlitNearestTie: `u - 1` and `u`). LINEAR filters at `u - 1/2` as
+//! textures do (sampling.rs), reads outside the read buffer clamp to its edge, and clamping to
+//! the source rectangle is optional (Rule::BlitLinearClamp: both). Colour is converted (decode,
+//! then encode as a shader output is); depth and stencil are copied raw (NEAREST only; the
+//! caller rejects the rest). The scissor and the draw buffer bound the destination.
+//!
+//! A destination pixel whose source texel `floor(u)` lies outside the read buffer: GL reads
+//! pixels as ReadPixels does (§18.3.1 refers to §18.2), and values read outside the framebuffer
+//! are undefined (§18.2.6), so spec mode admits any value (Rule::BlitSourceOutside). Every Mesa driver leaves such pixels untouched (measured, 600 random
+//! blits on llvmpipe and softpipe), and so do the profiles.
+//!
+//! Mesa also clips a source rectangle that reaches outside the read buffer by rounding the
+//! destination rectangle in binary32 (_mesa_clip_blit), which on a scaled axis leaves some
+//! in-range pixels untouched and writes some out-of-range ones (clamped): measured, not modelled
+//! bit for bit; the GL profiles admit both for every pixel of such a blit (Rule::Unmodelled).
+//!
+//! Profiles (measured with /tmp C programs against Mesa 22.3.6; zink not reachable on this
+//! machine, assumed to share llvmpipe's blitter as it goes through lavapipe's llvmpipe):
+//! - NEAREST off ties: `floor(u)` on every driver (7200 1D and 12342 2D pixels, 0 mismatches).
+//! - NEAREST ties, llvmpipe/zink, on an axis where both rectangles are their whole buffers: the
+//!   blitter's quad is interpolated in binary32 from its far vertex, `k = fl(1 / D)`, `a0 =
+//!   fl(1 - fl(k * fl(D - 0.5)))`, `s = fl(a0 + fl(k * i))`, texel `floor(fl(s * S))` (16 -> 6
+//!   gives 1 3 6 9 12 14; all 376 ties of widths 1..24 x 1..24 match). softpipe on such an axis
+//!   takes `floor(u)` (all 376 ties). Other ties are not modelled: both texels, Rule::Unmodelled.
+//! - LINEAR, llvmpipe/zink, UNORM8 to UNORM8: `s = rne(u * 256) - 128` on the exact `u`, then
+//!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches). Other formats
+//!   and softpipe: sampling.rs's binary32 filter on `fl(u)` (softpipe: 96% exact, the rest one
+//!   LSB off: its interpolated coordinate is not modelled).
+//! - Lavapipe (wgpu): wgpu has no blit; the backend must emulate it with a textured quad whose
+//!   fragment shader computes, in i32 for the pixel at integer position `i` (per axis),
+//!   `num = (2*i + 1 - 2*d0) * (s1 - s0) + 2*s0*(d1 - d0)`, `den = 2*(d1 - d0)` (negate both
+//!   when `den < 0`). NEAREST: texel `floor(num / den)` (floored division), pixels whose texel
+//!   is outside the source texture discarded, then `textureLoad`. LINEAR: `n = num - den/2`,
+//!   `i0 = floor(n / den)`, `a = f32(n - i0*den) / f32(den)`, texels `i0`, `i0 + 1` clamped to
+//!   the texture (no rectangle clamp) via `textureLoad`, `r = v0 + a * (v1 - v0)` in x then y,
+//!   discard as for NEAREST on `floor(num / den)`; scissor as a scissor rect. The profile
+//!   assumes the lerp is not contracted into an FMA (unverified).
 
-use umbra_cases::ir::{Filter, Rect};
+mod axis;
 
-use crate::model::Model;
-use crate::rule::Rules;
-use crate::store::Plane;
+pub use axis::{Axis, Ratio};
+
+use umbra_cases::ir::{ChannelType, Filter, Format, Rect};
+
+use crate::convert::encode_color;
+use crate::model::{Api, Driver, Model};
+use crate::range::{Range, Rgba};
+use crate::rule::{Rule, Rules};
+use crate::sampling::{
+    bilinear, bilinear8, bilinear_f32, decode, f32_cell, gallivm_cell, quantum, MIN_SUBTEXEL_BITS,
+};
+use crate::store::{Aspect, Origin, Plane, Sample, Texel};
 
 /// Copies `src_rect` of `src` to `dst_rect` of `dst` (rectangles `[x0, y0, x1, y1]`, reversed
 /// allowed) with `filter`, converting formats (colour) and honouring `scissor`. Planes are of the
@@ -19,6 +67,343 @@ pub fn blit(
     filter: Filter,
     scissor: Option<Rect>,
 ) -> Rules {
-    let _ = (model, src, src_rect, dst, dst_rect, filter, scissor);
-    unimplemented!("blit::blit")
+    let ax = Axis::new(src_rect[0], src_rect[2], dst_rect[0], dst_rect[2]);
+    let ay = Axis::new(src_rect[1], src_rect[3], dst_rect[1], dst_rect[3]);
+    if ax.is_empty() || ay.is_empty() || src.width == 0 || src.height == 0 {
+        return Rules::NONE;
+    }
+    let (xs, ys) = (
+        bounds(ax.dst_span(), dst.width, scissor.map(|s| (s.x, s.width))),
+        bounds(ay.dst_span(), dst.height, scissor.map(|s| (s.y, s.height))),
+    );
+    let mesa_clip = is_mesa(model)
+        && ((ax.is_scaled() && ax.src_outside(src.width))
+            || (ay.is_scaled() && ay.src_outside(src.height)));
+    let job = Job {
+        model,
+        src,
+        dst_size: (dst.width, dst.height),
+        ax,
+        ay,
+        filter,
+        mesa_clip,
+    };
+    let mut rules = Rules::NONE;
+    for y in ys.0..ys.1 {
+        for x in xs.0..xs.1 {
+            let old = dst.texel(x as u32, y as u32).clone();
+            let t = job.pixel(x, y, &old, dst.format);
+            rules = rules.union(t.rules);
+            *dst.texel_mut(x as u32, y as u32) = t;
+        }
+    }
+    rules
+}
+
+/// `[lo, hi)` of the destination span inside the buffer and the scissor.
+fn bounds(span: (i64, i64), extent: u32, scissor: Option<(i32, u32)>) -> (i64, i64) {
+    let (mut lo, mut hi) = (span.0.max(0), span.1.min(extent as i64));
+    if let Some((o, len)) = scissor {
+        lo = lo.max(o as i64);
+        hi = hi.min(o as i64 + len as i64);
+    }
+    (lo, hi.max(lo))
+}
+
+/// The GL Mesa drivers, which share Mesa's blit clipping.
+fn is_mesa(model: Model) -> bool {
+    model.api == Api::Gl && model.driver().is_some()
+}
+
+/// One blit's fixed inputs.
+struct Job<'a> {
+    model: Model,
+    src: &'a Plane,
+    dst_size: (u32, u32),
+    ax: Axis,
+    ay: Axis,
+    filter: Filter,
+    mesa_clip: bool,
+}
+
+/// What one read of the source gives a destination pixel.
+enum Read {
+    /// The source texel lies outside the read buffer.
+    Outside,
+    /// Raw values to store, with the rules that widened them.
+    Value(Sample, Rules),
+    /// A raw copy of a source texel, every alternative kept.
+    Copy(Texel),
+}
+
+impl Job<'_> {
+    /// The new texel of destination pixel `(x, y)`, which held `old`.
+    fn pixel(&self, x: i64, y: i64, old: &Texel, dst_format: Format) -> Texel {
+        let mut reads = Vec::new();
+        let mut rules = Rules::NONE;
+        match self.filter {
+            Filter::Nearest => {
+                let (cx, rx) = self.nearest_axis(self.ax, x, self.src.width, self.dst_size.0);
+                let (cy, ry) = self.nearest_axis(self.ay, y, self.src.height, self.dst_size.1);
+                rules = rules.union(rx).union(ry);
+                for &j in &cy {
+                    for &i in &cx {
+                        reads.push(self.nearest_read(i, j, dst_format));
+                    }
+                }
+            }
+            Filter::Linear => {
+                let ux = self.ax.coord(x).floor();
+                let uy = self.ay.coord(y).floor();
+                if !self.inside(ux, uy) {
+                    reads.push(Read::Outside);
+                } else {
+                    reads.extend(self.linear_reads(x, y, dst_format));
+                }
+            }
+        }
+        let mut out = Texel {
+            alternatives: Vec::new(),
+            rules,
+        };
+        let mut keep_old = self.mesa_clip;
+        for r in reads {
+            match r {
+                Read::Outside if self.model.is_spec() => {
+                    out.rules = out.rules.with(Rule::BlitSourceOutside);
+                    out.push(Sample {
+                        value: [Range::ANY; 4],
+                        origin: Origin::default(),
+                    });
+                }
+                Read::Outside => keep_old = true,
+                Read::Value(s, r) => {
+                    out.rules = out.rules.union(r);
+                    out.push(s);
+                }
+                Read::Copy(t) => {
+                    out.rules = out.rules.union(t.rules);
+                    for s in t.alternatives {
+                        out.push(s);
+                    }
+                }
+            }
+        }
+        if self.mesa_clip {
+            out.rules = out.rules.with(Rule::Unmodelled);
+        }
+        if keep_old {
+            out.rules = out.rules.union(old.rules);
+            for s in &old.alternatives {
+                out.push(*s);
+            }
+        }
+        out
+    }
+
+    fn inside(&self, i: i64, j: i64) -> bool {
+        (0..self.src.width as i64).contains(&i) && (0..self.src.height as i64).contains(&j)
+    }
+
+    /// NEAREST texels on one axis for destination pixel `i`, with the rules of a tie.
+    fn nearest_axis(&self, a: Axis, i: i64, src_extent: u32, dst_extent: u32) -> (Vec<i64>, Rules) {
+        let u = a.coord(i);
+        let k = u.floor();
+        if !u.is_integer() {
+            return (vec![k], Rules::NONE);
+        }
+        let both = (vec![k - 1, k], Rules::one(Rule::BlitNearestTie));
+        let whole = a.is_whole(src_extent, dst_extent);
+        match self.model.driver() {
+            None => both,
+            Some(Driver::Lavapipe) => (vec![k], Rules::NONE),
+            Some(Driver::Softpipe) if whole => (vec![k], Rules::NONE),
+            Some(Driver::Llvmpipe | Driver::Zink) if whole => (
+                vec![gallivm_whole_axis(i, src_extent, a.d1 as u32)],
+                Rules::NONE,
+            ),
+            Some(_) => (both.0, both.1.with(Rule::Unmodelled)),
+        }
+    }
+
+    /// A NEAREST read of source texel `(i, j)`.
+    fn nearest_read(&self, i: i64, j: i64, dst_format: Format) -> Read {
+        if !self.inside(i, j) {
+            return Read::Outside;
+        }
+        let t = self.src.texel(i as u32, j as u32);
+        if self.src.aspect != Aspect::Color || self.src.format == dst_format {
+            return Read::Copy(t.clone());
+        }
+        let (v, r) = encode_color(self.model, dst_format, decode(self.src, t.hull()));
+        Read::Value(
+            Sample {
+                value: v,
+                origin: Origin::default(),
+            },
+            r.union(t.rules),
+        )
+    }
+
+    /// LINEAR reads of destination pixel `(x, y)`: without and (spec only) with the rectangle
+    /// clamp.
+    fn linear_reads(&self, x: i64, y: i64, dst_format: Format) -> Vec<Read> {
+        let w = self.src.width;
+        let h = self.src.height;
+        let tx = self.ax.linear_coord(x);
+        let ty = self.ay.linear_coord(y);
+        let clamps: &[bool] = if self.model.is_spec() {
+            &[false, true]
+        } else {
+            &[false]
+        };
+        let mut out = Vec::new();
+        for &rect in clamps {
+            let cx = if rect {
+                self.ax.src_clamp(w)
+            } else {
+                (0, w as i64 - 1)
+            };
+            let cy = if rect {
+                self.ay.src_clamp(h)
+            } else {
+                (0, h as i64 - 1)
+            };
+            let (v, mut r, raw) = self.filter_linear(tx, ty, cx, cy);
+            if rect {
+                r = r.with(Rule::BlitLinearClamp);
+            }
+            // Raw values of the same format are stored as they are; anything else converts.
+            let (enc, er) = if raw && self.src.format == dst_format {
+                (v, Rules::NONE)
+            } else {
+                let v = if raw { decode(self.src, v) } else { v };
+                encode_color(self.model, dst_format, v)
+            };
+            out.push(Read::Value(
+                Sample {
+                    value: enc,
+                    origin: Origin::default(),
+                },
+                r.union(er),
+            ));
+        }
+        // The rectangle clamp changes nothing when it reads the same texels: one alternative.
+        if let [Read::Value(a, _), Read::Value(b, _)] = out.as_slice() {
+            if a.value == b.value {
+                out.truncate(1);
+            }
+        }
+        out
+    }
+
+    /// The filtered value at cell coordinates `tx`, `ty` with texel indices clamped to `cx`,
+    /// `cy`: raw values of the source format when the flag is set, else reals.
+    fn filter_linear(
+        &self,
+        tx: Ratio,
+        ty: Ratio,
+        cx: (i64, i64),
+        cy: (i64, i64),
+    ) -> (Rgba, Rules, bool) {
+        let src = ClampedPlane {
+            plane: self.src,
+            cx,
+            cy,
+        };
+        match self.model.driver() {
+            None => {
+                let grid = (1u32 << MIN_SUBTEXEL_BITS) as f64;
+                let widen =
+                    |f: f64| Range::new((f * grid).floor() / grid, (f * grid).ceil() / grid);
+                let (i0, j0) = (tx.floor(), ty.floor());
+                // Fixed-point formats filter their raw integers (decoding is linear).
+                let raw = quantum(self.src).is_some();
+                let t = [
+                    [src.get(i0, j0, raw), src.get(i0 + 1, j0, raw)],
+                    [src.get(i0, j0 + 1, raw), src.get(i0 + 1, j0 + 1, raw)],
+                ];
+                let v = bilinear(t, widen(tx.fract()), widen(ty.fract()), raw.then_some(1.0));
+                let rules = if v.iter().all(|r| r.is_exact()) {
+                    Rules::NONE
+                } else {
+                    Rules::one(Rule::TexelSelection)
+                };
+                (v, rules.union(src.rules(i0, j0)), raw)
+            }
+            Some(d) => {
+                // Profiles never clamp to the rectangle: `cx`, `cy` are the whole buffer.
+                let plane = self.src;
+                let unorm8 = plane.aspect == Aspect::Color
+                    && plane.format.color_type() == Some(ChannelType::Unorm(8));
+                let v = match d {
+                    Driver::Llvmpipe | Driver::Zink if unorm8 => {
+                        let cell = |t: Ratio| gallivm_cell(u_of(t).round_even_scaled(256));
+                        let raw = bilinear8(plane, cell(tx), cell(ty));
+                        decode(plane, raw.map(|v| Range::exact(v as f64)))
+                    }
+                    Driver::Lavapipe => bilinear_f32(
+                        plane,
+                        (tx.floor(), tx.fract() as f32),
+                        (ty.floor(), ty.fract() as f32),
+                    ),
+                    _ => bilinear_f32(
+                        plane,
+                        f32_cell(u_of(tx).to_f32()),
+                        f32_cell(u_of(ty).to_f32()),
+                    ),
+                };
+                (v, Rules::NONE, false)
+            }
+        }
+    }
+}
+
+/// `u` from the cell coordinate `t = u - 1/2`.
+fn u_of(t: Ratio) -> Ratio {
+    Ratio {
+        num: t.num + t.den / 2,
+        den: t.den,
+    }
+}
+
+/// llvmpipe/zink NEAREST at a tie on a whole-buffer axis of `d` destination and `s` source
+/// pixels (module docs).
+fn gallivm_whole_axis(i: i64, s: u32, d: u32) -> i64 {
+    let k = 1.0f32 / d as f32;
+    let a0 = 1.0f32 - k * (d as f32 - 0.5);
+    let t = a0 + k * i as f32;
+    ((t * s as f32).floor() as i64).clamp(0, s as i64 - 1)
+}
+
+/// A source plane read with texel indices clamped to `[cx.0, cx.1] x [cy.0, cy.1]`.
+struct ClampedPlane<'a> {
+    plane: &'a Plane,
+    cx: (i64, i64),
+    cy: (i64, i64),
+}
+
+impl ClampedPlane<'_> {
+    fn texel(&self, i: i64, j: i64) -> &Texel {
+        let i = i.clamp(self.cx.0, self.cx.1) as u32;
+        let j = j.clamp(self.cy.0, self.cy.1) as u32;
+        self.plane.texel(i, j)
+    }
+
+    fn get(&self, i: i64, j: i64, raw: bool) -> Rgba {
+        let v = self.texel(i, j).hull();
+        if raw {
+            v
+        } else {
+            decode(self.plane, v)
+        }
+    }
+
+    fn rules(&self, i0: i64, j0: i64) -> Rules {
+        let mut r = Rules::NONE;
+        for (i, j) in [(i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1)] {
+            r = r.union(self.texel(i, j).rules);
+        }
+        r
+    }
 }

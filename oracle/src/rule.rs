@@ -24,6 +24,9 @@ pub enum Rule {
     BlitLinearClamp,
     /// GL 4.6 §18.3.1: a NEAREST blit whose source coordinate falls on a texel boundary.
     BlitNearestTie,
+    /// GL 4.6 §18.3.1: a blit reads as glReadPixels does; values from outside the read
+    /// framebuffer are undefined (§18.2).
+    BlitSourceOutside,
     /// GL 4.6 §8.14.2 / Vulkan §16.8: LINEAR weights carry an implementation-chosen number of
     /// sub-texel bits; NEAREST at a texel boundary may pick either texel.
     TexelSelection,
@@ -54,6 +57,7 @@ impl Rule {
             Rule::DepthNotInvariant => "GL 4.6 Appendix A: depth of different (non-invariant) geometry is not guaranteed equal",
             Rule::BlitLinearClamp => "GL 4.6 §18.3.1: LINEAR blits may or may not clamp to the source rectangle",
             Rule::BlitNearestTie => "GL 4.6 §18.3.1: NEAREST blit source coordinate on a texel boundary",
+            Rule::BlitSourceOutside => "GL 4.6 §18.3.1/§18.2: blit source outside the read framebuffer, undefined",
             Rule::TexelSelection => "GL 4.6 §8.14.2: texel selection and LINEAR weights have implementation precision",
             Rule::MipmapFilter => "GL 4.6 §8.14.4: glGenerateMipmap requires no particular filter",
             Rule::FeedbackLoop => "GL 4.6 §9.3.1: rendering feedback loop, results undefined",
@@ -98,7 +102,7 @@ impl Rules {
     }
 }
 
-const ALL_RULES: [Rule; 15] = [
+const ALL_RULES: [Rule; 16] = [
     Rule::FillRuleTie,
     Rule::FloatPrecision,
     Rule::NormalizedConversion,
@@ -107,6 +111,7 @@ const ALL_RULES: [Rule; 15] = [
     Rule::DepthNotInvariant,
     Rule::BlitLinearClamp,
     Rule::BlitNearestTie,
+    Rule::BlitSourceOutside,
     Rule::TexelSelection,
     Rule::MipmapFilter,
     Rule::FeedbackLoop,

@@ -59,17 +59,33 @@ fn nearest_16_to_6_ties_per_driver() {
         let out = run(Model::profile(drv), &src, s, &dst, d, Filter::Nearest);
         assert_eq!(row(&out, 0), [1.0, 3.0, 6.0, 9.0, 12.0, 14.0], "{drv:?}");
     }
-    let out = run(Model::profile(Driver::Softpipe), &src, s, &dst, d, Filter::Nearest);
+    let out = run(
+        Model::profile(Driver::Softpipe),
+        &src,
+        s,
+        &dst,
+        d,
+        Filter::Nearest,
+    );
     assert_eq!(row(&out, 0), [1.0, 4.0, 6.0, 9.0, 12.0, 14.0]);
     // Spec: both neighbours at the ties, exactly floor(u) elsewhere.
     let out = run(Model::GL_SPEC, &src, s, &dst, d, Filter::Nearest);
-    for (i, want) in [(0, vec![1.0]), (1, vec![3.0, 4.0]), (2, vec![6.0]), (4, vec![11.0, 12.0])] {
+    for (i, want) in [
+        (0, vec![1.0]),
+        (1, vec![3.0, 4.0]),
+        (2, vec![6.0]),
+        (4, vec![11.0, 12.0]),
+    ] {
         let t = out.texel(i, 0);
         let got: Vec<f64> = t.alternatives.iter().map(|s| s.value[0].lo).collect();
         let mut got_sorted = got.clone();
         got_sorted.sort_by(f64::total_cmp);
         assert_eq!(got_sorted, want, "pixel {i}");
-        assert_eq!(t.rules.contains(Rule::BlitNearestTie), want.len() == 2, "pixel {i}");
+        assert_eq!(
+            t.rules.contains(Rule::BlitNearestTie),
+            want.len() == 2,
+            "pixel {i}"
+        );
     }
 }
 
@@ -77,11 +93,34 @@ fn nearest_16_to_6_ties_per_driver() {
 fn nearest_scale_up_and_down() {
     // Up 4 -> 8: u = (i + 1/2) / 2 = 0.25, 0.75, 1.25, ...: texel floor(i / 2), no ties.
     // Down 9 -> 3: u = (i + 1/2) * 3 = 1.5, 4.5, 7.5: texels 1, 4, 7, no ties.
-    let models = [Model::GL_SPEC, Model::profile(Driver::Llvmpipe), Model::profile(Driver::Softpipe), Model::profile(Driver::Lavapipe)];
+    let models = [
+        Model::GL_SPEC,
+        Model::profile(Driver::Llvmpipe),
+        Model::profile(Driver::Softpipe),
+        Model::profile(Driver::Lavapipe),
+    ];
     for m in models {
-        let out = run(m, &plane(4, 1, |x, _| x as f64), [0, 0, 4, 1], &untouched(8, 1), [0, 0, 8, 1], Filter::Nearest);
-        assert_eq!(row(&out, 0), [0.0, 0.0, 1.0, 1.0, 2.0, 2.0, 3.0, 3.0], "{m:?}");
-        let out = run(m, &plane(9, 1, |x, _| x as f64), [0, 0, 9, 1], &untouched(3, 1), [0, 0, 3, 1], Filter::Nearest);
+        let out = run(
+            m,
+            &plane(4, 1, |x, _| x as f64),
+            [0, 0, 4, 1],
+            &untouched(8, 1),
+            [0, 0, 8, 1],
+            Filter::Nearest,
+        );
+        assert_eq!(
+            row(&out, 0),
+            [0.0, 0.0, 1.0, 1.0, 2.0, 2.0, 3.0, 3.0],
+            "{m:?}"
+        );
+        let out = run(
+            m,
+            &plane(9, 1, |x, _| x as f64),
+            [0, 0, 9, 1],
+            &untouched(3, 1),
+            [0, 0, 3, 1],
+            Filter::Nearest,
+        );
         assert_eq!(row(&out, 0), [1.0, 4.0, 7.0], "{m:?}");
     }
 }
@@ -93,11 +132,21 @@ fn reversed_rectangles_flip() {
     // its measured tie class, admits both).
     let src = plane(16, 1, |x, _| x as f64);
     for m in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe)] {
-        let out = run(m, &src, [16, 0, 0, 1], &untouched(8, 1), [0, 0, 8, 1], Filter::Nearest);
+        let out = run(
+            m,
+            &src,
+            [16, 0, 0, 1],
+            &untouched(8, 1),
+            [0, 0, 8, 1],
+            Filter::Nearest,
+        );
         for i in 0..8u32 {
             let t = out.texel(i, 0);
             let hi = 15.0 - 2.0 * i as f64;
-            assert!(t.admits(&[hi], 1) && t.admits(&[hi - 1.0], 1), "{m:?} pixel {i}: {t:?}");
+            assert!(
+                t.admits(&[hi], 1) && t.admits(&[hi - 1.0], 1),
+                "{m:?} pixel {i}: {t:?}"
+            );
             assert!(!t.admits(&[hi + 1.0], 1));
         }
     }
@@ -105,8 +154,19 @@ fn reversed_rectangles_flip() {
     // after simplification (s0 = 0, s1 = 3, d0 = 3, d1 = 0): v = 0 + (j + 1/2 - 3) * 3 / -3 =
     // 2.5 - j: row j takes source row 2 - j, no ties.
     let src = plane(1, 3, |_, y| 10.0 * y as f64);
-    for m in [Model::GL_SPEC, Model::profile(Driver::Softpipe), Model::profile(Driver::Lavapipe)] {
-        let out = run(m, &src, [0, 0, 1, 3], &untouched(1, 3), [0, 3, 1, 0], Filter::Nearest);
+    for m in [
+        Model::GL_SPEC,
+        Model::profile(Driver::Softpipe),
+        Model::profile(Driver::Lavapipe),
+    ] {
+        let out = run(
+            m,
+            &src,
+            [0, 0, 1, 3],
+            &untouched(1, 3),
+            [0, 3, 1, 0],
+            Filter::Nearest,
+        );
         let col: Vec<f64> = (0..3).map(|y| row(&out, y)[0]).collect();
         assert_eq!(col, [20.0, 10.0, 0.0], "{m:?}");
     }
@@ -119,14 +179,31 @@ fn source_outside_the_read_buffer() {
     // 238 238 238 238 0 1 ... 7 238 ...); spec admits anything there.
     let src = plane(8, 1, |x, _| x as f64);
     let dst = untouched(16, 1);
-    let out = run(Model::profile(Driver::Llvmpipe), &src, [-4, 0, 12, 1], &dst, [0, 0, 16, 1], Filter::Nearest);
+    let out = run(
+        Model::profile(Driver::Llvmpipe),
+        &src,
+        [-4, 0, 12, 1],
+        &dst,
+        [0, 0, 16, 1],
+        Filter::Nearest,
+    );
     let mut want = vec![UNTOUCHED; 4];
     want.extend((0..8).map(|v| v as f64));
     want.extend([UNTOUCHED; 4]);
     assert_eq!(row(&out, 0), want);
-    let out = run(Model::GL_SPEC, &src, [-4, 0, 12, 1], &dst, [0, 0, 16, 1], Filter::Nearest);
+    let out = run(
+        Model::GL_SPEC,
+        &src,
+        [-4, 0, 12, 1],
+        &dst,
+        [0, 0, 16, 1],
+        Filter::Nearest,
+    );
     assert!(out.texel(0, 0).admits(&[17.0], 1) && out.texel(15, 0).admits(&[UNTOUCHED], 1));
-    assert_eq!(row_exact(&out, 4..12), (0..8).map(|v| v as f64).collect::<Vec<_>>());
+    assert_eq!(
+        row_exact(&out, 4..12),
+        (0..8).map(|v| v as f64).collect::<Vec<_>>()
+    );
 }
 
 fn row_exact(p: &Plane, xs: std::ops::Range<u32>) -> Vec<f64> {
@@ -143,8 +220,19 @@ fn destination_outside_the_draw_buffer() {
     // dst rect [-2, 6) of a 4-wide buffer from src [0, 8): u = i + 2 + 1/2: pixel x takes
     // texel x + 2; scaling is as if nothing were clipped.
     let src = plane(8, 1, |x, _| x as f64);
-    for m in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe), Model::profile(Driver::Lavapipe)] {
-        let out = run(m, &src, [0, 0, 8, 1], &untouched(4, 1), [-2, 0, 6, 1], Filter::Nearest);
+    for m in [
+        Model::GL_SPEC,
+        Model::profile(Driver::Llvmpipe),
+        Model::profile(Driver::Lavapipe),
+    ] {
+        let out = run(
+            m,
+            &src,
+            [0, 0, 8, 1],
+            &untouched(4, 1),
+            [-2, 0, 6, 1],
+            Filter::Nearest,
+        );
         assert_eq!(row(&out, 0), [2.0, 3.0, 4.0, 5.0], "{m:?}");
     }
 }
@@ -160,13 +248,23 @@ fn linear_rectangle_clamp_is_optional() {
     let src = plane(12, 1, |x, _| 20.0 * x as f64);
     let dst = untouched(10, 1);
     let (s, d) = ([4, 0, 8, 1], [0, 0, 10, 1]);
-    let out = run(Model::profile(Driver::Llvmpipe), &src, s, &dst, d, Filter::Linear);
+    let out = run(
+        Model::profile(Driver::Llvmpipe),
+        &src,
+        s,
+        &dst,
+        d,
+        Filter::Linear,
+    );
     let r = row(&out, 0);
     assert_eq!((r[0], r[5], r[9]), (74.0, 114.0, 146.0));
     let spec = run(Model::GL_SPEC, &src, s, &dst, d, Filter::Linear);
     for (i, clamped) in [(0u32, 80.0), (9, 140.0)] {
         let t = spec.texel(i, 0);
-        assert!(t.admits(&[r[i as usize]], 1) && t.admits(&[clamped], 1), "pixel {i}: {t:?}");
+        assert!(
+            t.admits(&[r[i as usize]], 1) && t.admits(&[clamped], 1),
+            "pixel {i}: {t:?}"
+        );
         assert!(t.rules.contains(Rule::BlitLinearClamp));
     }
     let t = spec.texel(5, 0);
@@ -180,13 +278,36 @@ fn linear_rectangle_clamp_is_optional() {
 fn format_converting_blit() {
     // RGBA32F 0.5 to RGBA8: 0.5 * 255 = 127.5, RNE gives 128 on llvmpipe (and softpipe); the
     // spec allows either neighbour, 127 or 128.
-    let mut src = Plane::filled(Format::Rgba32f, Aspect::Color, 1, 1, [0.5, 0.25, 1.0, 1.0].map(Range::exact));
+    let mut src = Plane::filled(
+        Format::Rgba32f,
+        Aspect::Color,
+        1,
+        1,
+        [0.5, 0.25, 1.0, 1.0].map(Range::exact),
+    );
     src.texel_mut(0, 0).rules = Default::default();
     let dst = untouched(2, 1);
-    let out = run(Model::profile(Driver::Llvmpipe), &src, [0, 0, 1, 1], &dst, [0, 0, 2, 1], Filter::Nearest);
+    let out = run(
+        Model::profile(Driver::Llvmpipe),
+        &src,
+        [0, 0, 1, 1],
+        &dst,
+        [0, 0, 2, 1],
+        Filter::Nearest,
+    );
     let t = out.texel(1, 0);
-    assert_eq!(t.alternatives[0].value.map(|r| r.lo), [128.0, 64.0, 255.0, 255.0]);
-    let out = run(Model::GL_SPEC, &src, [0, 0, 1, 1], &dst, [0, 0, 2, 1], Filter::Nearest);
+    assert_eq!(
+        t.alternatives[0].value.map(|r| r.lo),
+        [128.0, 64.0, 255.0, 255.0]
+    );
+    let out = run(
+        Model::GL_SPEC,
+        &src,
+        [0, 0, 1, 1],
+        &dst,
+        [0, 0, 2, 1],
+        Filter::Nearest,
+    );
     let t = out.texel(0, 0);
     assert!(t.admits(&[127.0, 63.0, 255.0, 255.0], 4) && t.admits(&[128.0, 64.0, 255.0, 255.0], 4));
     assert!(!t.admits(&[126.0, 64.0, 255.0, 255.0], 4));
@@ -196,8 +317,18 @@ fn format_converting_blit() {
 fn depth_and_stencil_copy_raw() {
     // D24 raw 0x123456 and stencil 0xA5 copy unchanged (2 -> 4 NEAREST: texel floor(i / 2)).
     for (fmt, aspect, a, b) in [
-        (Format::Depth24Stencil8, Aspect::Depth, 0x123456 as f64, 0xFFFFFF as f64),
-        (Format::Depth24Stencil8, Aspect::Stencil, 0xA5 as f64, 0x5A as f64),
+        (
+            Format::Depth24Stencil8,
+            Aspect::Depth,
+            0x123456 as f64,
+            0xFFFFFF as f64,
+        ),
+        (
+            Format::Depth24Stencil8,
+            Aspect::Stencil,
+            0xA5 as f64,
+            0x5A as f64,
+        ),
     ] {
         let mut src = Plane::filled(fmt, aspect, 2, 1, [Range::exact(a); 4]);
         *src.texel_mut(1, 0) = Texel::exact([Range::exact(b); 4]);
@@ -214,8 +345,21 @@ fn scissor_bounds_the_destination() {
     // Unscaled 8 -> 8 with the scissor x in [2, 5): only pixels 2, 3, 4 change.
     let src = plane(8, 1, |x, _| x as f64);
     let mut out = untouched(8, 1);
-    let sc = Rect { x: 2, y: 0, width: 3, height: 1 };
-    blit(Model::GL_SPEC, &src, [0, 0, 8, 1], &mut out, [0, 0, 8, 1], Filter::Nearest, Some(sc));
+    let sc = Rect {
+        x: 2,
+        y: 0,
+        width: 3,
+        height: 1,
+    };
+    blit(
+        Model::GL_SPEC,
+        &src,
+        [0, 0, 8, 1],
+        &mut out,
+        [0, 0, 8, 1],
+        Filter::Nearest,
+        Some(sc),
+    );
     let u = UNTOUCHED;
     assert_eq!(row(&out, 0), [u, u, 2.0, 3.0, 4.0, u, u, u]);
 }
@@ -224,10 +368,21 @@ fn scissor_bounds_the_destination() {
 fn spec_admits_every_profile() {
     // Sweep of sizes, offsets and flips (source inside the read buffer), both filters: every
     // profile's value is one the spec allows.
-    let models = [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe];
+    let models = [
+        Driver::Llvmpipe,
+        Driver::Softpipe,
+        Driver::Zink,
+        Driver::Lavapipe,
+    ];
     let src = plane(7, 5, |x, y| ((x * 37 + y * 91) % 256) as f64);
     let rects = [[0, 0, 7, 5], [1, 1, 6, 4], [7, 5, 0, 0], [2, 4, 5, 1]];
-    let dsts = [[0, 0, 9, 6], [8, 1, 1, 7], [0, 0, 3, 2], [-2, -1, 11, 4], [1, 0, 6, 5]];
+    let dsts = [
+        [0, 0, 9, 6],
+        [8, 1, 1, 7],
+        [0, 0, 3, 2],
+        [-2, -1, 11, 4],
+        [1, 0, 6, 5],
+    ];
     for f in [Filter::Nearest, Filter::Linear] {
         for s in rects {
             for d in dsts {
@@ -238,7 +393,10 @@ fn spec_admits_every_profile() {
                     for (i, (ts, tp)) in spec.texels.iter().zip(&p.texels).enumerate() {
                         for a in &tp.alternatives {
                             let v = a.value.map(|r| r.lo);
-                            assert!(ts.admits(&v, 4), "{f:?} {s:?} {d:?} {drv:?} texel {i}: {v:?} not in {ts:?}");
+                            assert!(
+                                ts.admits(&v, 4),
+                                "{f:?} {s:?} {d:?} {drv:?} texel {i}: {v:?} not in {ts:?}"
+                            );
                         }
                     }
                 }

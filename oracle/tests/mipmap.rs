@@ -60,7 +60,15 @@ fn mipmap_4x4() {
     // 126 + 37 = 163.
     let mut lv = chain(4, 4, f);
     generate(Model::profile(Driver::Llvmpipe), &mut lv);
-    assert_eq!([red(&lv[1], 0, 0), red(&lv[1], 1, 0), red(&lv[1], 0, 1), red(&lv[1], 1, 1)], [51.0, 200.0, 200.0, 200.0]);
+    assert_eq!(
+        [
+            red(&lv[1], 0, 0),
+            red(&lv[1], 1, 0),
+            red(&lv[1], 0, 1),
+            red(&lv[1], 1, 1)
+        ],
+        [51.0, 200.0, 200.0, 200.0]
+    );
     assert_eq!(red(&lv[2], 0, 0), 163.0);
     // Spec: texel (0,0) of level 1 is anything in the hull [0, 100]; uniform footprints exact.
     let mut spec = chain(4, 4, f);
@@ -83,7 +91,10 @@ fn mipmap_5x3() {
     let mut lv = chain(5, 3, f);
     generate(Model::profile(Driver::Llvmpipe), &mut lv);
     assert_eq!((lv[1].width, lv[1].height, lv[2].width), (2, 1, 1));
-    assert_eq!([red(&lv[1], 0, 0), red(&lv[1], 1, 0), red(&lv[2], 0, 0)], [108.0, 133.0, 121.0]);
+    assert_eq!(
+        [red(&lv[1], 0, 0), red(&lv[1], 1, 0), red(&lv[2], 0, 0)],
+        [108.0, 133.0, 121.0]
+    );
     // Spec: texel 0 covers x 0..=2, y 0..=2: [0, 220]; texel 1 x 2..=4: [20, 240].
     let mut spec = chain(5, 3, f);
     generate(Model::GL_SPEC, &mut spec);
@@ -99,13 +110,21 @@ fn spec_admits_profiles() {
         let f = |x: u32, y: u32| ((x * 53 + y * 101 + 7) % 256) as f64;
         let mut spec = chain(w, h, f);
         generate(Model::GL_SPEC, &mut spec);
-        for d in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe] {
+        for d in [
+            Driver::Llvmpipe,
+            Driver::Softpipe,
+            Driver::Zink,
+            Driver::Lavapipe,
+        ] {
             let mut p = chain(w, h, f);
             generate(Model::profile(d), &mut p);
             for (l, (ls, lp)) in spec.iter().zip(&p).enumerate() {
                 for (i, (ts, tp)) in ls.texels.iter().zip(&lp.texels).enumerate() {
                     let v = tp.alternatives[0].value.map(|r| r.lo);
-                    assert!(ts.admits(&v, 4), "{w}x{h} {d:?} level {l} texel {i}: {v:?} vs {ts:?}");
+                    assert!(
+                        ts.admits(&v, 4),
+                        "{w}x{h} {d:?} level {l} texel {i}: {v:?} vs {ts:?}"
+                    );
                 }
             }
         }

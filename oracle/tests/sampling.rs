@@ -7,7 +7,12 @@ use umbra_oracle::rule::Rule;
 use umbra_oracle::sampling::{fetch, sample};
 use umbra_oracle::store::{Aspect, Plane, Texel};
 
-const DRIVERS: [Driver; 4] = [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe];
+const DRIVERS: [Driver; 4] = [
+    Driver::Llvmpipe,
+    Driver::Softpipe,
+    Driver::Zink,
+    Driver::Lavapipe,
+];
 
 /// A 4x1 RGBA8 row with red raw 0, 10, 20, 30.
 fn row4() -> Plane {
@@ -20,6 +25,18 @@ fn row4() -> Plane {
 
 fn at(u: f64) -> [Range; 2] {
     [Range::exact(u), Range::exact(0.5)]
+}
+
+/// Profiles: exactly `want`, or its binary32 rounding (softpipe filters in binary32). Spec: `want`
+/// within at most its binary32 neighbours (the shader holds binary32).
+fn same(m: Model, r: Range, want: f64) -> bool {
+    let f = want as f32 as f64;
+    if m.is_spec() {
+        r.contains(want)
+            && r.hi - r.lo <= 2.0 * (want.abs() * f32::EPSILON as f64).max(f32::MIN_POSITIVE as f64)
+    } else {
+        r.is_exact() && (r.lo == want || r.lo == f)
+    }
 }
 
 fn all_models() -> Vec<Model> {
@@ -36,10 +53,17 @@ fn nearest_centres_and_edges() {
     for m in all_models() {
         for x in 0..4 {
             let (v, _) = sample(m, &p, at((x as f64 + 0.5) / 4.0), Filter::Nearest);
-            assert_eq!(v[0], Range::exact(10.0 * x as f64 / 255.0), "{m:?} texel {x}");
+            assert!(
+                same(m, v[0], 10.0 * x as f64 / 255.0),
+                "{m:?} texel {x}: {v:?}"
+            );
         }
-        assert_eq!(sample(m, &p, at(-0.3), Filter::Nearest).0[0], Range::exact(0.0));
-        assert_eq!(sample(m, &p, at(1.2), Filter::Nearest).0[0], Range::exact(30.0 / 255.0));
+        assert!(same(m, sample(m, &p, at(-0.3), Filter::Nearest).0[0], 0.0));
+        assert!(same(
+            m,
+            sample(m, &p, at(1.2), Filter::Nearest).0[0],
+            30.0 / 255.0
+        ));
     }
 }
 
@@ -49,7 +73,7 @@ fn nearest_boundary() {
     // profiles: floor(fl(0.25 * 4)) = 1.
     let p = row4();
     let (v, r) = sample(Model::GL_SPEC, &p, at(0.25), Filter::Nearest);
-    assert_eq!(v[0], Range::new(0.0, 10.0 / 255.0));
+    assert!(v[0].contains(0.0) && v[0].contains(10.0 / 255.0) && v[0].hi < 10.001 / 255.0);
     assert!(r.contains(Rule::TexelSelection));
     for d in DRIVERS {
         let (v, _) = sample(Model::profile(d), &p, at(0.25), Filter::Nearest);
@@ -63,10 +87,20 @@ fn linear_centre_midpoint_and_edges() {
     for m in all_models() {
         // Centre of texel 1: u * 4 - 1/2 = 1, alpha 0: exactly 10 / 255.
         let (v, _) = sample(m, &p, at(1.5 / 4.0), Filter::Linear);
-        assert_eq!(v[0], Range::exact(10.0 / 255.0), "{m:?}");
+        assert!(same(m, v[0], 10.0 / 255.0), "{m:?} {v:?}");
         // Below the first centre (u = 0.05: 0.2 - 0.5 < 0) taps 0 and clamped -1: both texel 0.
-        assert_eq!(sample(m, &p, at(0.05), Filter::Linear).0[0], Range::exact(0.0), "{m:?}");
-        assert_eq!(sample(m, &p, at(0.99), Filter::Linear).0[0], Range::exact(30.0 / 255.0), "{m:?}");
+        assert!(
+            same(m, sample(m, &p, at(0.05), Filter::Linear).0[0], 0.0),
+            "{m:?}"
+        );
+        assert!(
+            same(
+                m,
+                sample(m, &p, at(0.99), Filter::Linear).0[0],
+                30.0 / 255.0
+            ),
+            "{m:?}"
+        );
     }
     // Midway, u = 0.25: t = 0.5, taps 0 and 1, alpha 1/2 (on the 1/16 grid, exact): 5 / 255.
     // llvmpipe: s = rne(1 * 256) - 128 = 128, w = 128: 0 + ((128 * 10 + 128) >> 8) = 5.
@@ -74,12 +108,21 @@ fn linear_centre_midpoint_and_edges() {
     let (v, _) = sample(Model::GL_SPEC, &p, at(0.25), Filter::Linear);
     assert!(v[0].contains(5.0 / 255.0));
     for d in [Driver::Llvmpipe, Driver::Zink, Driver::Lavapipe] {
-        assert_eq!(sample(Model::profile(d), &p, at(0.25), Filter::Linear).0[0], Range::exact(5.0 / 255.0));
+        assert_eq!(
+            sample(Model::profile(d), &p, at(0.25), Filter::Linear).0[0],
+            Range::exact(5.0 / 255.0)
+        );
     }
-    let soft = sample(Model::profile(Driver::Softpipe), &p, at(0.25), Filter::Linear).0[0];
+    let soft = sample(
+        Model::profile(Driver::Softpipe),
+        &p,
+        at(0.25),
+        Filter::Linear,
+    )
+    .0[0];
     assert_eq!(soft, Range::exact((0.5f32 * (10.0f32 / 255.0)) as f64));
     // u = 0.3: t = 0.7, alpha in [11/16, 12/16]: 10 * [0.6875, 0.75] = [6.875, 7.5], quantized
-    // to [6, 8] raw; never 5 or 9.
+    // to [6, 8] raw (binary32-rounded outward); never 5 or 9.
     let (v, r) = sample(Model::GL_SPEC, &p, at(0.3), Filter::Linear);
     assert!(v[0].contains(6.0 / 255.0) && v[0].contains(8.0 / 255.0));
     assert!(!v[0].contains(5.0 / 255.0) && !v[0].contains(9.0 / 255.0));
@@ -89,12 +132,22 @@ fn linear_centre_midpoint_and_edges() {
 #[test]
 fn depth_texture() {
     // D24 raw 0x800000 samples as (0x800000 / 0xFFFFFF, 0, 0, 1), no comparison.
-    let p = Plane::filled(Format::Depth24Stencil8, Aspect::Depth, 2, 2, [Range::exact(0x800000 as f64); 4]);
+    let p = Plane::filled(
+        Format::Depth24Stencil8,
+        Aspect::Depth,
+        2,
+        2,
+        [Range::exact(0x800000 as f64); 4],
+    );
     let want = 0x800000 as f64 / 0xFFFFFF as f64;
     for m in all_models() {
         for f in [Filter::Nearest, Filter::Linear] {
             let (v, _) = sample(m, &p, [Range::exact(0.3), Range::exact(0.6)], f);
-            assert!((v[0].lo - want).abs() < 1e-7 && v[0].is_exact() || m.is_spec() && v[0].contains(want), "{m:?} {f:?} {v:?}");
+            assert!(
+                (v[0].lo - want).abs() < 1e-7 && v[0].is_exact()
+                    || m.is_spec() && v[0].contains(want),
+                "{m:?} {f:?} {v:?}"
+            );
             assert_eq!([v[1], v[2], v[3]], [0.0, 0.0, 1.0].map(Range::exact));
         }
     }
@@ -116,7 +169,11 @@ fn spec_admits_every_profile() {
         for y in 0..3u32 {
             for x in 0..5u32 {
                 let raw = ((x * 71 + y * 113 + 3) % 256) as f64;
-                let v = if fmt == Format::Rgba8 { raw } else { raw / 256.0 };
+                let v = if fmt == Format::Rgba8 {
+                    raw
+                } else {
+                    raw / 256.0
+                };
                 *p.texel_mut(x, y) = Texel::exact([v, 255.0 - raw, v, 255.0].map(Range::exact));
             }
         }
@@ -128,7 +185,10 @@ fn spec_admits_every_profile() {
                     for d in DRIVERS {
                         let (v, _) = sample(Model::profile(d), &p, c, f);
                         for ch in 0..4 {
-                            assert!(s[ch].contains(v[ch].lo), "{fmt:?} {f:?} {d:?} {c:?} ch {ch}: {v:?} vs {s:?}");
+                            assert!(
+                                s[ch].contains(v[ch].lo),
+                                "{fmt:?} {f:?} {d:?} {c:?} ch {ch}: {v:?} vs {s:?}"
+                            );
                         }
                     }
                 }

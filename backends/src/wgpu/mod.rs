@@ -1,8 +1,101 @@
-//! wgpu 30 on Vulkan (lavapipe) and on wgpu's GL backend. Not written yet.
+//! wgpu 30 on Vulkan (lavapipe) and on wgpu's GL backend: each IR command becomes wgpu work
+//! that presents its result as GL would (rows bottom-up, GL facing, GL rectangles).
+//!
+//! Files: `device` (adapter, capabilities), `format` (IR formats), `resources` (images),
+//! `target` (framebuffers and completeness), `state` (GL state and its wgpu form),
+//! `geometry` (y flip, facing), `shader`/`programs` (WGSL), `pipeline` (cache), `pass`
+//! (encoding), `run` (the command loop), `draw`, `clear`, `blit`, `readback`.
 
-use crate::{Backend, Stack};
+mod blit;
+mod clear;
+mod device;
+mod draw;
+mod format;
+mod geometry;
+mod pass;
+mod pipeline;
+mod programs;
+mod readback;
+mod resources;
+mod run;
+mod shader;
+mod state;
+mod target;
+
+use std::time::Duration;
+
+use umbra_cases::ir::Scene;
+
+use crate::{Backend, BackendInfo, Outcome, Stack};
+
+pub use pipeline::CacheStats;
+
+/// A wgpu device and the pipelines it has built so far.
+pub struct WgpuBackend {
+    gpu: device::Gpu,
+    cache: pipeline::Cache,
+    samplers: run::Samplers,
+}
 
 /// Opens a wgpu device on `stack`.
 pub fn open(stack: Stack) -> Result<Box<dyn Backend>, String> {
-    Err(format!("{}: the wgpu backend is not built yet", stack.name()))
+    Ok(Box::new(WgpuBackend::open(stack)?))
+}
+
+impl WgpuBackend {
+    /// Opens a wgpu device on `stack` (WgpuVulkan or WgpuGl).
+    pub fn open(stack: Stack) -> Result<WgpuBackend, String> {
+        let gpu = device::open(stack)?;
+        let samplers = run::Samplers::new(&gpu.device);
+        gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {
+            eprintln!("umbra wgpu: uncaptured error: {e}");
+        }));
+        Ok(WgpuBackend {
+            gpu,
+            cache: pipeline::Cache::default(),
+            samplers,
+        })
+    }
+
+    /// Pipeline cache counters: pipelines created and reused, and the time each took.
+    pub fn cache_stats(&self) -> CacheStats {
+        self.cache.stats
+    }
+
+    /// Mean time to create a pipeline and to find a cached one.
+    pub fn pipeline_costs(&self) -> (Duration, Duration) {
+        let s = self.cache.stats;
+        (
+            s.create_time / s.created.max(1),
+            s.hit_time / s.hits.max(1),
+        )
+    }
+}
+
+impl Backend for WgpuBackend {
+    fn info(&self) -> &BackendInfo {
+        &self.gpu.info
+    }
+
+    fn run(&mut self, scene: &Scene) -> Outcome {
+        let res = match resources::Resources::new(&self.gpu, scene) {
+            Ok(r) => r,
+            Err(e) => return Outcome::Unsupported(e),
+        };
+        let d = scene.default_framebuffer;
+        let r = run::Run {
+            gpu: &self.gpu,
+            cache: &mut self.cache,
+            samplers: &self.samplers,
+            scene,
+            res,
+            st: state::GlState::new(d.width, d.height),
+            out: Default::default(),
+            index: 0,
+        };
+        match r.all() {
+            Ok(out) => Outcome::Ran(out),
+            Err(e) => Outcome::Unsupported(e),
+        }
+    }
 }

@@ -1,0 +1,87 @@
+//! Adapter and device: which wgpu backend a stack opens, and what that adapter can do.
+
+use crate::{BackendInfo, Stack};
+
+/// The opened device and what the adapter reported about itself.
+pub struct Gpu {
+    /// Kept alive for the adapter and device it created.
+    pub _instance: wgpu::Instance,
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: BackendInfo,
+    pub caps: Caps,
+}
+
+/// The capabilities the backend consults before it runs a scene.
+#[derive(Debug, Clone, Copy)]
+pub struct Caps {
+    /// `Features::FLOAT32_BLENDABLE`: Rgba32Float/R32Float targets may blend.
+    pub float32_blendable: bool,
+    /// `Features::FLOAT32_FILTERABLE`: 32-bit float textures may be sampled LINEAR.
+    pub float32_filterable: bool,
+    /// `Features::DEPTH32FLOAT_STENCIL8`.
+    pub depth32f_stencil8: bool,
+    /// `DownlevelFlags::DEPTH_TEXTURE_AND_BUFFER_COPIES` (absent on wgpu's GL backend).
+    pub depth_copies: bool,
+}
+
+/// Opens the adapter of `stack` (Vulkan or GL only, never a fallback to another API).
+pub fn open(stack: Stack) -> Result<Gpu, String> {
+    let backends = match stack {
+        Stack::WgpuVulkan => wgpu::Backends::VULKAN,
+        Stack::WgpuGl => wgpu::Backends::GL,
+        other => return Err(format!("{} is not a wgpu stack", other.name())),
+    };
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+    desc.backends = backends;
+    desc.flags = wgpu::InstanceFlags::VALIDATION;
+    let instance = wgpu::Instance::new(desc);
+    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::None,
+        ..Default::default()
+    }))
+    .map_err(|e| {
+        format!(
+            "{}: no wgpu adapter on {backends:?} ({e}); install {}",
+            stack.name(),
+            stack.package()
+        )
+    })?;
+    let ainfo = adapter.get_info();
+    let wanted = wgpu::Features::FLOAT32_BLENDABLE
+        | wgpu::Features::FLOAT32_FILTERABLE
+        | wgpu::Features::DEPTH32FLOAT_STENCIL8;
+    let features = adapter.features() & wanted;
+    let downlevel = adapter.get_downlevel_capabilities();
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("umbra"),
+        required_features: features,
+        required_limits: adapter.limits(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    }))
+    .map_err(|e| format!("{}: request_device failed: {e}", stack.name()))?;
+    let caps = Caps {
+        float32_blendable: features.contains(wgpu::Features::FLOAT32_BLENDABLE),
+        float32_filterable: features.contains(wgpu::Features::FLOAT32_FILTERABLE),
+        depth32f_stencil8: features.contains(wgpu::Features::DEPTH32FLOAT_STENCIL8),
+        depth_copies: downlevel
+            .flags
+            .contains(wgpu::DownlevelFlags::DEPTH_TEXTURE_AND_BUFFER_COPIES),
+    };
+    let info = BackendInfo {
+        stack,
+        renderer: format!("{} ({:?})", ainfo.name, ainfo.backend),
+        version: format!("wgpu 30.0.2; {} {}", ainfo.driver, ainfo.driver_info),
+    };
+    Ok(Gpu {
+        _instance: instance,
+        adapter,
+        device,
+        queue,
+        info,
+        caps,
+    })
+}

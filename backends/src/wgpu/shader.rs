@@ -1,0 +1,130 @@
+//! WGSL for every fragment program the backend runs: IR programs, clears, blits, read-backs.
+//!
+//! Conventions: every module has the same vertex stage (`vs`: a clip position and four vec4
+//! varyings, perspective-interpolated) and a uniform block `u` at binding 0. Textures are stored
+//! with GL's rows reversed (wgpu row `r` holds GL row `h - 1 - r`), so sampled lookups use
+//! `v' = 1 - v` and texel loads use row `h - 1 - y`.
+
+use std::fmt::Write;
+
+/// The resource a binding (1, 2, ...) of a module expects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BindKind {
+    /// `texture_2d<f32>`, filterable or not.
+    Float { filterable: bool },
+    /// `texture_depth_2d`.
+    Depth,
+    /// `texture_2d<u32>` (a stencil aspect).
+    Uint,
+    /// `sampler`, filtering or not.
+    Sampler { filtering: bool },
+}
+
+impl BindKind {
+    fn wgsl(self) -> &'static str {
+        match self {
+            BindKind::Float { .. } => "texture_2d<f32>",
+            BindKind::Depth => "texture_depth_2d",
+            BindKind::Uint => "texture_2d<u32>",
+            BindKind::Sampler { .. } => "sampler",
+        }
+    }
+}
+
+/// A generated module: its text and the bindings after the uniform block.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Module {
+    pub wgsl: String,
+    pub binds: Vec<BindKind>,
+}
+
+/// Vec4 slots of the uniform block: `c` (colours) then `i` (integer parameters).
+pub const UNIFORM_SLOTS: usize = 8;
+/// Size of the uniform block in bytes.
+pub const UNIFORM_BYTES: u64 = (2 * UNIFORM_SLOTS * 16) as u64;
+
+const PRELUDE: &str = "\
+struct U { c: array<vec4<f32>, 8>, i: array<vec4<i32>, 8>, }
+@group(0) @binding(0) var<uniform> u: U;
+struct V {
+    @builtin(position) pos: vec4<f32>,
+    @location(0) v0: vec4<f32>,
+    @location(1) v1: vec4<f32>,
+    @location(2) v2: vec4<f32>,
+    @location(3) v3: vec4<f32>,
+}
+@vertex fn vs(@location(0) p: vec4<f32>, @location(1) a0: vec4<f32>, @location(2) a1: vec4<f32>,
+              @location(3) a2: vec4<f32>, @location(4) a3: vec4<f32>) -> V {
+    return V(p, a0, a1, a2, a3);
+}
+// floor(a / b) for b > 0.
+fn floor_div(a: i32, b: i32) -> i32 {
+    let q = a / b;
+    if (a % b != 0 && a < 0) { return q - 1; }
+    return q;
+}
+// The GL window position (x, y up) of a fragment; u.i[7].x is the framebuffer height.
+fn gl_pixel(pos: vec4<f32>) -> vec2<i32> {
+    return vec2<i32>(i32(floor(pos.x)), u.i[7].x - 1 - i32(floor(pos.y)));
+}
+";
+
+/// Builder of one module: the prelude, declared bindings, then a fragment body.
+pub struct Builder {
+    text: String,
+    binds: Vec<BindKind>,
+}
+
+impl Builder {
+    pub fn new() -> Builder {
+        Builder {
+            text: PRELUDE.to_string(),
+            binds: Vec::new(),
+        }
+    }
+
+    /// Declares the next binding and returns its WGSL name.
+    pub fn bind(&mut self, kind: BindKind) -> String {
+        let binding = self.binds.len() + 1;
+        let name = format!("b{binding}");
+        let _ = writeln!(
+            self.text,
+            "@group(0) @binding({binding}) var {name}: {};",
+            kind.wgsl()
+        );
+        self.binds.push(kind);
+        name
+    }
+
+    /// Appends WGSL text (helper functions, the fragment entry point).
+    pub fn push(&mut self, text: &str) {
+        self.text.push_str(text);
+    }
+
+    pub fn finish(self) -> Module {
+        Module {
+            wgsl: self.text,
+            binds: self.binds,
+        }
+    }
+}
+
+/// A fragment entry point that runs `prologue` then writes `exprs` (`(location, vec4<f32>
+/// expression)`); with no outputs it returns nothing (depth/stencil-only passes).
+pub fn fragment(prologue: &str, exprs: &[(u8, String)]) -> String {
+    if exprs.is_empty() {
+        return format!("@fragment fn fs(in: V) {{\n{prologue}}}\n");
+    }
+    let mut s = String::from("struct F {\n");
+    for (l, _) in exprs {
+        let _ = writeln!(s, "    @location({l}) o{l}: vec4<f32>,");
+    }
+    s.push_str("}\n@fragment fn fs(in: V) -> F {\n");
+    s.push_str(prologue);
+    s.push_str("    var o: F;\n");
+    for (l, e) in exprs {
+        let _ = writeln!(s, "    o.o{l} = {e};");
+    }
+    s.push_str("    return o;\n}\n");
+    s
+}

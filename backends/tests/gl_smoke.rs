@@ -1,0 +1,323 @@
+//! Smoke tests of the GL backend on llvmpipe, softpipe and zink. A driver is chosen by the
+//! environment when libEGL loads, so each stack runs in its own child process: the test for a
+//! stack re-runs this test binary with only `stack_child` selected and the stack's env set.
+//!
+//! Expected values are derived by hand in each check. With UMBRA_REQUIRE_BACKENDS=1 a stack
+//! that cannot be opened fails; otherwise it is reported and its test returns.
+
+use std::process::Command as Process;
+use std::time::Instant;
+
+use umbra_backends::gl::GlBackend;
+use umbra_backends::{Backend, Outcome, Stack};
+use umbra_cases::ir::*;
+
+const CHILD_ENV: &str = "UMBRA_GL_SMOKE_STACK";
+
+fn in_child(stack: Stack) {
+    let exe = std::env::current_exe().expect("the test binary knows its path");
+    let out = Process::new(exe)
+        .args(["--exact", "stack_child", "--ignored", "--nocapture", "--test-threads=1"])
+        .env(CHILD_ENV, stack.name())
+        .envs(stack.env().iter().copied())
+        .env("MESA_SHADER_CACHE_DIR", umbra_backends::worker::default_shader_cache_dir())
+        .output()
+        .expect("the test binary starts");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    eprintln!("--- {} child stdout ---\n{stdout}\n--- stderr ---\n{stderr}", stack.name());
+    assert!(out.status.success(), "{}: the child failed ({})", stack.name(), out.status);
+    assert!(
+        stdout.contains("1 passed"),
+        "{}: the child ran no test",
+        stack.name()
+    );
+}
+
+#[test]
+fn llvmpipe() {
+    in_child(Stack::GlLlvmpipe);
+}
+
+#[test]
+fn softpipe() {
+    in_child(Stack::GlSoftpipe);
+}
+
+#[test]
+fn zink() {
+    in_child(Stack::GlZink);
+}
+
+/// The body of a stack's test, run only in the child process that `in_child` starts.
+#[test]
+#[ignore = "run by the llvmpipe/softpipe/zink tests in a child process with the stack's env"]
+fn stack_child() {
+    let Ok(name) = std::env::var(CHILD_ENV) else {
+        eprintln!("{CHILD_ENV} is not set: this test is started by the per-stack tests");
+        return;
+    };
+    let stack = Stack::from_name(&name).expect("the parent passes a stack name");
+    let mut gl = match GlBackend::open(stack) {
+        Ok(b) => b,
+        Err(e) if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") => {
+            panic!("{name}: cannot open (UMBRA_REQUIRE_BACKENDS=1): {e}")
+        }
+        Err(e) => {
+            eprintln!("{name}: backend not available, skipping: {e}");
+            return;
+        }
+    };
+    let caps = gl.capabilities().clone();
+    eprintln!(
+        "{name}: {} / {}; GL {}.{}, ARB_clip_control {}, ARB_draw_buffers_blend {}, \
+         GL_MAX_DRAW_BUFFERS {}, not renderable {:?}",
+        gl.info().renderer,
+        gl.info().version,
+        caps.version.0,
+        caps.version.1,
+        caps.clip_control,
+        caps.draw_buffers_blend,
+        caps.max_draw_buffers,
+        caps.not_renderable
+    );
+    clear_color(&mut gl);
+    drawn_depth(&mut gl, stack, caps.clip_control);
+    clear_depth(&mut gl);
+    clear_stencil(&mut gl);
+    flat_quad(&mut gl, caps.clip_control);
+    float_fbo(&mut gl);
+    incomplete_fbo(&mut gl);
+    linear_depth_blit(&mut gl);
+    timing(&mut gl, caps.clip_control);
+}
+
+fn scene(width: u32, height: u32, commands: Vec<Command>) -> Scene {
+    Scene {
+        name: "smoke".into(),
+        group: "smoke".into(),
+        default_framebuffer: DefaultFramebuffer { width, height },
+        textures: vec![],
+        renderbuffers: vec![],
+        framebuffers: vec![],
+        commands,
+    }
+}
+
+fn ran(gl: &mut GlBackend, s: &Scene) -> RunOutput {
+    match gl.run(s) {
+        Outcome::Ran(out) => out,
+        Outcome::Unsupported(why) => panic!("{}: unsupported: {why}", s.name),
+    }
+}
+
+fn clear(color: Option<[f32; 4]>, depth: Option<f32>, stencil: Option<i32>) -> Command {
+    Command::Clear(Clear {
+        color,
+        depth,
+        stencil,
+    })
+}
+
+/// glClearColor(1, 0, 0, 1) on the RGBA8 default framebuffer: each channel is
+/// RNE(c * 255), so every texel reads (255, 0, 0, 255); no diagnostics.
+fn clear_color(gl: &mut GlBackend) {
+    let s = scene(4, 3, vec![clear(Some([1.0, 0.0, 0.0, 1.0]), None, None), Command::ReadBack(ReadBuffer::Color)]);
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![]);
+    assert_eq!(out.readbacks.len(), 1);
+    let r = &out.readbacks[0];
+    assert_eq!((r.command, r.format, r.image.width, r.image.height, r.image.channels), (1, Format::Rgba8, 4, 3, 4));
+    assert_eq!(r.image.texels, Texels::Unorm([255, 0, 0, 255].repeat(12)));
+}
+
+/// glClearDepth(0.5) into D24: 0.5 * (2^24 - 1) = 8388607.5, rounded to nearest even:
+/// 8388608 = 0x800000 on all three drivers. softpipe's clear rounds even though its rasterizer
+/// truncates (see `drawn_depth`): measured here, the clear path packs with rounding.
+fn clear_depth(gl: &mut GlBackend) {
+    let s = scene(2, 2, vec![clear(None, Some(0.5), None), Command::ReadBack(ReadBuffer::Depth)]);
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![]);
+    let r = &out.readbacks[0];
+    assert_eq!((r.format, r.image.channels), (Format::Depth24Stencil8, 1));
+    assert_eq!(r.image.texels, Texels::Unorm(vec![0x80_0000; 4]));
+}
+
+/// glClearStencil(0x15A) masks the value to the 8 stencil bits: 0x5A; the scissor limits the
+/// clear to x in [1, 3), y in [0, 1) of a 3x2 buffer first cleared to 7.
+fn clear_stencil(gl: &mut GlBackend) {
+    let s = scene(
+        3,
+        2,
+        vec![
+            clear(None, None, Some(7)),
+            Command::Scissor(Some(Rect { x: 1, y: 0, width: 2, height: 1 })),
+            clear(None, None, Some(0x15A)),
+            Command::ReadBack(ReadBuffer::Stencil),
+        ],
+    );
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![]);
+    // Rows bottom-up: row 0 is (7, 0x5A, 0x5A), row 1 untouched.
+    assert_eq!(out.readbacks[0].image.texels, Texels::Stencil(vec![7, 0x5A, 0x5A, 7, 7, 7]));
+}
+
+fn quad(program: Program) -> Command {
+    quad_at(0.0, program)
+}
+
+fn quad_at(z: f32, program: Program) -> Command {
+    let v = |x: f32, y: f32| Vertex {
+        position: [x, y, z, 1.0],
+        varyings: vec![],
+    };
+    Command::Draw(Draw {
+        vertices: vec![v(-1.0, -1.0), v(1.0, -1.0), v(1.0, 1.0), v(-1.0, -1.0), v(1.0, 1.0), v(-1.0, 1.0)],
+        program,
+    })
+}
+
+/// A quad at clip z = 0.5 (w = 1) with GL_ZERO_TO_ONE gives window z = 0.5 everywhere (a
+/// constant plane). Stored in D24: 0.5 * (2^24 - 1) = 8388607.5; llvmpipe and zink round to
+/// nearest even (0x800000), softpipe's rasterizer truncates (0x7FFFFF), per the notes.
+fn drawn_depth(gl: &mut GlBackend, stack: Stack, clip_control: bool) {
+    if !clip_control {
+        return;
+    }
+    let s = scene(
+        2,
+        2,
+        vec![
+            clear(None, Some(1.0), None),
+            Command::Depth(DepthState { enabled: true, func: CompareFunc::Always, ..DepthState::default() }),
+            quad_at(0.5, Program::Outputs(vec![])),
+            Command::ReadBack(ReadBuffer::Depth),
+        ],
+    );
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![]);
+    let expected = if stack == Stack::GlSoftpipe { 0x7F_FFFF } else { 0x80_0000 };
+    assert_eq!(out.readbacks[0].image.texels, Texels::Unorm(vec![expected; 4]));
+}
+
+/// Two triangles covering clip space [-1, 1]^2 cover every pixel centre of the viewport; the
+/// constant (0, 1, 0.5, 1) converts to RNE(0.5 * 255 = 127.5) = 128 for blue. Without
+/// ARB_clip_control the scene must be refused, naming the extension.
+fn flat_quad(gl: &mut GlBackend, clip_control: bool) {
+    let s = scene(
+        8,
+        8,
+        vec![
+            clear(Some([0.0, 0.0, 0.0, 0.0]), None, None),
+            quad(Program::Outputs(vec![Source::Constant([0.0, 1.0, 0.5, 1.0])])),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    if !clip_control {
+        match gl.run(&s) {
+            Outcome::Unsupported(why) => assert!(why.contains("ARB_clip_control"), "{why}"),
+            Outcome::Ran(_) => panic!("a draw ran without clip control"),
+        }
+        return;
+    }
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![]);
+    assert_eq!(out.readbacks[0].image.texels, Texels::Unorm([0, 255, 128, 255].repeat(64)));
+}
+
+/// An RGBA32F texture FBO cleared to (0.25, -2.5, 1e10, 3): float colour buffers store clear
+/// values unclamped and exactly (each is a binary32 value), read back as GL_FLOAT.
+fn float_fbo(gl: &mut GlBackend) {
+    let mut s = scene(
+        4,
+        4,
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            clear(Some([0.25, -2.5, 1e10, 3.0]), None, None),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    s.textures.push(Texture { format: Format::Rgba32f, width: 2, height: 3, levels: 1 });
+    s.framebuffers.push(Framebuffer {
+        attachments: vec![(AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 })],
+    });
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![]);
+    let r = &out.readbacks[0];
+    assert_eq!((r.format, r.image.width, r.image.height), (Format::Rgba32f, 2, 3));
+    assert_eq!(r.image.texels, Texels::Float([0.25, -2.5, 1e10, 3.0].repeat(6)));
+}
+
+/// A framebuffer object with no attachment is FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT
+/// (GL 4.6 §9.4.2) for both targets that BindFramebuffer binds; a clear on it is then
+/// INVALID_FRAMEBUFFER_OPERATION (§9.4.4).
+fn incomplete_fbo(gl: &mut GlBackend) {
+    let mut s = scene(
+        2,
+        2,
+        vec![Command::BindFramebuffer(FramebufferRef::Fbo(0)), clear(Some([1.0; 4]), None, None)],
+    );
+    s.framebuffers.push(Framebuffer::default());
+    let out = ran(gl, &s);
+    assert_eq!(
+        out.diagnostics,
+        vec![
+            (0, Diagnostic::DrawFramebufferStatus(FramebufferStatus::IncompleteMissingAttachment)),
+            (0, Diagnostic::ReadFramebufferStatus(FramebufferStatus::IncompleteMissingAttachment)),
+            (1, Diagnostic::Error(GlError::InvalidFramebufferOperation)),
+        ]
+    );
+}
+
+/// glBlitFramebuffer with the depth bit and GL_LINEAR is INVALID_OPERATION (GL 4.6 §18.3.1),
+/// and nothing is copied: a later read still sees the cleared 0.
+fn linear_depth_blit(gl: &mut GlBackend) {
+    let mut s = scene(
+        2,
+        2,
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            clear(None, Some(1.0), None),
+            Command::BindDrawFramebuffer(FramebufferRef::Default),
+            clear(None, Some(0.0), None),
+            Command::Blit(Blit {
+                src: [0, 0, 2, 2],
+                dst: [0, 0, 2, 2],
+                mask: BlitMask { color: false, depth: true, stencil: false },
+                filter: Filter::Linear,
+            }),
+            Command::BindReadFramebuffer(FramebufferRef::Default),
+            Command::ReadBack(ReadBuffer::Depth),
+        ],
+    );
+    s.renderbuffers.push(Renderbuffer { format: Format::Depth24Stencil8, width: 2, height: 2 });
+    s.framebuffers.push(Framebuffer {
+        attachments: vec![(AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0))],
+    });
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![(4, Diagnostic::Error(GlError::InvalidOperation))]);
+    assert_eq!(out.readbacks[0].image.texels, Texels::Unorm(vec![0; 4]));
+}
+
+/// Warm per-case time of a small scene (64x64: clear, a quad when the stack can draw, one
+/// read-back), reported, not asserted.
+fn timing(gl: &mut GlBackend, clip_control: bool) {
+    let mut commands = vec![clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), Some(0))];
+    if clip_control {
+        commands.push(quad(Program::Outputs(vec![Source::Constant([0.5, 0.25, 1.0, 1.0])])));
+    }
+    commands.push(Command::ReadBack(ReadBuffer::Color));
+    let s = scene(64, 64, commands);
+    for _ in 0..5 {
+        ran(gl, &s);
+    }
+    let mut times: Vec<f64> = (0..50)
+        .map(|_| {
+            let t = Instant::now();
+            ran(gl, &s);
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    eprintln!("{}: warm small case median {:.3} ms (min {:.3}, max {:.3})", gl.info().stack.name(), times[25], times[0], times[49]);
+}

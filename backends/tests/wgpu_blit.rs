@@ -1,0 +1,160 @@
+//! Blit emulation and the pipeline cache of the wgpu backend, on WgpuVulkan and WgpuGl.
+//! Expectations follow the blit mapping u = x_src0 + (i + 1/2 - x_dst0) * (x_src1 - x_src0) /
+//! (x_dst1 - x_dst0) (GL 4.6 §18.3.1, Vulkan 1.3 §20.5), derived per test.
+
+mod wgpu_support;
+
+use std::time::Instant;
+
+use umbra_cases::ir::*;
+use wgpu_support::*;
+
+/// A 16x4 RGBA8 source texture in FBO 0 whose texel (x, y) is (16x, 32y, 0, 255), drawn as
+/// column and row strips (k/255 converts back to k exactly), and the default framebuffer
+/// `w` x `h`, cleared to (0, 0, 255, 255).
+fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
+    let mut c = vec![
+        clear_color([0.0, 0.0, 1.0, 1.0]),
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        // The viewport stays the default framebuffer's size until set (GL 4.6 §13.8.1).
+        Command::Viewport(Rect { x: 0, y: 0, width: 16, height: 4 }),
+        clear_color([0.0, 0.0, 0.0, 1.0]),
+        Command::ColorMask { draw_buffer: None, mask: [true, false, false, false] },
+    ];
+    for x in 0..16 {
+        let x0 = -1.0 + x as f32 / 8.0;
+        c.push(quad(x0, -1.0, x0 + 0.125, 1.0, 0.0, flat([16.0 * x as f32 / 255.0, 0.0, 0.0, 1.0])));
+    }
+    c.push(Command::ColorMask { draw_buffer: None, mask: [false, true, false, false] });
+    for y in 0..4 {
+        let y0 = -1.0 + y as f32 / 2.0;
+        c.push(quad(-1.0, y0, 1.0, y0 + 0.5, 0.0, flat([0.0, 32.0 * y as f32 / 255.0, 0.0, 1.0])));
+    }
+    c.push(Command::ColorMask { draw_buffer: None, mask: [true; 4] });
+    c.push(Command::BindDrawFramebuffer(FramebufferRef::Default));
+    c.extend(tail);
+    let mut s = scene(name, w, h, c);
+    s.textures.push(Texture { format: Format::Rgba8, width: 16, height: 4, levels: 1 });
+    s.framebuffers.push(Framebuffer {
+        attachments: vec![(AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 })],
+    });
+    s
+}
+
+fn blit(src: [i32; 4], dst: [i32; 4], filter: Filter) -> Command {
+    Command::Blit(Blit {
+        src,
+        dst,
+        mask: BlitMask { color: true, depth: false, stencil: false },
+        filter,
+    })
+}
+
+#[test]
+fn nearest_2x_downscale_takes_source_2i_plus_1() {
+    let s = source_scene(
+        "blit-down",
+        8,
+        2,
+        vec![
+            blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest),
+            Command::BindReadFramebuffer(FramebufferRef::Default),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    each_stack(|stack, b| {
+        let out = ran(stack, b, &s);
+        // u = (i + 1/2) * 16/8 = 2i + 1, an integer: floor gives texel 2i + 1 (what every GL
+        // driver measured takes); rows likewise v = 2j + 1.
+        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, y| {
+            vec![16 * (2 * x + 1), 32 * (2 * y + 1), 0, 255]
+        });
+    });
+}
+
+#[test]
+fn reversed_blit_flips() {
+    let s = source_scene(
+        "blit-reversed",
+        8,
+        4,
+        vec![
+            blit([0, 0, 16, 4], [8, 4, 0, 0], Filter::Nearest),
+            Command::BindReadFramebuffer(FramebufferRef::Default),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    each_stack(|stack, b| {
+        let out = ran(stack, b, &s);
+        // x: u = (i + 1/2 - 8) * 16/(-8) = 15 - 2i (15, 13, ..., 1, as measured on GL);
+        // y: v = (j + 1/2 - 4) * 4/(-4) = 3.5 - j, floor 3 - j.
+        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, y| {
+            vec![16 * (15 - 2 * x), 32 * (3 - y), 0, 255]
+        });
+    });
+}
+
+#[test]
+fn blit_honours_scissor_and_linear_filters() {
+    let s = source_scene(
+        "blit-linear",
+        8,
+        1,
+        vec![
+            Command::Scissor(Some(Rect { x: 0, y: 0, width: 6, height: 1 })),
+            blit([0, 0, 4, 1], [0, 0, 8, 1], Filter::Linear),
+            Command::BindReadFramebuffer(FramebufferRef::Default),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    each_stack(|stack, b| {
+        let out = ran(stack, b, &s);
+        // Source row 0, columns 0..4: R = 0, 16, 32, 48, G = 0. 2x upscale: u - 1/2 =
+        // (2i - 1)/4, texel t0 = floor, weight w = frac, neighbours clamped to the read image:
+        // i=0: -1/4 -> t0 = -1 (clamped: 0, 0) -> 0; i=1: 1/4 -> 0 + 16/4 = 4; i=2: 3/4 -> 12;
+        // i=3: 5/4 -> 16 + 4 = 20; i=4: 7/4 -> 28; i=5: 9/4 -> 36. The scissor (x < 6) keeps
+        // i = 6, 7 at the clear colour (0, 0, 255, 255). All exact in binary32 before RNE.
+        let want = [0, 4, 12, 20, 28, 36];
+        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, _| {
+            if x < 6 {
+                vec![want[x as usize], 0, 0, 255]
+            } else {
+                vec![0, 0, 255, 255]
+            }
+        });
+    });
+}
+
+#[test]
+fn pipelines_are_cached_across_scenes() {
+    let s = source_scene(
+        "cache",
+        8,
+        2,
+        vec![blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest), Command::ReadBack(ReadBuffer::Color)],
+    );
+    each_stack(|stack, b| {
+        let t0 = Instant::now();
+        let first = ran(stack, b, &s);
+        let cold = t0.elapsed();
+        let created = b.cache_stats().created;
+        let mut warm = Vec::new();
+        for _ in 0..5 {
+            let t = Instant::now();
+            let again = ran(stack, b, &s);
+            warm.push(t.elapsed());
+            assert_eq!(again, first, "{}: the same scene gives the same output", stack.name());
+        }
+        // A second run of the same scene bakes no state it has not seen.
+        assert_eq!(b.cache_stats().created, created, "{}: no new pipeline", stack.name());
+        warm.sort();
+        let (create, hit) = b.pipeline_costs();
+        eprintln!(
+            "{}: first run {cold:?}, warm median {:?}; pipelines created {} (mean {create:?} each), cache hits {} (mean {hit:?})",
+            stack.name(),
+            warm[2],
+            b.cache_stats().created,
+            b.cache_stats().hits,
+        );
+    });
+}

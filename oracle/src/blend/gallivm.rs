@@ -1,0 +1,143 @@
+//! Blending on the gallivm drivers (llvmpipe, zink over lavapipe, lavapipe under wgpu), bit for
+//! bit (../shared/notes/drivers-and-spec.md, "Blending").
+
+use umbra_cases::ir::{BlendEquation, BlendState, ChannelType};
+
+use super::factor::{complementary, component, factor, FactorArith, Operands};
+use crate::convert::{half, unorm_rne};
+
+/// An 8-bit UNORM value in the integer blend path.
+#[derive(Clone, Copy)]
+struct I8(i32);
+
+impl FactorArith for I8 {
+    fn zero() -> I8 {
+        I8(0)
+    }
+    fn one() -> I8 {
+        I8(255)
+    }
+    fn one_minus(self) -> I8 {
+        I8(255 - self.0)
+    }
+    fn min(self, o: I8) -> I8 {
+        I8(self.0.min(o.0))
+    }
+}
+
+/// `round(a * b / 255)` as llvmpipe computes it: `(t + (t >> 8) + 0x80) >> 8`, `t = a * b`.
+pub fn mul8(a: i32, b: i32) -> i32 {
+    let t = a * b;
+    (t + (t >> 8) + 0x80) >> 8
+}
+
+/// The UNORM8 integer path. Source and constant are first quantized to 8 bits,
+/// `RNE(fl32(x * 255))`; one-channel targets with complementary factors and ADD take the lerp
+/// `d + ((x' * (s - d) * 128 + 0x4000) >> 15)`, `x' = A + (A >> 7)`.
+pub fn unorm8(
+    state: &BlendState,
+    channels: usize,
+    src: [f64; 4],
+    dst: [f64; 4],
+    k: [f32; 4],
+) -> [f64; 4] {
+    let mut d = [I8(0), I8(0), I8(0), I8(255)];
+    for c in 0..channels {
+        d[c] = I8(dst[c] as i32);
+    }
+    let o = Operands {
+        s: src.map(|x| I8(unorm_rne(x, 8) as i32)),
+        d,
+        c: k.map(|x| I8(unorm_rne(x as f64, 8) as i32)),
+    };
+    let mut out = [0.0; 4];
+    for (c, out) in out.iter_mut().enumerate().take(channels) {
+        let comp = component(state, c);
+        let (s, d) = (o.s[c].0, o.d[c].0);
+        let fs = factor(comp.src, c, &o).0;
+        let fd = factor(comp.dst, c, &o).0;
+        let v = match comp.equation {
+            BlendEquation::Min => s.min(d),
+            BlendEquation::Max => s.max(d),
+            BlendEquation::Add if channels == 1 && complementary(comp) => {
+                let x = fs + (fs >> 7);
+                d + ((x * (s - d) * 128 + 0x4000) >> 15)
+            }
+            BlendEquation::Add => (mul8(s, fs) + mul8(d, fd)).min(255),
+            BlendEquation::Subtract => (mul8(s, fs) - mul8(d, fd)).max(0),
+            BlendEquation::ReverseSubtract => (mul8(d, fd) - mul8(s, fs)).max(0),
+        };
+        *out = v as f64;
+    }
+    out
+}
+
+/// A binary32 value in the float blend path.
+#[derive(Clone, Copy)]
+pub struct F(pub f32);
+
+impl FactorArith for F {
+    fn zero() -> F {
+        F(0.0)
+    }
+    fn one() -> F {
+        F(1.0)
+    }
+    fn one_minus(self) -> F {
+        F(1.0 - self.0)
+    }
+    fn min(self, o: F) -> F {
+        F(self.0.min(o.0))
+    }
+}
+
+/// One channel of the float path on already formed operands: separate `fmul`/`fadd`, except
+/// equal factors, `(s ± d) * F`, and one-channel targets with complementary factors and ADD,
+/// `fma(Fs, s - d, d)`.
+pub fn float_channel(state: &BlendState, channels: usize, c: usize, o: &Operands<F>) -> f32 {
+    let comp = component(state, c);
+    let (s, d) = (o.s[c].0, o.d[c].0);
+    let fs = factor(comp.src, c, o).0;
+    let fd = factor(comp.dst, c, o).0;
+    match comp.equation {
+        BlendEquation::Min => s.min(d),
+        BlendEquation::Max => s.max(d),
+        BlendEquation::Add if comp.src == comp.dst => (s + d) * fs,
+        BlendEquation::Subtract if comp.src == comp.dst => (s - d) * fs,
+        BlendEquation::ReverseSubtract if comp.src == comp.dst => (d - s) * fs,
+        BlendEquation::Add if channels == 1 && complementary(comp) => fs.mul_add(s - d, d),
+        BlendEquation::Add => s * fs + d * fd,
+        BlendEquation::Subtract => s * fs - d * fd,
+        BlendEquation::ReverseSubtract => d * fd - s * fs,
+    }
+}
+
+/// Float targets (binary16 and binary32): nothing is clamped; binary16 results truncate
+/// (the conversion measured in convert.rs).
+pub fn float(
+    state: &BlendState,
+    ty: ChannelType,
+    channels: usize,
+    src: [f64; 4],
+    dst: [f64; 4],
+    k: [f32; 4],
+) -> [f64; 4] {
+    let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
+    for c in 0..channels {
+        d[c] = F(dst[c] as f32);
+    }
+    let o = Operands {
+        s: src.map(|x| F(x as f32)),
+        d,
+        c: k.map(F),
+    };
+    let mut out = [0.0; 4];
+    for (c, out) in out.iter_mut().enumerate().take(channels) {
+        let v = float_channel(state, channels, c, &o) as f64;
+        *out = match ty {
+            ChannelType::Float16 => half::round_toward_zero(v),
+            _ => v,
+        };
+    }
+    out
+}

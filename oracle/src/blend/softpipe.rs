@@ -1,0 +1,77 @@
+//! Blending on softpipe, bit for bit: every format blends in binary32 with separate operations
+//! (sp_quad_blend.c); fixed-point targets clamp source, constant and result to [0, 1] and read
+//! the destination as `raw * (1/255f)`.
+
+use umbra_cases::ir::{BlendEquation, BlendState, ChannelType};
+
+use super::factor::{component, factor, Operands};
+use super::gallivm::F;
+use crate::convert::{half, unorm_rne};
+
+/// One channel with separate `fmul` and `fadd`.
+fn channel(state: &BlendState, c: usize, o: &Operands<F>) -> f32 {
+    let comp = component(state, c);
+    let (s, d) = (o.s[c].0, o.d[c].0);
+    let fs = factor(comp.src, c, o).0;
+    let fd = factor(comp.dst, c, o).0;
+    match comp.equation {
+        BlendEquation::Min => s.min(d),
+        BlendEquation::Max => s.max(d),
+        BlendEquation::Add => s * fs + d * fd,
+        BlendEquation::Subtract => s * fs - d * fd,
+        BlendEquation::ReverseSubtract => d * fd - s * fs,
+    }
+}
+
+/// UNORM8 targets.
+pub fn unorm8(
+    state: &BlendState,
+    channels: usize,
+    src: [f64; 4],
+    dst: [f64; 4],
+    k: [f32; 4],
+) -> [f64; 4] {
+    let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
+    for c in 0..channels {
+        d[c] = F(dst[c] as f32 * (1.0 / 255.0));
+    }
+    let o = Operands {
+        s: src.map(|x| F((x as f32).clamp(0.0, 1.0))),
+        d,
+        c: k.map(|x| F(x.clamp(0.0, 1.0))),
+    };
+    let mut out = [0.0; 4];
+    for (c, out) in out.iter_mut().enumerate().take(channels) {
+        *out = unorm_rne(channel(state, c, &o).clamp(0.0, 1.0) as f64, 8);
+    }
+    out
+}
+
+/// Float targets: nothing clamped; binary16 results truncate.
+pub fn float(
+    state: &BlendState,
+    ty: ChannelType,
+    channels: usize,
+    src: [f64; 4],
+    dst: [f64; 4],
+    k: [f32; 4],
+) -> [f64; 4] {
+    let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
+    for c in 0..channels {
+        d[c] = F(dst[c] as f32);
+    }
+    let o = Operands {
+        s: src.map(|x| F(x as f32)),
+        d,
+        c: k.map(F),
+    };
+    let mut out = [0.0; 4];
+    for (c, out) in out.iter_mut().enumerate().take(channels) {
+        let v = channel(state, c, &o) as f64;
+        *out = match ty {
+            ChannelType::Float16 => half::round_toward_zero(v),
+            _ => v,
+        };
+    }
+    out
+}

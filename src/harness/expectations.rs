@@ -1,0 +1,56 @@
+//! Per-stack expectations: known driver bugs that turn a failure into ExpectedFail. Each entry
+//! carries the minimized scene, the evidence and the spec rule it breaks
+//! (expectations/<stack>.ron).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use umbra_backends::Stack;
+
+/// A known failure of one stack.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KnownFailure {
+    /// Scene name it applies to.
+    pub scene: String,
+    /// The spec rule the driver breaks.
+    pub rule: String,
+    /// What was observed (pixel, expected, got).
+    pub evidence: String,
+    /// The minimized scene, relative to the workspace.
+    pub minimized: String,
+}
+
+/// The expectations of one stack.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Expectations {
+    pub known_failures: Vec<KnownFailure>,
+}
+
+impl Expectations {
+    pub fn is_known(&self, scene: &str) -> Option<&KnownFailure> {
+        self.known_failures.iter().find(|k| k.scene == scene)
+    }
+}
+
+pub fn path(stack: Stack) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("expectations")
+        .join(format!("{}.ron", stack.name()))
+}
+
+/// Loads `expectations/<stack>.ron`; a missing file means no known failures.
+pub fn load(stack: Stack) -> Result<Expectations, String> {
+    let p = path(stack);
+    match std::fs::read_to_string(&p) {
+        Err(_) => Ok(Expectations::default()),
+        Ok(text) => ron::from_str(&text).map_err(|e| {
+            format!(
+                "{}:{}:{}: {}",
+                p.display(),
+                e.span.start.line,
+                e.span.start.col,
+                e.code
+            )
+        }),
+    }
+}

@@ -1,0 +1,208 @@
+//! Verdicts for one case on one stack: conformance (spec mode) and the driver profile.
+
+use std::fmt;
+
+use umbra_backends::worker::CaseResult as WorkerResult;
+use umbra_backends::{Outcome, Stack};
+use umbra_cases::ir::{RunOutput, Scene};
+use umbra_oracle::verdict::{judge, PixelMismatch, Verdict};
+use umbra_oracle::{explain, predict, Model, Prediction};
+
+use super::expectations::Expectations;
+use super::stacks;
+
+/// The conformance status of a case on a stack.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Status {
+    Pass,
+    Fail,
+    ExpectedFail,
+    UnexpectedPass,
+    Unsupported,
+    Crash,
+    Timeout,
+}
+
+impl Status {
+    pub const ALL: [Status; 7] = [
+        Status::Pass,
+        Status::Fail,
+        Status::ExpectedFail,
+        Status::UnexpectedPass,
+        Status::Unsupported,
+        Status::Crash,
+        Status::Timeout,
+    ];
+
+    /// Fails the run: an unexpected failure, a crash or a timeout.
+    pub fn is_bad(self) -> bool {
+        matches!(self, Status::Fail | Status::Crash | Status::Timeout)
+    }
+
+    pub fn short(self) -> &'static str {
+        match self {
+            Status::Pass => "pass",
+            Status::Fail => "FAIL",
+            Status::ExpectedFail => "xfail",
+            Status::UnexpectedPass => "XPASS",
+            Status::Unsupported => "unsup",
+            Status::Crash => "CRASH",
+            Status::Timeout => "TIMEOUT",
+        }
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.short())
+    }
+}
+
+/// Everything known about one case on one stack.
+#[derive(Debug, Clone)]
+pub struct CaseReport {
+    pub scene: String,
+    pub group: String,
+    /// The stack, or the driver profile name for the oracle's self-check.
+    pub column: String,
+    pub status: Status,
+    /// Why, in words (the first mismatch, the unsupported reason, the crash).
+    pub detail: String,
+    /// The bit-exact comparison with the driver profile failed: a profile or driver finding.
+    pub profile_finding: Option<String>,
+    /// Trace of the first differing pixel.
+    pub explain: Vec<String>,
+    /// Texels compared, and how many the spec left open.
+    pub compared: usize,
+    pub open: usize,
+}
+
+fn describe(v: &Verdict) -> String {
+    let mut parts: Vec<String> = v.problems.clone();
+    for m in &v.mismatches {
+        parts.push(describe_mismatch(m));
+    }
+    parts.join("; ")
+}
+
+fn describe_mismatch(m: &PixelMismatch) -> String {
+    format!(
+        "command {}: pixel ({},{}) expected {}, got {:?} ({} texels differ)",
+        m.command, m.x, m.y, m.expected, m.actual, m.count
+    )
+}
+
+/// The explain trace at the first mismatching pixel of `v`.
+pub fn trace(scene: &Scene, model: Model, v: &Verdict) -> Vec<String> {
+    let Some(m) = v.mismatches.first() else {
+        return vec![];
+    };
+    let p = explain(scene, model, m.x, m.y);
+    let mut lines: Vec<String> = p
+        .trace
+        .iter()
+        .map(|e| format!("command {}: {}", e.command, e.text))
+        .collect();
+    lines.push(format!(
+        "pixel ({},{}), command {}: expected {}, got {:?}",
+        m.x, m.y, m.command, m.expected, m.actual
+    ));
+    lines
+}
+
+/// Judges what a stack produced for a scene.
+pub fn judge_output(scene: &Scene, stack: Stack, out: &RunOutput, known: &Expectations) -> CaseReport {
+    let spec_model = stacks::spec_model(stack);
+    let spec = predict(scene, spec_model);
+    let conformance = judge(&spec, out);
+    let profile_model = stacks::profile_model(stack);
+    let profile = judge(&predict(scene, profile_model), out);
+    let known = known.is_known(&scene.name);
+    let status = match (conformance.passed(), known) {
+        (true, None) => Status::Pass,
+        (true, Some(_)) => Status::UnexpectedPass,
+        (false, None) => Status::Fail,
+        (false, Some(_)) => Status::ExpectedFail,
+    };
+    let detail = match (conformance.passed(), known) {
+        (false, Some(k)) => format!("known: {} ({})", k.rule, describe(&conformance)),
+        (false, None) => describe(&conformance),
+        (true, Some(k)) => format!("listed as failing ({}) but passed", k.rule),
+        (true, None) => String::new(),
+    };
+    let explain = if conformance.passed() {
+        trace(scene, profile_model, &profile)
+    } else {
+        trace(scene, spec_model, &conformance)
+    };
+    CaseReport {
+        scene: scene.name.clone(),
+        group: scene.group.clone(),
+        column: stack.name().into(),
+        status,
+        detail,
+        profile_finding: (!profile.passed()).then(|| describe(&profile)),
+        explain,
+        compared: conformance.compared,
+        open: conformance.open,
+    }
+}
+
+/// Turns a worker's answer into a report.
+pub fn judge_worker(scene: &Scene, stack: Stack, result: WorkerResult, known: &Expectations) -> CaseReport {
+    let report = |status, detail: String| CaseReport {
+        scene: scene.name.clone(),
+        group: scene.group.clone(),
+        column: stack.name().into(),
+        status,
+        detail,
+        profile_finding: None,
+        explain: vec![],
+        compared: 0,
+        open: 0,
+    };
+    match result {
+        WorkerResult::Outcome(Outcome::Ran(out)) => judge_output(scene, stack, &out, known),
+        WorkerResult::Outcome(Outcome::Unsupported(why)) => report(Status::Unsupported, why),
+        WorkerResult::Refused(why) => report(Status::Crash, format!("the worker refused the case: {why}")),
+        WorkerResult::Crash { status, stderr } => report(Status::Crash, format!("{status}\n{stderr}")),
+        WorkerResult::Timeout { after, stderr } => {
+            report(Status::Timeout, format!("no answer after {after:?}\n{stderr}"))
+        }
+    }
+}
+
+/// The oracle's self-check: a driver profile's prediction must be one the spec allows.
+pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
+    let spec_model = Model {
+        mode: umbra_oracle::Mode::Spec,
+        api: model.api,
+    };
+    let spec: Prediction = predict(scene, spec_model);
+    let profile = predict(scene, model);
+    let (status, detail, explain, compared, open) = match profile.as_run_output() {
+        None => (
+            Status::Fail,
+            "the profile left a value open (a profile must be exact)".to_string(),
+            vec![],
+            0,
+            0,
+        ),
+        Some(out) => {
+            let v = judge(&spec, &out);
+            let status = if v.passed() { Status::Pass } else { Status::Fail };
+            (status, describe(&v), trace(scene, spec_model, &v), v.compared, v.open)
+        }
+    };
+    CaseReport {
+        scene: scene.name.clone(),
+        group: scene.group.clone(),
+        column: name.into(),
+        status,
+        detail,
+        profile_finding: None,
+        explain,
+        compared,
+        open,
+    }
+}

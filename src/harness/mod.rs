@@ -1,0 +1,9 @@
+//! The conformance run: suite -> (oracle | workers) -> verdicts -> matrix and report.
+
+pub mod expectations;
+pub mod judge;
+pub mod matrix;
+pub mod report;
+pub mod run;
+pub mod stacks;
+pub mod suite;

@@ -1,0 +1,101 @@
+//! The main job: every case on the oracle's profiles and on every stack found.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use umbra_backends::worker::{Worker, WorkerOptions};
+use umbra_backends::Stack;
+use umbra_oracle::{predict, Driver, Model};
+
+use super::judge::{judge_profile, judge_worker, CaseReport};
+use super::{expectations, matrix, report, suite};
+
+/// What to run and where to report.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The umbra executable that serves as worker.
+    pub exe: PathBuf,
+    pub stacks: Vec<Stack>,
+    pub out: PathBuf,
+    pub timeout: Duration,
+}
+
+/// What a run found.
+#[derive(Debug, Clone, Default)]
+pub struct RunSummary {
+    pub reports: Vec<CaseReport>,
+    pub columns: Vec<String>,
+    /// Stacks that could not be started, and why (with the package that provides them).
+    pub missing: Vec<(Stack, String)>,
+    /// Lints of the suite's scenes, "scene: lint".
+    pub lints: Vec<String>,
+    pub matrix: String,
+}
+
+impl RunSummary {
+    /// Unexpected failures, crashes and timeouts.
+    pub fn bad(&self) -> Vec<&CaseReport> {
+        self.reports.iter().filter(|r| r.status.is_bad()).collect()
+    }
+}
+
+const PROFILES: [(Driver, &str); 4] = [
+    (Driver::Llvmpipe, "oracle:llvmpipe"),
+    (Driver::Softpipe, "oracle:softpipe"),
+    (Driver::Zink, "oracle:zink"),
+    (Driver::Lavapipe, "oracle:lavapipe"),
+];
+
+/// Runs the suite. Reports are written as each stack finishes.
+pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
+    let cases = suite::all()?;
+    let mut summary = RunSummary::default();
+    for case in &cases {
+        for lint in predict(&case.scene, Model::GL_SPEC).lints {
+            summary.lints.push(format!("{}: {lint}", case.scene.name));
+        }
+    }
+    // The oracle's self-check: every driver profile must predict values the spec allows.
+    for (driver, name) in PROFILES {
+        summary.columns.push(name.to_string());
+        for case in &cases {
+            summary.reports.push(judge_profile(&case.scene, Model::profile(driver), name));
+        }
+    }
+    let write = |summary: &mut RunSummary| -> Result<(), String> {
+        summary.matrix = matrix::render(&summary.reports, &summary.columns);
+        let mut notes: Vec<String> = summary
+            .missing
+            .iter()
+            .map(|(s, why)| format!("stack {} not available: {why}", s.name()))
+            .collect();
+        notes.extend(summary.lints.iter().map(|l| format!("lint: {l}")));
+        report::write_summary(&options.out, &summary.matrix, &summary.reports, &notes)
+            .map_err(|e| format!("{}: cannot write the report: {e}", options.out.display()))
+    };
+    for &stack in &options.stacks {
+        let known = expectations::load(stack)?;
+        let worker_options = WorkerOptions {
+            timeout: options.timeout,
+            ..WorkerOptions::default()
+        };
+        let mut worker = match Worker::spawn(&options.exe, stack, worker_options) {
+            Ok(w) => w,
+            Err(why) => {
+                summary.missing.push((stack, format!("{why} (Debian packages: {})", stack.package())));
+                continue;
+            }
+        };
+        summary.columns.push(stack.name().to_string());
+        for case in &cases {
+            let result = worker.run(&case.scene);
+            let r = judge_worker(&case.scene, stack, result, &known);
+            report::write_case(&options.out, &case.scene, &r)
+                .map_err(|e| format!("{}: cannot write the report: {e}", options.out.display()))?;
+            summary.reports.push(r);
+        }
+        write(&mut summary)?;
+    }
+    write(&mut summary)?;
+    Ok(summary)
+}
