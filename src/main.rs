@@ -10,7 +10,11 @@ use umbra::harness::{report, run};
 use umbra_backends::Stack;
 
 #[derive(Parser)]
-#[command(name = "umbra", version, about = "Differential conformance for per-fragment operations")]
+#[command(
+    name = "umbra",
+    version,
+    about = "Differential conformance for per-fragment operations"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -59,7 +63,11 @@ fn main() -> ExitCode {
         timeout: 20,
     });
     match command {
-        Command::Run { stacks, out, timeout } => conformance_run(stacks, out, timeout),
+        Command::Run {
+            stacks,
+            out,
+            timeout,
+        } => conformance_run(stacks, out, timeout),
         Command::Explain { file, pixel, model } => explain(&file, &pixel, &model),
         Command::Worker { stack, test_hooks } => {
             let Some(stack) = Stack::from_name(&stack) else {
@@ -123,9 +131,19 @@ fn conformance_run(stacks: Vec<String>, out: Option<PathBuf>, timeout: u64) -> E
     }
     let bad = summary.bad();
     for r in &bad {
-        println!("{} {} on {}: {}", r.status, r.scene, r.column, r.detail.lines().next().unwrap_or(""));
+        println!(
+            "{} {} on {}: {}",
+            r.status,
+            r.scene,
+            r.column,
+            r.detail.lines().next().unwrap_or("")
+        );
     }
-    let findings = summary.reports.iter().filter(|r| r.profile_finding.is_some()).count();
+    let findings = summary
+        .reports
+        .iter()
+        .filter(|r| r.profile_finding.is_some())
+        .count();
     if findings > 0 {
         println!("{findings} profile findings (bit-exact mismatches with the driver profile); see the report");
     }
@@ -175,7 +193,12 @@ fn explain(file: &std::path::Path, pixel: &str, model: &str) -> ExitCode {
                 .iter()
                 .map(|s| umbra_oracle::draw::show4(s.value))
                 .collect();
-            println!("read-back at command {} ({:?}): {}", r.command, r.buffer, values.join(" or "));
+            println!(
+                "read-back at command {} ({:?}): {}",
+                r.command,
+                r.buffer,
+                values.join(" or ")
+            );
             for rule in t.rules.iter() {
                 println!("  open because {}", rule.describe());
             }

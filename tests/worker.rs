@@ -20,7 +20,10 @@ fn spawn(stack: Stack, options: WorkerOptions) -> Option<Worker> {
     match Worker::spawn(exe(), stack, options) {
         Ok(w) => Some(w),
         Err(e) if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") => {
-            panic!("{}: cannot start (UMBRA_REQUIRE_BACKENDS=1): {e}", stack.name())
+            panic!(
+                "{}: cannot start (UMBRA_REQUIRE_BACKENDS=1): {e}",
+                stack.name()
+            )
         }
         Err(e) => {
             eprintln!("{}: backend not available, skipping: {e}", stack.name());
@@ -43,7 +46,10 @@ fn red_scene() -> Scene {
     Scene {
         name: "red".into(),
         group: "smoke".into(),
-        default_framebuffer: DefaultFramebuffer { width: 3, height: 2 },
+        default_framebuffer: DefaultFramebuffer {
+            width: 3,
+            height: 2,
+        },
         textures: vec![],
         renderbuffers: vec![],
         framebuffers: vec![],
@@ -63,7 +69,10 @@ fn assert_red(result: CaseResult) {
     };
     assert_eq!(out.diagnostics, vec![]);
     assert_eq!(out.readbacks.len(), 1);
-    assert_eq!(out.readbacks[0].image.texels, Texels::Unorm([255, 0, 0, 255].repeat(6)));
+    assert_eq!(
+        out.readbacks[0].image.texels,
+        Texels::Unorm([255, 0, 0, 255].repeat(6))
+    );
 }
 
 #[test]
@@ -130,7 +139,8 @@ fn an_invalid_scene_is_refused_with_its_path() {
         return;
     };
     let mut s = red_scene();
-    s.commands.insert(0, Command::BindFramebuffer(FramebufferRef::Fbo(3)));
+    s.commands
+        .insert(0, Command::BindFramebuffer(FramebufferRef::Fbo(3)));
     match w.run(&s) {
         CaseResult::Refused(why) => assert!(why.contains("commands[0]"), "{why}"),
         other => panic!("expected a refusal, got {other:?}"),
@@ -146,7 +156,10 @@ fn large_float_readback_round_trips() {
         return;
     };
     let mut s = red_scene();
-    s.default_framebuffer = DefaultFramebuffer { width: 4, height: 4 };
+    s.default_framebuffer = DefaultFramebuffer {
+        width: 4,
+        height: 4,
+    };
     s.textures.push(Texture {
         format: Format::Rgba32f,
         width: 256,
@@ -154,7 +167,13 @@ fn large_float_readback_round_trips() {
         levels: 1,
     });
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 })],
+        attachments: vec![(
+            AttachmentPoint::Color(0),
+            Attachment::Texture {
+                texture: 0,
+                level: 0,
+            },
+        )],
     });
     s.commands = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),

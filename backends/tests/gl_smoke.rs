@@ -17,16 +17,33 @@ const CHILD_ENV: &str = "UMBRA_GL_SMOKE_STACK";
 fn in_child(stack: Stack) {
     let exe = std::env::current_exe().expect("the test binary knows its path");
     let out = Process::new(exe)
-        .args(["--exact", "stack_child", "--ignored", "--nocapture", "--test-threads=1"])
+        .args([
+            "--exact",
+            "stack_child",
+            "--ignored",
+            "--nocapture",
+            "--test-threads=1",
+        ])
         .env(CHILD_ENV, stack.name())
         .envs(stack.env().iter().copied())
-        .env("MESA_SHADER_CACHE_DIR", umbra_backends::worker::default_shader_cache_dir())
+        .env(
+            "MESA_SHADER_CACHE_DIR",
+            umbra_backends::worker::default_shader_cache_dir(),
+        )
         .output()
         .expect("the test binary starts");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    eprintln!("--- {} child stdout ---\n{stdout}\n--- stderr ---\n{stderr}", stack.name());
-    assert!(out.status.success(), "{}: the child failed ({})", stack.name(), out.status);
+    eprintln!(
+        "--- {} child stdout ---\n{stdout}\n--- stderr ---\n{stderr}",
+        stack.name()
+    );
+    assert!(
+        out.status.success(),
+        "{}: the child failed ({})",
+        stack.name(),
+        out.status
+    );
     assert!(
         stdout.contains("1 passed"),
         "{}: the child ran no test",
@@ -89,6 +106,10 @@ fn stack_child() {
     float_fbo(&mut gl);
     incomplete_fbo(&mut gl);
     linear_depth_blit(&mut gl);
+    if caps.clip_control {
+        texture_level(&mut gl);
+        post_effects(&mut gl);
+    }
     timing(&mut gl, caps.clip_control);
 }
 
@@ -122,12 +143,28 @@ fn clear(color: Option<[f32; 4]>, depth: Option<f32>, stencil: Option<i32>) -> C
 /// glClearColor(1, 0, 0, 1) on the RGBA8 default framebuffer: each channel is
 /// RNE(c * 255), so every texel reads (255, 0, 0, 255); no diagnostics.
 fn clear_color(gl: &mut GlBackend) {
-    let s = scene(4, 3, vec![clear(Some([1.0, 0.0, 0.0, 1.0]), None, None), Command::ReadBack(ReadBuffer::Color)]);
+    let s = scene(
+        4,
+        3,
+        vec![
+            clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
     assert_eq!(out.readbacks.len(), 1);
     let r = &out.readbacks[0];
-    assert_eq!((r.command, r.format, r.image.width, r.image.height, r.image.channels), (1, Format::Rgba8, 4, 3, 4));
+    assert_eq!(
+        (
+            r.command,
+            r.format,
+            r.image.width,
+            r.image.height,
+            r.image.channels
+        ),
+        (1, Format::Rgba8, 4, 3, 4)
+    );
     assert_eq!(r.image.texels, Texels::Unorm([255, 0, 0, 255].repeat(12)));
 }
 
@@ -135,7 +172,14 @@ fn clear_color(gl: &mut GlBackend) {
 /// 8388608 = 0x800000 on all three drivers. softpipe's clear rounds even though its rasterizer
 /// truncates (see `drawn_depth`): measured here, the clear path packs with rounding.
 fn clear_depth(gl: &mut GlBackend) {
-    let s = scene(2, 2, vec![clear(None, Some(0.5), None), Command::ReadBack(ReadBuffer::Depth)]);
+    let s = scene(
+        2,
+        2,
+        vec![
+            clear(None, Some(0.5), None),
+            Command::ReadBack(ReadBuffer::Depth),
+        ],
+    );
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
     let r = &out.readbacks[0];
@@ -151,7 +195,12 @@ fn clear_stencil(gl: &mut GlBackend) {
         2,
         vec![
             clear(None, None, Some(7)),
-            Command::Scissor(Some(Rect { x: 1, y: 0, width: 2, height: 1 })),
+            Command::Scissor(Some(Rect {
+                x: 1,
+                y: 0,
+                width: 2,
+                height: 1,
+            })),
             clear(None, None, Some(0x15A)),
             Command::ReadBack(ReadBuffer::Stencil),
         ],
@@ -159,7 +208,10 @@ fn clear_stencil(gl: &mut GlBackend) {
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
     // Rows bottom-up: row 0 is (7, 0x5A, 0x5A), row 1 untouched.
-    assert_eq!(out.readbacks[0].image.texels, Texels::Stencil(vec![7, 0x5A, 0x5A, 7, 7, 7]));
+    assert_eq!(
+        out.readbacks[0].image.texels,
+        Texels::Stencil(vec![7, 0x5A, 0x5A, 7, 7, 7])
+    );
 }
 
 fn quad(program: Program) -> Command {
@@ -172,7 +224,14 @@ fn quad_at(z: f32, program: Program) -> Command {
         varyings: vec![],
     };
     Command::Draw(Draw {
-        vertices: vec![v(-1.0, -1.0), v(1.0, -1.0), v(1.0, 1.0), v(-1.0, -1.0), v(1.0, 1.0), v(-1.0, 1.0)],
+        vertices: vec![
+            v(-1.0, -1.0),
+            v(1.0, -1.0),
+            v(1.0, 1.0),
+            v(-1.0, -1.0),
+            v(1.0, 1.0),
+            v(-1.0, 1.0),
+        ],
         program,
     })
 }
@@ -189,15 +248,26 @@ fn drawn_depth(gl: &mut GlBackend, stack: Stack, clip_control: bool) {
         2,
         vec![
             clear(None, Some(1.0), None),
-            Command::Depth(DepthState { enabled: true, func: CompareFunc::Always, ..DepthState::default() }),
+            Command::Depth(DepthState {
+                enabled: true,
+                func: CompareFunc::Always,
+                ..DepthState::default()
+            }),
             quad_at(0.5, Program::Outputs(vec![])),
             Command::ReadBack(ReadBuffer::Depth),
         ],
     );
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
-    let expected = if stack == Stack::GlSoftpipe { 0x7F_FFFF } else { 0x80_0000 };
-    assert_eq!(out.readbacks[0].image.texels, Texels::Unorm(vec![expected; 4]));
+    let expected = if stack == Stack::GlSoftpipe {
+        0x7F_FFFF
+    } else {
+        0x80_0000
+    };
+    assert_eq!(
+        out.readbacks[0].image.texels,
+        Texels::Unorm(vec![expected; 4])
+    );
 }
 
 /// Two triangles covering clip space [-1, 1]^2 cover every pixel centre of the viewport; the
@@ -209,7 +279,9 @@ fn flat_quad(gl: &mut GlBackend, clip_control: bool) {
         8,
         vec![
             clear(Some([0.0, 0.0, 0.0, 0.0]), None, None),
-            quad(Program::Outputs(vec![Source::Constant([0.0, 1.0, 0.5, 1.0])])),
+            quad(Program::Outputs(vec![Source::Constant([
+                0.0, 1.0, 0.5, 1.0,
+            ])])),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -222,7 +294,10 @@ fn flat_quad(gl: &mut GlBackend, clip_control: bool) {
     }
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
-    assert_eq!(out.readbacks[0].image.texels, Texels::Unorm([0, 255, 128, 255].repeat(64)));
+    assert_eq!(
+        out.readbacks[0].image.texels,
+        Texels::Unorm([0, 255, 128, 255].repeat(64))
+    );
 }
 
 /// An RGBA32F texture FBO cleared to (0.25, -2.5, 1e10, 3): float colour buffers store clear
@@ -237,15 +312,32 @@ fn float_fbo(gl: &mut GlBackend) {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(Texture { format: Format::Rgba32f, width: 2, height: 3, levels: 1 });
+    s.textures.push(Texture {
+        format: Format::Rgba32f,
+        width: 2,
+        height: 3,
+        levels: 1,
+    });
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 })],
+        attachments: vec![(
+            AttachmentPoint::Color(0),
+            Attachment::Texture {
+                texture: 0,
+                level: 0,
+            },
+        )],
     });
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
     let r = &out.readbacks[0];
-    assert_eq!((r.format, r.image.width, r.image.height), (Format::Rgba32f, 2, 3));
-    assert_eq!(r.image.texels, Texels::Float([0.25, -2.5, 1e10, 3.0].repeat(6)));
+    assert_eq!(
+        (r.format, r.image.width, r.image.height),
+        (Format::Rgba32f, 2, 3)
+    );
+    assert_eq!(
+        r.image.texels,
+        Texels::Float([0.25, -2.5, 1e10, 3.0].repeat(6))
+    );
 }
 
 /// A framebuffer object with no attachment is FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT
@@ -255,15 +347,24 @@ fn incomplete_fbo(gl: &mut GlBackend) {
     let mut s = scene(
         2,
         2,
-        vec![Command::BindFramebuffer(FramebufferRef::Fbo(0)), clear(Some([1.0; 4]), None, None)],
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            clear(Some([1.0; 4]), None, None),
+        ],
     );
     s.framebuffers.push(Framebuffer::default());
     let out = ran(gl, &s);
     assert_eq!(
         out.diagnostics,
         vec![
-            (0, Diagnostic::DrawFramebufferStatus(FramebufferStatus::IncompleteMissingAttachment)),
-            (0, Diagnostic::ReadFramebufferStatus(FramebufferStatus::IncompleteMissingAttachment)),
+            (
+                0,
+                Diagnostic::DrawFramebufferStatus(FramebufferStatus::IncompleteMissingAttachment)
+            ),
+            (
+                0,
+                Diagnostic::ReadFramebufferStatus(FramebufferStatus::IncompleteMissingAttachment)
+            ),
             (1, Diagnostic::Error(GlError::InvalidFramebufferOperation)),
         ]
     );
@@ -283,19 +384,30 @@ fn linear_depth_blit(gl: &mut GlBackend) {
             Command::Blit(Blit {
                 src: [0, 0, 2, 2],
                 dst: [0, 0, 2, 2],
-                mask: BlitMask { color: false, depth: true, stencil: false },
+                mask: BlitMask {
+                    color: false,
+                    depth: true,
+                    stencil: false,
+                },
                 filter: Filter::Linear,
             }),
             Command::BindReadFramebuffer(FramebufferRef::Default),
             Command::ReadBack(ReadBuffer::Depth),
         ],
     );
-    s.renderbuffers.push(Renderbuffer { format: Format::Depth24Stencil8, width: 2, height: 2 });
+    s.renderbuffers.push(Renderbuffer {
+        format: Format::Depth24Stencil8,
+        width: 2,
+        height: 2,
+    });
     s.framebuffers.push(Framebuffer {
         attachments: vec![(AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0))],
     });
     let out = ran(gl, &s);
-    assert_eq!(out.diagnostics, vec![(4, Diagnostic::Error(GlError::InvalidOperation))]);
+    assert_eq!(
+        out.diagnostics,
+        vec![(4, Diagnostic::Error(GlError::InvalidOperation))]
+    );
     assert_eq!(out.readbacks[0].image.texels, Texels::Unorm(vec![0; 4]));
 }
 
@@ -304,7 +416,9 @@ fn linear_depth_blit(gl: &mut GlBackend) {
 fn timing(gl: &mut GlBackend, clip_control: bool) {
     let mut commands = vec![clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), Some(0))];
     if clip_control {
-        commands.push(quad(Program::Outputs(vec![Source::Constant([0.5, 0.25, 1.0, 1.0])])));
+        commands.push(quad(Program::Outputs(vec![Source::Constant([
+            0.5, 0.25, 1.0, 1.0,
+        ])])));
     }
     commands.push(Command::ReadBack(ReadBuffer::Color));
     let s = scene(64, 64, commands);
@@ -319,5 +433,150 @@ fn timing(gl: &mut GlBackend, clip_control: bool) {
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    eprintln!("{}: warm small case median {:.3} ms (min {:.3}, max {:.3})", gl.info().stack.name(), times[25], times[0], times[49]);
+    eprintln!(
+        "{}: warm small case median {:.3} ms (min {:.3}, max {:.3})",
+        gl.info().stack.name(),
+        times[25],
+        times[0],
+        times[49]
+    );
+}
+
+fn fbo_of(texture: u32, level: u32) -> Framebuffer {
+    Framebuffer {
+        attachments: vec![(
+            AttachmentPoint::Color(0),
+            Attachment::Texture { texture, level },
+        )],
+    }
+}
+
+fn with_varying(c: Command, varying: [f32; 4]) -> Command {
+    match c {
+        Command::Draw(mut d) => {
+            for v in &mut d.vertices {
+                v.varyings = vec![varying];
+            }
+            Command::Draw(d)
+        }
+        other => other,
+    }
+}
+
+/// textureLod(t, (0.5, 0.5), 1) of a 2-level 2x2 texture whose level 0 is cleared red and level
+/// 1 (1x1) green reads level 1 with either filter (one texel, clamp to edge): every pixel is
+/// (0, 255, 0, 255). A non-mipmapped minification filter would read level 0 (red).
+fn texture_level(gl: &mut GlBackend) {
+    for filter in [Filter::Nearest, Filter::Linear] {
+        let mut s = scene(
+            2,
+            2,
+            vec![
+                Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+                clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
+                Command::BindFramebuffer(FramebufferRef::Fbo(1)),
+                clear(Some([0.0, 1.0, 0.0, 1.0]), None, None),
+                Command::BindFramebuffer(FramebufferRef::Default),
+                with_varying(
+                    quad(Program::Outputs(vec![Source::Texture {
+                        texture: 0,
+                        level: 1,
+                        filter,
+                        coord: 0,
+                    }])),
+                    [0.5, 0.5, 0.0, 0.0],
+                ),
+                Command::ReadBack(ReadBuffer::Color),
+            ],
+        );
+        s.textures.push(Texture {
+            format: Format::Rgba8,
+            width: 2,
+            height: 2,
+            levels: 2,
+        });
+        s.framebuffers.extend([fbo_of(0, 0), fbo_of(0, 1)]);
+        let out = ran(gl, &s);
+        assert_eq!(out.diagnostics, vec![]);
+        assert_eq!(
+            out.readbacks[0].image.texels,
+            Texels::Unorm([0, 255, 0, 255].repeat(4)),
+            "{filter:?}"
+        );
+    }
+}
+
+/// DepthOfField and MotionBlur on a 2x1 colour texture with texel 0 = (255, 0, 0, 255) and
+/// texel 1 = (0, 0, 0, 255), drawn into a 2x1 default framebuffer.
+///
+/// DepthOfField, depth 1.0 everywhere, focal 0, 1.5 per depth, max 4: r = min(4, floor(1.5)) = 1;
+/// the box x in [p - 1, p + 1] clipped to [0, 1] is both texels for p = 0 and p = 1:
+/// R = (255 + 0 + 1) / 2 = 128, A = (510 + 1) / 2 = 255 → both pixels (128, 0, 0, 255).
+///
+/// MotionBlur, velocity (1, 0): v = (floor(1.5), floor(0.5)) = (1, 0); 2 samples, den = 2:
+/// k = 0 offset floor_div(-1, 2) = -1, k = 1 offset floor_div(1, 2) = 0. p = 0 samples x = -1
+/// (clamped to 0) and 0 → (255, 0, 0, 255); p = 1 samples 0 and 1 → (128, 0, 0, 255). (A
+/// truncating division would give offset 0 twice and (0, 0, 0, 255) at p = 1.)
+fn post_effects(gl: &mut GlBackend) {
+    let dof = Program::DepthOfField(DepthOfField {
+        color: 0,
+        depth: 1,
+        focal_depth: 0.0,
+        radius_per_depth: 1.5,
+        max_radius: 4,
+    });
+    let blur = Program::MotionBlur(MotionBlur {
+        color: 0,
+        velocity: 2,
+        samples: 2,
+    });
+    let one_texel = |x| {
+        Command::Scissor(Some(Rect {
+            x,
+            y: 0,
+            width: 1,
+            height: 1,
+        }))
+    };
+    let mut s = scene(
+        2,
+        1,
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            one_texel(0),
+            clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
+            one_texel(1),
+            clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+            Command::Scissor(None),
+            Command::BindFramebuffer(FramebufferRef::Fbo(1)),
+            clear(Some([1.0, 0.0, 0.0, 0.0]), None, None),
+            Command::BindFramebuffer(FramebufferRef::Fbo(2)),
+            clear(Some([1.0, 0.0, 0.0, 0.0]), None, None),
+            Command::BindFramebuffer(FramebufferRef::Default),
+            quad(dof),
+            Command::ReadBack(ReadBuffer::Color),
+            quad(blur),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    for format in [Format::Rgba8, Format::R32f, Format::Rgba32f] {
+        s.textures.push(Texture {
+            format,
+            width: 2,
+            height: 1,
+            levels: 1,
+        });
+    }
+    s.framebuffers
+        .extend([fbo_of(0, 0), fbo_of(1, 0), fbo_of(2, 0)]);
+    let out = ran(gl, &s);
+    assert_eq!(out.diagnostics, vec![]);
+    assert_eq!(
+        out.readbacks[0].image.texels,
+        Texels::Unorm([128, 0, 0, 255].repeat(2))
+    );
+    assert_eq!(
+        out.readbacks[1].image.texels,
+        Texels::Unorm(vec![255, 0, 0, 255, 128, 0, 0, 255])
+    );
 }

@@ -17,26 +17,65 @@ fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
         clear_color([0.0, 0.0, 1.0, 1.0]),
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
         // The viewport stays the default framebuffer's size until set (GL 4.6 §13.8.1).
-        Command::Viewport(Rect { x: 0, y: 0, width: 16, height: 4 }),
+        Command::Viewport(Rect {
+            x: 0,
+            y: 0,
+            width: 16,
+            height: 4,
+        }),
         clear_color([0.0, 0.0, 0.0, 1.0]),
-        Command::ColorMask { draw_buffer: None, mask: [true, false, false, false] },
+        Command::ColorMask {
+            draw_buffer: None,
+            mask: [true, false, false, false],
+        },
     ];
     for x in 0..16 {
         let x0 = -1.0 + x as f32 / 8.0;
-        c.push(quad(x0, -1.0, x0 + 0.125, 1.0, 0.0, flat([16.0 * x as f32 / 255.0, 0.0, 0.0, 1.0])));
+        c.push(quad(
+            x0,
+            -1.0,
+            x0 + 0.125,
+            1.0,
+            0.0,
+            flat([16.0 * x as f32 / 255.0, 0.0, 0.0, 1.0]),
+        ));
     }
-    c.push(Command::ColorMask { draw_buffer: None, mask: [false, true, false, false] });
+    c.push(Command::ColorMask {
+        draw_buffer: None,
+        mask: [false, true, false, false],
+    });
     for y in 0..4 {
         let y0 = -1.0 + y as f32 / 2.0;
-        c.push(quad(-1.0, y0, 1.0, y0 + 0.5, 0.0, flat([0.0, 32.0 * y as f32 / 255.0, 0.0, 1.0])));
+        c.push(quad(
+            -1.0,
+            y0,
+            1.0,
+            y0 + 0.5,
+            0.0,
+            flat([0.0, 32.0 * y as f32 / 255.0, 0.0, 1.0]),
+        ));
     }
-    c.push(Command::ColorMask { draw_buffer: None, mask: [true; 4] });
+    c.push(Command::ColorMask {
+        draw_buffer: None,
+        mask: [true; 4],
+    });
     c.push(Command::BindDrawFramebuffer(FramebufferRef::Default));
     c.extend(tail);
     let mut s = scene(name, w, h, c);
-    s.textures.push(Texture { format: Format::Rgba8, width: 16, height: 4, levels: 1 });
+    s.textures.push(Texture {
+        format: Format::Rgba8,
+        width: 16,
+        height: 4,
+        levels: 1,
+    });
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 })],
+        attachments: vec![(
+            AttachmentPoint::Color(0),
+            Attachment::Texture {
+                texture: 0,
+                level: 0,
+            },
+        )],
     });
     s
 }
@@ -45,7 +84,11 @@ fn blit(src: [i32; 4], dst: [i32; 4], filter: Filter) -> Command {
     Command::Blit(Blit {
         src,
         dst,
-        mask: BlitMask { color: true, depth: false, stencil: false },
+        mask: BlitMask {
+            color: true,
+            depth: false,
+            stencil: false,
+        },
         filter,
     })
 }
@@ -66,9 +109,12 @@ fn nearest_2x_downscale_takes_source_2i_plus_1() {
         let out = ran(stack, b, &s);
         // u = (i + 1/2) * 16/8 = 2i + 1, an integer: floor gives texel 2i + 1 (what every GL
         // driver measured takes); rows likewise v = 2j + 1.
-        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, y| {
-            vec![16 * (2 * x + 1), 32 * (2 * y + 1), 0, 255]
-        });
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            |x, y| vec![16 * (2 * x + 1), 32 * (2 * y + 1), 0, 255],
+        );
     });
 }
 
@@ -88,9 +134,12 @@ fn reversed_blit_flips() {
         let out = ran(stack, b, &s);
         // x: u = (i + 1/2 - 8) * 16/(-8) = 15 - 2i (15, 13, ..., 1, as measured on GL);
         // y: v = (j + 1/2 - 4) * 4/(-4) = 3.5 - j, floor 3 - j.
-        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, y| {
-            vec![16 * (15 - 2 * x), 32 * (3 - y), 0, 255]
-        });
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            |x, y| vec![16 * (15 - 2 * x), 32 * (3 - y), 0, 255],
+        );
     });
 }
 
@@ -101,7 +150,12 @@ fn blit_honours_scissor_and_linear_filters() {
         8,
         1,
         vec![
-            Command::Scissor(Some(Rect { x: 0, y: 0, width: 6, height: 1 })),
+            Command::Scissor(Some(Rect {
+                x: 0,
+                y: 0,
+                width: 6,
+                height: 1,
+            })),
             blit([0, 0, 4, 1], [0, 0, 8, 1], Filter::Linear),
             Command::BindReadFramebuffer(FramebufferRef::Default),
             Command::ReadBack(ReadBuffer::Color),
@@ -115,44 +169,86 @@ fn blit_honours_scissor_and_linear_filters() {
         // i=3: 5/4 -> 16 + 4 = 20; i=4: 7/4 -> 28; i=5: 9/4 -> 36. The scissor (x < 6) keeps
         // i = 6, 7 at the clear colour (0, 0, 255, 255). All exact in binary32 before RNE.
         let want = [0, 4, 12, 20, 28, 36];
-        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, _| {
-            if x < 6 {
-                vec![want[x as usize], 0, 0, 255]
-            } else {
-                vec![0, 0, 255, 255]
-            }
-        });
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            |x, _| {
+                if x < 6 {
+                    vec![want[x as usize], 0, 0, 255]
+                } else {
+                    vec![0, 0, 255, 255]
+                }
+            },
+        );
     });
 }
 
 #[test]
 fn pipelines_are_cached_across_scenes() {
+    // A blend state no other test uses, so the first run creates its pipeline.
+    let rare = BlendComponent {
+        equation: BlendEquation::ReverseSubtract,
+        src: BlendFactor::DstAlpha,
+        dst: BlendFactor::OneMinusSrcColor,
+    };
     let s = source_scene(
         "cache",
         8,
         2,
-        vec![blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest), Command::ReadBack(ReadBuffer::Color)],
+        vec![
+            blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest),
+            Command::Blend {
+                draw_buffer: None,
+                state: BlendState {
+                    enabled: true,
+                    color: rare,
+                    alpha: rare,
+                },
+            },
+            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat([0.5, 0.5, 0.5, 0.5])),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
     );
     each_stack(|stack, b| {
+        let before = b.cache_stats();
         let t0 = Instant::now();
         let first = ran(stack, b, &s);
         let cold = t0.elapsed();
-        let created = b.cache_stats().created;
+        let after = b.cache_stats();
+        let new = after.created - before.created;
+        assert!(
+            new >= 1,
+            "{}: the rare blend state needs a new pipeline",
+            stack.name()
+        );
         let mut warm = Vec::new();
-        for _ in 0..5 {
+        for _ in 0..9 {
             let t = Instant::now();
             let again = ran(stack, b, &s);
             warm.push(t.elapsed());
-            assert_eq!(again, first, "{}: the same scene gives the same output", stack.name());
+            assert_eq!(
+                again,
+                first,
+                "{}: the same scene gives the same output",
+                stack.name()
+            );
         }
         // A second run of the same scene bakes no state it has not seen.
-        assert_eq!(b.cache_stats().created, created, "{}: no new pipeline", stack.name());
+        assert_eq!(
+            b.cache_stats().created,
+            after.created,
+            "{}: no new pipeline",
+            stack.name()
+        );
         warm.sort();
         let (create, hit) = b.pipeline_costs();
+        let per_new = (after.create_time - before.create_time) / new;
         eprintln!(
-            "{}: first run {cold:?}, warm median {:?}; pipelines created {} (mean {create:?} each), cache hits {} (mean {hit:?})",
+            "{}: {} commands; first run {cold:?} ({new} new pipelines, {per_new:?} each), warm median {:?}; all pipelines: {} created (mean {create:?}), {} cache hits (mean {hit:?})",
             stack.name(),
-            warm[2],
+            s.commands.len(),
+            warm[4],
             b.cache_stats().created,
             b.cache_stats().hits,
         );

@@ -20,10 +20,18 @@ fn clears_honour_scissor_and_masks() {
         8,
         vec![
             clear_color(BLUE),
-            Command::Scissor(Some(Rect { x: 0, y: 0, width: 4, height: 4 })),
+            Command::Scissor(Some(Rect {
+                x: 0,
+                y: 0,
+                width: 4,
+                height: 4,
+            })),
             clear_color(RED),
             Command::Scissor(None),
-            Command::ColorMask { draw_buffer: None, mask: [false, true, false, false] },
+            Command::ColorMask {
+                draw_buffer: None,
+                mask: [false, true, false, false],
+            },
             clear_color([1.0; 4]),
             Command::ReadBack(ReadBuffer::Color),
         ],
@@ -32,14 +40,24 @@ fn clears_honour_scissor_and_masks() {
         let out = ran(stack, b, &s);
         // Blue everywhere, then red in the scissor box x < 4, y < 4 (GL: lower-left origin),
         // then only green written to 255 everywhere.
-        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, y| {
-            if x < 4 && y < 4 {
-                vec![255, 255, 0, 255]
-            } else {
-                vec![0, 255, 255, 255]
-            }
-        });
-        assert!(out.diagnostics.is_empty(), "{}: {:?}", stack.name(), out.diagnostics);
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            |x, y| {
+                if x < 4 && y < 4 {
+                    vec![255, 255, 0, 255]
+                } else {
+                    vec![0, 255, 255, 255]
+                }
+            },
+        );
+        assert!(
+            out.diagnostics.is_empty(),
+            "{}: {:?}",
+            stack.name(),
+            out.diagnostics
+        );
     });
 }
 
@@ -50,16 +68,32 @@ fn depth_and_stencil_clears() {
         4,
         4,
         vec![
-            Command::Clear(Clear { color: None, depth: Some(0.25), stencil: Some(300) }),
+            Command::Clear(Clear {
+                color: None,
+                depth: Some(0.25),
+                stencil: Some(300),
+            }),
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Depth),
             Command::Stencil(StencilState {
                 enabled: false,
-                front: StencilFace { write_mask: 0x0F, ..Default::default() },
+                front: StencilFace {
+                    write_mask: 0x0F,
+                    ..Default::default()
+                },
                 back: StencilFace::default(),
             }),
-            Command::Scissor(Some(Rect { x: 0, y: 2, width: 4, height: 2 })),
-            Command::Clear(Clear { color: None, depth: None, stencil: Some(0xFF) }),
+            Command::Scissor(Some(Rect {
+                x: 0,
+                y: 2,
+                width: 4,
+                height: 2,
+            })),
+            Command::Clear(Clear {
+                color: None,
+                depth: None,
+                stencil: Some(0xFF),
+            }),
             Command::ReadBack(ReadBuffer::Stencil),
         ],
     );
@@ -69,10 +103,17 @@ fn depth_and_stencil_clears() {
         // GL 4.6 §17.4.3.1: the stencil clear value is masked to its low s = 8 bits: 300 & 255 = 44.
         check_u32(stack, "stencil after clear", st[0], |_, _| vec![44]);
         // Front write mask 0x0F and the scissor y >= 2: (44 & !0x0F) | (0xFF & 0x0F) = 32 | 15 = 47.
-        check_u32(stack, "masked stencil clear", st[1], |_, y| vec![if y >= 2 { 47 } else { 44 }]);
+        check_u32(stack, "masked stencil clear", st[1], |_, y| {
+            vec![if y >= 2 { 47 } else { 44 }]
+        });
         // D24 of 0.25: 0.25 * (2^24 - 1) = 4194303.75; both neighbours are allowed (GL 4.6
         // §2.3.5.2), every Mesa driver here rounds to nearest: 4194304.
-        check_u32(stack, "depth", readbacks(&out, ReadBuffer::Depth)[0], |_, _| vec![4194304]);
+        check_u32(
+            stack,
+            "depth",
+            readbacks(&out, ReadBuffer::Depth)[0],
+            |_, _| vec![4194304],
+        );
     });
 }
 
@@ -85,7 +126,12 @@ fn flat_quad_in_lower_left_reads_back_lower_left() {
         vec![
             clear_color([0.0; 4]),
             quad(-1.0, -1.0, 0.0, 0.0, 0.0, flat(RED)),
-            Command::Viewport(Rect { x: 4, y: 4, width: 4, height: 4 }),
+            Command::Viewport(Rect {
+                x: 4,
+                y: 4,
+                width: 4,
+                height: 4,
+            }),
             quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
         ],
@@ -94,15 +140,20 @@ fn flat_quad_in_lower_left_reads_back_lower_left() {
         let out = ran(stack, b, &s);
         // NDC [-1, 0]^2 in an 8x8 viewport is window [0, 4)^2: pixel centres 0.5..3.5, rows
         // counted from the bottom. The second quad fills the viewport x, y in [4, 8).
-        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, y| {
-            if x < 4 && y < 4 {
-                vec![255, 0, 0, 255]
-            } else if x >= 4 && y >= 4 {
-                vec![0, 255, 0, 255]
-            } else {
-                vec![0, 0, 0, 0]
-            }
-        });
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            |x, y| {
+                if x < 4 && y < 4 {
+                    vec![255, 0, 0, 255]
+                } else if x >= 4 && y >= 4 {
+                    vec![0, 255, 0, 255]
+                } else {
+                    vec![0, 0, 0, 0]
+                }
+            },
+        );
     });
 }
 
@@ -111,7 +162,10 @@ fn facing_follows_gl_winding() {
     let draws = |front_face| {
         vec![
             clear_color([0.0; 4]),
-            Command::Raster(RasterState { cull: Some(CullFace::Back), front_face }),
+            Command::Raster(RasterState {
+                cull: Some(CullFace::Back),
+                front_face,
+            }),
             rect(-1.0, -1.0, 0.0, 1.0, 0.0, true, flat(RED)),
             rect(0.0, -1.0, 1.0, 1.0, 0.0, false, flat(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
@@ -126,17 +180,34 @@ fn facing_follows_gl_winding() {
         // GL_CCW: the counter-clockwise (in GL window coordinates, y up) left half is front and
         // kept, the clockwise right half is back and culled. GL_CW: the reverse.
         check_u32(stack, "CCW front", rb[0], |x, _| {
-            if x < 4 { vec![255, 0, 0, 255] } else { vec![0; 4] }
+            if x < 4 {
+                vec![255, 0, 0, 255]
+            } else {
+                vec![0; 4]
+            }
         });
         check_u32(stack, "CW front", rb[1], |x, _| {
-            if x >= 4 { vec![0, 255, 0, 255] } else { vec![0; 4] }
+            if x >= 4 {
+                vec![0, 255, 0, 255]
+            } else {
+                vec![0; 4]
+            }
         });
     });
 }
 
 fn stencil(func: CompareFunc, reference: i32, dppass: StencilOp) -> Command {
-    let face = StencilFace { func, reference, dppass, ..Default::default() };
-    Command::Stencil(StencilState { enabled: true, front: face, back: face })
+    let face = StencilFace {
+        func,
+        reference,
+        dppass,
+        ..Default::default()
+    };
+    Command::Stencil(StencilState {
+        enabled: true,
+        front: face,
+        back: face,
+    })
 }
 
 #[test]
@@ -146,7 +217,11 @@ fn stencil_replace_incr_and_truncated_reference() {
         8,
         8,
         vec![
-            Command::Clear(Clear { color: Some([0.0; 4]), depth: None, stencil: Some(0) }),
+            Command::Clear(Clear {
+                color: Some([0.0; 4]),
+                depth: None,
+                stencil: Some(0),
+            }),
             stencil(CompareFunc::Always, 5, StencilOp::Replace),
             quad(-1.0, -1.0, 0.0, 1.0, 0.0, flat(RED)),
             stencil(CompareFunc::Equal, 5, StencilOp::Incr),
@@ -156,7 +231,11 @@ fn stencil_replace_incr_and_truncated_reference() {
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Color),
             // INCR saturates: 254 + 1 + 1 = 255 (INCR_WRAP would give 0).
-            Command::Clear(Clear { color: None, depth: None, stencil: Some(254) }),
+            Command::Clear(Clear {
+                color: None,
+                depth: None,
+                stencil: Some(254),
+            }),
             stencil(CompareFunc::Always, 0, StencilOp::Incr),
             quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(RED)),
             quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(RED)),
@@ -169,20 +248,31 @@ fn stencil_replace_incr_and_truncated_reference() {
         // Left half (x < 4) REPLACE 5; then EQUAL 5 passes only there and INCR makes it 6, the
         // right half fails and KEEPs 0; then the top half (y >= 4) REPLACE with reference 300,
         // which wgpu/Vulkan truncate to 300 & 255 = 44 (GL would clamp to 255).
-        check_u32(stack, "stencil", st[0], |x, y| {
-            vec![if y >= 4 { 44 } else if x < 4 { 6 } else { 0 }]
-        });
         // Colour: top half blue, bottom-left green (EQUAL passed), bottom-right red? No: the
         // red quad covered only x < 4 and the green one passed only there, so bottom-right is
         // the clear colour.
-        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |x, y| {
-            if y >= 4 {
-                vec![0, 0, 255, 255]
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            |x, y| {
+                if y >= 4 {
+                    vec![0, 0, 255, 255]
+                } else if x < 4 {
+                    vec![0, 255, 0, 255]
+                } else {
+                    vec![0; 4]
+                }
+            },
+        );
+        check_u32(stack, "stencil", st[0], |x, y| {
+            vec![if y >= 4 {
+                44
             } else if x < 4 {
-                vec![0, 255, 0, 255]
+                6
             } else {
-                vec![0; 4]
-            }
+                0
+            }]
         });
         check_u32(stack, "INCR saturates", st[1], |_, _| vec![255]);
     });
@@ -195,26 +285,53 @@ fn depth_less() {
         8,
         4,
         vec![
-            Command::Clear(Clear { color: Some([0.0; 4]), depth: Some(1.0), stencil: None }),
-            Command::Depth(DepthState { enabled: true, func: CompareFunc::Less, ..Default::default() }),
+            Command::Clear(Clear {
+                color: Some([0.0; 4]),
+                depth: Some(1.0),
+                stencil: None,
+            }),
+            Command::Depth(DepthState {
+                enabled: true,
+                func: CompareFunc::Less,
+                ..Default::default()
+            }),
             quad(-1.0, -1.0, 0.0, 1.0, 0.25, flat(RED)),
             quad(-1.0, -1.0, 1.0, 1.0, 0.75, flat(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
             Command::ReadBack(ReadBuffer::Depth),
             // The same in an FBO with a DEPTH_COMPONENT32F renderbuffer (read back exactly).
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::Clear(Clear { color: Some([0.0; 4]), depth: Some(1.0), stencil: None }),
+            Command::Clear(Clear {
+                color: Some([0.0; 4]),
+                depth: Some(1.0),
+                stencil: None,
+            }),
             quad(-1.0, -1.0, 0.0, 1.0, 0.3, flat(RED)),
             quad(-1.0, -1.0, 1.0, 1.0, 0.75, flat(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
             Command::ReadBack(ReadBuffer::Depth),
         ],
     );
-    s.textures.push(Texture { format: Format::Rgba8, width: 8, height: 4, levels: 1 });
-    s.renderbuffers.push(Renderbuffer { format: Format::Depth32f, width: 8, height: 4 });
+    s.textures.push(Texture {
+        format: Format::Rgba8,
+        width: 8,
+        height: 4,
+        levels: 1,
+    });
+    s.renderbuffers.push(Renderbuffer {
+        format: Format::Depth32f,
+        width: 8,
+        height: 4,
+    });
     s.framebuffers.push(Framebuffer {
         attachments: vec![
-            (AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 }),
+            (
+                AttachmentPoint::Color(0),
+                Attachment::Texture {
+                    texture: 0,
+                    level: 0,
+                },
+            ),
             (AttachmentPoint::Depth, Attachment::Renderbuffer(0)),
         ],
     });
@@ -226,17 +343,28 @@ fn depth_less() {
         // < 0.25 fails on the left and 0.75 < 1 passes on the right (green).
         for rb in [c[0], c[1]] {
             check_u32(stack, "colour", rb, |x, _| {
-                if x < 4 { vec![255, 0, 0, 255] } else { vec![0, 255, 0, 255] }
+                if x < 4 {
+                    vec![255, 0, 0, 255]
+                } else {
+                    vec![0, 255, 0, 255]
+                }
             });
         }
         // D24: round(0.25 * 16777215) = 4194304 (4194303.75), round(0.75 * 16777215) =
         // 12582911 (12582911.25); nearest on every Mesa driver.
-        check_u32(stack, "D24", d[0], |x, _| vec![if x < 4 { 4194304 } else { 12582911 }]);
+        check_u32(stack, "D24", d[0], |x, _| {
+            vec![if x < 4 { 4194304 } else { 12582911 }]
+        });
         // D32F stores window z as is: 0.3f and 0.75.
         for y in 0..4 {
             for x in 0..8 {
                 let want = if x < 4 { 0.3f32 } else { 0.75 };
-                assert_eq!(texel_f32(d[1], x, y), vec![want], "{}: D32F ({x}, {y})", stack.name());
+                assert_eq!(
+                    texel_f32(d[1], x, y),
+                    vec![want],
+                    "{}: D32F ({x}, {y})",
+                    stack.name()
+                );
             }
         }
     });
@@ -255,15 +383,33 @@ fn constant_alpha_scene() -> Scene {
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
             clear_color([0.5, 0.25, 2.0, 1.0]),
-            Command::Blend { draw_buffer: None, state: BlendState { enabled: true, color: ca, alpha: ca } },
+            Command::Blend {
+                draw_buffer: None,
+                state: BlendState {
+                    enabled: true,
+                    color: ca,
+                    alpha: ca,
+                },
+            },
             Command::BlendColor([0.9, 0.1, 0.7, 0.5]),
             quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat([1.0, 2.0, 4.0, 8.0])),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(Texture { format: Format::Rgba32f, width: 4, height: 4, levels: 1 });
+    s.textures.push(Texture {
+        format: Format::Rgba32f,
+        width: 4,
+        height: 4,
+        levels: 1,
+    });
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 })],
+        attachments: vec![(
+            AttachmentPoint::Color(0),
+            Attachment::Texture {
+                texture: 0,
+                level: 0,
+            },
+        )],
     });
     s
 }
@@ -276,7 +422,11 @@ fn constant_alpha_blending_on_rgba32f_is_exact() {
             Outcome::Ran(out) => out,
             // wgpu's GL backend: Rgba32Float is not renderable and FLOAT32_BLENDABLE is absent.
             Outcome::Unsupported(why) if stack == Stack::WgpuGl => {
-                assert!(why.contains("Rgba32f"), "{}: reason names the format: {why}", stack.name());
+                assert!(
+                    why.contains("Rgba32f"),
+                    "{}: reason names the format: {why}",
+                    stack.name()
+                );
                 eprintln!("{}: unsupported as expected: {why}", stack.name());
                 return;
             }
@@ -288,7 +438,12 @@ fn constant_alpha_blending_on_rgba32f_is_exact() {
         let rb = readbacks(&out, ReadBuffer::Color)[0];
         for y in 0..4 {
             for x in 0..4 {
-                assert_eq!(texel_f32(rb, x, y), vec![1.0, 1.25, 4.0, 5.0], "{}: ({x}, {y})", stack.name());
+                assert_eq!(
+                    texel_f32(rb, x, y),
+                    vec![1.0, 1.25, 4.0, 5.0],
+                    "{}: ({x}, {y})",
+                    stack.name()
+                );
             }
         }
     });
@@ -307,7 +462,14 @@ fn constant_color_with_constant_alpha_needs_one_constant() {
             4,
             4,
             vec![
-                Command::Blend { draw_buffer: None, state: BlendState { enabled: true, color: comp, alpha: comp } },
+                Command::Blend {
+                    draw_buffer: None,
+                    state: BlendState {
+                        enabled: true,
+                        color: comp,
+                        alpha: comp,
+                    },
+                },
                 Command::BlendColor(c),
                 quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(RED)),
                 Command::ReadBack(ReadBuffer::Color),
@@ -323,7 +485,12 @@ fn constant_color_with_constant_alpha_needs_one_constant() {
         // With RGB equal to alpha (all 0.5) the constant is the same either way: src 1 * 0.5,
         // dst 0 * 0.5: R = 0.5 -> RNE(127.5) = 128, A = 0.5 -> 128, G = B = 0.
         let out = ran(stack, b, &mk([0.5; 4]));
-        check_u32(stack, "colour", readbacks(&out, ReadBuffer::Color)[0], |_, _| vec![128, 0, 0, 128]);
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            |_, _| vec![128, 0, 0, 128],
+        );
     });
 }
 
@@ -340,7 +507,11 @@ fn incomplete_framebuffer_reports_status_and_error() {
         ],
     );
     // A depth format on a colour attachment point is INCOMPLETE_ATTACHMENT (GL 4.6 §9.4.1).
-    s.renderbuffers.push(Renderbuffer { format: Format::Depth16, width: 4, height: 4 });
+    s.renderbuffers.push(Renderbuffer {
+        format: Format::Depth16,
+        width: 4,
+        height: 4,
+    });
     s.framebuffers.push(Framebuffer {
         attachments: vec![(AttachmentPoint::Color(0), Attachment::Renderbuffer(0))],
     });
@@ -349,8 +520,14 @@ fn incomplete_framebuffer_reports_status_and_error() {
         assert_eq!(
             out.diagnostics,
             vec![
-                (0, Diagnostic::DrawFramebufferStatus(FramebufferStatus::IncompleteAttachment)),
-                (0, Diagnostic::ReadFramebufferStatus(FramebufferStatus::IncompleteAttachment)),
+                (
+                    0,
+                    Diagnostic::DrawFramebufferStatus(FramebufferStatus::IncompleteAttachment)
+                ),
+                (
+                    0,
+                    Diagnostic::ReadFramebufferStatus(FramebufferStatus::IncompleteAttachment)
+                ),
                 (1, Diagnostic::Error(GlError::InvalidFramebufferOperation)),
                 (2, Diagnostic::Error(GlError::InvalidFramebufferOperation)),
             ],
@@ -364,9 +541,157 @@ fn incomplete_framebuffer_reports_status_and_error() {
 #[test]
 fn rgb32f_is_unsupported_with_reason() {
     let mut s = scene("rgb32f", 4, 4, vec![Command::ReadBack(ReadBuffer::Color)]);
-    s.textures.push(Texture { format: Format::Rgb32f, width: 4, height: 4, levels: 1 });
+    s.textures.push(Texture {
+        format: Format::Rgb32f,
+        width: 4,
+        height: 4,
+        levels: 1,
+    });
     each_stack(|stack, b| match b.run(&s) {
         Outcome::Unsupported(why) => assert!(why.contains("RGB32F"), "{}: {why}", stack.name()),
         Outcome::Ran(_) => panic!("{}: RGB32F ran", stack.name()),
+    });
+}
+
+#[test]
+fn two_sided_stencil_needs_one_reference_when_both_faces_draw() {
+    let front = StencilFace {
+        func: CompareFunc::Always,
+        reference: 1,
+        dppass: StencilOp::Replace,
+        ..Default::default()
+    };
+    let back = StencilFace {
+        reference: 2,
+        ..front
+    };
+    let tris = |c: Command| match c {
+        Command::Draw(d) => d.vertices,
+        _ => unreachable!("rect() is a draw"),
+    };
+    let mk = |both: bool| {
+        // One draw: the left half counter-clockwise, and with `both` the right half clockwise.
+        let mut vertices = tris(rect(-1.0, -1.0, 0.0, 1.0, 0.0, true, flat(RED)));
+        if both {
+            vertices.extend(tris(rect(0.0, -1.0, 1.0, 1.0, 0.0, false, flat(RED))));
+        }
+        let c = vec![
+            Command::Clear(Clear {
+                color: None,
+                depth: None,
+                stencil: Some(0),
+            }),
+            Command::Stencil(StencilState {
+                enabled: true,
+                front,
+                back,
+            }),
+            Command::Draw(Draw {
+                vertices,
+                program: flat(RED),
+            }),
+            Command::ReadBack(ReadBuffer::Stencil),
+        ];
+        scene("two-sided", 4, 2, c)
+    };
+    each_stack(|stack, b| {
+        // Only counter-clockwise (front) triangles: the front reference 1 serves; left half 1.
+        let out = ran(stack, b, &mk(false));
+        check_u32(
+            stack,
+            "front only",
+            readbacks(&out, ReadBuffer::Stencil)[0],
+            |x, _| vec![if x < 2 { 1 } else { 0 }],
+        );
+        // A draw with both faces needs references 1 and 2 at once: WebGPU has one.
+        match b.run(&mk(true)) {
+            Outcome::Unsupported(why) => {
+                assert!(why.contains("references"), "{}: {why}", stack.name())
+            }
+            Outcome::Ran(_) => panic!("{}: two references ran", stack.name()),
+        }
+    });
+}
+
+#[test]
+fn snorm_target_clears_and_draws() {
+    let c = [-1.0, -0.25, 0.75, 1.0];
+    let mut s = scene(
+        "snorm",
+        4,
+        4,
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            clear_color(c),
+            Command::ReadBack(ReadBuffer::Color),
+            Command::Scissor(Some(Rect {
+                x: 0,
+                y: 0,
+                width: 2,
+                height: 4,
+            })),
+            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat([0.25, 2.0, -2.0, 0.0])),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    s.textures.push(Texture {
+        format: Format::Rgba8Snorm,
+        width: 4,
+        height: 4,
+        levels: 1,
+    });
+    s.framebuffers.push(Framebuffer {
+        attachments: vec![(
+            AttachmentPoint::Color(0),
+            Attachment::Texture {
+                texture: 0,
+                level: 0,
+            },
+        )],
+    });
+    each_stack(|stack, b| {
+        let out = match b.run(&s) {
+            Outcome::Ran(out) => out,
+            Outcome::Unsupported(why) => {
+                assert!(why.contains("Rgba8Snorm"), "{}: {why}", stack.name());
+                eprintln!("{}: {why}", stack.name());
+                return;
+            }
+        };
+        let rb = readbacks(&out, ReadBuffer::Color);
+        let texel = |r: &Readback, x: u32, y: u32| -> Vec<i32> {
+            let i = ((y * 4 + x) * 4) as usize;
+            match &r.image.texels {
+                Texels::Snorm(t) => t[i..i + 4].to_vec(),
+                other => panic!("{other:?}"),
+            }
+        };
+        // round(f * 127), clamped to [-1, 1] first (GL 4.6 §2.3.5.1, Vulkan 1.3 §3.9.4): -1 ->
+        // -127, -0.25 -> -31.75 -> -32, 0.75 -> 95.25 -> 95, 1 -> 127; the draw (x < 2): 0.25 ->
+        // 31.75 -> 32, 2 -> 127, -2 -> -127, 0 -> 0. Measured exception: lavapipe stores
+        // clamp(RNE(fl(x * 127)), -128, 127) for a fragment output (no clamp to -1 first), so
+        // -2 stores -128 there (-1.003 gives -127, -1.004 gives -128).
+        let neg2 = if stack == Stack::WgpuVulkan { -128 } else { -127 };
+        for y in 0..4 {
+            for x in 0..4 {
+                assert_eq!(
+                    texel(rb[0], x, y),
+                    vec![-127, -32, 95, 127],
+                    "{}: clear",
+                    stack.name()
+                );
+                let want = if x < 2 {
+                    vec![32, 127, -127, 0]
+                } else {
+                    vec![-127, -32, 95, 127]
+                };
+                assert_eq!(
+                    texel(rb[1], x, y),
+                    want,
+                    "{}: draw ({x}, {y})",
+                    stack.name()
+                );
+            }
+        }
     });
 }

@@ -1,5 +1,6 @@
 //! umbra's cases: the scene IR, scene files, and the scenes built from the lecture.
 
+pub mod conformance;
 pub mod ir;
 pub mod limits;
 pub mod load;

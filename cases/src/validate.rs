@@ -42,7 +42,10 @@ pub fn validate(scene: &Scene) -> Result<(), Invalid> {
         if t.levels == 0 || t.levels > max {
             return Err(invalid(
                 format!("{path}.levels"),
-                format!("{} levels; a {}x{} texture has 1..={max}", t.levels, t.width, t.height),
+                format!(
+                    "{} levels; a {}x{} texture has 1..={max}",
+                    t.levels, t.width, t.height
+                ),
             ));
         }
     }
@@ -231,15 +234,20 @@ fn check_command(scene: &Scene, path: &str, c: &Command) -> Result<(), Invalid> 
             }
             Ok(())
         }
-        Command::GenerateMipmap(t) => texture_ref(scene, &format!("{path}.GenerateMipmap"), *t).map(|_| ()),
+        Command::GenerateMipmap(t) => {
+            texture_ref(scene, &format!("{path}.GenerateMipmap"), *t).map(|_| ())
+        }
     }
 }
 
 fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
-    if draw.vertices.len() % 3 != 0 {
+    if !draw.vertices.len().is_multiple_of(3) {
         return Err(invalid(
             format!("{path}.vertices"),
-            format!("{} vertices is not a whole number of triangles", draw.vertices.len()),
+            format!(
+                "{} vertices is not a whole number of triangles",
+                draw.vertices.len()
+            ),
         ));
     }
     let varyings = draw.vertices.first().map_or(0, |v| v.varyings.len());
@@ -283,7 +291,10 @@ fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
                         if !t.format.is_color() && !t.format.has_depth() {
                             return Err(invalid(
                                 sp,
-                                format!("texture {texture} ({:?}) cannot be sampled as colour or depth", t.format),
+                                format!(
+                                    "texture {texture} ({:?}) cannot be sampled as colour or depth",
+                                    t.format
+                                ),
                             ));
                         }
                         if level >= t.levels {

@@ -55,7 +55,10 @@ fn syntax_errors_name_file_line_and_column() {
     let text = SMALL.replace("Equal", "Equall");
     match refusal(&text) {
         LoadError::Syntax {
-            file, line, message, ..
+            file,
+            line,
+            message,
+            ..
         } => {
             assert_eq!(file, "bad.ron");
             assert_eq!(line, 6, "the Stencil command is on line 6");
@@ -88,9 +91,8 @@ fn oversized_framebuffer_is_refused_at_its_line() {
 #[test]
 fn too_many_commands_are_refused() {
     let many = "ReadBack(Color),".repeat(umbra_cases::limits::MAX_COMMANDS + 1);
-    let text = format!(
-        "(name: \"x\", default_framebuffer: (width: 1, height: 1), commands: [{many}])"
-    );
+    let text =
+        format!("(name: \"x\", default_framebuffer: (width: 1, height: 1), commands: [{many}])");
     let e = refusal(&text).to_string();
     assert!(e.contains("at most 4096"), "{e}");
 }
@@ -101,7 +103,10 @@ fn dangling_references_name_the_field() {
     match refusal(&text) {
         LoadError::Invalid { path, message, .. } => {
             assert_eq!(path, "commands[3]");
-            assert!(message.contains("framebuffer 2 does not exist"), "{message}");
+            assert!(
+                message.contains("framebuffer 2 does not exist"),
+                "{message}"
+            );
         }
         e => panic!("expected a semantic error, got {e}"),
     }
@@ -110,7 +115,9 @@ fn dangling_references_name_the_field() {
 #[test]
 fn partial_triangles_and_missing_varyings_are_refused() {
     let two = SMALL.replace("(position: (1.0, 1.0, 0.5, 1.0)),", "");
-    assert!(refusal(&two).to_string().contains("whole number of triangles"));
+    assert!(refusal(&two)
+        .to_string()
+        .contains("whole number of triangles"));
     let varying = SMALL.replace("Constant((0.0, 1.0, 0.0, 1.0))", "Varying(0)");
     let e = refusal(&varying).to_string();
     assert!(e.contains("commands[2].Draw.program.Outputs[0]"), "{e}");
@@ -128,5 +135,9 @@ fn non_finite_values_are_refused() {
 fn unreadable_file_is_an_error_not_a_panic() {
     let e = umbra_cases::load_file(std::path::Path::new("/nonexistent/scene.ron"))
         .expect_err("no such file");
-    assert!(e.to_string().starts_with("/nonexistent/scene.ron: cannot read"), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with("/nonexistent/scene.ron: cannot read"),
+        "{e}"
+    );
 }

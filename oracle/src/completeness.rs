@@ -1,6 +1,8 @@
 //! Framebuffer completeness (GL 4.6 §9.4): the status glCheckFramebufferStatus must return.
 
-use umbra_cases::ir::{Attachment, AttachmentPoint, Format, FramebufferRef, FramebufferStatus, Scene};
+use umbra_cases::ir::{
+    Attachment, AttachmentPoint, Format, FramebufferRef, FramebufferStatus, Scene,
+};
 
 use crate::model::{Driver, Model};
 

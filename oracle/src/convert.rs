@@ -115,12 +115,10 @@ fn encode_channel(model: Model, ty: ChannelType, v: Range) -> (Range, Rules) {
             let lo = flush_bound(lo, true);
             let hi = flush_bound(hi, false);
             let exact = half::round_nearest_even(v.lo) == lo && lo == hi;
-            // No dedicated rule names "rounds to either binary16 neighbour": the closest is
-            // GL 4.6 §2.3.4.1's floating-point accuracy.
             let rules = if exact {
                 Rules::NONE
             } else {
-                Rules::one(Rule::FloatPrecision)
+                Rules::one(Rule::FloatConversion)
             };
             (Range::new(lo, hi), rules)
         }
@@ -148,7 +146,7 @@ fn spec_f32(v: Range) -> (Range, Rules) {
     let lo2 = if flushed(lo) && lo > 0.0 { 0.0 } else { lo };
     let hi2 = if flushed(hi) && hi < 0.0 { 0.0 } else { hi };
     let rules = if lo2 != lo || hi2 != hi {
-        Rules::one(Rule::FloatPrecision)
+        Rules::one(Rule::FloatConversion)
     } else {
         Rules::NONE
     };

@@ -11,8 +11,8 @@ use crate::blend;
 use crate::convert;
 use crate::depth::{self, Outcome};
 use crate::execute::Executor;
-use crate::framebuffer;
 use crate::fragment;
+use crate::framebuffer;
 use crate::interpolate::Interpolator;
 use crate::lint::LintKind;
 use crate::memory::ImageId;
@@ -64,7 +64,10 @@ fn pair_shared_edges(candidates: &mut [Candidate]) {
     let mut by_key: HashMap<(i64, i64, EdgeKey), Vec<usize>> = HashMap::new();
     for (i, c) in candidates.iter().enumerate() {
         for k in &c.tie_edges {
-            by_key.entry((c.fragment.x, c.fragment.y, *k)).or_default().push(i);
+            by_key
+                .entry((c.fragment.x, c.fragment.y, *k))
+                .or_default()
+                .push(i);
         }
     }
     let mut keys: Vec<_> = by_key.into_iter().collect();
@@ -145,13 +148,24 @@ impl Executor<'_> {
                 self.lint(
                     index,
                     LintKind::Unmodelled {
-                        what: format!("triangle {t} has a vertex with w <= 0 (homogeneous clipping)"),
+                        what: format!(
+                            "triangle {t} has a vertex with w <= 0 (homogeneous clipping)"
+                        ),
                     },
                 );
                 self.unmodelled_draw(&targets);
                 continue;
             }
-            self.rasterize(t, tri, &targets, (width, height), &draw.program, feedback, origin, &mut candidates);
+            self.rasterize(
+                t,
+                tri,
+                &targets,
+                (width, height),
+                &draw.program,
+                feedback,
+                origin,
+                &mut candidates,
+            );
         }
         pair_shared_edges(&mut candidates);
         let mut equal_not_invariant = 0;
@@ -183,7 +197,8 @@ impl Executor<'_> {
         origin: Origin,
         out: &mut Vec<Candidate>,
     ) {
-        let window = tri.map(|v| transform::to_window(self.model, v, self.ctx.viewport, self.ctx.depth.range));
+        let window = tri
+            .map(|v| transform::to_window(self.model, v, self.ctx.viewport, self.ctx.depth.range));
         let Some(setup) = raster::setup(self.model, &window, targets.default_framebuffer) else {
             return;
         };
@@ -207,7 +222,11 @@ impl Executor<'_> {
         if faces.is_empty() {
             return;
         }
-        let slack = if self.model.is_spec() { 1.0 / 32.0 } else { 0.0 };
+        let slack = if self.model.is_spec() {
+            1.0 / 32.0
+        } else {
+            0.0
+        };
         let interp = Interpolator::new(self.model, &window, tri, slack);
         let z_clip = z_clipping(tri);
         let vp = self.ctx.viewport;
@@ -229,7 +248,10 @@ impl Executor<'_> {
                 let mut tie_edges = Vec::new();
                 if let Coverage::Tie { edges } = &coverage {
                     maybe = maybe.with(Rule::FillRuleTie);
-                    tie_edges = edges.iter().map(|&(a, b)| edge_key(tri[a], tri[b])).collect();
+                    tie_edges = edges
+                        .iter()
+                        .map(|&(a, b)| edge_key(tri[a], tri[b]))
+                        .collect();
                 }
                 let z = interp.depth(x, y);
                 // GL 4.6 §13.7: primitives are clipped to 0 <= z_c <= w_c.
@@ -249,7 +271,11 @@ impl Executor<'_> {
                 for (face, face_rules) in &faces {
                     out.push(Candidate {
                         triangle: t,
-                        tie_edges: if faces.len() == 1 { tie_edges.clone() } else { vec![] },
+                        tie_edges: if faces.len() == 1 {
+                            tie_edges.clone()
+                        } else {
+                            vec![]
+                        },
                         merged: false,
                         fragment: Fragment {
                             x,
@@ -380,7 +406,9 @@ impl Executor<'_> {
             .filter(|_| stencil_state.enabled)
             .map(|id| (id, self.memory.image(id).format.stencil_bits()));
         let stencil_values: Vec<Option<u32>> = match stencil_target {
-            Some((id, bits)) => stencil_alternatives(plane_texel(self, id, Aspect::Stencil, x, y), bits),
+            Some((id, bits)) => {
+                stencil_alternatives(plane_texel(self, id, Aspect::Stencil, x, y), bits)
+            }
             None => vec![None],
         };
         let bits = stencil_target.map_or(8, |(_, b)| b);
@@ -414,7 +442,9 @@ impl Executor<'_> {
         for s in &stencil_values {
             // GL 4.6 §17.3.3.
             let stencil_pass = match s {
-                Some(stored) => stencil::compare(f.face.func, reference, *stored, f.face.value_mask),
+                Some(stored) => {
+                    stencil::compare(f.face.func, reference, *stored, f.face.value_mask)
+                }
                 None => true,
             };
             for d in &depth_values {
@@ -425,15 +455,20 @@ impl Executor<'_> {
                         let same = stored.origin == f.origin;
                         let o = depth::test(depth_state.func, incoming, stored.value[0], same);
                         if o == Outcome::Either {
-                            either_rules = either_rules.with(if stored.origin != Origin::default() {
-                                Rule::DepthNotInvariant
-                            } else {
-                                Rule::DepthConversion
-                            });
+                            either_rules =
+                                either_rules.with(if stored.origin != Origin::default() {
+                                    Rule::DepthNotInvariant
+                                } else {
+                                    Rule::DepthConversion
+                                });
                         }
                         if !same
                             && stored.origin != Origin::default()
-                            && matches!(depth_state.func, umbra_cases::ir::CompareFunc::Equal | umbra_cases::ir::CompareFunc::NotEqual)
+                            && matches!(
+                                depth_state.func,
+                                umbra_cases::ir::CompareFunc::Equal
+                                    | umbra_cases::ir::CompareFunc::NotEqual
+                            )
                         {
                             equal_other_geometry = true;
                         }
@@ -477,7 +512,12 @@ impl Executor<'_> {
                         }
                         let value = if write {
                             Sample {
-                                value: [incoming, Range::exact(0.0), Range::exact(0.0), Range::exact(1.0)],
+                                value: [
+                                    incoming,
+                                    Range::exact(0.0),
+                                    Range::exact(0.0),
+                                    Range::exact(1.0),
+                                ],
                                 origin: f.origin,
                             }
                         } else {
@@ -500,18 +540,43 @@ impl Executor<'_> {
             let values = new_stencil
                 .iter()
                 .map(|v| Sample {
-                    value: [Range::exact(*v as f64), Range::exact(0.0), Range::exact(0.0), Range::exact(0.0)],
+                    value: [
+                        Range::exact(*v as f64),
+                        Range::exact(0.0),
+                        Range::exact(0.0),
+                        Range::exact(0.0),
+                    ],
                     origin: Origin::default(),
                 })
                 .collect();
-            self.update(id, Aspect::Stencil, x, y, values, maybe.union(either_rules), !maybe.is_empty());
+            self.update(
+                id,
+                Aspect::Stencil,
+                x,
+                y,
+                values,
+                maybe.union(either_rules),
+                !maybe.is_empty(),
+            );
         }
         if let Some(id) = depth_target {
             let keep_old = !maybe.is_empty();
-            self.update(id, Aspect::Depth, x, y, new_depth, maybe.union(either_rules).union(incoming_rules), keep_old);
+            self.update(
+                id,
+                Aspect::Depth,
+                x,
+                y,
+                new_depth,
+                maybe.union(either_rules).union(incoming_rules),
+                keep_old,
+            );
         }
         if writes_color {
-            let color_maybe = if skips_color { maybe.union(either_rules) } else { maybe };
+            let color_maybe = if skips_color {
+                maybe.union(either_rules)
+            } else {
+                maybe
+            };
             self.write_color(targets, f, color_maybe, traced.then_some(&mut notes));
         }
         if traced {
@@ -520,29 +585,47 @@ impl Executor<'_> {
             } else {
                 format!(
                     "maybe covered ({})",
-                    maybe.iter().map(|r| format!("{r:?}")).collect::<Vec<_>>().join(", ")
+                    maybe
+                        .iter()
+                        .map(|r| format!("{r:?}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )
             };
             self.trace(
                 index,
-                format!("triangle {tri} at ({x},{y}): {coverage}; {}", notes.join("; ")),
+                format!(
+                    "triangle {tri} at ({x},{y}): {coverage}; {}",
+                    notes.join("; ")
+                ),
             );
         }
         equal_other_geometry
     }
 
     /// Blends and writes the fragment's outputs into every draw buffer.
-    fn write_color(&mut self, targets: &Targets, f: &Fragment, maybe: Rules, mut notes: Option<&mut Vec<String>>) {
+    fn write_color(
+        &mut self,
+        targets: &Targets,
+        f: &Fragment,
+        maybe: Rules,
+        mut notes: Option<&mut Vec<String>>,
+    ) {
         let (x, y) = (f.x as u32, f.y as u32);
         for (i, id) in targets.color.iter().enumerate() {
             let Some(id) = *id else { continue };
             let image = self.memory.image(id);
-            let Some(plane) = image.plane(Aspect::Color) else { continue };
+            let Some(plane) = image.plane(Aspect::Color) else {
+                continue;
+            };
             let format = plane.format;
             // GL 4.6 §17.4.1: a draw buffer with no shader output receives undefined values.
             let (src, src_rules) = match f.outputs.get(i) {
                 Some(c) => (*c, f.output_rules),
-                None => ([Range::ANY; 4], f.output_rules.with(Rule::UndefinedContents)),
+                None => (
+                    [Range::ANY; 4],
+                    f.output_rules.with(Rule::UndefinedContents),
+                ),
             };
             let mask = self.ctx.color_mask[i];
             let state = self.ctx.blend[i];
@@ -550,7 +633,14 @@ impl Executor<'_> {
             let mut values = Vec::new();
             let mut rules = src_rules.union(maybe);
             for alt in &old.alternatives {
-                let (blended, r) = blend::output(self.model, format, &state, src, alt.value, self.ctx.blend_color);
+                let (blended, r) = blend::output(
+                    self.model,
+                    format,
+                    &state,
+                    src,
+                    alt.value,
+                    self.ctx.blend_color,
+                );
                 rules = rules.union(r);
                 // GL 4.6 §17.4.2: masked channels keep their value.
                 let value = [0, 1, 2, 3].map(|c| if mask[c] { blended[c] } else { alt.value[c] });
@@ -573,7 +663,16 @@ impl Executor<'_> {
 
     /// Replaces (or, when `keep_old`, extends) the alternatives of a texel.
     #[allow(clippy::too_many_arguments)]
-    fn update(&mut self, id: ImageId, aspect: Aspect, x: u32, y: u32, values: Vec<Sample>, rules: Rules, keep_old: bool) {
+    fn update(
+        &mut self,
+        id: ImageId,
+        aspect: Aspect,
+        x: u32,
+        y: u32,
+        values: Vec<Sample>,
+        rules: Rules,
+        keep_old: bool,
+    ) {
         let Some(plane) = self.memory.image_mut(id).plane_mut(aspect) else {
             return;
         };
@@ -586,7 +685,8 @@ impl Executor<'_> {
                 rules: Rules::NONE,
             }
         };
-        let widened = values.len() > 1 || values.iter().any(|s| !s.value.iter().all(|r| r.is_exact()));
+        let widened =
+            values.len() > 1 || values.iter().any(|s| !s.value.iter().all(|r| r.is_exact()));
         for v in values {
             next.push(v);
         }

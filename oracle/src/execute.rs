@@ -85,7 +85,12 @@ impl Executor<'_> {
         if alternatives == vec![Vec::<Diagnostic>::new()] {
             return;
         }
-        match self.prediction.diagnostics.iter_mut().find(|d| d.command == command) {
+        match self
+            .prediction
+            .diagnostics
+            .iter_mut()
+            .find(|d| d.command == command)
+        {
             Some(d) => {
                 // Two sources of diagnostics on one command: every combination, in order.
                 let mut combined = Vec::new();
@@ -150,13 +155,22 @@ impl Executor<'_> {
         let after = &mut self.memory;
         let pairs = [
             (&before.default_color, &mut after.default_color),
-            (&before.default_depth_stencil, &mut after.default_depth_stencil),
+            (
+                &before.default_depth_stencil,
+                &mut after.default_depth_stencil,
+            ),
         ];
-        let mut images: Vec<(&crate::memory::Image, &mut crate::memory::Image)> = pairs.into_iter().collect();
+        let mut images: Vec<(&crate::memory::Image, &mut crate::memory::Image)> =
+            pairs.into_iter().collect();
         for (b, a) in before.textures.iter().zip(after.textures.iter_mut()) {
             images.extend(b.iter().zip(a.iter_mut()));
         }
-        images.extend(before.renderbuffers.iter().zip(after.renderbuffers.iter_mut()));
+        images.extend(
+            before
+                .renderbuffers
+                .iter()
+                .zip(after.renderbuffers.iter_mut()),
+        );
         for (b, a) in images {
             for aspect in [Aspect::Color, Aspect::Depth, Aspect::Stencil] {
                 let (Some(pb), Some(pa)) = (b.plane(aspect), a.plane_mut(aspect)) else {
@@ -284,7 +298,8 @@ impl Executor<'_> {
                     || bufs.iter().all(|b| *b == ColorBuffer::None)
             }
             FramebufferRef::Fbo(_) => {
-                let attachments: Vec<_> = bufs.iter().filter(|b| **b != ColorBuffer::None).collect();
+                let attachments: Vec<_> =
+                    bufs.iter().filter(|b| **b != ColorBuffer::None).collect();
                 bufs.iter().all(|b| *b != ColorBuffer::Back)
                     && attachments
                         .iter()
@@ -326,11 +341,18 @@ impl Executor<'_> {
                 };
                 let mask = self.ctx.color_mask[k];
                 let format = self.memory.image(id).format;
-                let (value, rules) =
-                    convert::encode_color(self.model, format, color.map(|c| Range::exact(c as f64)));
-                self.fill(id, Aspect::Color, &pixels, |old| {
-                    [0, 1, 2, 3].map(|c| if mask[c] { value[c] } else { old[c] })
-                }, rules);
+                let (value, rules) = convert::encode_color(
+                    self.model,
+                    format,
+                    color.map(|c| Range::exact(c as f64)),
+                );
+                self.fill(
+                    id,
+                    Aspect::Color,
+                    &pixels,
+                    |old| [0, 1, 2, 3].map(|c| if mask[c] { value[c] } else { old[c] }),
+                    rules,
+                );
             }
         }
         if let (Some(depth), Some(id)) = (clear.depth, framebuffer::depth_image(scene, fb)) {
@@ -342,7 +364,20 @@ impl Executor<'_> {
                     format,
                     Range::exact(depth.clamp(0.0, 1.0) as f64),
                 );
-                self.fill(id, Aspect::Depth, &pixels, |_| [value, Range::exact(0.0), Range::exact(0.0), Range::exact(1.0)], rules);
+                self.fill(
+                    id,
+                    Aspect::Depth,
+                    &pixels,
+                    |_| {
+                        [
+                            value,
+                            Range::exact(0.0),
+                            Range::exact(0.0),
+                            Range::exact(1.0),
+                        ]
+                    },
+                    rules,
+                );
             }
         }
         if let (Some(s), Some(id)) = (clear.stencil, framebuffer::stencil_image(scene, fb)) {
@@ -389,7 +424,14 @@ impl Executor<'_> {
         }
     }
 
-    fn fill_stencil(&mut self, id: ImageId, pixels: &[(u32, u32)], value: u32, mask: u32, bits: u8) {
+    fn fill_stencil(
+        &mut self,
+        id: ImageId,
+        pixels: &[(u32, u32)],
+        value: u32,
+        mask: u32,
+        bits: u8,
+    ) {
         let Some(plane) = self.memory.image_mut(id).plane_mut(Aspect::Stencil) else {
             return;
         };
@@ -413,7 +455,12 @@ impl Executor<'_> {
                 };
                 for v in values {
                     next.push(Sample {
-                        value: [Range::exact(v), Range::exact(0.0), Range::exact(0.0), Range::exact(0.0)],
+                        value: [
+                            Range::exact(v),
+                            Range::exact(0.0),
+                            Range::exact(0.0),
+                            Range::exact(0.0),
+                        ],
                         origin: Origin::default(),
                     });
                 }
@@ -440,7 +487,10 @@ impl Executor<'_> {
             _ => false,
         };
         if (b.mask.depth
-            && mismatch(framebuffer::depth_image(scene, read), framebuffer::depth_image(scene, draw)))
+            && mismatch(
+                framebuffer::depth_image(scene, read),
+                framebuffer::depth_image(scene, draw),
+            ))
             || (b.mask.stencil
                 && mismatch(
                     framebuffer::stencil_image(scene, read),
@@ -459,7 +509,8 @@ impl Executor<'_> {
         let (read, draw) = (self.ctx.read_framebuffer, self.ctx.draw_framebuffer);
         let mut jobs: Vec<(ImageId, ImageId, Aspect)> = Vec::new();
         if b.mask.color {
-            if let Some(src) = framebuffer::color_image(scene, read, self.ctx.read_buffer_of(read)) {
+            if let Some(src) = framebuffer::color_image(scene, read, self.ctx.read_buffer_of(read))
+            {
                 for buf in self.ctx.draw_buffers_of(draw) {
                     if let Some(dst) = framebuffer::color_image(scene, draw, buf) {
                         jobs.push((src, dst, Aspect::Color));
@@ -468,12 +519,18 @@ impl Executor<'_> {
             }
         }
         if b.mask.depth {
-            if let (Some(s), Some(d)) = (framebuffer::depth_image(scene, read), framebuffer::depth_image(scene, draw)) {
+            if let (Some(s), Some(d)) = (
+                framebuffer::depth_image(scene, read),
+                framebuffer::depth_image(scene, draw),
+            ) {
                 jobs.push((s, d, Aspect::Depth));
             }
         }
         if b.mask.stencil {
-            if let (Some(s), Some(d)) = (framebuffer::stencil_image(scene, read), framebuffer::stencil_image(scene, draw)) {
+            if let (Some(s), Some(d)) = (
+                framebuffer::stencil_image(scene, read),
+                framebuffer::stencil_image(scene, draw),
+            ) {
                 jobs.push((s, d, Aspect::Stencil));
             }
         }
@@ -526,16 +583,26 @@ impl Executor<'_> {
             }
         }
         let (id, aspect) = match buffer {
-            ReadBuffer::Color => (framebuffer::color_image(scene, fb, self.ctx.read_buffer_of(fb)), Aspect::Color),
+            ReadBuffer::Color => (
+                framebuffer::color_image(scene, fb, self.ctx.read_buffer_of(fb)),
+                Aspect::Color,
+            ),
             ReadBuffer::Depth => (framebuffer::depth_image(scene, fb), Aspect::Depth),
             ReadBuffer::Stencil => (framebuffer::stencil_image(scene, fb), Aspect::Stencil),
         };
         // GL 4.6 §18.2.? : reading a buffer that does not exist is INVALID_OPERATION.
-        let Some(plane) = id.and_then(|id| self.memory.image(id).plane(aspect)).cloned() else {
+        let Some(plane) = id
+            .and_then(|id| self.memory.image(id).plane(aspect))
+            .cloned()
+        else {
             self.error(i, GlError::InvalidOperation);
             return;
         };
-        if plane.texels.iter().any(|t| t.rules.contains(Rule::UndefinedContents)) {
+        if plane
+            .texels
+            .iter()
+            .any(|t| t.rules.contains(Rule::UndefinedContents))
+        {
             self.lint(
                 i,
                 LintKind::ReadsUndefined {

@@ -112,7 +112,7 @@ fn depth_of_field(memory: &Memory, d: &DepthOfField, x: i64, y: i64) -> Rgba {
             for i in (x - r).max(0)..=(x + r).min(color.width as i64 - 1) {
                 let t = sampling::fetch(color, i, j);
                 for c in 0..4 {
-                    sum[c] = sum[c].add(unorm8(t[c]));
+                    sum[c] = sum[c] + unorm8(t[c]);
                 }
                 n += 1;
             }
@@ -145,7 +145,7 @@ fn motion_blur(memory: &Memory, m: &MotionBlur, x: i64, y: i64) -> Rgba {
         let sy = (y + (vy * t).div_euclid(d)).clamp(0, color.height as i64 - 1);
         let c = sampling::fetch(color, sx, sy);
         for ch in 0..4 {
-            sum[ch] = sum[ch].add(unorm8(c[ch]));
+            sum[ch] = sum[ch] + unorm8(c[ch]);
         }
     }
     sum.map(|s| rounded_mean(s, m.samples))

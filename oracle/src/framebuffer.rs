@@ -9,7 +9,9 @@ pub fn color_image(scene: &Scene, fb: FramebufferRef, buffer: ColorBuffer) -> Op
     match (fb, buffer) {
         (_, ColorBuffer::None) => None,
         (FramebufferRef::Default, ColorBuffer::Back) => Some(ImageId::DefaultColor),
-        (FramebufferRef::Fbo(i), ColorBuffer::Attachment(c)) => attached(scene, i, AttachmentPoint::Color(c)),
+        (FramebufferRef::Fbo(i), ColorBuffer::Attachment(c)) => {
+            attached(scene, i, AttachmentPoint::Color(c))
+        }
         _ => None,
     }
 }
@@ -61,5 +63,7 @@ pub fn size(scene: &Scene, memory: &Memory, fb: FramebufferRef) -> (u32, u32) {
             let image = memory.image(id);
             (image.width, image.height)
         })
-        .fold((u32::MAX, u32::MAX), |(w, h), (iw, ih)| (w.min(iw), h.min(ih)))
+        .fold((u32::MAX, u32::MAX), |(w, h), (iw, ih)| {
+            (w.min(iw), h.min(ih))
+        })
 }

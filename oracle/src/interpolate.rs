@@ -134,9 +134,7 @@ impl Interpolator {
                     .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
                     .widen(gradient_slack(gradient, z, *position_slack))
             }
-            Kind::Planes { depth, fused, .. } => {
-                Range::exact(depth.at(x, y, *fused) as f64)
-            }
+            Kind::Planes { depth, fused, .. } => Range::exact(depth.at(x, y, *fused) as f64),
         }
     }
 

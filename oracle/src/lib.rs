@@ -8,27 +8,27 @@ pub mod range;
 pub mod rule;
 pub mod store;
 
-pub mod convert;
-pub mod sampling;
 pub mod blend;
 pub mod blit;
+pub mod convert;
 pub mod mipmap;
+pub mod sampling;
 
-pub mod context;
-pub mod memory;
-pub mod framebuffer;
 pub mod completeness;
-pub mod transform;
-pub mod raster;
-pub mod interpolate;
-pub mod scissor;
-pub mod fragment;
-pub mod stencil;
+pub mod context;
 pub mod depth;
 pub mod draw;
 pub mod execute;
+pub mod fragment;
+pub mod framebuffer;
+pub mod interpolate;
 pub mod lint;
+pub mod memory;
 pub mod prediction;
+pub mod raster;
+pub mod scissor;
+pub mod stencil;
+pub mod transform;
 
 pub use execute::{explain, predict};
 pub use model::{Api, Driver, Mode, Model};

@@ -128,9 +128,7 @@ impl Memory {
         match id {
             ImageId::DefaultColor => &self.default_color,
             ImageId::DefaultDepthStencil => &self.default_depth_stencil,
-            ImageId::Texture { texture, level } => {
-                &self.textures[texture as usize][level as usize]
-            }
+            ImageId::Texture { texture, level } => &self.textures[texture as usize][level as usize],
             ImageId::Renderbuffer(r) => &self.renderbuffers[r as usize],
         }
     }

@@ -65,7 +65,9 @@ pub fn exact_texels(plane: &Plane) -> Option<umbra_cases::ir::Texels> {
     let ty = match plane.aspect {
         crate::store::Aspect::Color => plane.format.color_type(),
         crate::store::Aspect::Depth => plane.format.depth_type(),
-        crate::store::Aspect::Stencil => return Some(Texels::Stencil(values.iter().map(|v| *v as u8).collect())),
+        crate::store::Aspect::Stencil => {
+            return Some(Texels::Stencil(values.iter().map(|v| *v as u8).collect()))
+        }
     };
     Some(match ty {
         Some(ChannelType::Unorm(_)) => Texels::Unorm(values.iter().map(|v| *v as u32).collect()),

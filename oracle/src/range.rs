@@ -77,30 +77,6 @@ impl Range {
         }
     }
 
-    pub fn add(self, o: Range) -> Range {
-        Range::new(self.lo + o.lo, self.hi + o.hi)
-    }
-
-    pub fn sub(self, o: Range) -> Range {
-        Range::new(self.lo - o.hi, self.hi - o.lo)
-    }
-
-    /// Product; an unbounded side times an exact zero is zero (the values are finite, only
-    /// their bounds are unknown).
-    pub fn mul(self, o: Range) -> Range {
-        let m = |a: f64, b: f64| if a == 0.0 || b == 0.0 { 0.0 } else { a * b };
-        let p = [
-            m(self.lo, o.lo),
-            m(self.lo, o.hi),
-            m(self.hi, o.lo),
-            m(self.hi, o.hi),
-        ];
-        Range {
-            lo: p.iter().copied().fold(f64::INFINITY, f64::min),
-            hi: p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        }
-    }
-
     pub fn min(self, o: Range) -> Range {
         Range::new(self.lo.min(o.lo), self.hi.min(o.hi))
     }
@@ -116,4 +92,40 @@ pub type Rgba = [Range; 4];
 /// Four exact channels.
 pub fn rgba_exact(c: [f32; 4]) -> Rgba {
     c.map(|v| Range::exact(v as f64))
+}
+
+impl std::ops::Add for Range {
+    type Output = Range;
+
+    fn add(self, o: Range) -> Range {
+        Range::new(self.lo + o.lo, self.hi + o.hi)
+    }
+}
+
+impl std::ops::Sub for Range {
+    type Output = Range;
+
+    fn sub(self, o: Range) -> Range {
+        Range::new(self.lo - o.hi, self.hi - o.lo)
+    }
+}
+
+impl std::ops::Mul for Range {
+    type Output = Range;
+
+    /// Product; an unbounded side times an exact zero is zero (the values are finite, only
+    /// their bounds are unknown).
+    fn mul(self, o: Range) -> Range {
+        let m = |a: f64, b: f64| if a == 0.0 || b == 0.0 { 0.0 } else { a * b };
+        let p = [
+            m(self.lo, o.lo),
+            m(self.lo, o.hi),
+            m(self.hi, o.lo),
+            m(self.hi, o.hi),
+        ];
+        Range {
+            lo: p.iter().copied().fold(f64::INFINITY, f64::min),
+            hi: p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
 }

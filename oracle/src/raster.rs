@@ -12,7 +12,9 @@ pub enum Coverage {
     /// edges in doubt (their vertex indices; empty when the facing itself is): a pixel centre on
     /// an edge shared with another triangle is covered by one of the two, never both
     /// (GL 4.6 §14.6.1).
-    Tie { edges: Vec<(usize, usize)> },
+    Tie {
+        edges: Vec<(usize, usize)>,
+    },
 }
 
 /// Which face a triangle presents (GL 4.6 §14.6.1, eq. 14.8).
@@ -87,8 +89,10 @@ pub fn setup(model: Model, v: &[WindowVertex; 3], default_framebuffer: bool) -> 
     let xs = v.map(|w| w.x);
     let ys = v.map(|w| w.y);
     let margin = 1.0;
-    let lo = |a: [f64; 3]| (a.iter().copied().fold(f64::INFINITY, f64::min) - margin).floor() as i64;
-    let hi = |a: [f64; 3]| (a.iter().copied().fold(f64::NEG_INFINITY, f64::max) + margin).ceil() as i64;
+    let lo =
+        |a: [f64; 3]| (a.iter().copied().fold(f64::INFINITY, f64::min) - margin).floor() as i64;
+    let hi =
+        |a: [f64; 3]| (a.iter().copied().fold(f64::NEG_INFINITY, f64::max) + margin).ceil() as i64;
     Some(Setup {
         edges,
         ccw,
@@ -194,7 +198,8 @@ fn interval_coverage(v: &[[Iv; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Opt
 
 /// llvmpipe's integer edge functions (lp_setup_tri.c, lp_rast_tri.c) with its tie rule.
 fn fixed_coverage(v: &[[i64; 2]; 3], tie: TieRule, x: i64, y: i64) -> Option<Coverage> {
-    let area = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
+    let area =
+        (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
     let order: [usize; 3] = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
     let (px, py) = (x * 256, y * 256);
     for k in 0..3 {

@@ -45,8 +45,8 @@ impl Texel {
     pub fn hull(&self) -> Rgba {
         let mut h = self.alternatives[0].value;
         for s in &self.alternatives[1..] {
-            for c in 0..4 {
-                h[c] = h[c].hull(s.value[c]);
+            for (hc, v) in h.iter_mut().zip(s.value) {
+                *hc = hc.hull(v);
             }
         }
         h

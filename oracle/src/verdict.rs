@@ -54,7 +54,10 @@ fn describe_allowed(plane: &Plane, x: u32, y: u32) -> String {
         .alternatives
         .iter()
         .map(|s| {
-            let c: Vec<String> = s.value[..channels].iter().map(|r| crate::draw::show(*r)).collect();
+            let c: Vec<String> = s.value[..channels]
+                .iter()
+                .map(|r| crate::draw::show(*r))
+                .collect();
             format!("({})", c.join(", "))
         })
         .collect();
@@ -71,7 +74,8 @@ pub fn judge(expected: &Prediction, actual: &RunOutput) -> Verdict {
     let mut v = Verdict::default();
     for e in &expected.readbacks {
         let Some(a) = actual.readbacks.iter().find(|r| r.command == e.command) else {
-            v.problems.push(format!("command {}: no read-back returned", e.command));
+            v.problems
+                .push(format!("command {}: no read-back returned", e.command));
             continue;
         };
         let channels = e.plane.channels();

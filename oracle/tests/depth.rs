@@ -52,24 +52,40 @@ fn every_func_against_a_clearly_different_depth() {
         for model in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe)] {
             let p = predict(&one_test(func, 0.25, true), model);
             let c = p.readbacks[0].plane.texel(1, 1);
-            let want = if passes { [0.0, 255.0, 0.0, 255.0] } else { [255.0, 0.0, 0.0, 255.0] };
-            assert!(c.is_exact() && c.admits(&want, 4), "{func:?} {model:?}: {c:?}");
+            let want = if passes {
+                [0.0, 255.0, 0.0, 255.0]
+            } else {
+                [255.0, 0.0, 0.0, 255.0]
+            };
+            assert!(
+                c.is_exact() && c.admits(&want, 4),
+                "{func:?} {model:?}: {c:?}"
+            );
             // The depth written on a pass is 0.25 in D24: 0.25 * (2^24 - 1) = 4194303.75, so
             // 4194303 or 4194304; otherwise the cleared 0.5: 8388607 or 8388608.
             let d = p.readbacks[1].plane.texel(1, 1);
             let stored: f64 = if passes { 4194304.0 } else { 8388608.0 };
-            assert!(d.admits(&[stored], 1) || d.admits(&[stored - 1.0], 1), "{func:?}: {d:?}");
+            assert!(
+                d.admits(&[stored], 1) || d.admits(&[stored - 1.0], 1),
+                "{func:?}: {d:?}"
+            );
         }
     }
 }
 
 #[test]
 fn depth_mask_off_keeps_the_stored_depth() {
-    let p = predict(&one_test(CompareFunc::Less, 0.25, false), Model::profile(Driver::Llvmpipe));
+    let p = predict(
+        &one_test(CompareFunc::Less, 0.25, false),
+        Model::profile(Driver::Llvmpipe),
+    );
     // llvmpipe: RNE(fl(0.5 * 16777215)) = RNE(8388607.5) = 8388608 (notes: 0x800000).
     assert!(p.readbacks[1].plane.texel(0, 0).admits(&[8388608.0], 1));
     let c = p.readbacks[0].plane.texel(0, 0);
-    assert!(c.admits(&[0.0, 255.0, 0.0, 255.0], 4), "the colour is still written: {c:?}");
+    assert!(
+        c.admits(&[0.0, 255.0, 0.0, 255.0], 4),
+        "the colour is still written: {c:?}"
+    );
 }
 
 #[test]
@@ -77,13 +93,22 @@ fn equal_against_a_clear_is_open_in_spec_and_decided_by_each_driver() {
     // Both the clear and the fragment convert 0.5 to D24 independently: 8388607.5 may become
     // either neighbour (GL 4.6 §2.3.5.2), so EQUAL may go either way.
     let s = one_test(CompareFunc::Equal, 0.5, true);
-    let c = predict(&s, Model::GL_SPEC).readbacks[0].plane.texel(0, 0).clone();
+    let c = predict(&s, Model::GL_SPEC).readbacks[0]
+        .plane
+        .texel(0, 0)
+        .clone();
     assert!(c.admits(&[0.0, 255.0, 0.0, 255.0], 4) && c.admits(&[255.0, 0.0, 0.0, 255.0], 4));
     assert!(c.rules.contains(Rule::DepthConversion), "{c:?}");
     // llvmpipe and softpipe round both the same way, so EQUAL passes.
     for d in [Driver::Llvmpipe, Driver::Softpipe] {
-        let c = predict(&s, Model::profile(d)).readbacks[0].plane.texel(0, 0).clone();
-        assert!(c.is_exact() && c.admits(&[0.0, 255.0, 0.0, 255.0], 4), "{d:?}: {c:?}");
+        let c = predict(&s, Model::profile(d)).readbacks[0]
+            .plane
+            .texel(0, 0)
+            .clone();
+        assert!(
+            c.is_exact() && c.admits(&[0.0, 255.0, 0.0, 255.0], 4),
+            "{d:?}: {c:?}"
+        );
     }
 }
 
@@ -119,7 +144,10 @@ fn redrawing_the_same_geometry_with_equal_passes_exactly() {
     for y in 0..2 {
         for x in 0..2 {
             let c = p.readbacks[0].plane.texel(x, y);
-            assert!(c.is_exact() && c.admits(&[0.0, 255.0, 0.0, 255.0], 4), "({x},{y}) {c:?}");
+            assert!(
+                c.is_exact() && c.admits(&[0.0, 255.0, 0.0, 255.0], 4),
+                "({x},{y}) {c:?}"
+            );
         }
     }
     assert!(p.lints.is_empty(), "{:?}", p.lints);

@@ -42,16 +42,37 @@ fn snippet_one_marks_the_receiver_in_the_stencil_buffer() {
         for x in 0..32 {
             let s = stencil.texel(x, y);
             let expected = if in_receiver(x, y) { 1.0 } else { 0.0 };
-            assert!(s.is_exact() && s.admits(&[expected], 1), "stencil at ({x},{y}): {s:?}");
+            assert!(
+                s.is_exact() && s.admits(&[expected], 1),
+                "stencil at ({x},{y}): {s:?}"
+            );
             let c = color.texel(x, y);
             if in_receiver(x, y) {
-                assert!(c.admits(&[LIT_R, LIT_G, 127.0, 255.0], 4), "({x},{y}) {c:?}");
-                assert!(c.admits(&[LIT_R, LIT_G, 128.0, 255.0], 4), "({x},{y}) {c:?}");
-                assert!(!c.admits(&[LIT_R, LIT_G, 126.0, 255.0], 4), "({x},{y}) {c:?}");
-                assert!(!c.admits(&[LIT_R, 190.0, 127.0, 255.0], 4), "({x},{y}) {c:?}");
+                assert!(
+                    c.admits(&[LIT_R, LIT_G, 127.0, 255.0], 4),
+                    "({x},{y}) {c:?}"
+                );
+                assert!(
+                    c.admits(&[LIT_R, LIT_G, 128.0, 255.0], 4),
+                    "({x},{y}) {c:?}"
+                );
+                assert!(
+                    !c.admits(&[LIT_R, LIT_G, 126.0, 255.0], 4),
+                    "({x},{y}) {c:?}"
+                );
+                assert!(
+                    !c.admits(&[LIT_R, 190.0, 127.0, 255.0], 4),
+                    "({x},{y}) {c:?}"
+                );
             } else {
-                assert!(c.admits(&CLEAR, 4) && c.admits(&CLEAR_LOW, 4), "clear at ({x},{y}): {c:?}");
-                assert!(!c.admits(&[62.0, 63.0, 63.0, 255.0], 4), "clear at ({x},{y}): {c:?}");
+                assert!(
+                    c.admits(&CLEAR, 4) && c.admits(&CLEAR_LOW, 4),
+                    "clear at ({x},{y}): {c:?}"
+                );
+                assert!(
+                    !c.admits(&[62.0, 63.0, 63.0, 255.0], 4),
+                    "clear at ({x},{y}): {c:?}"
+                );
             }
         }
     }
@@ -62,7 +83,9 @@ fn snippet_two_leaves_the_shadow_open_and_says_why() {
     let scene = StencilScene::default().shadow_scene();
     let p = predict(&scene, Model::GL_SPEC);
     assert!(
-        p.lints.iter().any(|l| matches!(l.kind, LintKind::DepthEqualNotInvariant { pixels } if pixels == 64)),
+        p.lints
+            .iter()
+            .any(|l| matches!(l.kind, LintKind::DepthEqualNotInvariant { pixels } if pixels == 64)),
         "the 8x8 shadow pixels compare depth EQUAL against the receiver: {:?}",
         p.lints
     );
@@ -78,12 +101,18 @@ fn snippet_two_leaves_the_shadow_open_and_says_why() {
                 // Black or lit: GL 4.6 Appendix A does not make the shadow's depth equal the
                 // receiver's.
                 assert!(c.admits(&[0.0, 0.0, 0.0, 255.0], 4), "({x},{y}) {c:?}");
-                assert!(c.admits(&[LIT_R, LIT_G, 127.0, 255.0], 4), "({x},{y}) {c:?}");
+                assert!(
+                    c.admits(&[LIT_R, LIT_G, 127.0, 255.0], 4),
+                    "({x},{y}) {c:?}"
+                );
                 assert!(c.rules.contains(Rule::DepthNotInvariant), "({x},{y}) {c:?}");
             } else if in_receiver(x, y) {
                 assert!(!c.admits(&[0.0, 0.0, 0.0, 255.0], 4), "({x},{y}) {c:?}");
             } else {
-                assert!(c.admits(&CLEAR, 4) && c.admits(&CLEAR_LOW, 4), "({x},{y}) {c:?}");
+                assert!(
+                    c.admits(&CLEAR, 4) && c.admits(&CLEAR_LOW, 4),
+                    "({x},{y}) {c:?}"
+                );
             }
         }
     }
@@ -97,7 +126,10 @@ fn drivers_pass_the_equal_test_on_constant_depth_and_conform() {
         let p = predict(&scene, Model::profile(d));
         let out: RunOutput = p.as_run_output().expect("a profile is exact");
         let verdict = umbra_oracle::verdict::judge(&spec, &out);
-        assert!(verdict.passed(), "{d:?} profile against the spec: {verdict:?}");
+        assert!(
+            verdict.passed(),
+            "{d:?} profile against the spec: {verdict:?}"
+        );
         // A constant-depth plane has dadx = dady = 0, so EQUAL passes: the shadow is black.
         let c = p.readbacks[0].plane.texel(16, 18);
         assert!(c.admits(&[0.0, 0.0, 0.0, 255.0], 4), "{d:?}: {c:?}");

@@ -55,10 +55,10 @@ fn llvmpipe_owns_left_and_bottom_edges_exactly_once() {
     // Centres 2.5 lie on the left and bottom edges (owned), 5.5 on the right and top (not):
     // pixels 2..=4 in both axes, each exactly once (the diagonal is shared).
     let c = coverage(Model::profile(Driver::Llvmpipe));
-    for y in 0..8 {
-        for x in 0..8 {
+    for (y, row) in c.iter().enumerate() {
+        for (x, v) in row.iter().enumerate() {
             let inside = (2..=4).contains(&x) && (2..=4).contains(&y);
-            assert_eq!(c[y][x], if inside { 1.0 } else { 0.0 }, "({x},{y})");
+            assert_eq!(*v, if inside { 1.0 } else { 0.0 }, "({x},{y})");
         }
     }
 }
@@ -67,10 +67,10 @@ fn llvmpipe_owns_left_and_bottom_edges_exactly_once() {
 fn lavapipe_owns_left_and_top_edges() {
     // Top-left in framebuffer rows becomes left-top after wgpu's flip: rows 3..=5.
     let c = coverage(Model::profile(Driver::Lavapipe));
-    for y in 0..8 {
-        for x in 0..8 {
+    for (y, row) in c.iter().enumerate() {
+        for (x, v) in row.iter().enumerate() {
             let inside = (2..=4).contains(&x) && (3..=5).contains(&y);
-            assert_eq!(c[y][x], if inside { 1.0 } else { 0.0 }, "({x},{y})");
+            assert_eq!(*v, if inside { 1.0 } else { 0.0 }, "({x},{y})");
         }
     }
 }
@@ -82,10 +82,14 @@ fn spec_mode_reports_edge_ties_and_fixes_the_rest() {
     for y in 0..8u32 {
         for x in 0..8u32 {
             let t = plane.texel(x, y);
-            let on_edge = (x == 2 || x == 5) && (2..=5).contains(&y) || (y == 2 || y == 5) && (2..=5).contains(&x);
+            let on_edge = (x == 2 || x == 5) && (2..=5).contains(&y)
+                || (y == 2 || y == 5) && (2..=5).contains(&x);
             let inside = (3..=4).contains(&x) && (3..=4).contains(&y);
             if on_edge {
-                assert!(t.admits(&[0.0], 1) && t.admits(&[1.0], 1), "({x},{y}) {t:?}");
+                assert!(
+                    t.admits(&[0.0], 1) && t.admits(&[1.0], 1),
+                    "({x},{y}) {t:?}"
+                );
                 assert!(!t.admits(&[2.0], 1), "never twice: ({x},{y}) {t:?}");
                 assert!(t.rules.contains(Rule::FillRuleTie), "({x},{y}) {t:?}");
             } else if inside {
@@ -101,8 +105,15 @@ fn spec_mode_reports_edge_ties_and_fixes_the_rest() {
 #[test]
 fn every_profile_conforms_on_the_tie_quad() {
     let spec = predict(&counted_quad(), Model::GL_SPEC);
-    for d in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe] {
-        let out = predict(&counted_quad(), Model::profile(d)).as_run_output().expect("exact");
+    for d in [
+        Driver::Llvmpipe,
+        Driver::Softpipe,
+        Driver::Zink,
+        Driver::Lavapipe,
+    ] {
+        let out = predict(&counted_quad(), Model::profile(d))
+            .as_run_output()
+            .expect("exact");
         let v = umbra_oracle::verdict::judge(&spec, &out);
         assert!(v.passed(), "{d:?}: {v:?}");
     }

@@ -54,11 +54,24 @@ fn every_func_with_masks_by_hand() {
         (Always, true),
     ];
     for (func, expected) in low {
-        assert_eq!(compare(func, 0x5A, 0xA5, 0x0F), expected, "{func:?} mask 0x0F");
+        assert_eq!(
+            compare(func, 0x5A, 0xA5, 0x0F),
+            expected,
+            "{func:?} mask 0x0F"
+        );
     }
-    let high = [(Less, true), (Greater, false), (Equal, false), (LessEqual, true)];
+    let high = [
+        (Less, true),
+        (Greater, false),
+        (Equal, false),
+        (LessEqual, true),
+    ];
     for (func, expected) in high {
-        assert_eq!(compare(func, 0x5A, 0xA5, 0xF0), expected, "{func:?} mask 0xF0");
+        assert_eq!(
+            compare(func, 0x5A, 0xA5, 0xF0),
+            expected,
+            "{func:?} mask 0xF0"
+        );
     }
     // Equal under a mask that hides the differing bits: 0x5A & 0x00 == 0xA5 & 0x00.
     assert!(compare(Equal, 0x5A, 0xA5, 0x00));
@@ -132,8 +145,16 @@ fn front_and_back_state_apply_to_their_faces() {
         face(CompareFunc::Less, StencilOp::Incr, 0x0F, 0xFF),
         FrontFace::Ccw,
     );
-    for model in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe), Model::profile(Driver::Softpipe)] {
-        assert_eq!(stencil_row(model, &s), vec![153.0, 153.0, 166.0, 166.0], "{model:?}");
+    for model in [
+        Model::GL_SPEC,
+        Model::profile(Driver::Llvmpipe),
+        Model::profile(Driver::Softpipe),
+    ] {
+        assert_eq!(
+            stencil_row(model, &s),
+            vec![153.0, 153.0, 166.0, 166.0],
+            "{model:?}"
+        );
     }
 }
 
@@ -146,7 +167,10 @@ fn front_face_cw_swaps_which_state_applies() {
         face(CompareFunc::Less, StencilOp::Incr, 0x0F, 0xFF),
         FrontFace::Cw,
     );
-    assert_eq!(stencil_row(Model::GL_SPEC, &s), vec![166.0, 166.0, 153.0, 153.0]);
+    assert_eq!(
+        stencil_row(Model::GL_SPEC, &s),
+        vec![166.0, 166.0, 153.0, 153.0]
+    );
 }
 
 #[test]
@@ -156,7 +180,11 @@ fn every_func_and_op_through_the_pipeline() {
     // write mask 0x3C onto 0xA5. Expected results per op (after the mask) from the tables above.
     let masked = |op: StencilOp| -> f64 {
         match op {
-            StencilOp::Keep | StencilOp::Incr | StencilOp::Decr | StencilOp::IncrWrap | StencilOp::DecrWrap => 0xA5 as f64,
+            StencilOp::Keep
+            | StencilOp::Incr
+            | StencilOp::Decr
+            | StencilOp::IncrWrap
+            | StencilOp::DecrWrap => 0xA5 as f64,
             StencilOp::Zero => 0x81 as f64,
             StencilOp::Replace | StencilOp::Invert => 0x99 as f64,
         }
@@ -184,7 +212,9 @@ fn out_of_range_reference_is_linted() {
     let s = two_faced(f, f, FrontFace::Ccw);
     let p = predict(&s, Model::GL_SPEC);
     assert!(
-        p.lints.iter().any(|l| l.to_string().contains("stencil reference 300")),
+        p.lints
+            .iter()
+            .any(|l| l.to_string().contains("stencil reference 300")),
         "{:?}",
         p.lints
     );

@@ -111,7 +111,12 @@ pub fn trace(scene: &Scene, model: Model, v: &Verdict) -> Vec<String> {
 }
 
 /// Judges what a stack produced for a scene.
-pub fn judge_output(scene: &Scene, stack: Stack, out: &RunOutput, known: &Expectations) -> CaseReport {
+pub fn judge_output(
+    scene: &Scene,
+    stack: Stack,
+    out: &RunOutput,
+    known: &Expectations,
+) -> CaseReport {
     let spec_model = stacks::spec_model(stack);
     let spec = predict(scene, spec_model);
     let conformance = judge(&spec, out);
@@ -149,7 +154,12 @@ pub fn judge_output(scene: &Scene, stack: Stack, out: &RunOutput, known: &Expect
 }
 
 /// Turns a worker's answer into a report.
-pub fn judge_worker(scene: &Scene, stack: Stack, result: WorkerResult, known: &Expectations) -> CaseReport {
+pub fn judge_worker(
+    scene: &Scene,
+    stack: Stack,
+    result: WorkerResult,
+    known: &Expectations,
+) -> CaseReport {
     let report = |status, detail: String| CaseReport {
         scene: scene.name.clone(),
         group: scene.group.clone(),
@@ -164,11 +174,16 @@ pub fn judge_worker(scene: &Scene, stack: Stack, result: WorkerResult, known: &E
     match result {
         WorkerResult::Outcome(Outcome::Ran(out)) => judge_output(scene, stack, &out, known),
         WorkerResult::Outcome(Outcome::Unsupported(why)) => report(Status::Unsupported, why),
-        WorkerResult::Refused(why) => report(Status::Crash, format!("the worker refused the case: {why}")),
-        WorkerResult::Crash { status, stderr } => report(Status::Crash, format!("{status}\n{stderr}")),
-        WorkerResult::Timeout { after, stderr } => {
-            report(Status::Timeout, format!("no answer after {after:?}\n{stderr}"))
+        WorkerResult::Refused(why) => {
+            report(Status::Crash, format!("the worker refused the case: {why}"))
         }
+        WorkerResult::Crash { status, stderr } => {
+            report(Status::Crash, format!("{status}\n{stderr}"))
+        }
+        WorkerResult::Timeout { after, stderr } => report(
+            Status::Timeout,
+            format!("no answer after {after:?}\n{stderr}"),
+        ),
     }
 }
 
@@ -190,8 +205,18 @@ pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
         ),
         Some(out) => {
             let v = judge(&spec, &out);
-            let status = if v.passed() { Status::Pass } else { Status::Fail };
-            (status, describe(&v), trace(scene, spec_model, &v), v.compared, v.open)
+            let status = if v.passed() {
+                Status::Pass
+            } else {
+                Status::Fail
+            };
+            (
+                status,
+                describe(&v),
+                trace(scene, spec_model, &v),
+                v.compared,
+                v.open,
+            )
         }
     };
     CaseReport {

@@ -23,12 +23,20 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
 
 /// The default report directory.
 pub fn default_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("target").join("umbra-report")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target")
+        .join("umbra-report")
 }
 
 fn file_name(s: &str) -> String {
     s.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -37,8 +45,14 @@ pub fn write_case(dir: &Path, scene: &Scene, r: &CaseReport) -> std::io::Result<
     if r.status == Status::Pass && r.profile_finding.is_none() {
         return Ok(());
     }
-    let case_dir = dir.join("cases").join(file_name(&r.column)).join(file_name(&r.scene));
-    write_atomic(&case_dir.join("scene.ron"), umbra_cases::to_ron(scene).as_bytes())?;
+    let case_dir = dir
+        .join("cases")
+        .join(file_name(&r.column))
+        .join(file_name(&r.scene));
+    write_atomic(
+        &case_dir.join("scene.ron"),
+        umbra_cases::to_ron(scene).as_bytes(),
+    )?;
     let mut text = format!("{} on {}: {}\n{}\n", r.scene, r.column, r.status, r.detail);
     if let Some(p) = &r.profile_finding {
         text.push_str(&format!("\nprofile finding (bit-exact comparison): {p}\n"));
@@ -53,7 +67,12 @@ pub fn write_case(dir: &Path, scene: &Scene, r: &CaseReport) -> std::io::Result<
 }
 
 /// Writes the summary: matrix, lints and one line per case.
-pub fn write_summary(dir: &Path, matrix: &str, reports: &[CaseReport], notes: &[String]) -> std::io::Result<()> {
+pub fn write_summary(
+    dir: &Path,
+    matrix: &str,
+    reports: &[CaseReport],
+    notes: &[String],
+) -> std::io::Result<()> {
     let mut text = String::from("umbra conformance report\n\n");
     text.push_str(matrix);
     text.push('\n');
@@ -70,8 +89,16 @@ pub fn write_summary(dir: &Path, matrix: &str, reports: &[CaseReport], notes: &[
             r.scene,
             r.compared,
             r.open,
-            if r.detail.is_empty() { String::new() } else { format!(": {}", r.detail.lines().next().unwrap_or("")) },
-            if r.profile_finding.is_some() { " [profile finding]" } else { "" },
+            if r.detail.is_empty() {
+                String::new()
+            } else {
+                format!(": {}", r.detail.lines().next().unwrap_or(""))
+            },
+            if r.profile_finding.is_some() {
+                " [profile finding]"
+            } else {
+                ""
+            },
         ));
     }
     write_atomic(&dir.join("summary.txt"), text.as_bytes())

@@ -59,7 +59,9 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
     for (driver, name) in PROFILES {
         summary.columns.push(name.to_string());
         for case in &cases {
-            summary.reports.push(judge_profile(&case.scene, Model::profile(driver), name));
+            summary
+                .reports
+                .push(judge_profile(&case.scene, Model::profile(driver), name));
         }
     }
     let write = |summary: &mut RunSummary| -> Result<(), String> {
@@ -82,7 +84,10 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
         let mut worker = match Worker::spawn(&options.exe, stack, worker_options) {
             Ok(w) => w,
             Err(why) => {
-                summary.missing.push((stack, format!("{why} (Debian packages: {})", stack.package())));
+                summary.missing.push((
+                    stack,
+                    format!("{why} (Debian packages: {})", stack.package()),
+                ));
                 continue;
             }
         };

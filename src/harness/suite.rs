@@ -15,7 +15,9 @@ pub struct Case {
 
 /// The corpus directory of the workspace.
 pub fn corpus_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("cases").join("corpus")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join("corpus")
 }
 
 /// Every built-in scene, then every corpus file (sorted by name). A corpus file that does not

@@ -47,8 +47,9 @@ pub fn run(
                     });
                 }
             }
-            other => execute(gl, caps, res, objects, other)
-                .map_err(|e| format!("commands[{i}]: {e}"))?,
+            other => {
+                execute(gl, caps, res, objects, other).map_err(|e| format!("commands[{i}]: {e}"))?
+            }
         }
         errors.extend(enums::drain_errors(gl));
         out.diagnostics
@@ -60,8 +61,16 @@ pub fn run(
             _ => (false, false),
         };
         for (check, target, wrap) in [
-            (draw, glow::DRAW_FRAMEBUFFER, Diagnostic::DrawFramebufferStatus as fn(_) -> _),
-            (read, glow::READ_FRAMEBUFFER, Diagnostic::ReadFramebufferStatus),
+            (
+                draw,
+                glow::DRAW_FRAMEBUFFER,
+                Diagnostic::DrawFramebufferStatus as fn(_) -> _,
+            ),
+            (
+                read,
+                glow::READ_FRAMEBUFFER,
+                Diagnostic::ReadFramebufferStatus,
+            ),
         ] {
             if !check {
                 continue;
@@ -97,8 +106,12 @@ fn execute(
     // from `objects` (created for this scene) and invalid values are GL's to report as errors.
     unsafe {
         match command {
-            Command::BindDrawFramebuffer(f) => gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, fbo(objects, *f)),
-            Command::BindReadFramebuffer(f) => gl.bind_framebuffer(glow::READ_FRAMEBUFFER, fbo(objects, *f)),
+            Command::BindDrawFramebuffer(f) => {
+                gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, fbo(objects, *f))
+            }
+            Command::BindReadFramebuffer(f) => {
+                gl.bind_framebuffer(glow::READ_FRAMEBUFFER, fbo(objects, *f))
+            }
             Command::BindFramebuffer(f) => gl.bind_framebuffer(glow::FRAMEBUFFER, fbo(objects, *f)),
             Command::DrawBuffers(b) => {
                 let b: Vec<u32> = b.iter().map(|&b| enums::color_buffer(b)).collect();
@@ -177,7 +190,18 @@ fn execute(
                 }
                 let [s0, s1, s2, s3] = b.src;
                 let [d0, d1, d2, d3] = b.dst;
-                gl.blit_framebuffer(s0, s1, s2, s3, d0, d1, d2, d3, mask, enums::filter(b.filter));
+                gl.blit_framebuffer(
+                    s0,
+                    s1,
+                    s2,
+                    s3,
+                    d0,
+                    d1,
+                    d2,
+                    d3,
+                    mask,
+                    enums::filter(b.filter),
+                );
             }
             Command::GenerateMipmap(t) => {
                 gl.active_texture(glow::TEXTURE0);
@@ -214,9 +238,18 @@ unsafe fn stencil_face(gl: &glow::Context, face: u32, s: &StencilFace) {
 /// Without indexed blend functions, a per-buffer command sets every buffer's equation and
 /// factors; `Capabilities::check` has refused scenes in which that would differ at a draw.
 unsafe fn blend(gl: &glow::Context, caps: &Capabilities, draw_buffer: Option<u8>, s: &BlendState) {
-    let (ce, ae) = (enums::blend_equation(s.color.equation), enums::blend_equation(s.alpha.equation));
-    let (cs, cd) = (enums::blend_factor(s.color.src), enums::blend_factor(s.color.dst));
-    let (a_s, ad) = (enums::blend_factor(s.alpha.src), enums::blend_factor(s.alpha.dst));
+    let (ce, ae) = (
+        enums::blend_equation(s.color.equation),
+        enums::blend_equation(s.alpha.equation),
+    );
+    let (cs, cd) = (
+        enums::blend_factor(s.color.src),
+        enums::blend_factor(s.color.dst),
+    );
+    let (a_s, ad) = (
+        enums::blend_factor(s.alpha.src),
+        enums::blend_factor(s.alpha.dst),
+    );
     match draw_buffer {
         Some(i) if caps.draw_buffers_blend => {
             let i = i as u32;
@@ -247,7 +280,12 @@ unsafe fn blend(gl: &glow::Context, caps: &Capabilities, draw_buffer: Option<u8>
 
 /// Binds the program of `d` with its uniforms, textures and samplers, uploads the vertices and
 /// draws them.
-unsafe fn draw(gl: &glow::Context, res: &mut Resources, objects: &Objects, d: &Draw) -> Result<(), String> {
+unsafe fn draw(
+    gl: &glow::Context,
+    res: &mut Resources,
+    objects: &Objects,
+    d: &Draw,
+) -> Result<(), String> {
     let varyings = d.vertices.first().map_or(0, |v| v.varyings.len());
     let shape = Shape::of(&d.program, varyings);
     let samplers = res.samplers;
@@ -267,10 +305,15 @@ unsafe fn draw(gl: &glow::Context, res: &mut Resources, objects: &Objects, d: &D
         Program::Outputs(outputs) => {
             for (k, o) in outputs.iter().enumerate() {
                 match *o {
-                    Source::Constant([r, g, b, a]) => gl.uniform_4_f32(linked.uniform(&format!("c{k}")), r, g, b, a),
+                    Source::Constant([r, g, b, a]) => {
+                        gl.uniform_4_f32(linked.uniform(&format!("c{k}")), r, g, b, a)
+                    }
                     Source::Varying(_) => {}
                     Source::Texture {
-                        texture, level, filter, ..
+                        texture,
+                        level,
+                        filter,
+                        ..
                     } => {
                         bind(k as u32, texture, filter, &format!("t{k}"));
                         gl.uniform_1_f32(linked.uniform(&format!("lod{k}")), level as f32);

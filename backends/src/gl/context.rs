@@ -78,7 +78,13 @@ impl Context {
         let surface = match self.pbuffers.get(&(width, height)) {
             Some(s) => *s,
             None => {
-                let attributes = [egl::WIDTH, width as i32, egl::HEIGHT, height as i32, egl::NONE];
+                let attributes = [
+                    egl::WIDTH,
+                    width as i32,
+                    egl::HEIGHT,
+                    height as i32,
+                    egl::NONE,
+                ];
                 let s = self
                     .egl
                     .create_pbuffer_surface(self.display, self.config, &attributes)
@@ -88,7 +94,12 @@ impl Context {
             }
         };
         self.egl
-            .make_current(self.display, Some(surface), Some(surface), Some(self.context))
+            .make_current(
+                self.display,
+                Some(surface),
+                Some(surface),
+                Some(self.context),
+            )
             .map_err(|e| format!("eglMakeCurrent({width}x{height} pbuffer): {e}"))
     }
 

@@ -60,7 +60,10 @@ impl GlBackend {
             if caps.clip_control {
                 let f = context.proc_address("glClipControl");
                 if f.is_null() {
-                    return Err(format!("{}: glClipControl is advertised but not loadable", stack.name()));
+                    return Err(format!(
+                        "{}: glClipControl is advertised but not loadable",
+                        stack.name()
+                    ));
                 }
                 // SAFETY: glClipControl's signature is (GLenum, GLenum).
                 let clip: caps::ClipControlFn = std::mem::transmute(f);
@@ -71,7 +74,10 @@ impl GlBackend {
             let vao = gl.create_vertex_array()?;
             let vbo = gl.create_buffer()?;
             let mut samplers = Vec::new();
-            for f in [umbra_cases::ir::Filter::Nearest, umbra_cases::ir::Filter::Linear] {
+            for f in [
+                umbra_cases::ir::Filter::Nearest,
+                umbra_cases::ir::Filter::Linear,
+            ] {
                 let s = gl.create_sampler()?;
                 gl.sampler_parameter_i32(s, glow::TEXTURE_MIN_FILTER, enums::min_filter(f) as i32);
                 gl.sampler_parameter_i32(s, glow::TEXTURE_MAG_FILTER, enums::filter(f) as i32);
@@ -91,7 +97,10 @@ impl GlBackend {
         caps.probe_renderable(&gl);
         let errors = enums::drain_errors(&gl);
         if !errors.is_empty() {
-            return Err(format!("{}: the backend's setup raised GL errors {errors:?}", stack.name()));
+            return Err(format!(
+                "{}: the backend's setup raised GL errors {errors:?}",
+                stack.name()
+            ));
         }
         Ok(GlBackend {
             gl,
@@ -126,7 +135,12 @@ impl Backend for GlBackend {
         let setup = enums::drain_errors(gl);
         let objects = match objects::Objects::create(gl, &self.caps, scene) {
             Ok(o) => o,
-            Err(e) => return Outcome::Unsupported(format!("{}: creating objects: {e}", self.info.stack.name())),
+            Err(e) => {
+                return Outcome::Unsupported(format!(
+                    "{}: creating objects: {e}",
+                    self.info.stack.name()
+                ))
+            }
         };
         let created = enums::drain_errors(gl);
         let result = if !setup.is_empty() || !created.is_empty() {

@@ -17,9 +17,25 @@ pub struct Objects {
 
 impl Objects {
     /// Creates every object of `scene`; leaves GL_FRAMEBUFFER, GL_TEXTURE_2D and
-    /// GL_RENDERBUFFER bound to 0.
+    /// GL_RENDERBUFFER bound to 0. On failure, what was created is deleted.
     pub fn create(gl: &glow::Context, caps: &Capabilities, scene: &Scene) -> Result<Self, String> {
         let mut o = Objects::default();
+        match o.fill(gl, caps, scene) {
+            Ok(()) => Ok(o),
+            Err(e) => {
+                o.delete(gl);
+                Err(e)
+            }
+        }
+    }
+
+    fn fill(
+        &mut self,
+        gl: &glow::Context,
+        caps: &Capabilities,
+        scene: &Scene,
+    ) -> Result<(), String> {
+        let o = self;
         // SAFETY: object creation and allocation on the current context with valid sizes.
         unsafe {
             for t in &scene.textures {
@@ -64,7 +80,7 @@ impl Objects {
             }
             gl.bind_framebuffer(glow::FRAMEBUFFER, None);
         }
-        Ok(o)
+        Ok(())
     }
 
     /// Deletes every object.
@@ -111,7 +127,13 @@ unsafe fn allocate_texture(
     gl.bind_texture(glow::TEXTURE_2D, Some(name));
     let internal = formats::internal(format);
     if caps.texture_storage {
-        gl.tex_storage_2d(glow::TEXTURE_2D, levels as i32, internal, width as i32, height as i32);
+        gl.tex_storage_2d(
+            glow::TEXTURE_2D,
+            levels as i32,
+            internal,
+            width as i32,
+            height as i32,
+        );
     } else {
         let (client_format, client_type) = formats::upload(format);
         for l in 0..levels {
@@ -134,7 +156,12 @@ unsafe fn allocate_texture(
 
 /// True when a 4x4 `format` image (texture or renderbuffer) alone at its attachment point makes
 /// a complete framebuffer. Deletes what it made and clears the errors it raised.
-pub fn probe_complete(gl: &glow::Context, caps: &Capabilities, format: Format, texture: bool) -> bool {
+pub fn probe_complete(
+    gl: &glow::Context,
+    caps: &Capabilities,
+    format: Format,
+    texture: bool,
+) -> bool {
     let point = if format.is_color() {
         AttachmentPoint::Color(0)
     } else if format.has_depth() && format.has_stencil() {
@@ -165,7 +192,8 @@ pub fn probe_complete(gl: &glow::Context, caps: &Capabilities, format: Format, t
                     Some(t),
                     0,
                 );
-                complete = gl.check_framebuffer_status(glow::FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
+                complete =
+                    gl.check_framebuffer_status(glow::FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
                 gl.delete_texture(t);
             }
         } else if let Ok(r) = gl.create_renderbuffer() {

@@ -137,7 +137,11 @@ fn build(gl: &glow::Context, shape: &Shape) -> Result<Linked, String> {
 pub fn vertex_source(varyings: usize) -> String {
     let mut s = String::from("#version 330 core\nlayout(location = 0) in vec4 a_position;\n");
     for i in 0..varyings {
-        let _ = writeln!(s, "layout(location = {}) in vec4 a_v{i};\nout vec4 v{i};", i + 1);
+        let _ = writeln!(
+            s,
+            "layout(location = {}) in vec4 a_v{i};\nout vec4 v{i};",
+            i + 1
+        );
     }
     s.push_str("void main() {\n    gl_Position = a_position;\n");
     for i in 0..varyings {

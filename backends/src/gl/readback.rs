@@ -6,8 +6,8 @@ use umbra_cases::ir::{
     Attachment, AttachmentPoint, Format, GlError, Image, ReadBuffer, Scene, Texels,
 };
 
-use super::formats::{self, Pixels};
 use super::enums;
+use super::formats::{self, Pixels};
 use super::objects::Objects;
 
 /// The image a read would read: its format and size, and whether the read framebuffer also
@@ -40,7 +40,15 @@ pub fn read(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBu
         };
         // SAFETY: a 1x1 read into a buffer larger than any one texel.
         unsafe {
-            gl.read_pixels(0, 0, 1, 1, format, glow::FLOAT, glow::PixelPackData::Slice(Some(&mut scratch)))
+            gl.read_pixels(
+                0,
+                0,
+                1,
+                1,
+                format,
+                glow::FLOAT,
+                glow::PixelPackData::Slice(Some(&mut scratch)),
+            )
         };
         return Read {
             image: None,
@@ -50,19 +58,35 @@ pub fn read(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBu
     let (gl_format, gl_type, pixels, channels) = match buffer {
         ReadBuffer::Color => {
             let Some((f, p, c)) = formats::read_color(t.format) else {
-                return Read { image: None, errors: enums::drain_errors(gl) };
+                return Read {
+                    image: None,
+                    errors: enums::drain_errors(gl),
+                };
             };
             (f, p.gl_type(), p, c)
         }
         ReadBuffer::Depth => match formats::read_depth(t.format) {
             // No stencil buffer to read GL_DEPTH_STENCIL with: GL_UNSIGNED_INT's top 24 bits.
-            Some((_, Pixels::Depth24)) if !t.has_stencil => {
-                (glow::DEPTH_COMPONENT, glow::UNSIGNED_INT, Pixels::Depth24, 1)
-            }
+            Some((_, Pixels::Depth24)) if !t.has_stencil => (
+                glow::DEPTH_COMPONENT,
+                glow::UNSIGNED_INT,
+                Pixels::Depth24,
+                1,
+            ),
             Some((f, p)) => (f, p.gl_type(), p, 1),
-            None => return Read { image: None, errors: enums::drain_errors(gl) },
+            None => {
+                return Read {
+                    image: None,
+                    errors: enums::drain_errors(gl),
+                }
+            }
         },
-        ReadBuffer::Stencil => (glow::STENCIL_INDEX, glow::UNSIGNED_BYTE, Pixels::Stencil8, 1),
+        ReadBuffer::Stencil => (
+            glow::STENCIL_INDEX,
+            glow::UNSIGNED_BYTE,
+            Pixels::Stencil8,
+            1,
+        ),
     };
     let count = t.width as usize * t.height as usize * channels as usize;
     let mut bytes = vec![0u8; count * pixels.channel_bytes()];
@@ -92,7 +116,11 @@ pub fn read(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBu
 }
 
 fn decode(pixels: Pixels, bytes: &[u8]) -> Texels {
-    let u32s = || bytes.chunks_exact(4).map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]]));
+    let u32s = || {
+        bytes
+            .chunks_exact(4)
+            .map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]]))
+    };
     match pixels {
         Pixels::Unorm8 => Texels::Unorm(bytes.iter().map(|&b| b as u32).collect()),
         Pixels::Snorm8 => Texels::Snorm(bytes.iter().map(|&b| b as i8 as i32).collect()),
@@ -109,14 +137,21 @@ fn decode(pixels: Pixels, bytes: &[u8]) -> Texels {
 }
 
 /// The image `buffer` names in the bound read framebuffer, from GL's own bindings.
-fn find(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Option<Target> {
+fn find(
+    gl: &glow::Context,
+    scene: &Scene,
+    objects: &Objects,
+    buffer: ReadBuffer,
+) -> Option<Target> {
     // SAFETY: queries of the current context.
     let bound = unsafe { gl.get_parameter_framebuffer(glow::READ_FRAMEBUFFER_BINDING) };
     let Some(fb) = bound else {
         let dfb = scene.default_framebuffer;
         let format = match buffer {
             // SAFETY: as above.
-            ReadBuffer::Color if unsafe { gl.get_parameter_i32(glow::READ_BUFFER) } as u32 == glow::NONE => {
+            ReadBuffer::Color
+                if unsafe { gl.get_parameter_i32(glow::READ_BUFFER) } as u32 == glow::NONE =>
+            {
                 return None
             }
             ReadBuffer::Color => Format::Rgba8,
@@ -139,14 +174,23 @@ fn find(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBuffer
             let i = rb.checked_sub(glow::COLOR_ATTACHMENT0).filter(|&i| i < 8)?;
             at(AttachmentPoint::Color(i as u8))?
         }
-        ReadBuffer::Depth => at(AttachmentPoint::Depth).or_else(|| at(AttachmentPoint::DepthStencil))?,
-        ReadBuffer::Stencil => at(AttachmentPoint::Stencil).or_else(|| at(AttachmentPoint::DepthStencil))?,
+        ReadBuffer::Depth => {
+            at(AttachmentPoint::Depth).or_else(|| at(AttachmentPoint::DepthStencil))?
+        }
+        ReadBuffer::Stencil => {
+            at(AttachmentPoint::Stencil).or_else(|| at(AttachmentPoint::DepthStencil))?
+        }
     };
-    let has_stencil = at(AttachmentPoint::Stencil).is_some() || at(AttachmentPoint::DepthStencil).is_some();
+    let has_stencil =
+        at(AttachmentPoint::Stencil).is_some() || at(AttachmentPoint::DepthStencil).is_some();
     let (format, width, height) = match attachment {
         Attachment::Texture { texture, level } => {
             let t = &scene.textures[texture as usize];
-            (t.format, (t.width >> level).max(1), (t.height >> level).max(1))
+            (
+                t.format,
+                (t.width >> level).max(1),
+                (t.height >> level).max(1),
+            )
         }
         Attachment::Renderbuffer(r) => {
             let r = &scene.renderbuffers[r as usize];

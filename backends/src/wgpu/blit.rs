@@ -4,16 +4,19 @@
 //! destination pixel `i` (GL window coordinates, per axis) the source coordinate is the exact
 //! rational
 //!   `u = x_src0 + (i + 1/2 - x_dst0) * (x_src1 - x_src0) / (x_dst1 - x_dst0)`,
-//! evaluated in integers as `u = num / den` with `num = (2(i - x_dst0) + 1)(x_src1 - x_src0)
-//! + 2 x_src0 (x_dst1 - x_dst0)`, `den = 2(x_dst1 - x_dst0)` (signs normalised so den > 0).
+//! evaluated in integers as `u = num / den` with
+//! `num = (2(i - x_dst0) + 1)(x_src1 - x_src0) + 2 x_src0 (x_dst1 - x_dst0)` and
+//! `den = 2(x_dst1 - x_dst0)` (signs normalised so den > 0).
 //! Reversed rectangles flip through the signs. A pixel whose `floor(u)` lies outside the read
 //! image is discarded (left untouched).
+//!
 //! - NEAREST: the texel `floor(u)` (a tie at a texel boundary takes the upper texel).
 //! - LINEAR: `n = num - den/2` (u - 1/2), `t0 = floor(n / den)`, weight
 //!   `w = f32(n - t0*den) / f32(den)`, texels `t0` and `t0 + 1` clamped to the read image (not
 //!   to the source rectangle), result `v0 + w * (v1 - v0)` in x then y, in binary32; the
 //!   destination's conversion (float to UNORM8: round to nearest) applies to the result.
 //!   This is the arithmetic of the oracle's lavapipe profile (oracle/src/blit.rs).
+//!
 //! Depth is copied by a shader writing `frag_depth` from a `textureLoad` of the source depth;
 //! stencil cannot be written from a shader in WebGPU, so a stencil blit is Unsupported.
 
@@ -85,7 +88,10 @@ pub fn blit(run: &mut Run, b: &Blit) -> Step {
         return Ok(Some(GlError::InvalidOperation));
     }
     let fmt = |r: Option<ImageRef>| r.map(|r| run.res.tex(r.image).ir_format);
-    if b.mask.depth && read.depth.is_some() && draw.depth.is_some() && fmt(read.depth) != fmt(draw.depth)
+    if b.mask.depth
+        && read.depth.is_some()
+        && draw.depth.is_some()
+        && fmt(read.depth) != fmt(draw.depth)
         || b.mask.stencil
             && read.stencil.is_some()
             && draw.stencil.is_some()
@@ -94,7 +100,9 @@ pub fn blit(run: &mut Run, b: &Blit) -> Step {
         return Ok(Some(GlError::InvalidOperation));
     }
     if b.mask.stencil && read.stencil.is_some() && draw.stencil.is_some() {
-        return Err("stencil blit: WebGPU cannot write stencil from a shader and has no blit".into());
+        return Err(
+            "stencil blit: WebGPU cannot write stencil from a shader and has no blit".into(),
+        );
     }
     if b.mask.color {
         if let Some(src) = color_buffer(&read, run.st.read_buffer_of(run.st.read_fb)) {
@@ -149,10 +157,11 @@ fn one(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef, depth: bool) -> Re
     let (dst_format, ir) = (dst_tex.format, dst_tex.ir_format);
     let (bind, targets, ds_state, colors, ds_target);
     if depth {
-        m.bind(BindKind::Depth);
+        // Depth bound as unfilterable float: naga's GLSL output has no textureLoad of depth.
+        m.bind(BindKind::Float { filterable: false });
         m.push(AXIS);
         m.push(&format!(
-            "@fragment fn fs(in: V) -> @builtin(frag_depth) f32 {{\n{PROLOGUE}    return textureLoad(b1, src_at(tx, ty), 0);\n}}\n"
+            "@fragment fn fs(in: V) -> @builtin(frag_depth) f32 {{\n{PROLOGUE}    return textureLoad(b1, src_at(tx, ty), 0).r;\n}}\n"
         ));
         bind = BindRes::View(src, wgpu::TextureAspect::DepthOnly);
         targets = vec![];
@@ -203,7 +212,7 @@ fn one(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef, depth: bool) -> Re
             depth_stencil: ds_state,
             primitive: Default::default(),
         },
-    );
+    )?;
     let ub = run.uniform_buffer(&u);
     let bg = run.bind_group(&p.layout, &ub, &[bind]);
     let vb = run.fullscreen(0.0);

@@ -58,13 +58,21 @@ fn clamp_color(run: &Run, image: ImageRef, c: [f32; 4]) -> [f32; 4] {
     }
 }
 
-fn clear_color(run: &mut Run, image: ImageRef, color: [f32; 4], mask: [bool; 4]) -> Result<(), String> {
+fn clear_color(
+    run: &mut Run,
+    image: ImageRef,
+    color: [f32; 4],
+    mask: [bool; 4],
+) -> Result<(), String> {
     if mask == [false; 4] {
         return Ok(());
     }
     let tex = run.res.tex(image.image);
     if !tex.renderable {
-        return Err(format!("{:?} is not renderable on this adapter", tex.ir_format));
+        return Err(format!(
+            "{:?} is not renderable on this adapter",
+            tex.ir_format
+        ));
     }
     let format = tex.format;
     let (w, h) = run.res.size(image);
@@ -99,7 +107,7 @@ fn clear_color(run: &mut Run, image: ImageRef, color: [f32; 4], mask: [bool; 4])
             depth_stencil: None,
             primitive: Default::default(),
         },
-    );
+    )?;
     let ub = run.uniform_buffer(&built.uniforms);
     let bg = run.bind_group(&p.layout, &ub, &built.binds);
     let vb = run.fullscreen(0.0);
@@ -184,13 +192,17 @@ fn clear_depth_stencil(
                     front: face,
                     back: face,
                     read_mask: 0xFF,
-                    write_mask: if quad_stencil.is_some() { stencil_mask } else { 0 },
+                    write_mask: if quad_stencil.is_some() {
+                        stencil_mask
+                    } else {
+                        0
+                    },
                 },
                 bias: Default::default(),
             }),
             primitive: Default::default(),
         },
-    );
+    )?;
     let ub = run.uniform_buffer(&built.uniforms);
     let bg = run.bind_group(&p.layout, &ub, &built.binds);
     let vb = run.fullscreen(quad_depth.unwrap_or(0.0));

@@ -49,9 +49,12 @@ pub fn open(stack: Stack) -> Result<Gpu, String> {
         )
     })?;
     let ainfo = adapter.get_info();
+    // TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES: the device may use what the adapter reports per
+    // format (e.g. rendering to RGBA8_SNORM), not only WebGPU's guaranteed format features.
     let wanted = wgpu::Features::FLOAT32_BLENDABLE
         | wgpu::Features::FLOAT32_FILTERABLE
-        | wgpu::Features::DEPTH32FLOAT_STENCIL8;
+        | wgpu::Features::DEPTH32FLOAT_STENCIL8
+        | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
     let features = adapter.features() & wanted;
     let downlevel = adapter.get_downlevel_capabilities();
     let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {

@@ -62,12 +62,18 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
         };
         let tex = run.res.tex(image.image);
         if !tex.renderable {
-            return Err(format!("{:?} is not renderable on this adapter", tex.ir_format));
+            return Err(format!(
+                "{:?} is not renderable on this adapter",
+                tex.ir_format
+            ));
         }
         let blend = state::blend(&run.st.blend[l], &mut uses, &mut any_constant);
         if blend.is_some() {
             let features = run.gpu.adapter.get_texture_format_features(tex.format);
-            if !features.flags.contains(wgpu::TextureFormatFeatureFlags::BLENDABLE) {
+            if !features
+                .flags
+                .contains(wgpu::TextureFormatFeatureFlags::BLENDABLE)
+            {
                 return Err(format!(
                     "blending into {:?} ({:?}) is not supported by the adapter (FLOAT32_BLENDABLE: {})",
                     tex.ir_format, tex.format, run.gpu.caps.float32_blendable
@@ -150,7 +156,7 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
             depth_stencil: ds_state,
             primitive,
         },
-    );
+    )?;
     let ub = run.uniform_buffer(&built.uniforms);
     let bg = run.bind_group(&p.layout, &ub, &built.binds);
     let verts: Vec<([f32; 4], &[[f32; 4]])> = d
@@ -180,7 +186,10 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
 }
 
 /// The one size of `images`, or why wgpu cannot render to them together.
-pub fn common_size(run: &Run, images: impl Iterator<Item = ImageRef>) -> Result<(u32, u32), String> {
+pub fn common_size(
+    run: &Run,
+    images: impl Iterator<Item = ImageRef>,
+) -> Result<(u32, u32), String> {
     let mut size = None;
     for i in images {
         let s = run.res.size(i);
@@ -200,12 +209,18 @@ pub fn common_size(run: &Run, images: impl Iterator<Item = ImageRef>) -> Result<
 
 /// Sampling an image attached to the draw framebuffer is undefined in GL (GL 4.6 §9.3.1) and a
 /// usage conflict in wgpu.
-fn check_feedback(program: &Program, images: &[Option<ImageRef>], ds: Option<ImageRef>) -> Result<(), String> {
+fn check_feedback(
+    program: &Program,
+    images: &[Option<ImageRef>],
+    ds: Option<ImageRef>,
+) -> Result<(), String> {
     let sampled: Vec<(u32, Option<u32>)> = match program {
         Program::Outputs(o) => o
             .iter()
             .filter_map(|s| match *s {
-                umbra_cases::ir::Source::Texture { texture, level, .. } => Some((texture, Some(level))),
+                umbra_cases::ir::Source::Texture { texture, level, .. } => {
+                    Some((texture, Some(level)))
+                }
                 _ => None,
             })
             .collect(),
@@ -214,7 +229,10 @@ fn check_feedback(program: &Program, images: &[Option<ImageRef>], ds: Option<Ima
     };
     for r in images.iter().flatten().chain(ds.iter()) {
         if let Image::Texture(t) = r.image {
-            if sampled.iter().any(|(s, l)| *s == t && l.is_none_or(|l| l == r.level)) {
+            if sampled
+                .iter()
+                .any(|(s, l)| *s == t && l.is_none_or(|l| l == r.level))
+            {
                 return Err(format!(
                     "texture {t} level {} is sampled while attached to the draw framebuffer: a feedback loop (undefined in GL, a usage conflict in wgpu)",
                     r.level

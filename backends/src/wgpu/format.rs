@@ -14,7 +14,9 @@ pub fn texture_format(format: Format, caps: &Caps) -> Result<wgpu::TextureFormat
         Format::Rgba16f => T::Rgba16Float,
         Format::Rgba32f => T::Rgba32Float,
         Format::Rgb32f => {
-            return Err("RGB32F has no wgpu format (WebGPU has no 3-channel 32-bit float format)".into())
+            return Err(
+                "RGB32F has no wgpu format (WebGPU has no 3-channel 32-bit float format)".into(),
+            )
         }
         Format::R32f => T::R32Float,
         Format::Depth16 => T::Depth16Unorm,

@@ -19,7 +19,14 @@ pub fn gl_rect_to_wgpu(r: Rect, height: u32) -> [i64; 4] {
 
 /// wgpu viewport arguments for a converted rectangle and depth range.
 pub fn viewport(r: [i64; 4], near: f32, far: f32) -> [f32; 6] {
-    [r[0] as f32, r[1] as f32, r[2] as f32, r[3] as f32, near, far]
+    [
+        r[0] as f32,
+        r[1] as f32,
+        r[2] as f32,
+        r[3] as f32,
+        near,
+        far,
+    ]
 }
 
 /// The scissor rectangle in wgpu coordinates clipped to the `w` x `h` attachments, or `None`
@@ -57,7 +64,8 @@ pub fn faces(d: &Draw, ccw_is_front: bool) -> (bool, bool) {
                 [v.position[0] as f64 / w, v.position[1] as f64 / w]
             })
             .collect();
-        let area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+        let area =
+            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
         if area == 0.0 {
             continue;
         }

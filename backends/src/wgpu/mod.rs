@@ -4,7 +4,7 @@
 //! Files: `device` (adapter, capabilities), `format` (IR formats), `resources` (images),
 //! `target` (framebuffers and completeness), `state` (GL state and its wgpu form),
 //! `geometry` (y flip, facing), `shader`/`programs` (WGSL), `pipeline` (cache), `pass`
-//! (encoding), `run` (the command loop), `draw`, `clear`, `blit`, `readback`.
+//! (encoding), `run` (the command loop), `draw`, `clear`, `blit`, `mipmap`, `readback`.
 
 mod blit;
 mod clear;
@@ -12,6 +12,7 @@ mod device;
 mod draw;
 mod format;
 mod geometry;
+mod mipmap;
 mod pass;
 mod pipeline;
 mod programs;
@@ -65,10 +66,7 @@ impl WgpuBackend {
     /// Mean time to create a pipeline and to find a cached one.
     pub fn pipeline_costs(&self) -> (Duration, Duration) {
         let s = self.cache.stats;
-        (
-            s.create_time / s.created.max(1),
-            s.hit_time / s.hits.max(1),
-        )
+        (s.create_time / s.created.max(1), s.hit_time / s.hits.max(1))
     }
 }
 
@@ -92,6 +90,7 @@ impl Backend for WgpuBackend {
             st: state::GlState::new(d.width, d.height),
             out: Default::default(),
             index: 0,
+            pending: Default::default(),
         };
         match r.all() {
             Ok(out) => Outcome::Ran(out),

@@ -49,11 +49,14 @@ const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
 pub const VERTEX_BYTES: u64 = 5 * 16;
 
 impl Cache {
-    /// The pipeline for `key`, created on first use.
-    pub fn get(&mut self, device: &wgpu::Device, key: PipelineKey) -> Pipeline {
+    /// The pipeline for `key`, created on first use; `Err` carries wgpu's reason when it
+    /// rejects the pipeline (a rejected pipeline is not cached).
+    pub fn get(&mut self, device: &wgpu::Device, key: PipelineKey) -> Result<Pipeline, String> {
         let start = Instant::now();
         let hit = self.pipelines.contains_key(&key);
         if !hit {
+            let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+            let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
             let module = self
                 .modules
                 .entry(key.module.wgsl.clone())
@@ -93,6 +96,14 @@ impl Cache {
                 multiview_mask: None,
                 cache: None,
             });
+            let errors = [
+                pollster::block_on(validation.pop()),
+                pollster::block_on(internal.pop()),
+            ];
+            if let Some(e) = errors.into_iter().flatten().next() {
+                self.modules.remove(&key.module.wgsl);
+                return Err(format!("wgpu rejected a render pipeline: {e}"));
+            }
             self.pipelines.insert(key.clone(), pipeline);
             self.stats.created += 1;
             self.stats.create_time += start.elapsed();
@@ -101,14 +112,17 @@ impl Cache {
             self.stats.hit_time += start.elapsed();
         }
         let (layout, _) = &self.layouts[&key.module.binds];
-        Pipeline {
+        Ok(Pipeline {
             pipeline: self.pipelines[&key].clone(),
             layout: layout.clone(),
-        }
+        })
     }
 }
 
-fn layouts(device: &wgpu::Device, binds: &[BindKind]) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout) {
+fn layouts(
+    device: &wgpu::Device,
+    binds: &[BindKind],
+) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout) {
     let mut entries = vec![wgpu::BindGroupLayoutEntry {
         binding: 0,
         visibility: wgpu::ShaderStages::FRAGMENT,
@@ -126,9 +140,9 @@ fn layouts(device: &wgpu::Device, binds: &[BindKind]) -> (wgpu::BindGroupLayout,
             multisampled: false,
         };
         let ty = match *b {
-            BindKind::Float { filterable } => texture(wgpu::TextureSampleType::Float { filterable }),
-            BindKind::Depth => texture(wgpu::TextureSampleType::Depth),
-            BindKind::Uint => texture(wgpu::TextureSampleType::Uint),
+            BindKind::Float { filterable } => {
+                texture(wgpu::TextureSampleType::Float { filterable })
+            }
             BindKind::Sampler { filtering } => wgpu::BindingType::Sampler(if filtering {
                 wgpu::SamplerBindingType::Filtering
             } else {

@@ -16,7 +16,12 @@ pub struct Built {
 
 /// Builds `program` writing the locations in `written` (draw buffers with an image). `Err` is
 /// why this stack cannot run it.
-pub fn build(scene: &Scene, caps: &Caps, program: &Program, written: &[u8]) -> Result<Built, String> {
+pub fn build(
+    scene: &Scene,
+    caps: &Caps,
+    program: &Program,
+    written: &[u8],
+) -> Result<Built, String> {
     let mut b = Builder::new();
     let mut binds = Vec::new();
     let mut uniforms = Uniforms::default();
@@ -25,7 +30,9 @@ pub fn build(scene: &Scene, caps: &Caps, program: &Program, written: &[u8]) -> R
     match program {
         Program::Outputs(outputs) => {
             for &l in written {
-                let Some(src) = outputs.get(l as usize) else { continue };
+                let Some(src) = outputs.get(l as usize) else {
+                    continue;
+                };
                 let e = match *src {
                     Source::Constant(c) => {
                         uniforms.c[l as usize] = c;
@@ -37,7 +44,9 @@ pub fn build(scene: &Scene, caps: &Caps, program: &Program, written: &[u8]) -> R
                         level,
                         filter,
                         coord,
-                    } => sampled(scene, caps, &mut b, &mut binds, texture, level, filter, coord)?,
+                    } => sampled(
+                        scene, caps, &mut b, &mut binds, texture, level, filter, coord,
+                    )?,
                 };
                 exprs.push((l, e));
             }
@@ -95,12 +104,15 @@ fn sampled(
                 "LINEAR sampling of depth texture {texture} ({format:?}): WebGPU filters depth only in comparisons"
             ));
         }
-        let t = b.bind(BindKind::Depth);
+        // Bound as unfilterable float with a non-filtering sampler (WebGPU allows it for depth
+        // formats; naga's GLSL output has no non-comparison sampling of texture_depth_2d).
+        // GL's depth texture in core profile reads as (d, 0, 0, 1).
+        let t = b.bind(BindKind::Float { filterable: false });
         let s = b.bind(BindKind::Sampler { filtering: false });
         binds.push(BindRes::View(r, wgpu::TextureAspect::DepthOnly));
         binds.push(BindRes::Sampler(false));
         return Ok(format!(
-            "vec4<f32>(textureSampleLevel({t}, {s}, {uv}, 0), 0.0, 0.0, 1.0)"
+            "vec4<f32>(textureSampleLevel({t}, {s}, {uv}, 0.0).r, 0.0, 0.0, 1.0)"
         ));
     }
     let float32 = matches!(format, Format::Rgba32f | Format::R32f | Format::Rgb32f);
@@ -117,12 +129,25 @@ fn sampled(
 }
 
 /// Binds a level-0 texture for `textureLoad` and returns its name and whether it is depth.
-fn loaded(scene: &Scene, b: &mut Builder, binds: &mut Vec<BindRes>, texture: u32) -> (String, bool) {
+fn loaded(
+    scene: &Scene,
+    b: &mut Builder,
+    binds: &mut Vec<BindRes>,
+    texture: u32,
+) -> (String, bool) {
     let depth = scene.textures[texture as usize].format.has_depth();
+    // Depth is bound as unfilterable float (WebGPU allows it; naga's GLSL output cannot
+    // textureLoad a depth texture).
     let (kind, aspect) = if depth {
-        (BindKind::Depth, wgpu::TextureAspect::DepthOnly)
+        (
+            BindKind::Float { filterable: false },
+            wgpu::TextureAspect::DepthOnly,
+        )
     } else {
-        (BindKind::Float { filterable: false }, wgpu::TextureAspect::All)
+        (
+            BindKind::Float { filterable: false },
+            wgpu::TextureAspect::All,
+        )
     };
     binds.push(BindRes::View(level0(texture), aspect));
     (b.bind(kind), depth)
@@ -144,7 +169,8 @@ fn depth_of_field(
     let (z, z_is_depth) = loaded(scene, b, binds, d.depth);
     b.push(LOAD_GL);
     u.c[0] = [d.focal_depth, d.radius_per_depth, d.max_radius as f32, 0.0];
-    let dval = if z_is_depth { "" } else { ".r" };
+    let _ = z_is_depth;
+    let dval = ".r";
     Ok(format!(
         "    let p = gl_pixel(in.pos);
     let cs = vec2<i32>(textureDimensions({c}));
@@ -175,7 +201,10 @@ fn motion_blur(
     let (c, _) = loaded(scene, b, binds, m.color);
     let (v, v_is_depth) = loaded(scene, b, binds, m.velocity);
     if v_is_depth {
-        return Err(format!("MotionBlur velocity texture {} is a depth texture", m.velocity));
+        return Err(format!(
+            "MotionBlur velocity texture {} is a depth texture",
+            m.velocity
+        ));
     }
     b.push(LOAD_GL);
     u.i[0] = [m.samples as i32, 0, 0, 0];

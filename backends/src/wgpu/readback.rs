@@ -1,8 +1,8 @@
 //! glReadPixels of a whole buffer of the read framebuffer, returned with GL's bottom-up rows.
 //!
 //! Colour is copied with `copy_texture_to_buffer` (rows padded to 256 bytes). Stencil is the
-//! stencil aspect copied out, or on adapters without depth/stencil copies (wgpu's GL backend) a
-//! shader pass that loads it into an R8Uint target. Depth: Depth32Float and the depth aspect of
+//! stencil aspect copied out, or on adapters without depth/stencil copies (wgpu's GL backend)
+//! assembled bit by bit with eight stencil-tested passes (`stencil_by_tests`). Depth: Depth32Float and the depth aspect of
 //! Depth32FloatStencil8 and Depth16Unorm are copied when the adapter allows depth copies;
 //! Depth24Plus has no copyable depth aspect, so D24 (and every depth format without depth
 //! copies) is read by a shader pass that loads the depth and stores its bits in an R32Uint
@@ -54,7 +54,13 @@ pub fn readback(run: &mut Run, buffer: ReadBuffer) -> Step {
     Ok(None)
 }
 
-fn color(run: &Run, image: ImageRef, format: Format, w: u32, h: u32) -> Result<(u8, Texels), String> {
+fn color(
+    run: &Run,
+    image: ImageRef,
+    format: Format,
+    w: u32,
+    h: u32,
+) -> Result<(u8, Texels), String> {
     let channels = format.color_channels() as u8;
     let size = match format.color_type() {
         Some(ChannelType::Unorm(_) | ChannelType::Snorm(_)) => 1,
@@ -62,10 +68,20 @@ fn color(run: &Run, image: ImageRef, format: Format, w: u32, h: u32) -> Result<(
         _ => 4,
     };
     let tex = &run.res.tex(image.image).texture;
-    let bytes = copy(run, tex, image.level, wgpu::TextureAspect::All, channels as u32 * size, w, h)?;
+    let bytes = copy(
+        run,
+        tex,
+        image.level,
+        wgpu::TextureAspect::All,
+        channels as u32 * size,
+        w,
+        h,
+    )?;
     let texels = match format.color_type() {
         Some(ChannelType::Unorm(_)) => Texels::Unorm(bytes.iter().map(|b| *b as u32).collect()),
-        Some(ChannelType::Snorm(_)) => Texels::Snorm(bytes.iter().map(|b| *b as i8 as i32).collect()),
+        Some(ChannelType::Snorm(_)) => {
+            Texels::Snorm(bytes.iter().map(|b| *b as i8 as i32).collect())
+        }
         Some(ChannelType::Float16) => Texels::Float(
             bytes
                 .chunks_exact(2)
@@ -90,16 +106,45 @@ fn depth(run: &mut Run, image: ImageRef, format: Format, w: u32, h: u32) -> Resu
         let tex = &run.res.tex(image.image).texture;
         return Ok(match format {
             Format::Depth16 => {
-                let b = copy(run, tex, image.level, wgpu::TextureAspect::DepthOnly, 2, w, h)?;
-                Texels::Unorm(b.chunks_exact(2).map(|c| u16::from_le_bytes([c[0], c[1]]) as u32).collect())
+                let b = copy(
+                    run,
+                    tex,
+                    image.level,
+                    wgpu::TextureAspect::DepthOnly,
+                    2,
+                    w,
+                    h,
+                )?;
+                Texels::Unorm(
+                    b.chunks_exact(2)
+                        .map(|c| u16::from_le_bytes([c[0], c[1]]) as u32)
+                        .collect(),
+                )
             }
-            _ => Texels::Float(f32s(&copy(run, tex, image.level, wgpu::TextureAspect::DepthOnly, 4, w, h)?)),
+            _ => Texels::Float(f32s(&copy(
+                run,
+                tex,
+                image.level,
+                wgpu::TextureAspect::DepthOnly,
+                4,
+                w,
+                h,
+            )?)),
         });
     }
     let body = "@fragment fn fs(in: V) -> @location(0) vec4<u32> {
-    return vec4<u32>(bitcast<u32>(textureLoad(b1, vec2<i32>(floor(in.pos.xy)), 0)), 0u, 0u, 1u);
+    return vec4<u32>(bitcast<u32>(textureLoad(b1, vec2<i32>(floor(in.pos.xy)), 0).r), 0u, 0u, 1u);
 }\n";
-    let b = shader_pass(run, image, BindKind::Depth, wgpu::TextureAspect::DepthOnly, wgpu::TextureFormat::R32Uint, body, w, h)?;
+    let b = shader_pass(
+        run,
+        image,
+        BindKind::Float { filterable: false },
+        wgpu::TextureAspect::DepthOnly,
+        wgpu::TextureFormat::R32Uint,
+        body,
+        w,
+        h,
+    )?;
     let f = f32s(&b);
     Ok(match format.depth_type() {
         Some(ChannelType::Unorm(bits)) => {
@@ -113,13 +158,129 @@ fn depth(run: &mut Run, image: ImageRef, format: Format, w: u32, h: u32) -> Resu
 fn stencil(run: &mut Run, image: ImageRef, w: u32, h: u32) -> Result<Texels, String> {
     if run.gpu.caps.depth_copies {
         let tex = &run.res.tex(image.image).texture;
-        return Ok(Texels::Stencil(copy(run, tex, image.level, wgpu::TextureAspect::StencilOnly, 1, w, h)?));
+        return Ok(Texels::Stencil(copy(
+            run,
+            tex,
+            image.level,
+            wgpu::TextureAspect::StencilOnly,
+            1,
+            w,
+            h,
+        )?));
     }
-    let body = "@fragment fn fs(in: V) -> @location(0) vec4<u32> {
-    return vec4<u32>(textureLoad(b1, vec2<i32>(floor(in.pos.xy)), 0).r, 0u, 0u, 1u);
-}\n";
-    let b = shader_pass(run, image, BindKind::Uint, wgpu::TextureAspect::StencilOnly, wgpu::TextureFormat::R8Uint, body, w, h)?;
-    Ok(Texels::Stencil(b))
+    stencil_by_tests(run, image, w, h).map(Texels::Stencil)
+}
+
+/// Reads stencil without a copy or a stencil texture load (wgpu's GL backend returns 0 for
+/// `textureLoad` of a stencil view: the GL texture has no NEAREST sampler and is incomplete).
+/// Eight passes over an R8Unorm target, pass `k` testing `(stored & 1 << k) != 0` (NOTEQUAL to
+/// reference 0 with read mask `1 << k`, nothing written to stencil) and adding `2^k / 255` with
+/// ONE/ONE blending: integers below 256 sum exactly in UNORM8.
+fn stencil_by_tests(run: &mut Run, image: ImageRef, w: u32, h: u32) -> Result<Vec<u8>, String> {
+    let tex = run.res.tex(image.image);
+    let (format, has_depth) = (tex.format, tex.ir_format.has_depth());
+    let target = scratch(run, wgpu::TextureFormat::R8Unorm, w, h);
+    let view = target.create_view(&Default::default());
+    let one = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    };
+    let mut enc = run.encoder();
+    for k in 0..8u32 {
+        let built = super::programs::build(
+            run.scene,
+            &run.gpu.caps,
+            &umbra_cases::ir::Program::Outputs(vec![umbra_cases::ir::Source::Constant([
+                (1u32 << k) as f32 / 255.0,
+                0.0,
+                0.0,
+                1.0,
+            ])]),
+            &[0],
+        )?;
+        let face = wgpu::StencilFaceState {
+            compare: wgpu::CompareFunction::NotEqual,
+            ..Default::default()
+        };
+        let p = run.cache.get(
+            &run.gpu.device,
+            PipelineKey {
+                module: built.module,
+                targets: vec![Some(wgpu::ColorTargetState {
+                    format: wgpu::TextureFormat::R8Unorm,
+                    blend: Some(wgpu::BlendState {
+                        color: one,
+                        alpha: one,
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::Always),
+                    stencil: wgpu::StencilState {
+                        front: face,
+                        back: face,
+                        read_mask: 1 << k,
+                        write_mask: 0,
+                    },
+                    bias: Default::default(),
+                }),
+                primitive: Default::default(),
+            },
+        )?;
+        let ub = run.uniform_buffer(&built.uniforms);
+        let bg = run.bind_group(&p.layout, &ub, &built.binds);
+        let vb = run.fullscreen(0.0);
+        let load = if k == 0 {
+            wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
+        } else {
+            wgpu::LoadOp::Load
+        };
+        pass::encode(
+            &mut enc,
+            &[Some(ColorTarget {
+                view: view.clone(),
+                load,
+            })],
+            Some(&super::pass::DsTarget {
+                view: run.res.view(image, wgpu::TextureAspect::All),
+                depth: has_depth.then_some(wgpu::LoadOp::Load),
+                stencil: Some(wgpu::LoadOp::Load),
+            }),
+            Some(Call {
+                pipeline: &p.pipeline,
+                bind_group: &bg,
+                vertices: &vb,
+                count: 3,
+                viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
+                scissor: [0, 0, w, h],
+                stencil_reference: 0,
+                blend_constant: None,
+            }),
+        );
+    }
+    run.submit(enc);
+    copy(run, &target, 0, wgpu::TextureAspect::All, 1, w, h)
+}
+
+/// A `w` x `h` render target to read back from.
+fn scratch(run: &Run, format: wgpu::TextureFormat, w: u32, h: u32) -> wgpu::Texture {
+    run.gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: None,
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
 }
 
 /// Renders `body` (reading binding `b1`, the image's `aspect`) into a fresh `w` x `h` target of
@@ -150,21 +311,8 @@ fn shader_pass(
             depth_stencil: None,
             primitive: Default::default(),
         },
-    );
-    let target = run.gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: None,
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    )?;
+    let target = scratch(run, format, w, h);
     let ub = run.uniform_buffer(&Uniforms::default());
     let bg = run.bind_group(&p.layout, &ub, &[BindRes::View(image, aspect)]);
     let vb = run.fullscreen(0.0);
@@ -188,8 +336,7 @@ fn shader_pass(
         }),
     );
     run.submit(enc);
-    let bpt = if format == wgpu::TextureFormat::R8Uint { 1 } else { 4 };
-    copy(run, &target, 0, wgpu::TextureAspect::All, bpt, w, h)
+    copy(run, &target, 0, wgpu::TextureAspect::All, 4, w, h)
 }
 
 /// Copies level `level` (`aspect`) of `tex` out and returns its rows bottom-up (GL order),
@@ -204,7 +351,8 @@ fn copy(
     h: u32,
 ) -> Result<Vec<u8>, String> {
     let row = w * bpt;
-    let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let device = &run.gpu.device;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: None,
@@ -235,6 +383,7 @@ fn copy(
         },
     );
     run.submit(enc);
+    run.flush();
     let (tx, rx) = std::sync::mpsc::channel();
     buffer.map_async(wgpu::MapMode::Read, .., move |r| {
         let _ = tx.send(r);

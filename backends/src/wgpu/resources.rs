@@ -95,7 +95,10 @@ impl Resources {
 
 fn create(gpu: &Gpu, ir: Format, width: u32, height: u32, levels: u32) -> Result<Tex, String> {
     let format = texture_format(ir, &gpu.caps)?;
-    let allowed = gpu.adapter.get_texture_format_features(format).allowed_usages;
+    let allowed = gpu
+        .adapter
+        .get_texture_format_features(format)
+        .allowed_usages;
     let wanted = wgpu::TextureUsages::RENDER_ATTACHMENT
         | wgpu::TextureUsages::TEXTURE_BINDING
         | wgpu::TextureUsages::COPY_SRC

@@ -1,7 +1,10 @@
 //! Runs one scene: walks the commands, keeps GL's state, and encodes each command as its own
-//! command buffer inside its own validation error scope, so that a wgpu validation error is
-//! reported on the command that caused it (as `Diagnostic::Error(InvalidOperation)`; WebGPU has
-//! no GL error codes).
+//! command buffer, finished inside its own validation (and internal) error scope, so that a
+//! wgpu error is reported on the command that caused it (as `Diagnostic::Error(
+//! InvalidOperation)`; WebGPU has no GL error codes). Command buffers are submitted together
+//! when a read-back needs them.
+
+use std::cell::RefCell;
 
 use umbra_cases::ir::{
     ColorBuffer, Command, Diagnostic, FramebufferRef, FramebufferStatus, GlError, RunOutput, Scene,
@@ -14,7 +17,7 @@ use super::resources::{ImageRef, Resources};
 use super::shader::UNIFORM_SLOTS;
 use super::state::GlState;
 use super::target::{resolve, status, Fb};
-use super::{blit, clear, draw, readback};
+use super::{blit, clear, draw, mipmap, readback};
 
 /// What a command did besides its effect: nothing, a GL error, or a reason the stack cannot
 /// run the scene (`Err`).
@@ -68,6 +71,9 @@ pub struct Run<'a> {
     pub out: RunOutput,
     /// Index of the command being run.
     pub index: usize,
+    /// Finished command buffers not yet submitted (one submission per read-back, not per
+    /// command).
+    pub pending: RefCell<Vec<wgpu::CommandBuffer>>,
 }
 
 impl<'a> Run<'a> {
@@ -75,12 +81,23 @@ impl<'a> Run<'a> {
     pub fn all(mut self) -> Result<RunOutput, String> {
         for (i, c) in self.scene.commands.iter().enumerate() {
             self.index = i;
-            let scope = self.gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+            let internal = self
+                .gpu
+                .device
+                .push_error_scope(wgpu::ErrorFilter::Internal);
+            let scope = self
+                .gpu
+                .device
+                .push_error_scope(wgpu::ErrorFilter::Validation);
             let step = self.command(c).map_err(|e| format!("commands[{i}]: {e}"))?;
             if let Some(e) = step {
                 self.out.diagnostics.push((i, Diagnostic::Error(e)));
             }
-            if let Some(err) = pollster::block_on(scope.pop()) {
+            let errors = [
+                pollster::block_on(scope.pop()),
+                pollster::block_on(internal.pop()),
+            ];
+            if let Some(err) = errors.into_iter().flatten().next() {
                 if std::env::var_os("UMBRA_WGPU_VERBOSE").is_some() {
                     eprintln!("umbra wgpu: commands[{i}] ({c:?}): {err:?}");
                 }
@@ -89,6 +106,7 @@ impl<'a> Run<'a> {
                     .push((i, Diagnostic::Error(GlError::InvalidOperation)));
             }
         }
+        self.flush();
         Ok(self.out)
     }
 
@@ -170,9 +188,7 @@ impl<'a> Run<'a> {
             }
             Command::Draw(d) => draw::draw(self, d),
             Command::Blit(b) => blit::blit(self, b),
-            Command::GenerateMipmap(t) => Err(format!(
-                "GenerateMipmap of texture {t}: wgpu has no mipmap generation and this backend does not emulate it yet"
-            )),
+            Command::GenerateMipmap(t) => mipmap::generate(self, *t),
             Command::ReadBack(b) => readback::readback(self, *b),
         }
     }
@@ -181,9 +197,10 @@ impl<'a> Run<'a> {
         let f = self.st.draw_fb;
         // GL 4.6 §17.4.1: BACK only on the default framebuffer, attachments only on FBOs, and no
         // attachment twice.
-        let twice = bufs.iter().enumerate().any(|(i, b)| {
-            *b != ColorBuffer::None && bufs[..i].contains(b)
-        });
+        let twice = bufs
+            .iter()
+            .enumerate()
+            .any(|(i, b)| *b != ColorBuffer::None && bufs[..i].contains(b));
         if twice || bufs.iter().any(|b| !buffer_allowed(f, *b)) {
             return Some(GlError::InvalidOperation);
         }
@@ -292,7 +309,9 @@ impl<'a> Run<'a> {
         for (i, (b, v)) in binds.iter().zip(&views).enumerate() {
             let resource = match (b, v) {
                 (_, Some(v)) => wgpu::BindingResource::TextureView(v),
-                (BindRes::Sampler(true), None) => wgpu::BindingResource::Sampler(&self.samplers.linear),
+                (BindRes::Sampler(true), None) => {
+                    wgpu::BindingResource::Sampler(&self.samplers.linear)
+                }
                 _ => wgpu::BindingResource::Sampler(&self.samplers.nearest),
             };
             entries.push(wgpu::BindGroupEntry {
@@ -316,9 +335,18 @@ impl<'a> Run<'a> {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None })
     }
 
-    /// Submits `encoder`'s commands.
+    /// Finishes `encoder` (wgpu validates the command here, inside the command's error scope)
+    /// and queues it for the next [`Run::flush`].
     pub fn submit(&self, encoder: wgpu::CommandEncoder) {
-        self.gpu.queue.submit([encoder.finish()]);
+        self.pending.borrow_mut().push(encoder.finish());
+    }
+
+    /// Submits every finished command buffer, in order, in one queue submission.
+    pub fn flush(&self) {
+        let buffers: Vec<_> = self.pending.borrow_mut().drain(..).collect();
+        if !buffers.is_empty() {
+            self.gpu.queue.submit(buffers);
+        }
     }
 }
 

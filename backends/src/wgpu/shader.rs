@@ -12,10 +12,6 @@ use std::fmt::Write;
 pub enum BindKind {
     /// `texture_2d<f32>`, filterable or not.
     Float { filterable: bool },
-    /// `texture_depth_2d`.
-    Depth,
-    /// `texture_2d<u32>` (a stencil aspect).
-    Uint,
     /// `sampler`, filtering or not.
     Sampler { filtering: bool },
 }
@@ -24,8 +20,6 @@ impl BindKind {
     fn wgsl(self) -> &'static str {
         match self {
             BindKind::Float { .. } => "texture_2d<f32>",
-            BindKind::Depth => "texture_depth_2d",
-            BindKind::Uint => "texture_2d<u32>",
             BindKind::Sampler { .. } => "sampler",
         }
     }

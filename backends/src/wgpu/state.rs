@@ -120,7 +120,11 @@ pub fn stencil_reference(reference: i32) -> u32 {
 /// wgpu stencil state and reference for a draw whose triangles include front faces (`front`)
 /// and/or back faces (`back`). WebGPU has one reference, read mask and write mask; a draw that
 /// needs two is `Err` with the reason.
-pub fn stencil(s: &StencilState, front: bool, back: bool) -> Result<(wgpu::StencilState, u32), String> {
+pub fn stencil(
+    s: &StencilState,
+    front: bool,
+    back: bool,
+) -> Result<(wgpu::StencilState, u32), String> {
     if !s.enabled {
         return Ok((wgpu::StencilState::default(), 0));
     }
@@ -128,7 +132,10 @@ pub fn stencil(s: &StencilState, front: bool, back: bool) -> Result<(wgpu::Stenc
     let shared = if front { f } else { b };
     if front && back {
         let differ = [
-            (f.reference as u32 & 0xFF != b.reference as u32 & 0xFF, "references"),
+            (
+                f.reference as u32 & 0xFF != b.reference as u32 & 0xFF,
+                "references",
+            ),
             (f.value_mask & 0xFF != b.value_mask & 0xFF, "value masks"),
             (f.write_mask & 0xFF != b.write_mask & 0xFF, "write masks"),
         ];
@@ -200,7 +207,10 @@ fn factor(f: BlendFactor, uses: &mut Vec<ConstantUse>) -> wgpu::BlendFactor {
     }
 }
 
-fn component(c: &umbra_cases::ir::BlendComponent, uses: &mut Vec<ConstantUse>) -> wgpu::BlendComponent {
+fn component(
+    c: &umbra_cases::ir::BlendComponent,
+    uses: &mut Vec<ConstantUse>,
+) -> wgpu::BlendComponent {
     use umbra_cases::ir::BlendEquation as E;
     let operation = match c.equation {
         E::Add => wgpu::BlendOperation::Add,

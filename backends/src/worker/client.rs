@@ -131,7 +131,9 @@ impl Worker {
                 match response {
                     Response::Outcome(o) => CaseResult::Outcome(*o),
                     Response::Refused(why) | Response::OpenFailed(why) => CaseResult::Refused(why),
-                    Response::Info(_) => CaseResult::Refused("the worker answered Info to another request".into()),
+                    Response::Info(_) => {
+                        CaseResult::Refused("the worker answered Info to another request".into())
+                    }
                 }
             }
             Ok(Err(e)) => process.crashed(format!("no answer: {e}")),
@@ -155,7 +157,11 @@ impl Drop for Worker {
     }
 }
 
-fn start(exe: &Path, stack: Stack, options: &WorkerOptions) -> Result<(Process, BackendInfo), String> {
+fn start(
+    exe: &Path,
+    stack: Stack,
+    options: &WorkerOptions,
+) -> Result<(Process, BackendInfo), String> {
     let _ = std::fs::create_dir_all(&options.shader_cache_dir);
     let mut command = Command::new(exe);
     command.args(["worker", "--stack", stack.name()]);
@@ -168,13 +174,22 @@ fn start(exe: &Path, stack: Stack, options: &WorkerOptions) -> Result<(Process, 
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
-    let mut child = command
-        .spawn()
-        .map_err(|e| format!("{}: cannot start worker {}: {e}", stack.name(), exe.display()))?;
-    let (Some(stdin), Some(stdout), Some(stderr_pipe)) = (child.stdin.take(), child.stdout.take(), child.stderr.take()) else {
+    let mut child = command.spawn().map_err(|e| {
+        format!(
+            "{}: cannot start worker {}: {e}",
+            stack.name(),
+            exe.display()
+        )
+    })?;
+    let (Some(stdin), Some(stdout), Some(stderr_pipe)) =
+        (child.stdin.take(), child.stdout.take(), child.stderr.take())
+    else {
         let _ = child.kill();
         let _ = child.wait();
-        return Err(format!("{}: the worker's pipes were not set up", stack.name()));
+        return Err(format!(
+            "{}: the worker's pipes were not set up",
+            stack.name()
+        ));
     };
     let (tx, responses) = mpsc::channel();
     std::thread::spawn(move || {
@@ -182,7 +197,10 @@ fn start(exe: &Path, stack: Stack, options: &WorkerOptions) -> Result<(Process, 
         loop {
             let frame = match read_frame::<Response>(&mut r) {
                 Ok(Some(f)) => Ok(f),
-                Ok(None) => Err(std::io::Error::new(std::io::ErrorKind::UnexpectedEof, "the worker closed stdout")),
+                Ok(None) => Err(std::io::Error::new(
+                    std::io::ErrorKind::UnexpectedEof,
+                    "the worker closed stdout",
+                )),
                 Err(e) => Err(e),
             };
             let end = frame.is_err();
@@ -212,7 +230,11 @@ fn start(exe: &Path, stack: Stack, options: &WorkerOptions) -> Result<(Process, 
         stderr_thread: Some(stderr_thread),
     };
     if let Err(e) = write_frame(&mut process.stdin, &Request::Info) {
-        return Err(startup_failure(stack, process, format!("cannot send Info: {e}")));
+        return Err(startup_failure(
+            stack,
+            process,
+            format!("cannot send Info: {e}"),
+        ));
     }
     match process.responses.recv_timeout(options.timeout) {
         Ok(Ok(Response::Info(info))) => Ok((process, info)),
@@ -220,15 +242,30 @@ fn start(exe: &Path, stack: Stack, options: &WorkerOptions) -> Result<(Process, 
             process.close();
             Err(e)
         }
-        Ok(Ok(other)) => Err(startup_failure(stack, process, format!("answered Info with {other:?}"))),
-        Ok(Err(e)) => Err(startup_failure(stack, process, format!("no answer to Info: {e}"))),
-        Err(e) => Err(startup_failure(stack, process, format!("no answer to Info within {:?}: {e}", options.timeout))),
+        Ok(Ok(other)) => Err(startup_failure(
+            stack,
+            process,
+            format!("answered Info with {other:?}"),
+        )),
+        Ok(Err(e)) => Err(startup_failure(
+            stack,
+            process,
+            format!("no answer to Info: {e}"),
+        )),
+        Err(e) => Err(startup_failure(
+            stack,
+            process,
+            format!("no answer to Info within {:?}: {e}", options.timeout),
+        )),
     }
 }
 
 fn startup_failure(stack: Stack, process: Process, what: String) -> String {
     let stderr = process.kill();
-    format!("{}: the worker failed at start-up: {what}; stderr: {stderr}", stack.name())
+    format!(
+        "{}: the worker failed at start-up: {what}; stderr: {stderr}",
+        stack.name()
+    )
 }
 
 impl Process {
@@ -239,7 +276,9 @@ impl Process {
         let status = loop {
             match self.child.try_wait() {
                 Ok(Some(s)) => break Some(s),
-                Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(10)),
+                Ok(None) if Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_millis(10))
+                }
                 _ => break None,
             }
         };
@@ -247,7 +286,11 @@ impl Process {
             Some(s) => describe(s),
             None => {
                 let _ = self.child.kill();
-                let s = self.child.wait().map(describe).unwrap_or_else(|e| format!("wait failed: {e}"));
+                let s = self
+                    .child
+                    .wait()
+                    .map(describe)
+                    .unwrap_or_else(|e| format!("wait failed: {e}"));
                 format!("{what}; still running, killed ({s})")
             }
         };
@@ -266,7 +309,9 @@ impl Process {
 
     /// Closes stdin so that the worker exits; kills it if it has not within a second.
     fn close(self) {
-        let Process { mut child, stdin, .. } = self;
+        let Process {
+            mut child, stdin, ..
+        } = self;
         drop(stdin);
         let deadline = Instant::now() + Duration::from_secs(1);
         while Instant::now() < deadline {
@@ -284,7 +329,11 @@ impl Process {
         if let Some(t) = self.stderr_thread.take() {
             let _ = t.join();
         }
-        let tail = self.stderr.lock().map(|t| t.iter().copied().collect::<Vec<u8>>()).unwrap_or_default();
+        let tail = self
+            .stderr
+            .lock()
+            .map(|t| t.iter().copied().collect::<Vec<u8>>())
+            .unwrap_or_default();
         String::from_utf8_lossy(&tail).into_owned()
     }
 }

@@ -42,7 +42,9 @@ pub fn write_frame<T: Serialize>(w: &mut impl Write, value: &T) -> std::io::Resu
     let len = u32::try_from(body.len())
         .ok()
         .filter(|&l| l <= MAX_FRAME_BYTES)
-        .ok_or_else(|| std::io::Error::other(format!("frame of {} bytes is too large", body.len())))?;
+        .ok_or_else(|| {
+            std::io::Error::other(format!("frame of {} bytes is too large", body.len()))
+        })?;
     w.write_all(&len.to_le_bytes())?;
     w.write_all(&body)?;
     w.flush()
@@ -61,7 +63,9 @@ pub fn read_frame<T: DeserializeOwned>(r: &mut impl Read) -> std::io::Result<Opt
     }
     let len = u32::from_le_bytes(len);
     if len > MAX_FRAME_BYTES {
-        return Err(std::io::Error::other(format!("frame of {len} bytes announced, at most {MAX_FRAME_BYTES}")));
+        return Err(std::io::Error::other(format!(
+            "frame of {len} bytes announced, at most {MAX_FRAME_BYTES}"
+        )));
     }
     let mut body = vec![0u8; len as usize];
     r.read_exact(&mut body)?;

@@ -31,15 +31,21 @@ pub fn serve(stack: Stack, test_hooks: bool) -> i32 {
             }
         };
         let response = match (request, &mut backend) {
-            (Request::Abort | Request::Hang, _) if !test_hooks => {
-                Response::Refused("test hooks are disabled (start the worker with --test-hooks)".into())
-            }
+            (Request::Abort | Request::Hang, _) if !test_hooks => Response::Refused(
+                "test hooks are disabled (start the worker with --test-hooks)".into(),
+            ),
             (Request::Abort, _) => {
-                eprintln!("umbra worker ({}): aborting on request (test hook)", stack.name());
+                eprintln!(
+                    "umbra worker ({}): aborting on request (test hook)",
+                    stack.name()
+                );
                 std::process::abort();
             }
             (Request::Hang, _) => {
-                eprintln!("umbra worker ({}): hanging on request (test hook)", stack.name());
+                eprintln!(
+                    "umbra worker ({}): hanging on request (test hook)",
+                    stack.name()
+                );
                 loop {
                     std::thread::sleep(std::time::Duration::from_secs(3600));
                 }
@@ -47,12 +53,18 @@ pub fn serve(stack: Stack, test_hooks: bool) -> i32 {
             (_, Err(e)) => Response::OpenFailed(e.clone()),
             (Request::Info, Ok(b)) => Response::Info(b.info().clone()),
             (Request::Run(scene), Ok(b)) => match umbra_cases::validate::validate(&scene) {
-                Err(e) => Response::Refused(format!("invalid scene '{}': {}: {}", scene.name, e.path, e.message)),
+                Err(e) => Response::Refused(format!(
+                    "invalid scene '{}': {}: {}",
+                    scene.name, e.path, e.message
+                )),
                 Ok(()) => Response::Outcome(Box::new(b.run(&scene))),
             },
         };
         if let Err(e) = write_frame(&mut output, &response) {
-            eprintln!("umbra worker ({}): cannot write a response: {e}", stack.name());
+            eprintln!(
+                "umbra worker ({}): cannot write a response: {e}",
+                stack.name()
+            );
             return 3;
         }
     }

@@ -36,8 +36,16 @@ pub fn each_stack(mut f: impl FnMut(Stack, &mut WgpuBackend)) {
     for (stack, b) in stacks.iter_mut() {
         match b {
             Ok(b) => f(*stack, b),
-            Err(e) if require => panic!("{}: cannot open ({e}); install {}", stack.name(), stack.package()),
-            Err(e) => eprintln!("skipping {}: {e} (package: {})", stack.name(), stack.package()),
+            Err(e) if require => panic!(
+                "{}: cannot open ({e}); install {}",
+                stack.name(),
+                stack.package()
+            ),
+            Err(e) => eprintln!(
+                "skipping {}: {e} (package: {})",
+                stack.name(),
+                stack.package()
+            ),
         }
     }
 }
@@ -55,7 +63,10 @@ pub fn scene(name: &str, w: u32, h: u32, commands: Vec<Command>) -> Scene {
     Scene {
         name: name.into(),
         group: "wgpu-test".into(),
-        default_framebuffer: DefaultFramebuffer { width: w, height: h },
+        default_framebuffer: DefaultFramebuffer {
+            width: w,
+            height: h,
+        },
         textures: vec![],
         renderbuffers: vec![],
         framebuffers: vec![],
@@ -110,7 +121,10 @@ pub fn clear_color(c: [f32; 4]) -> Command {
 
 /// The read-backs of buffer `buffer`, in order.
 pub fn readbacks(out: &RunOutput, buffer: ReadBuffer) -> Vec<&Readback> {
-    out.readbacks.iter().filter(|r| r.buffer == buffer).collect()
+    out.readbacks
+        .iter()
+        .filter(|r| r.buffer == buffer)
+        .collect()
 }
 
 /// Texel (x, y) (GL: y up from the bottom row) of a UNORM/stencil read-back, all channels.

@@ -8,7 +8,10 @@ pub struct Vertex {
     /// Clip coordinates (x, y, z, w).
     pub position: [f32; 4],
     /// Perspective-correct interpolated attributes, read by [`Source::Varying`] and texture lookups.
-    #[serde(default, deserialize_with = "crate::limits::bounded::<_, _, MAX_VARYINGS>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::limits::bounded::<_, _, MAX_VARYINGS>"
+    )]
     pub varyings: Vec<[f32; 4]>,
 }
 
@@ -85,7 +88,9 @@ pub enum Program {
 /// glDrawArrays(GL_TRIANGLES, ...): every three vertices form a triangle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Draw {
-    #[serde(deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_VERTICES_PER_DRAW }>")]
+    #[serde(
+        deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_VERTICES_PER_DRAW }>"
+    )]
     pub vertices: Vec<Vertex>,
     pub program: Program,
 }

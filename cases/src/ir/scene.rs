@@ -14,11 +14,20 @@ pub struct Scene {
     #[serde(default)]
     pub group: String,
     pub default_framebuffer: DefaultFramebuffer,
-    #[serde(default, deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_OBJECTS }>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_OBJECTS }>"
+    )]
     pub textures: Vec<Texture>,
-    #[serde(default, deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_OBJECTS }>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_OBJECTS }>"
+    )]
     pub renderbuffers: Vec<Renderbuffer>,
-    #[serde(default, deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_OBJECTS }>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_OBJECTS }>"
+    )]
     pub framebuffers: Vec<Framebuffer>,
     #[serde(deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_COMMANDS }>")]
     pub commands: Vec<Command>,

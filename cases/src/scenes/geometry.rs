@@ -34,12 +34,42 @@ pub fn cuboid(min: Vec3, max: Vec3) -> Mesh {
     };
     let mut m = Vec::new();
     // -z, +z, -y, +y, -x, +x
-    m.extend(quad(p(false, false, false), p(false, true, false), p(true, true, false), p(true, false, false)));
-    m.extend(quad(p(false, false, true), p(true, false, true), p(true, true, true), p(false, true, true)));
-    m.extend(quad(p(false, false, false), p(true, false, false), p(true, false, true), p(false, false, true)));
-    m.extend(quad(p(false, true, false), p(false, true, true), p(true, true, true), p(true, true, false)));
-    m.extend(quad(p(false, false, false), p(false, false, true), p(false, true, true), p(false, true, false)));
-    m.extend(quad(p(true, false, false), p(true, true, false), p(true, true, true), p(true, false, true)));
+    m.extend(quad(
+        p(false, false, false),
+        p(false, true, false),
+        p(true, true, false),
+        p(true, false, false),
+    ));
+    m.extend(quad(
+        p(false, false, true),
+        p(true, false, true),
+        p(true, true, true),
+        p(false, true, true),
+    ));
+    m.extend(quad(
+        p(false, false, false),
+        p(true, false, false),
+        p(true, false, true),
+        p(false, false, true),
+    ));
+    m.extend(quad(
+        p(false, true, false),
+        p(false, true, true),
+        p(true, true, true),
+        p(true, true, false),
+    ));
+    m.extend(quad(
+        p(false, false, false),
+        p(false, false, true),
+        p(false, true, true),
+        p(false, true, false),
+    ));
+    m.extend(quad(
+        p(true, false, false),
+        p(true, true, false),
+        p(true, true, true),
+        p(true, false, true),
+    ));
     m
 }
 
@@ -70,7 +100,12 @@ pub fn to_clip_with(mesh: &Mesh, m: Mat4, varying: impl Fn(Vec3) -> Vec4) -> Vec
 /// `M = (plane . light) I - light plane^T`.
 pub fn shadow_matrix(plane: Vec4, light: Vec4) -> Mat4 {
     let d = plane.dot(light);
-    let outer = Mat4::from_cols(light * plane.x, light * plane.y, light * plane.z, light * plane.w);
+    let outer = Mat4::from_cols(
+        light * plane.x,
+        light * plane.y,
+        light * plane.z,
+        light * plane.w,
+    );
     Mat4::from_diagonal(Vec4::splat(d)) - outer
 }
 

@@ -1,0 +1,19 @@
+//! The conformance scene families: one module per feature group of the conformance matrix.
+//! Scenes are small (4x4 to 16x8) and pack many variations, one per pixel column or row, each
+//! covering exactly its pixels (w = 1, power-of-two viewports, positions on pixel boundaries).
+
+pub mod blend;
+pub mod depth;
+pub mod kit;
+pub mod stencil;
+
+use crate::ir::Scene;
+
+/// Every conformance scene, family by family.
+pub fn all() -> Vec<Scene> {
+    let mut out = Vec::new();
+    out.extend(stencil::all());
+    out.extend(depth::all());
+    out.extend(blend::all());
+    out
+}

@@ -1,0 +1,111 @@
+//! The differential conformance run from `cargo test`: every case of the suite on each driver
+//! stack, judged against the spec (conformance) and the stack's driver profile (bit-exact).
+//! With UMBRA_REQUIRE_BACKENDS=1 (CI) a stack that cannot be started fails its test.
+
+use std::path::Path;
+use std::time::Duration;
+
+use umbra::harness::judge::{judge_profile, judge_worker, Status};
+use umbra::harness::{expectations, suite};
+use umbra_backends::worker::{Worker, WorkerOptions};
+use umbra_backends::Stack;
+use umbra_oracle::{Driver, Model};
+
+fn required() -> bool {
+    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
+}
+
+fn run_stack(stack: Stack) {
+    let cases = suite::all().expect("the suite loads");
+    let known = expectations::load(stack).expect("the expectations file parses");
+    let options = WorkerOptions {
+        timeout: Duration::from_secs(60),
+        ..WorkerOptions::default()
+    };
+    let mut worker = match Worker::spawn(Path::new(env!("CARGO_BIN_EXE_umbra")), stack, options) {
+        Ok(w) => w,
+        Err(e) => {
+            assert!(
+                !required(),
+                "{} is required but cannot start: {e}",
+                stack.name()
+            );
+            eprintln!(
+                "skipping {}: {e} (install: apt-get install {})",
+                stack.name(),
+                stack.package()
+            );
+            return;
+        }
+    };
+    let mut failures = Vec::new();
+    let mut unsupported = Vec::new();
+    for case in &cases {
+        let r = judge_worker(&case.scene, stack, worker.run(&case.scene), &known);
+        match r.status {
+            Status::Pass | Status::ExpectedFail => {}
+            Status::Unsupported => unsupported.push(format!("{}: {}", r.scene, r.detail)),
+            _ => failures.push(format!(
+                "{} {}: {}\n    {}",
+                r.status,
+                r.scene,
+                r.detail,
+                r.explain.join("\n    ")
+            )),
+        }
+        if let Some(p) = &r.profile_finding {
+            failures.push(format!(
+                "profile finding {}: {p}\n    {}",
+                r.scene,
+                r.explain.join("\n    ")
+            ));
+        }
+    }
+    for u in &unsupported {
+        eprintln!("{} unsupported: {u}", stack.name());
+    }
+    assert!(
+        failures.is_empty(),
+        "{} on {} of {} cases:\n{}",
+        stack.name(),
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn gl_llvmpipe() {
+    run_stack(Stack::GlLlvmpipe);
+}
+
+#[test]
+fn gl_softpipe() {
+    run_stack(Stack::GlSoftpipe);
+}
+
+#[test]
+fn gl_zink() {
+    run_stack(Stack::GlZink);
+}
+
+/// The oracle's own consistency: every driver profile predicts values the spec allows.
+#[test]
+fn every_profile_conforms_to_the_spec() {
+    let cases = suite::all().expect("the suite loads");
+    let mut failures = Vec::new();
+    for driver in [
+        Driver::Llvmpipe,
+        Driver::Softpipe,
+        Driver::Zink,
+        Driver::Lavapipe,
+    ] {
+        for case in &cases {
+            let r = judge_profile(&case.scene, Model::profile(driver), &format!("{driver:?}"));
+            if r.status != Status::Pass {
+                failures.push(format!("{driver:?} {}: {}", r.scene, r.detail));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
