@@ -313,6 +313,12 @@ fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
             texture_ref(scene, &format!("{p}.color"), d.color)?;
             texture_ref(scene, &format!("{p}.depth"), d.depth)?;
             check_finite(&p, &[d.focal_depth, d.radius_per_depth])?;
+            if d.radius_per_depth < 0.0 {
+                return Err(invalid(
+                    format!("{p}.radius_per_depth"),
+                    format!("{} is negative (the radius grows with distance from the focal depth)", d.radius_per_depth),
+                ));
+            }
             if d.max_radius > 16 {
                 return Err(invalid(
                     format!("{p}.max_radius"),

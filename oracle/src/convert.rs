@@ -232,6 +232,18 @@ pub fn encode_depth(model: Model, format: Format, z: Range) -> (Range, Rules) {
     }
 }
 
+/// Converts a depth clear value (already clamped to [0, 1]) to the raw stored depth (GL 4.6
+/// §17.4.3). The spec's rule is the same as for fragments; softpipe's clear rounds to nearest
+/// where its rasterizer truncates (measured: 0.5 clears to 0x800000 but draws to 0x7FFFFF).
+pub fn encode_clear_depth(model: Model, format: Format, z: Range) -> (Range, Rules) {
+    match (format.depth_type(), model.driver()) {
+        (Some(ChannelType::Unorm(b)), Some(Driver::Softpipe)) => {
+            (z.map_monotonic(|x| unorm_rne(x, b)), Rules::NONE)
+        }
+        _ => encode_depth(model, format, z),
+    }
+}
+
 /// Converts raw stored depth to its value in [0, 1].
 pub fn decode_depth(format: Format, raw: Range) -> Range {
     match format.depth_type() {

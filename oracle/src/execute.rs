@@ -359,7 +359,7 @@ impl Executor<'_> {
             if self.ctx.depth.write {
                 let format = self.memory.image(id).format;
                 // GL 4.6 §17.4.3: the depth clear value is clamped to [0, 1].
-                let (value, rules) = convert::encode_depth(
+                let (value, rules) = convert::encode_clear_depth(
                     self.model,
                     format,
                     Range::exact(depth.clamp(0.0, 1.0) as f64),
