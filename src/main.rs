@@ -44,6 +44,31 @@ enum Command {
         #[arg(long, default_value = "spec")]
         model: String,
     },
+    /// Benchmark: cases per second per stack over generated scenes, harness overhead against
+    /// the bare GL calls, first-use cost, and the oracle's time per case.
+    Bench {
+        /// Number of generated 64x64 scenes.
+        #[arg(long, default_value_t = 1000)]
+        cases: usize,
+        /// Seed of the scene generator.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Stacks to measure, comma-separated (default: all; those that cannot open say why).
+        #[arg(long, value_delimiter = ',')]
+        stacks: Vec<String>,
+        /// Warm rounds per measurement; the best is kept.
+        #[arg(long, default_value_t = 3)]
+        rounds: usize,
+        /// Also write the figures as JSON to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Internal: measure this stack in this process (the benchmark's child).
+        #[arg(long, hide = true)]
+        in_process: Option<String>,
+        /// Internal: where the child writes its measurement.
+        #[arg(long, hide = true)]
+        child_out: Option<PathBuf>,
+    },
     /// Serve scenes for one driver stack over stdin/stdout (started by the harness).
     Worker {
         /// Stack name (gl-llvmpipe, gl-softpipe, gl-zink, wgpu-vulkan, wgpu-gl).
@@ -69,6 +94,15 @@ fn main() -> ExitCode {
             timeout,
         } => conformance_run(stacks, out, timeout),
         Command::Explain { file, pixel, model } => explain(&file, &pixel, &model),
+        Command::Bench {
+            cases,
+            seed,
+            stacks,
+            rounds,
+            json,
+            in_process,
+            child_out,
+        } => bench(cases, seed, stacks, rounds, json, in_process, child_out),
         Command::Worker { stack, test_hooks } => {
             let Some(stack) = Stack::from_name(&stack) else {
                 eprintln!("umbra worker: unknown stack '{stack}'");
@@ -114,6 +148,7 @@ fn conformance_run(stacks: Vec<String>, out: Option<PathBuf>, timeout: u64) -> E
         stacks,
         out: out.unwrap_or_else(report::default_dir),
         timeout: Duration::from_secs(timeout),
+        effect_size: umbra::harness::suite::PRESENTABLE_SIZE,
     };
     let summary = match run::run(&options) {
         Ok(s) => s,
@@ -206,6 +241,59 @@ fn explain(file: &std::path::Path, pixel: &str, model: &str) -> ExitCode {
     }
     for l in &p.lints {
         println!("lint: {l}");
+    }
+    ExitCode::SUCCESS
+}
+
+fn bench(
+    cases: usize,
+    seed: u64,
+    stacks: Vec<String>,
+    rounds: usize,
+    json: Option<PathBuf>,
+    in_process: Option<String>,
+    child_out: Option<PathBuf>,
+) -> ExitCode {
+    let fail = |e: String| {
+        eprintln!("umbra bench: {e}");
+        ExitCode::from(2)
+    };
+    let stacks = match parse_stacks(&stacks) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let exe = match std::env::current_exe() {
+        Ok(e) => e,
+        Err(e) => return fail(format!("cannot find its own executable: {e}")),
+    };
+    let options = umbra::bench::BenchOptions {
+        exe,
+        stacks,
+        cases,
+        seed,
+        rounds: rounds.max(1),
+    };
+    if let Some(name) = in_process {
+        let Some(stack) = Stack::from_name(&name) else {
+            return fail(format!("unknown stack '{name}'"));
+        };
+        let Some(out) = child_out else {
+            return fail("--in-process needs --child-out".into());
+        };
+        return match umbra::bench::child(&options, stack, &out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => fail(format!("{name}: {e}")),
+        };
+    }
+    let report = match umbra::bench::run(&options) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    println!("{}", report.table());
+    if let Some(path) = json {
+        if let Err(e) = umbra::harness::report::write_atomic(&path, report.json().as_bytes()) {
+            return fail(format!("{}: {e}", path.display()));
+        }
     }
     ExitCode::SUCCESS
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use umbra::harness::judge::{judge_profile, judge_worker, Status};
-use umbra::harness::{expectations, suite};
+use umbra::harness::{expectations, stacks, suite};
 use umbra_backends::worker::{Worker, WorkerOptions};
 use umbra_backends::Stack;
 use umbra_oracle::{Driver, Model};
@@ -16,7 +16,7 @@ fn required() -> bool {
 }
 
 fn run_stack(stack: Stack) {
-    let cases = suite::all().expect("the suite loads");
+    let cases = suite::all(suite::TEST_SIZE).expect("the suite loads");
     let known = expectations::load(stack).expect("the expectations file parses");
     let options = WorkerOptions {
         timeout: Duration::from_secs(60),
@@ -53,12 +53,18 @@ fn run_stack(stack: Stack) {
                 r.explain.join("\n    ")
             )),
         }
-        if let Some(p) = &r.profile_finding {
-            failures.push(format!(
-                "profile finding {}: {p}\n    {}",
+        match (&r.profile_finding, known.is_known_profile_finding(&r.scene)) {
+            (Some(p), false) => failures.push(format!(
+                "new profile finding {}: {p}\n    {}",
                 r.scene,
                 r.explain.join("\n    ")
-            ));
+            )),
+            (None, true) if r.status != Status::Unsupported => failures.push(format!(
+                "{}: the profile now matches; remove it from known_profile_findings in {}",
+                r.scene,
+                expectations::path(stack).display()
+            )),
+            _ => {}
         }
     }
     for u in &unsupported {
@@ -89,10 +95,20 @@ fn gl_zink() {
     run_stack(Stack::GlZink);
 }
 
+#[test]
+fn wgpu_vulkan() {
+    run_stack(Stack::WgpuVulkan);
+}
+
+#[test]
+fn wgpu_gl() {
+    run_stack(Stack::WgpuGl);
+}
+
 /// The oracle's own consistency: every driver profile predicts values the spec allows.
 #[test]
 fn every_profile_conforms_to_the_spec() {
-    let cases = suite::all().expect("the suite loads");
+    let cases = suite::all(suite::TEST_SIZE).expect("the suite loads");
     let mut failures = Vec::new();
     for driver in [
         Driver::Llvmpipe,

@@ -6,6 +6,8 @@ mod wgpu_support;
 
 use std::time::Instant;
 
+use umbra_backends::{Backend, Outcome, Stack};
+
 use umbra_cases::ir::*;
 use wgpu_support::*;
 
@@ -251,6 +253,186 @@ fn pipelines_are_cached_across_scenes() {
             warm[4],
             b.cache_stats().created,
             b.cache_stats().hits,
+        );
+    });
+}
+
+#[test]
+fn linear_rgba32f_blit_is_unfused_lerp() {
+    // 16 pseudo-random RGBA32F texels (exact: float targets store the output as is), blitted
+    // LINEAR onto 997 pixels, so the weights take many values.
+    let n = 16usize;
+    let d: i64 = 997;
+    let mut seed = 12345u32;
+    let vals: Vec<f32> = (0..n)
+        .map(|_| {
+            seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
+            (seed >> 8) as f32 / 16777216.0 * 3.0 - 1.0
+        })
+        .collect();
+    let mut c = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        Command::Viewport(Rect {
+            x: 0,
+            y: 0,
+            width: n as u32,
+            height: 1,
+        }),
+    ];
+    for (x, v) in vals.iter().enumerate() {
+        let x0 = -1.0 + x as f32 * 2.0 / n as f32;
+        c.push(quad(
+            x0,
+            -1.0,
+            x0 + 2.0 / n as f32,
+            1.0,
+            0.0,
+            flat([*v, 0.0, 0.0, 1.0]),
+        ));
+    }
+    c.extend([
+        Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
+        blit([0, 0, n as i32, 1], [0, 0, d as i32, 1], Filter::Linear),
+        Command::BindReadFramebuffer(FramebufferRef::Fbo(1)),
+        Command::ReadBack(ReadBuffer::Color),
+    ]);
+    let mut s = scene("blit-linear-f32", 1, 1, c);
+    for w in [n as u32, d as u32] {
+        s.textures.push(Texture {
+            format: Format::Rgba32f,
+            width: w,
+            height: 1,
+            levels: 1,
+        });
+    }
+    for t in 0..2 {
+        s.framebuffers.push(Framebuffer {
+            attachments: vec![(
+                AttachmentPoint::Color(0),
+                Attachment::Texture {
+                    texture: t,
+                    level: 0,
+                },
+            )],
+        });
+    }
+    each_stack(|stack, b| {
+        let out = match b.run(&s) {
+            Outcome::Ran(out) => out,
+            // wgpu's GL backend cannot render to RGBA32F.
+            Outcome::Unsupported(why) => {
+                assert!(why.contains("Rgba32f"), "{}: {why}", stack.name());
+                return;
+            }
+        };
+        let Texels::Float(t) = &out.readbacks[0].image.texels else {
+            panic!("{}: RGBA32F reads back as float", stack.name());
+        };
+        // The emulation's arithmetic (backends/src/wgpu/blit.rs, the oracle's lavapipe
+        // profile): n = num - den/2, i0 = floor(n / den), w = f32(n - i0 den) / f32(den),
+        // r = v0 + w (v1 - v0) in binary32 with separate multiply and add (not an FMA); texels
+        // clamped to [0, 15]. Pixels where an FMA would round differently tell the two apart.
+        let mut fused_differs = 0;
+        for i in 0..d {
+            let num = (2 * i + 1) * n as i64;
+            let den = 2 * d;
+            let m = num - den / 2;
+            let i0 = m.div_euclid(den);
+            let w = (m - i0 * den) as f32 / den as f32;
+            let v0 = vals[i0.clamp(0, n as i64 - 1) as usize];
+            let v1 = vals[(i0 + 1).clamp(0, n as i64 - 1) as usize];
+            let want = v0 + w * (v1 - v0);
+            fused_differs += (w.mul_add(v1 - v0, v0) != want) as u32;
+            assert_eq!(t[i as usize * 4], want, "{}: pixel {i}", stack.name());
+        }
+        assert!(fused_differs > 0, "the data must tell a fused lerp apart");
+    });
+}
+
+#[test]
+fn stencil_blit_copies_bits_or_is_unsupported() {
+    let face = |reference| StencilFace {
+        func: CompareFunc::Always,
+        reference,
+        dppass: StencilOp::Replace,
+        ..Default::default()
+    };
+    let mut c = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        Command::Viewport(Rect {
+            x: 0,
+            y: 0,
+            width: 16,
+            height: 1,
+        }),
+    ];
+    for x in 0..16 {
+        let x0 = -1.0 + x as f32 / 8.0;
+        c.push(Command::Stencil(StencilState {
+            enabled: true,
+            front: face(17 * x),
+            back: face(17 * x),
+        }));
+        c.push(quad(x0, -1.0, x0 + 0.125, 1.0, 0.0, flat([0.0; 4])));
+    }
+    c.extend([
+        // A stencil write mask that the blit must ignore.
+        Command::Stencil(StencilState {
+            enabled: true,
+            front: StencilFace {
+                write_mask: 0x0F,
+                ..face(0)
+            },
+            back: StencilFace {
+                write_mask: 0x0F,
+                ..face(0)
+            },
+        }),
+        Command::BindDrawFramebuffer(FramebufferRef::Default),
+        Command::Clear(Clear {
+            color: None,
+            depth: None,
+            stencil: Some(0x0F),
+        }),
+        Command::Blit(Blit {
+            src: [0, 0, 16, 1],
+            dst: [0, 0, 8, 1],
+            mask: BlitMask {
+                color: false,
+                depth: false,
+                stencil: true,
+            },
+            filter: Filter::Nearest,
+        }),
+        Command::BindReadFramebuffer(FramebufferRef::Default),
+        Command::ReadBack(ReadBuffer::Stencil),
+    ]);
+    let mut s = scene("blit-stencil", 8, 1, c);
+    s.renderbuffers.push(Renderbuffer {
+        format: Format::Depth24Stencil8,
+        width: 16,
+        height: 1,
+    });
+    s.framebuffers.push(Framebuffer {
+        attachments: vec![(AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0))],
+    });
+    each_stack(|stack, b| {
+        let out = match b.run(&s) {
+            Outcome::Ran(out) => out,
+            Outcome::Unsupported(why) if stack == Stack::WgpuGl => {
+                assert!(why.contains("stencil blit"), "{why}");
+                return;
+            }
+            Outcome::Unsupported(why) => panic!("{}: {why}", stack.name()),
+        };
+        // Source texel x holds 17x. The clear honours the write mask 0x0F: (0 & !0x0F) | 0x0F
+        // = 15. The blit takes texel 2i + 1 (u = 2i + 1) and writes all eight bits:
+        // 17 (2i + 1).
+        check_u32(
+            stack,
+            "stencil",
+            readbacks(&out, ReadBuffer::Stencil)[0],
+            |x, _| vec![17 * (2 * x + 1)],
         );
     });
 }

@@ -115,6 +115,14 @@ fn mrt_writes_each_output_to_its_draw_buffer() {
             Command::ReadBack(ReadBuffer::Color),
             Command::ReadBuffer(ColorBuffer::Attachment(1)),
             Command::ReadBack(ReadBuffer::Color),
+            // glClearBufferfv(GL_COLOR, 1, ..) clears draw buffer 1 only.
+            Command::ClearColorBuffer {
+                draw_buffer: 1,
+                color: [0.0, 1.0, 0.0, 1.0],
+            },
+            Command::ReadBack(ReadBuffer::Color),
+            Command::ReadBuffer(ColorBuffer::Attachment(0)),
+            Command::ReadBack(ReadBuffer::Color),
         ],
     );
     s.textures.push(tex(Format::Rgba8, 2, 2));
@@ -127,6 +135,12 @@ fn mrt_writes_each_output_to_its_draw_buffer() {
         // Output 0 goes to draw buffer 0 (COLOR_ATTACHMENT0), output 1 to COLOR_ATTACHMENT1.
         check_u32(stack, "attachment 0", rb[0], |_, _| vec![255, 0, 0, 255]);
         check_u32(stack, "attachment 1", rb[1], |_, _| vec![0, 0, 255, 255]);
+        check_u32(stack, "attachment 1 cleared", rb[2], |_, _| {
+            vec![0, 255, 0, 255]
+        });
+        check_u32(stack, "attachment 0 kept", rb[3], |_, _| {
+            vec![255, 0, 0, 255]
+        });
     });
 }
 

@@ -91,10 +91,11 @@ fn depth_and_stencil_clears() {
             })),
             Command::Clear(Clear {
                 color: None,
-                depth: None,
+                depth: Some(0.75),
                 stencil: Some(0xFF),
             }),
             Command::ReadBack(ReadBuffer::Stencil),
+            Command::ReadBack(ReadBuffer::Depth),
         ],
     );
     each_stack(|stack, b| {
@@ -108,12 +109,13 @@ fn depth_and_stencil_clears() {
         });
         // D24 of 0.25: 0.25 * (2^24 - 1) = 4194303.75; both neighbours are allowed (GL 4.6
         // §2.3.5.2), every Mesa driver here rounds to nearest: 4194304.
-        check_u32(
-            stack,
-            "depth",
-            readbacks(&out, ReadBuffer::Depth)[0],
-            |_, _| vec![4194304],
-        );
+        let d = readbacks(&out, ReadBuffer::Depth);
+        check_u32(stack, "depth", d[0], |_, _| vec![4194304]);
+        // The scissored depth clear (a quad at z = 0.75): 0.75 * 16777215 = 12582911.25 ->
+        // 12582911 in the scissor box y >= 2, the earlier clear below it.
+        check_u32(stack, "scissored depth clear", d[1], |_, y| {
+            vec![if y >= 2 { 12582911 } else { 4194304 }]
+        });
     });
 }
 
@@ -671,7 +673,11 @@ fn snorm_target_clears_and_draws() {
         // 31.75 -> 32, 2 -> 127, -2 -> -127, 0 -> 0. Measured exception: lavapipe stores
         // clamp(RNE(fl(x * 127)), -128, 127) for a fragment output (no clamp to -1 first), so
         // -2 stores -128 there (-1.003 gives -127, -1.004 gives -128).
-        let neg2 = if stack == Stack::WgpuVulkan { -128 } else { -127 };
+        let neg2 = if stack == Stack::WgpuVulkan {
+            -128
+        } else {
+            -127
+        };
         for y in 0..4 {
             for x in 0..4 {
                 assert_eq!(
@@ -681,7 +687,7 @@ fn snorm_target_clears_and_draws() {
                     stack.name()
                 );
                 let want = if x < 2 {
-                    vec![32, 127, -127, 0]
+                    vec![32, 127, neg2, 0]
                 } else {
                     vec![-127, -32, 95, 127]
                 };
@@ -691,6 +697,59 @@ fn snorm_target_clears_and_draws() {
                     "{}: draw ({x}, {y})",
                     stack.name()
                 );
+            }
+        }
+    });
+}
+
+#[test]
+fn rgba16f_reads_back_widened() {
+    let mut s = scene(
+        "rgba16f",
+        2,
+        2,
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            Command::Viewport(Rect {
+                x: 0,
+                y: 0,
+                width: 2,
+                height: 2,
+            }),
+            clear_color([0.25, -2.5, 65504.0, 1.0]),
+            quad(-1.0, -1.0, 1.0, 0.0, 0.0, flat([-0.125, 3.0, 1000.5, 0.0])),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    s.textures.push(Texture {
+        format: Format::Rgba16f,
+        width: 2,
+        height: 2,
+        levels: 1,
+    });
+    s.framebuffers.push(Framebuffer {
+        attachments: vec![(
+            AttachmentPoint::Color(0),
+            Attachment::Texture {
+                texture: 0,
+                level: 0,
+            },
+        )],
+    });
+    each_stack(|stack, b| {
+        let out = ran(stack, b, &s);
+        let rb = readbacks(&out, ReadBuffer::Color)[0];
+        // All values are binary16 numbers (65504 is the largest; 1000.5 lies in [512, 1024),
+        // where the spacing is 0.5), so they store and widen exactly; the quad covers the
+        // bottom row (y = 0).
+        for y in 0..2 {
+            for x in 0..2 {
+                let want = if y == 0 {
+                    vec![-0.125, 3.0, 1000.5, 0.0]
+                } else {
+                    vec![0.25, -2.5, 65504.0, 1.0]
+                };
+                assert_eq!(texel_f32(rb, x, y), want, "{}: ({x}, {y})", stack.name());
             }
         }
     });

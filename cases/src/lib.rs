@@ -5,6 +5,7 @@ pub mod ir;
 pub mod limits;
 pub mod load;
 pub mod scenes;
+pub mod strategy;
 pub mod validate;
 
 pub use load::{load_file, parse, to_ron, LoadError};

@@ -316,7 +316,10 @@ fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
             if d.radius_per_depth < 0.0 {
                 return Err(invalid(
                     format!("{p}.radius_per_depth"),
-                    format!("{} is negative (the radius grows with distance from the focal depth)", d.radius_per_depth),
+                    format!(
+                        "{} is negative (the radius grows with distance from the focal depth)",
+                        d.radius_per_depth
+                    ),
                 ));
             }
             if d.max_radius > 16 {

@@ -222,7 +222,9 @@ impl Job<'_> {
                 vec![gallivm_whole_axis(i, src_extent, a.d1 as u32)],
                 Rules::NONE,
             ),
-            Some(_) => (both.0, both.1.with(Rule::Unmodelled)),
+            // Not measured off whole axes: floor(u), the exact mapping's choice. A driver that
+            // differs shows up as a profile finding.
+            Some(_) => (vec![k], Rules::NONE),
         }
     }
 

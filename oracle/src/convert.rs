@@ -87,8 +87,10 @@ pub fn snorm_softpipe(x: f64, bits: u8) -> f64 {
 /// SNORM on lavapipe under Vulkan (no fragment colour clamp):
 /// `RNE(fl32(clamp(x, -1, 1) * scale))`. Modelled, not measured.
 pub fn snorm_lavapipe(x: f64, bits: u8) -> f64 {
-    let c = fl32(x).clamp(-1.0, 1.0);
-    (c * snorm_max(bits) as f32).round_ties_even() as f64
+    // Measured through wgpu: clamp(RNE(fl(x * 127)), -128, 127), without clamping x to [-1, 1]
+    // first (-1.003 stores -127, -1.004 stores -128, -0.5 stores -64).
+    let max = snorm_max(bits) as f32;
+    (fl32(x) * max).round_ties_even().clamp(-max - 1.0, max) as f64
 }
 
 /// The SNORM conversion of a driver.

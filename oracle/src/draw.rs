@@ -40,6 +40,9 @@ struct Candidate {
     tie_edges: Vec<EdgeKey>,
     /// Folded into the candidate of the other triangle on the same shared edge.
     merged: bool,
+    /// Winding in window coordinates: two triangles on opposite sides of a shared edge have
+    /// the same winding (a fold, where both lie on one side, has opposite windings).
+    ccw: Option<bool>,
     fragment: Fragment,
 }
 
@@ -80,6 +83,8 @@ fn pair_shared_edges(candidates: &mut [Candidate]) {
         let (fa, fb) = (&candidates[a].fragment, &candidates[b].fragment);
         let tie_only = Rules::one(Rule::FillRuleTie);
         if candidates[a].triangle == candidates[b].triangle
+            || candidates[a].ccw.is_none()
+            || candidates[a].ccw != candidates[b].ccw
             || fa.face != fb.face
             || fa.outputs.len() != fb.outputs.len()
             || fa.maybe != tie_only
@@ -96,9 +101,11 @@ fn pair_shared_edges(candidates: &mut [Candidate]) {
             .map(|(p, q)| [0, 1, 2, 3].map(|c| p[c].hull(q[c])))
             .collect();
         let rules = fa.output_rules.union(fb.output_rules);
+        let depth_rules = fa.depth_rules.union(fb.depth_rules);
         let first = a.min(b);
         let f = &mut candidates[first].fragment;
         f.depth = depth;
+        f.depth_rules = depth_rules;
         f.outputs = outputs;
         f.output_rules = rules;
         f.maybe = if exactly_once { Rules::NONE } else { tie_only };
@@ -114,8 +121,9 @@ struct Fragment {
     /// The fragment may not exist (a fill-rule tie, an unknown facing, a framebuffer that may be
     /// incomplete): the rules that say so.
     maybe: Rules,
-    /// Window depth and the geometry it came from.
+    /// Window depth, the rules that leave it open, and the geometry it came from.
     depth: Range,
+    depth_rules: Rules,
     origin: Origin,
     outputs: Vec<Rgba>,
     output_rules: Rules,
@@ -223,9 +231,18 @@ impl Executor<'_> {
             return;
         }
         let slack = if self.model.is_spec() {
-            1.0 / 32.0
+            window
+                .iter()
+                .flat_map(|w| [raster::snap_slack(w.x), raster::snap_slack(w.y)])
+                .fold(0.0, f64::max)
         } else {
             0.0
+        };
+        // GL 4.6 §2.3.4.1: interpolation is as accurate as floating point, no more.
+        let interpolation_rules = if self.model.is_spec() {
+            Rules::one(Rule::FloatPrecision)
+        } else {
+            Rules::NONE
         };
         let interp = Interpolator::new(self.model, &window, tri, slack);
         let z_clip = z_clipping(tri);
@@ -264,7 +281,11 @@ impl Executor<'_> {
                 }
                 let (mut outputs, mut output_rules) =
                     fragment::shade(self.model, self.scene, program, &self.memory, &interp, x, y);
-                if feedback {
+                if outputs.iter().flatten().any(|r| !r.is_exact()) {
+                    output_rules = output_rules.union(interpolation_rules);
+                }
+                // Drivers read what the image held before the draw; the spec leaves it undefined.
+                if feedback && self.model.is_spec() {
                     outputs = vec![[Range::ANY; 4]; outputs.len().max(1)];
                     output_rules = output_rules.with(Rule::FeedbackLoop);
                 }
@@ -277,13 +298,17 @@ impl Executor<'_> {
                             vec![]
                         },
                         merged: false,
+                        ccw: setup.ccw,
                         fragment: Fragment {
                             x,
                             y,
                             face: *face,
                             maybe: maybe.union(*face_rules),
                             depth: z,
-                            origin,
+                            depth_rules: if z.is_exact() { Rules::NONE } else { interpolation_rules },
+                            // Each triangle of a draw is its own geometry: only the same
+                            // triangle of the same draw is invariant with itself.
+                            origin: Origin(origin.0 ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1),
                             outputs: outputs.clone(),
                             output_rules,
                         },
@@ -420,7 +445,8 @@ impl Executor<'_> {
             Some(id) => {
                 let format = self.memory.image(id).format;
                 // GL 4.6 §17.3.4: fixed-point depth buffers see z_w clamped to [0, 1].
-                convert::encode_depth(model, format, f.depth.clamp(0.0, 1.0))
+                let (raw, rules) = convert::encode_depth(model, format, f.depth.clamp(0.0, 1.0));
+                (raw, rules.union(f.depth_rules))
             }
             None => (Range::exact(0.0), Rules::NONE),
         };
@@ -572,12 +598,15 @@ impl Executor<'_> {
             );
         }
         if writes_color {
+            // Some alternatives of the stored depth or stencil may reject the fragment: then the
+            // old colour stays possible too.
             let color_maybe = if skips_color {
                 maybe.union(either_rules)
             } else {
                 maybe
             };
-            self.write_color(targets, f, color_maybe, traced.then_some(&mut notes));
+            let keep_old = skips_color || !maybe.is_empty();
+            self.write_color(targets, f, color_maybe, keep_old, traced.then_some(&mut notes));
         }
         if traced {
             let coverage = if maybe.is_empty() {
@@ -609,6 +638,7 @@ impl Executor<'_> {
         targets: &Targets,
         f: &Fragment,
         maybe: Rules,
+        keep_old: bool,
         mut notes: Option<&mut Vec<String>>,
     ) {
         let (x, y) = (f.x as u32, f.y as u32);
@@ -657,7 +687,7 @@ impl Executor<'_> {
                     show4(values[0].value)
                 ));
             }
-            self.update(id, Aspect::Color, x, y, values, rules, !maybe.is_empty());
+            self.update(id, Aspect::Color, x, y, values, rules, keep_old);
         }
     }
 
@@ -691,7 +721,8 @@ impl Executor<'_> {
             next.push(v);
         }
         if keep_old || widened {
-            next.rules = next.rules.union(rules);
+            // What was open before may still be why the new values are several.
+            next.rules = next.rules.union(rules).union(texel.rules);
         }
         *texel = next;
     }

@@ -147,61 +147,45 @@ impl Executor<'_> {
         }
     }
 
-    /// Runs `f`, which may or may not happen: every texel it changed keeps its old values as
-    /// alternatives too.
-    fn perhaps(&mut self, rule: Rule, f: impl FnOnce(&mut Self)) {
-        let before = self.memory.clone();
-        f(self);
-        let after = &mut self.memory;
-        let pairs = [
-            (&before.default_color, &mut after.default_color),
-            (
-                &before.default_depth_stencil,
-                &mut after.default_depth_stencil,
-            ),
-        ];
-        let mut images: Vec<(&crate::memory::Image, &mut crate::memory::Image)> =
-            pairs.into_iter().collect();
-        for (b, a) in before.textures.iter().zip(after.textures.iter_mut()) {
-            images.extend(b.iter().zip(a.iter_mut()));
+    /// Runs `f` if the framebuffers are (or may be) complete. A framebuffer's status is fixed
+    /// for the scene (attachments never change): if the implementation calls it complete,
+    /// every command on it happens, and a read-back from it (optional, see `read_back`) shows
+    /// that; if not, every command on it fails with INVALID_FRAMEBUFFER_OPERATION (allowed by
+    /// `readiness`) and nothing is read from it. Images reached otherwise (a texture attached
+    /// here, sampled elsewhere) are predicted as if it were complete.
+    fn when_ready(&mut self, command: usize, fbs: &[FramebufferRef], f: impl FnOnce(&mut Self)) {
+        for fb in fbs {
+            if let Readiness::Incomplete = self.readiness(command, *fb) {
+                return;
+            }
         }
-        images.extend(
-            before
-                .renderbuffers
-                .iter()
-                .zip(after.renderbuffers.iter_mut()),
-        );
-        for (b, a) in images {
-            for aspect in [Aspect::Color, Aspect::Depth, Aspect::Stencil] {
-                let (Some(pb), Some(pa)) = (b.plane(aspect), a.plane_mut(aspect)) else {
-                    continue;
-                };
-                for (tb, ta) in pb.texels.iter().zip(pa.texels.iter_mut()) {
-                    if tb != ta {
-                        for s in &tb.alternatives {
-                            ta.push(*s);
+        f(self);
+    }
+
+    /// GL 4.6 §9.4.2: with attachments of different sizes, rendering is limited to their
+    /// intersection and pixels outside it are undefined afterwards.
+    fn undefined_outside_intersection(&mut self) {
+        let fb = self.ctx.draw_framebuffer;
+        let (w, h) = framebuffer::size(self.scene, &self.memory, fb);
+        for id in framebuffer::all_images(self.scene, fb) {
+            let image = self.memory.image_mut(id);
+            if image.width == w && image.height == h {
+                continue;
+            }
+            for plane in [&mut image.color, &mut image.depth, &mut image.stencil].into_iter().flatten() {
+                for y in 0..plane.height {
+                    for x in 0..plane.width {
+                        if x >= w || y >= h {
+                            let t = plane.texel_mut(x, y);
+                            t.push(Sample {
+                                value: [Range::ANY; 4],
+                                origin: Origin::default(),
+                            });
+                            t.rules = t.rules.with(Rule::UndefinedContents);
                         }
-                        ta.rules = ta.rules.union(tb.rules).with(rule);
                     }
                 }
             }
-        }
-    }
-
-    /// Runs `f` if the framebuffer is (or may be) complete.
-    fn when_ready(&mut self, command: usize, fbs: &[FramebufferRef], f: impl FnOnce(&mut Self)) {
-        let mut either = false;
-        for fb in fbs {
-            match self.readiness(command, *fb) {
-                Readiness::Complete => {}
-                Readiness::Incomplete => return,
-                Readiness::Either => either = true,
-            }
-        }
-        if either {
-            self.perhaps(Rule::IncompleteFramebuffer, f);
-        } else {
-            f(self);
         }
     }
 
@@ -255,7 +239,10 @@ impl Executor<'_> {
             Command::Scissor(s) => self.ctx.scissor = *s,
             Command::Clear(clear) => {
                 let fb = self.ctx.draw_framebuffer;
-                self.when_ready(i, &[fb], |e| e.clear(i, clear, None));
+                self.when_ready(i, &[fb], |e| {
+                    e.clear(i, clear, None);
+                    e.undefined_outside_intersection();
+                });
             }
             Command::ClearColorBuffer { draw_buffer, color } => {
                 let fb = self.ctx.draw_framebuffer;
@@ -265,7 +252,10 @@ impl Executor<'_> {
                     stencil: None,
                 };
                 let only = Some(*draw_buffer as usize);
-                self.when_ready(i, &[fb], |e| e.clear(i, &clear, only));
+                self.when_ready(i, &[fb], |e| {
+                    e.clear(i, &clear, only);
+                    e.undefined_outside_intersection();
+                });
             }
             Command::Stencil(s) => self.ctx.stencil = *s,
             Command::Depth(d) => self.ctx.depth = *d,
@@ -281,7 +271,10 @@ impl Executor<'_> {
             Command::Raster(r) => self.ctx.raster = *r,
             Command::Draw(draw) => {
                 let fb = self.ctx.draw_framebuffer;
-                self.when_ready(i, &[fb], |e| e.draw(i, draw));
+                self.when_ready(i, &[fb], |e| {
+                    e.draw(i, draw);
+                    e.undefined_outside_intersection();
+                });
             }
             Command::Blit(b) => self.blit(i, b),
             Command::GenerateMipmap(t) => self.generate_mipmap(i, *t),
@@ -569,19 +562,13 @@ impl Executor<'_> {
     fn read_back(&mut self, i: usize, buffer: ReadBuffer) {
         let fb = self.ctx.read_framebuffer;
         let scene = self.scene;
-        match self.readiness(i, fb) {
-            Readiness::Complete => {}
+        let optional = match self.readiness(i, fb) {
+            Readiness::Complete => false,
             Readiness::Incomplete => return,
-            Readiness::Either => {
-                self.lint(
-                    i,
-                    LintKind::Unmodelled {
-                        what: "a read-back from a framebuffer that may be incomplete".into(),
-                    },
-                );
-                return;
-            }
-        }
+            // GL 4.6 §9.4.4: the read happens if the framebuffer is complete, and the
+            // implementation may report it incomplete (implementation-dependent support).
+            Readiness::Either => true,
+        };
         let (id, aspect) = match buffer {
             ReadBuffer::Color => (
                 framebuffer::color_image(scene, fb, self.ctx.read_buffer_of(fb)),
@@ -615,6 +602,7 @@ impl Executor<'_> {
             buffer,
             format: plane.format,
             plane,
+            optional,
         });
     }
 }

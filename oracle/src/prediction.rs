@@ -12,6 +12,8 @@ pub struct ExpectedReadback {
     pub buffer: ReadBuffer,
     pub format: Format,
     pub plane: Plane,
+    /// The read may also fail (the framebuffer may be incomplete): then no image comes back.
+    pub optional: bool,
 }
 
 /// The diagnostic lists a command may produce (each alternative complete and in order).

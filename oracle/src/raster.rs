@@ -106,10 +106,21 @@ fn signed_area_f32(p: &[[f32; 2]; 3]) -> f32 {
 
 /// GL 4.6 §14.6.1 with SUBPIXEL_BITS >= 4: each window coordinate is known to within its own
 /// rounding; coordinates off the 1/16 grid may snap anywhere within half a 1/16 step.
+/// How far snapping may move window coordinate `c` in spec mode: nowhere when it lies on the
+/// 1/16 grid (every implementation with SUBPIXEL_BITS >= 4 snaps it to itself), else up to half
+/// a 1/16 step.
+pub fn snap_slack(c: f64) -> f64 {
+    let on_grid = (c * 16.0).fract() == 0.0 && (c as f32) as f64 == c;
+    if on_grid {
+        0.0
+    } else {
+        MIN_SUBPIXEL_HALF_STEP
+    }
+}
+
 fn spec_edges(v: &[WindowVertex; 3]) -> (Edges, Option<bool>) {
     let boxed = |c: f64| -> (f64, f64) {
-        let on_grid = (c * 16.0).fract() == 0.0 && (c as f32) as f64 == c;
-        let e = if on_grid { 0.0 } else { MIN_SUBPIXEL_HALF_STEP };
+        let e = snap_slack(c);
         (c - e, c + e)
     };
     let b = v.map(|w| [boxed(w.x), boxed(w.y)]);
@@ -171,7 +182,12 @@ impl Setup {
 fn interval_coverage(v: &[[Iv; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Option<Coverage> {
     let p = (x as f64 + 0.5, y as f64 + 0.5);
     let Some(ccw) = ccw else {
-        return Some(Coverage::Tie { edges: vec![] });
+        // The sign of the area is open: a pixel is a candidate only if it lies inside (or on)
+        // the edges for one of the two orientations.
+        let inside_either = [true, false]
+            .into_iter()
+            .any(|o| interval_coverage(v, Some(o), x, y).is_some());
+        return inside_either.then_some(Coverage::Tie { edges: vec![] });
     };
     let order: [usize; 3] = if ccw { [0, 1, 2] } else { [0, 2, 1] };
     let mut ties = Vec::new();

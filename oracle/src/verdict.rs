@@ -74,8 +74,10 @@ pub fn judge(expected: &Prediction, actual: &RunOutput) -> Verdict {
     let mut v = Verdict::default();
     for e in &expected.readbacks {
         let Some(a) = actual.readbacks.iter().find(|r| r.command == e.command) else {
-            v.problems
-                .push(format!("command {}: no read-back returned", e.command));
+            if !e.optional {
+                v.problems
+                    .push(format!("command {}: no read-back returned", e.command));
+            }
             continue;
         };
         let channels = e.plane.channels();

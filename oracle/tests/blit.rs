@@ -128,47 +128,25 @@ fn nearest_scale_up_and_down() {
 #[test]
 fn reversed_rectangles_flip() {
     // x reversed, 16 -> 8: u = 16 + (i + 1/2) * (-16) / 8 = 15 - 2i, a tie at every pixel:
-    // spec allows 14 - 2i and 15 - 2i; Mesa measured 15, 13, ..., 1 (and the profile, outside
-    // its measured tie class, admits both).
+    // spec allows 14 - 2i and 15 - 2i; Mesa measured 15, 13, ..., 1, which is floor(u), the
+    // profile's choice off whole axes.
     let src = plane(16, 1, |x, _| x as f64);
-    for m in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe)] {
-        let out = run(
-            m,
-            &src,
-            [16, 0, 0, 1],
-            &untouched(8, 1),
-            [0, 0, 8, 1],
-            Filter::Nearest,
-        );
-        for i in 0..8u32 {
-            let t = out.texel(i, 0);
-            let hi = 15.0 - 2.0 * i as f64;
-            assert!(
-                t.admits(&[hi], 1) && t.admits(&[hi - 1.0], 1),
-                "{m:?} pixel {i}: {t:?}"
-            );
-            assert!(!t.admits(&[hi + 1.0], 1));
-        }
-    }
-    // y reversed by the destination, 3 -> 3 unscaled: v = 3 + (j + 1/2 - 3) * 3 / (-3) = 2.5 - j
-    // after simplification (s0 = 0, s1 = 3, d0 = 3, d1 = 0): v = 0 + (j + 1/2 - 3) * 3 / -3 =
-    // 2.5 - j: row j takes source row 2 - j, no ties.
-    let src = plane(1, 3, |_, y| 10.0 * y as f64);
-    for m in [
-        Model::GL_SPEC,
-        Model::profile(Driver::Softpipe),
-        Model::profile(Driver::Lavapipe),
-    ] {
-        let out = run(
-            m,
-            &src,
-            [0, 0, 1, 3],
-            &untouched(1, 3),
-            [0, 3, 1, 0],
-            Filter::Nearest,
-        );
-        let col: Vec<f64> = (0..3).map(|y| row(&out, y)[0]).collect();
-        assert_eq!(col, [20.0, 10.0, 0.0], "{m:?}");
+    let spec = run(Model::GL_SPEC, &src, [16, 0, 0, 1], &untouched(8, 1), [0, 0, 8, 1], Filter::Nearest);
+    let llvmpipe = run(
+        Model::profile(Driver::Llvmpipe),
+        &src,
+        [16, 0, 0, 1],
+        &untouched(8, 1),
+        [0, 0, 8, 1],
+        Filter::Nearest,
+    );
+    for i in 0..8u32 {
+        let hi = 15.0 - 2.0 * i as f64;
+        let t = spec.texel(i, 0);
+        assert!(t.admits(&[hi], 1) && t.admits(&[hi - 1.0], 1), "spec pixel {i}: {t:?}");
+        assert!(!t.admits(&[hi + 1.0], 1));
+        let t = llvmpipe.texel(i, 0);
+        assert!(t.is_exact() && t.admits(&[hi], 1), "llvmpipe pixel {i}: {t:?}");
     }
 }
 

@@ -231,7 +231,14 @@ fn depth_half_on_d24_and_d16() {
 
 /// Mesa clamps SNORM fragment colours to [0, 1] under GL: outside the spec for negative values.
 fn gl_snorm_divergence(d: Driver, f: Format, x: f32) -> bool {
-    f == Format::Rgba8Snorm && d != Driver::Lavapipe && x < -0.5 / 127.0
+    f == Format::Rgba8Snorm
+        && match d {
+            // Mesa GL stores 0 for negative SNORM outputs (expectations/gl-*.ron).
+            Driver::Llvmpipe | Driver::Softpipe | Driver::Zink => x < -0.5 / 127.0,
+            // lavapipe does not clamp to [-1, 1] first: below -1 - 0.5/127 it stores -128
+            // (expectations/wgpu-vulkan.ron).
+            Driver::Lavapipe => x * 127.0 < -127.5,
+        }
 }
 
 #[test]

@@ -20,15 +20,31 @@ pub struct KnownFailure {
     pub minimized: String,
 }
 
+/// A scene where the stack's driver profile is known not to match the driver bit for bit yet:
+/// an open profile finding, listed so that a new one (or one that went away) fails the tests.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KnownProfileFinding {
+    pub scene: String,
+    /// The first differing texel, as the run reported it.
+    pub evidence: String,
+}
+
 /// The expectations of one stack.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Expectations {
+    #[serde(default)]
     pub known_failures: Vec<KnownFailure>,
+    #[serde(default)]
+    pub known_profile_findings: Vec<KnownProfileFinding>,
 }
 
 impl Expectations {
     pub fn is_known(&self, scene: &str) -> Option<&KnownFailure> {
         self.known_failures.iter().find(|k| k.scene == scene)
+    }
+
+    pub fn is_known_profile_finding(&self, scene: &str) -> bool {
+        self.known_profile_findings.iter().any(|k| k.scene == scene)
     }
 }
 

@@ -195,7 +195,15 @@ pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
     };
     let spec: Prediction = predict(scene, spec_model);
     let profile = predict(scene, model);
+    let unsupported = umbra_oracle::completeness::unsupported_by_driver(model, scene);
     let (status, detail, explain, compared, open) = match profile.as_run_output() {
+        _ if !unsupported.is_empty() => (
+            Status::Unsupported,
+            format!("the driver does not support framebuffer objects {unsupported:?}"),
+            vec![],
+            0,
+            0,
+        ),
         None => (
             Status::Fail,
             "the profile left a value open (a profile must be exact)".to_string(),

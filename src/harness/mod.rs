@@ -1,6 +1,7 @@
 //! The conformance run: suite -> (oracle | workers) -> verdicts -> matrix and report.
 
 pub mod expectations;
+pub mod images;
 pub mod judge;
 pub mod matrix;
 pub mod report;

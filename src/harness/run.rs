@@ -18,6 +18,8 @@ pub struct RunOptions {
     pub stacks: Vec<Stack>,
     pub out: PathBuf,
     pub timeout: Duration,
+    /// Framebuffer size of the effect scenes.
+    pub effect_size: u32,
 }
 
 /// What a run found.
@@ -48,7 +50,7 @@ const PROFILES: [(Driver, &str); 4] = [
 
 /// Runs the suite. Reports are written as each stack finishes.
 pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
-    let cases = suite::all()?;
+    let cases = suite::all(options.effect_size)?;
     let mut summary = RunSummary::default();
     for case in &cases {
         for lint in predict(&case.scene, Model::GL_SPEC).lints {

@@ -20,11 +20,17 @@ pub fn corpus_dir() -> PathBuf {
         .join("corpus")
 }
 
-/// Every built-in scene, then every corpus file (sorted by name). A corpus file that does not
-/// load is an error naming it.
-pub fn all() -> Result<Vec<Case>, String> {
+/// Framebuffer size of the effect scenes in `cargo test` (small, fast on every stack).
+pub const TEST_SIZE: u32 = 32;
+/// Framebuffer size of the effect scenes in `cargo run` (for people to look at).
+pub const PRESENTABLE_SIZE: u32 = 256;
+
+/// Every built-in scene (the effect scenes at `effect_size`), then every corpus file (sorted by
+/// name). A corpus file that does not load is an error naming it.
+pub fn all(effect_size: u32) -> Result<Vec<Case>, String> {
     let mut cases: Vec<Case> = umbra_cases::scenes::all()
         .into_iter()
+        .chain(umbra_cases::scenes::effects::all(effect_size))
         .map(|scene| Case {
             scene,
             source: "built-in".into(),

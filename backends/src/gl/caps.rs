@@ -60,7 +60,7 @@ impl Capabilities {
 
     /// Attaches a small image of every format, as a texture and as a renderbuffer, and records
     /// those whose framebuffer is not complete. Leaves no object and no error behind.
-    pub fn probe_renderable(&mut self, gl: &glow::Context) {
+    pub fn probe_renderable(&mut self, gl: &super::tape::Gl) {
         for format in Format::ALL {
             for texture in [true, false] {
                 if texture && format == Format::Stencil8 && !self.texture_stencil8 {

@@ -1,7 +1,7 @@
 //! One IR command, one (or a few) GL calls; then the errors it raised and, after a framebuffer
 //! bind, the status of what it bound.
 
-use glow::HasContext;
+use super::tape::Gl;
 use umbra_cases::ir::{
     BlendState, Command, Diagnostic, Draw, FramebufferRef, Program, Readback, RunOutput, Scene,
     Source, StencilFace,
@@ -25,7 +25,7 @@ pub struct Resources {
 /// Runs a scene's commands on objects already created; `Err` only for what makes the run
 /// meaningless on this stack (an unknown framebuffer status, a program the compiler refused).
 pub fn run(
-    gl: &glow::Context,
+    gl: &Gl,
     caps: &Capabilities,
     res: &mut Resources,
     objects: &Objects,
@@ -96,7 +96,7 @@ fn fbo(objects: &Objects, f: FramebufferRef) -> Option<glow::Framebuffer> {
 }
 
 fn execute(
-    gl: &glow::Context,
+    gl: &Gl,
     caps: &Capabilities,
     res: &mut Resources,
     objects: &Objects,
@@ -215,7 +215,7 @@ fn execute(
     Ok(())
 }
 
-unsafe fn set_enabled(gl: &glow::Context, cap: u32, on: bool) {
+unsafe fn set_enabled(gl: &Gl, cap: u32, on: bool) {
     if on {
         gl.enable(cap)
     } else {
@@ -223,7 +223,7 @@ unsafe fn set_enabled(gl: &glow::Context, cap: u32, on: bool) {
     }
 }
 
-unsafe fn stencil_face(gl: &glow::Context, face: u32, s: &StencilFace) {
+unsafe fn stencil_face(gl: &Gl, face: u32, s: &StencilFace) {
     // The reference goes to GL as the GLint it is; GL clamps it to [0, 2^s - 1].
     gl.stencil_func_separate(face, enums::compare(s.func), s.reference, s.value_mask);
     gl.stencil_mask_separate(face, s.write_mask);
@@ -237,7 +237,7 @@ unsafe fn stencil_face(gl: &glow::Context, face: u32, s: &StencilFace) {
 
 /// Without indexed blend functions, a per-buffer command sets every buffer's equation and
 /// factors; `Capabilities::check` has refused scenes in which that would differ at a draw.
-unsafe fn blend(gl: &glow::Context, caps: &Capabilities, draw_buffer: Option<u8>, s: &BlendState) {
+unsafe fn blend(gl: &Gl, caps: &Capabilities, draw_buffer: Option<u8>, s: &BlendState) {
     let (ce, ae) = (
         enums::blend_equation(s.color.equation),
         enums::blend_equation(s.alpha.equation),
@@ -280,12 +280,7 @@ unsafe fn blend(gl: &glow::Context, caps: &Capabilities, draw_buffer: Option<u8>
 
 /// Binds the program of `d` with its uniforms, textures and samplers, uploads the vertices and
 /// draws them.
-unsafe fn draw(
-    gl: &glow::Context,
-    res: &mut Resources,
-    objects: &Objects,
-    d: &Draw,
-) -> Result<(), String> {
+unsafe fn draw(gl: &Gl, res: &mut Resources, objects: &Objects, d: &Draw) -> Result<(), String> {
     let varyings = d.vertices.first().map_or(0, |v| v.varyings.len());
     let shape = Shape::of(&d.program, varyings);
     let samplers = res.samplers;

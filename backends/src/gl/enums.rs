@@ -1,6 +1,6 @@
 //! IR values to GL enums, and GL enums back to IR diagnostics.
 
-use glow::HasContext;
+use super::tape::Gl;
 use umbra_cases::ir::{
     BlendEquation, BlendFactor, ColorBuffer, CompareFunc, CullFace, Filter, FramebufferStatus,
     GlError, StencilOp,
@@ -95,7 +95,7 @@ pub fn color_buffer(b: ColorBuffer) -> u32 {
 }
 
 /// Every pending glGetError value, oldest first.
-pub fn drain_errors(gl: &glow::Context) -> Vec<GlError> {
+pub fn drain_errors(gl: &Gl) -> Vec<GlError> {
     let mut errors = Vec::new();
     // A context that keeps reporting errors stops after a bound: GL has at most one flag per code.
     for _ in 0..16 {

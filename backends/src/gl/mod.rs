@@ -13,12 +13,14 @@ mod objects;
 mod programs;
 mod readback;
 mod state;
+mod tape;
 
 use glow::HasContext;
 use umbra_cases::ir::Scene;
 
 pub use caps::Capabilities;
 pub use programs::{fragment_source, vertex_source, Shape};
+pub use tape::{digest, Call, Query, Reads};
 
 use crate::{Backend, BackendInfo, Outcome, Stack};
 
@@ -28,7 +30,7 @@ const MAX_ATTRIBUTES: usize = umbra_cases::ir::MAX_VARYINGS;
 /// A GL context on one driver stack, reused across cases.
 pub struct GlBackend {
     // Field order matters for drop: GL objects go before the context.
-    gl: glow::Context,
+    gl: tape::Gl,
     resources: commands::Resources,
     caps: Capabilities,
     info: BackendInfo,
@@ -47,7 +49,9 @@ impl GlBackend {
     pub fn open(stack: Stack) -> Result<GlBackend, String> {
         let context = context::Context::open(stack)?;
         // SAFETY: the context is current; the loader returns its entry points.
-        let gl = unsafe { glow::Context::from_loader_function(|name| context.proc_address(name)) };
+        let gl = tape::Gl::new(unsafe {
+            glow::Context::from_loader_function(|name| context.proc_address(name))
+        });
         let mut caps = Capabilities::query(&gl);
         // SAFETY: setup calls on the current context.
         let (info, back, resources) = unsafe {
@@ -114,6 +118,64 @@ impl GlBackend {
 
     pub fn capabilities(&self) -> &Capabilities {
         &self.caps
+    }
+
+    /// Runs `scene` as [`Backend::run`] does and records every GL call the case issued (bench
+    /// and tests: the bare GL work of a case, see [`GlBackend::replay`]).
+    pub fn run_recorded(&mut self, scene: &Scene) -> (Outcome, Tape) {
+        self.gl.start_recording();
+        let outcome = self.run(scene);
+        let calls = self.gl.stop_recording();
+        let dfb = scene.default_framebuffer;
+        let tape = Tape {
+            width: dfb.width,
+            height: dfb.height,
+            calls,
+        };
+        (outcome, tape)
+    }
+
+    /// Makes the context current on the default framebuffer of a `width` x `height` scene.
+    pub fn make_current(&mut self, width: u32, height: u32) -> Result<(), String> {
+        self.context.make_current(width, height)
+    }
+
+    /// Issues a recorded case's calls again on this context with no IR translation and no
+    /// result decoding: the bare GL work. Queries (glGetError, framebuffer status, the bindings
+    /// a read-back asks for) are issued only with `queries`. The context must already be
+    /// current on a default framebuffer of the tape's size ([`GlBackend::make_current`]).
+    pub fn replay(&mut self, tape: &Tape, queries: bool) -> Result<Reads, String> {
+        // SAFETY: the tape was recorded on this context, whose long-lived objects still exist.
+        unsafe { tape::replay(&self.gl, &tape.calls, queries) }
+    }
+}
+
+/// The GL calls one case issued, in order, with the size of its default framebuffer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tape {
+    pub width: u32,
+    pub height: u32,
+    pub calls: Vec<Call>,
+}
+
+impl Tape {
+    /// Number of queries among the calls.
+    pub fn queries(&self) -> usize {
+        self.calls
+            .iter()
+            .filter(|c| matches!(c, Call::Query(_)))
+            .count()
+    }
+
+    /// The digest of what each glReadPixels of the recorded run read, in order.
+    pub fn read_digests(&self) -> Vec<u64> {
+        self.calls
+            .iter()
+            .filter_map(|c| match c {
+                Call::ReadPixels { digest, .. } => Some(*digest),
+                _ => None,
+            })
+            .collect()
     }
 }
 

@@ -1,7 +1,7 @@
 //! A scene's GL objects: textures, renderbuffers and framebuffer objects, created before its
 //! commands run and deleted after.
 
-use glow::HasContext;
+use super::tape::Gl;
 use umbra_cases::ir::{Attachment, AttachmentPoint, Format, Scene};
 
 use super::caps::Capabilities;
@@ -18,7 +18,7 @@ pub struct Objects {
 impl Objects {
     /// Creates every object of `scene`; leaves GL_FRAMEBUFFER, GL_TEXTURE_2D and
     /// GL_RENDERBUFFER bound to 0. On failure, what was created is deleted.
-    pub fn create(gl: &glow::Context, caps: &Capabilities, scene: &Scene) -> Result<Self, String> {
+    pub fn create(gl: &Gl, caps: &Capabilities, scene: &Scene) -> Result<Self, String> {
         let mut o = Objects::default();
         match o.fill(gl, caps, scene) {
             Ok(()) => Ok(o),
@@ -29,12 +29,7 @@ impl Objects {
         }
     }
 
-    fn fill(
-        &mut self,
-        gl: &glow::Context,
-        caps: &Capabilities,
-        scene: &Scene,
-    ) -> Result<(), String> {
+    fn fill(&mut self, gl: &Gl, caps: &Capabilities, scene: &Scene) -> Result<(), String> {
         let o = self;
         // SAFETY: object creation and allocation on the current context with valid sizes.
         unsafe {
@@ -84,7 +79,7 @@ impl Objects {
     }
 
     /// Deletes every object.
-    pub fn delete(self, gl: &glow::Context) {
+    pub fn delete(self, gl: &Gl) {
         // SAFETY: the names were created on this context and are no longer used.
         unsafe {
             for f in self.framebuffers {
@@ -116,7 +111,7 @@ pub fn attachment_point(p: AttachmentPoint) -> u32 {
 /// # Safety
 /// `name` is a texture of the current context.
 unsafe fn allocate_texture(
-    gl: &glow::Context,
+    gl: &Gl,
     caps: &Capabilities,
     name: glow::Texture,
     format: Format,
@@ -156,12 +151,7 @@ unsafe fn allocate_texture(
 
 /// True when a 4x4 `format` image (texture or renderbuffer) alone at its attachment point makes
 /// a complete framebuffer. Deletes what it made and clears the errors it raised.
-pub fn probe_complete(
-    gl: &glow::Context,
-    caps: &Capabilities,
-    format: Format,
-    texture: bool,
-) -> bool {
+pub fn probe_complete(gl: &Gl, caps: &Capabilities, format: Format, texture: bool) -> bool {
     let point = if format.is_color() {
         AttachmentPoint::Color(0)
     } else if format.has_depth() && format.has_stencil() {

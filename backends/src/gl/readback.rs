@@ -1,7 +1,7 @@
 //! `ReadBack`: which image of the bound read framebuffer a buffer names (asked of GL, not
 //! tracked), and glReadPixels of all of it in its own format, rows bottom-up.
 
-use glow::HasContext;
+use super::tape::Gl;
 use umbra_cases::ir::{
     Attachment, AttachmentPoint, Format, GlError, Image, ReadBuffer, Scene, Texels,
 };
@@ -30,8 +30,8 @@ pub struct Read {
 /// Reads `buffer` of the bound read framebuffer. When the framebuffer has no such image, a 1x1
 /// glReadPixels lets GL raise its own error; when a read raises an error, what GL wrote is not
 /// an image and only the error is returned.
-pub fn read(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Read {
-    let Some(t) = find(gl, scene, objects, buffer) else {
+pub fn read(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Read {
+    let provoke = |gl: &Gl| {
         let mut scratch = [0u8; 16];
         let format = match buffer {
             ReadBuffer::Color => glow::RGBA,
@@ -39,29 +39,21 @@ pub fn read(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBu
             ReadBuffer::Stencil => glow::STENCIL_INDEX,
         };
         // SAFETY: a 1x1 read into a buffer larger than any one texel.
-        unsafe {
-            gl.read_pixels(
-                0,
-                0,
-                1,
-                1,
-                format,
-                glow::FLOAT,
-                glow::PixelPackData::Slice(Some(&mut scratch)),
-            )
-        };
-        return Read {
+        unsafe { gl.read_pixels(0, 0, 1, 1, format, glow::FLOAT, &mut scratch) };
+        Read {
             image: None,
             errors: enums::drain_errors(gl),
-        };
+        }
+    };
+    let Some(t) = find(gl, scene, objects, buffer) else {
+        return provoke(gl);
     };
     let (gl_format, gl_type, pixels, channels) = match buffer {
         ReadBuffer::Color => {
+            // Not a colour format (a depth image at a colour attachment point): the read still
+            // goes to GL, which reports the framebuffer's own error.
             let Some((f, p, c)) = formats::read_color(t.format) else {
-                return Read {
-                    image: None,
-                    errors: enums::drain_errors(gl),
-                };
+                return provoke(gl);
             };
             (f, p.gl_type(), p, c)
         }
@@ -99,7 +91,7 @@ pub fn read(gl: &glow::Context, scene: &Scene, objects: &Objects, buffer: ReadBu
             t.height as i32,
             gl_format,
             gl_type,
-            glow::PixelPackData::Slice(Some(&mut bytes)),
+            &mut bytes,
         );
     }
     let errors = enums::drain_errors(gl);
@@ -137,12 +129,7 @@ fn decode(pixels: Pixels, bytes: &[u8]) -> Texels {
 }
 
 /// The image `buffer` names in the bound read framebuffer, from GL's own bindings.
-fn find(
-    gl: &glow::Context,
-    scene: &Scene,
-    objects: &Objects,
-    buffer: ReadBuffer,
-) -> Option<Target> {
+fn find(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Option<Target> {
     // SAFETY: queries of the current context.
     let bound = unsafe { gl.get_parameter_framebuffer(glow::READ_FRAMEBUFFER_BINDING) };
     let Some(fb) = bound else {

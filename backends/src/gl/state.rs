@@ -1,7 +1,7 @@
 //! Restores every piece of GL state a scene can change to its initial value (GL 4.6 §23 state
 //! tables), so that each case starts from a clean context.
 
-use glow::HasContext;
+use super::tape::Gl;
 
 /// Texture units a program may use (one per output, at most 8; the post effects use 2).
 pub const TEXTURE_UNITS: u32 = 8;
@@ -9,7 +9,7 @@ pub const TEXTURE_UNITS: u32 = 8;
 /// Resets the state the IR's commands touch; `width` x `height` is the default framebuffer, whose
 /// size gives the initial viewport and scissor box. `back` is the default framebuffer's initial
 /// draw and read buffer.
-pub fn reset(gl: &glow::Context, width: u32, height: u32, back: u32) {
+pub fn reset(gl: &Gl, width: u32, height: u32, back: u32) {
     let (w, h) = (width as i32, height as i32);
     // SAFETY: state setters with valid arguments on the current context.
     unsafe {

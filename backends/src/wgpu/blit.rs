@@ -17,8 +17,8 @@
 //!   destination's conversion (float to UNORM8: round to nearest) applies to the result.
 //!   This is the arithmetic of the oracle's lavapipe profile (oracle/src/blit.rs).
 //!
-//! Depth is copied by a shader writing `frag_depth` from a `textureLoad` of the source depth;
-//! stencil cannot be written from a shader in WebGPU, so a stencil blit is Unsupported.
+//! Depth is copied by a shader writing `frag_depth` from a `textureLoad` of the source depth.
+//! Stencil cannot be written from a shader in WebGPU; blit_stencil.rs writes it bit by bit.
 
 use umbra_cases::ir::{Blit, Filter, GlError, Rect};
 
@@ -31,7 +31,7 @@ use super::run::{BindRes, Run, Step, Uniforms};
 use super::shader::{BindKind, Builder};
 use super::target::{color_buffer, depth_stencil};
 
-const AXIS: &str = "
+pub const AXIS: &str = "
 // u = num / den for pixel i of the destination span [d0, d1) mapped onto [s0, s1).
 fn axis(i: i32, s0: i32, s1: i32, d0: i32, d1: i32) -> vec2<i32> {
     var num = (2 * (i - d0) + 1) * (s1 - s0) + 2 * s0 * (d1 - d0);
@@ -43,7 +43,7 @@ fn axis(i: i32, s0: i32, s1: i32, d0: i32, d1: i32) -> vec2<i32> {
 fn src_at(x: i32, y: i32) -> vec2<i32> { return vec2<i32>(x, u.i[2].y - 1 - y); }
 ";
 
-const PROLOGUE: &str = "
+pub const PROLOGUE: &str = "
     let p = gl_pixel(in.pos);
     let ax = axis(p.x, u.i[0].x, u.i[0].y, u.i[0].z, u.i[0].w);
     let ay = axis(p.y, u.i[1].x, u.i[1].y, u.i[1].z, u.i[1].w);
@@ -99,9 +99,13 @@ pub fn blit(run: &mut Run, b: &Blit) -> Step {
     {
         return Ok(Some(GlError::InvalidOperation));
     }
-    if b.mask.stencil && read.stencil.is_some() && draw.stencil.is_some() {
+    if b.mask.stencil
+        && read.stencil.is_some()
+        && draw.stencil.is_some()
+        && !run.gpu.caps.stencil_loads
+    {
         return Err(
-            "stencil blit: WebGPU cannot write stencil from a shader and has no blit".into(),
+            "stencil blit: WebGPU cannot write stencil from a shader, and this adapter cannot load stencil in one (the bitwise emulation needs both)".into(),
         );
     }
     if b.mask.color {
@@ -119,11 +123,25 @@ pub fn blit(run: &mut Run, b: &Blit) -> Step {
             one(run, b, src, dst, true)?;
         }
     }
+    if b.mask.stencil {
+        if let (Some(src), Some(dst)) = (read.stencil, draw.stencil) {
+            super::blit_stencil::blit(run, b, src, dst)?;
+        }
+    }
     Ok(None)
 }
 
-/// Blits `src` to `dst`, colour or depth.
-fn one(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef, depth: bool) -> Result<(), String> {
+/// Where a blit draws: the destination size, the covered area (wgpu coordinates, clipped to
+/// the scissor) and the uniforms of the mapping.
+pub struct Setup {
+    pub w: u32,
+    pub h: u32,
+    pub area: [u32; 4],
+    pub u: Uniforms,
+}
+
+/// The setup of a blit of `src` to `dst`; `None` when nothing is covered.
+pub fn setup(run: &Run, b: &Blit, src: ImageRef, dst: ImageRef) -> Result<Option<Setup>, String> {
     if src.image == dst.image && src.level == dst.level {
         return Err("a blit within one image: wgpu cannot read and render the same subresource in a pass (overlap is undefined in GL)".into());
     }
@@ -137,13 +155,13 @@ fn one(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef, depth: bool) -> Re
         height: dy0.abs_diff(dy1),
     };
     let Some(sc) = scissor_rect(run.st.scissor, w, h) else {
-        return Ok(());
+        return Ok(None);
     };
     let Some(area) = intersect(
         gl_rect_to_wgpu(rect, h),
         [sc[0] as i64, sc[1] as i64, sc[2] as i64, sc[3] as i64],
     ) else {
-        return Ok(());
+        return Ok(None);
     };
     let [sx0, sy0, sx1, sy1] = b.src;
     let mut u = Uniforms::default();
@@ -151,7 +169,14 @@ fn one(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef, depth: bool) -> Re
     u.i[1] = [sy0, sy1, dy0, dy1];
     u.i[2] = [sw as i32, sh as i32, 0, 0];
     u.i[7][0] = h as i32;
+    Ok(Some(Setup { w, h, area, u }))
+}
 
+/// Blits `src` to `dst`, colour or depth.
+fn one(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef, depth: bool) -> Result<(), String> {
+    let Some(Setup { w, h, area, u }) = setup(run, b, src, dst)? else {
+        return Ok(());
+    };
     let mut m = Builder::new();
     let dst_tex = run.res.tex(dst.image);
     let (dst_format, ir) = (dst_tex.format, dst_tex.ir_format);

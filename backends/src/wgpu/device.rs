@@ -24,6 +24,9 @@ pub struct Caps {
     pub depth32f_stencil8: bool,
     /// `DownlevelFlags::DEPTH_TEXTURE_AND_BUFFER_COPIES` (absent on wgpu's GL backend).
     pub depth_copies: bool,
+    /// A fragment shader can `textureLoad` a stencil view (not on wgpu's GL backend, where the
+    /// texture has no NEAREST sampler and reads 0).
+    pub stencil_loads: bool,
 }
 
 /// Opens the adapter of `stack` (Vulkan or GL only, never a fallback to another API).
@@ -73,11 +76,21 @@ pub fn open(stack: Stack) -> Result<Gpu, String> {
         depth_copies: downlevel
             .flags
             .contains(wgpu::DownlevelFlags::DEPTH_TEXTURE_AND_BUFFER_COPIES),
+        stencil_loads: ainfo.backend != wgpu::Backend::Gl,
     };
     let info = BackendInfo {
         stack,
         renderer: format!("{} ({:?})", ainfo.name, ainfo.backend),
-        version: format!("wgpu 30.0.2; {} {}", ainfo.driver, ainfo.driver_info),
+        version: format!(
+            "wgpu 30.0.2; {} {}; depth read-back: {}",
+            ainfo.driver,
+            ainfo.driver_info,
+            if caps.depth_copies {
+                "D16/D32F copied, D24 by a shader pass (bits through R32Uint)"
+            } else {
+                "every depth format by a shader pass (bits through R32Uint); stencil by 8 stencil-tested passes"
+            }
+        ),
     };
     Ok(Gpu {
         _instance: instance,

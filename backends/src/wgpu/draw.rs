@@ -31,6 +31,10 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
     let buffers = run.st.draw_buffers_of(run.st.draw_fb);
     let images: Vec<Option<ImageRef>> = buffers.iter().map(|b| color_buffer(&fb, *b)).collect();
     let ds = depth_stencil(&fb);
+    if images.iter().all(Option::is_none) && ds.is_none() {
+        // Every draw buffer NONE and no depth/stencil: GL rasterizes but writes nothing.
+        return Ok(None);
+    }
     let (w, h) = common_size(run, images.iter().flatten().copied().chain(ds))?;
     let written: Vec<u8> = images
         .iter()
@@ -91,6 +95,10 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
         }));
     }
     let blend_constant = state::blend_constant(&uses, any_constant, run.st.blend_color)?;
+    if colors.iter().all(Option::is_none) && ds.is_none() {
+        // The program writes none of the draw buffers that have an image.
+        return Ok(None);
+    }
 
     let (ds_state, ds_target, reference) = match ds {
         None => (None, None, 0),

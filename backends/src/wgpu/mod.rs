@@ -7,6 +7,7 @@
 //! (encoding), `run` (the command loop), `draw`, `clear`, `blit`, `mipmap`, `readback`.
 
 mod blit;
+mod blit_stencil;
 mod clear;
 mod device;
 mod draw;

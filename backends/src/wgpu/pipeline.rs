@@ -143,6 +143,7 @@ fn layouts(
             BindKind::Float { filterable } => {
                 texture(wgpu::TextureSampleType::Float { filterable })
             }
+            BindKind::Uint => texture(wgpu::TextureSampleType::Uint),
             BindKind::Sampler { filtering } => wgpu::BindingType::Sampler(if filtering {
                 wgpu::SamplerBindingType::Filtering
             } else {

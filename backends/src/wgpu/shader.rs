@@ -12,6 +12,8 @@ use std::fmt::Write;
 pub enum BindKind {
     /// `texture_2d<f32>`, filterable or not.
     Float { filterable: bool },
+    /// `texture_2d<u32>` (a stencil aspect).
+    Uint,
     /// `sampler`, filtering or not.
     Sampler { filtering: bool },
 }
@@ -20,6 +22,7 @@ impl BindKind {
     fn wgsl(self) -> &'static str {
         match self {
             BindKind::Float { .. } => "texture_2d<f32>",
+            BindKind::Uint => "texture_2d<u32>",
             BindKind::Sampler { .. } => "sampler",
         }
     }

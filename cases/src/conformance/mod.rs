@@ -3,8 +3,13 @@
 //! covering exactly its pixels (w = 1, power-of-two viewports, positions on pixel boundaries).
 
 pub mod blend;
+pub mod blit;
+pub mod completeness;
 pub mod depth;
 pub mod kit;
+pub mod mrt;
+pub mod raster;
+pub mod rtt;
 pub mod stencil;
 
 use crate::ir::Scene;
@@ -15,5 +20,10 @@ pub fn all() -> Vec<Scene> {
     out.extend(stencil::all());
     out.extend(depth::all());
     out.extend(blend::all());
+    out.extend(blit::all());
+    out.extend(mrt::all());
+    out.extend(rtt::all());
+    out.extend(completeness::all());
+    out.extend(raster::all());
     out
 }

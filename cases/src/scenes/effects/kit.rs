@@ -1,0 +1,279 @@
+//! Shared pieces of the effect scenes: cameras, coloured boxes, full-screen quads and the few
+//! state commands every effect repeats.
+
+use glam::{Mat4, Vec3, Vec4};
+
+use crate::ir::*;
+use crate::scenes::geometry::{cuboid, to_clip, Mesh};
+
+/// Colours whose channels are 0 or 1: the only values GL 4.6 §2.3.5.2 converts to UNORM8
+/// exactly, so that the effects' determined pixels are single values.
+pub const BLACK: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+pub const WHITE: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
+pub const RED: [f32; 4] = [1.0, 0.0, 0.0, 1.0];
+pub const GREEN: [f32; 4] = [0.0, 1.0, 0.0, 1.0];
+pub const BLUE: [f32; 4] = [0.0, 0.0, 1.0, 1.0];
+pub const YELLOW: [f32; 4] = [1.0, 1.0, 0.0, 1.0];
+pub const CYAN: [f32; 4] = [0.0, 1.0, 1.0, 1.0];
+pub const MAGENTA: [f32; 4] = [1.0, 0.0, 1.0, 1.0];
+
+/// A perspective camera in a z-up world, depth mapped to [0, 1] (glClipControl ZERO_TO_ONE).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    /// Vertical field of view in radians.
+    pub fov_y: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+impl Camera {
+    /// World to view space.
+    pub fn view(&self) -> Mat4 {
+        let forward = (self.target - self.eye).normalize();
+        // Looking straight down, +y is up on screen; otherwise +z is.
+        let up = if forward.cross(Vec3::Z).length() < 1e-6 {
+            Vec3::Y
+        } else {
+            Vec3::Z
+        };
+        Mat4::look_at_rh(self.eye, self.target, up)
+    }
+
+    /// View to clip space (square framebuffers).
+    pub fn projection(&self) -> Mat4 {
+        Mat4::perspective_rh(self.fov_y, 1.0, self.near, self.far)
+    }
+
+    pub fn view_projection(&self) -> Mat4 {
+        self.projection() * self.view()
+    }
+}
+
+/// An orthographic camera looking straight down -z, spanning `[-half, half]^2` in x and y;
+/// window depth is linear in height: z = top + 0.5 maps to 0 and z = -1 to 1.
+pub fn top_down(half: f32, top: f32) -> Mat4 {
+    let eye = Vec3::new(0.0, 0.0, top + 1.0);
+    Mat4::orthographic_rh(-half, half, -half, half, 0.5, top + 2.0)
+        * Mat4::look_at_rh(eye, Vec3::ZERO, Vec3::Y)
+}
+
+/// An axis-aligned box of one colour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solid {
+    pub min: Vec3,
+    pub max: Vec3,
+    pub color: [f32; 4],
+}
+
+impl Solid {
+    pub fn new(min: [f32; 3], max: [f32; 3], color: [f32; 4]) -> Solid {
+        Solid {
+            min: Vec3::from(min),
+            max: Vec3::from(max),
+            color,
+        }
+    }
+
+    pub fn mesh(&self) -> Mesh {
+        cuboid(self.min, self.max)
+    }
+
+    /// The eight corners, for projecting the box's outline.
+    pub fn corners(&self) -> [Vec3; 8] {
+        let (a, b) = (self.min, self.max);
+        [0, 1, 2, 3, 4, 5, 6, 7].map(|i| {
+            Vec3::new(
+                if i & 1 == 0 { a.x } else { b.x },
+                if i & 2 == 0 { a.y } else { b.y },
+                if i & 4 == 0 { a.z } else { b.z },
+            )
+        })
+    }
+
+    /// The box drawn flat in its colour through `mvp`.
+    pub fn draw(&self, mvp: Mat4) -> Command {
+        flat(to_clip(&self.mesh(), mvp), self.color)
+    }
+
+    /// The box drawn through `mvp` with two outputs (MRT): its colour and `second`.
+    pub fn draw_mrt(&self, mvp: Mat4, second: Source) -> Command {
+        Command::Draw(Draw {
+            vertices: to_clip(&self.mesh(), mvp),
+            program: Program::Outputs(vec![Source::Constant(self.color), second]),
+        })
+    }
+}
+
+/// A draw of `vertices` in one constant colour.
+pub fn flat(vertices: Vec<Vertex>, color: [f32; 4]) -> Command {
+    Command::Draw(Draw {
+        vertices,
+        program: Program::Outputs(vec![Source::Constant(color)]),
+    })
+}
+
+/// The full-screen quad (w = 1) with varying 0 = texture coordinates (s, t) in [0, 1]: at pixel
+/// centre `x` of a `W`-wide target, s = (x + 1/2) / W, the centre of texel x.
+pub fn full_screen() -> Vec<Vertex> {
+    let v = |x: f32, y: f32| Vertex {
+        position: [x, y, 0.5, 1.0],
+        varyings: vec![[(x + 1.0) / 2.0, (y + 1.0) / 2.0, 0.0, 0.0]],
+    };
+    vec![
+        v(-1.0, -1.0),
+        v(1.0, -1.0),
+        v(1.0, 1.0),
+        v(-1.0, -1.0),
+        v(1.0, 1.0),
+        v(-1.0, 1.0),
+    ]
+}
+
+/// The full-screen quad sampling `texture` (level 0, NEAREST: each pixel its own texel).
+pub fn copy_texture(texture: u32) -> Command {
+    Command::Draw(Draw {
+        vertices: full_screen(),
+        program: Program::Outputs(vec![Source::Texture {
+            texture,
+            level: 0,
+            filter: Filter::Nearest,
+            coord: 0,
+        }]),
+    })
+}
+
+/// Clears colour, depth (to 1) and stencil (to 0).
+pub fn clear_all(color: [f32; 4]) -> Command {
+    Command::Clear(Clear {
+        color: Some(color),
+        depth: Some(1.0),
+        stencil: Some(0),
+    })
+}
+
+/// The depth test with `func`, writing depth.
+pub fn depth_test(func: CompareFunc) -> Command {
+    Command::Depth(DepthState {
+        enabled: true,
+        func,
+        ..DepthState::default()
+    })
+}
+
+/// The depth test disabled (GL then writes no depth either).
+pub fn no_depth() -> Command {
+    Command::Depth(DepthState::default())
+}
+
+/// The stencil test with `face` for both faces.
+pub fn stencil(face: StencilFace) -> Command {
+    Command::Stencil(StencilState {
+        enabled: true,
+        front: face,
+        back: face,
+    })
+}
+
+pub fn no_stencil() -> Command {
+    Command::Stencil(StencilState::default())
+}
+
+/// Blending of every draw buffer with `src` and `dst` for colour and alpha, FUNC_ADD.
+pub fn blend(src: BlendFactor, dst: BlendFactor) -> Command {
+    let c = BlendComponent {
+        equation: BlendEquation::Add,
+        src,
+        dst,
+    };
+    Command::Blend {
+        draw_buffer: None,
+        state: BlendState {
+            enabled: true,
+            color: c,
+            alpha: c,
+        },
+    }
+}
+
+pub fn no_blend() -> Command {
+    Command::Blend {
+        draw_buffer: None,
+        state: BlendState::default(),
+    }
+}
+
+/// Back-face culling with the given front face.
+pub fn cull_back(front_face: FrontFace) -> Command {
+    Command::Raster(RasterState {
+        cull: Some(CullFace::Back),
+        front_face,
+    })
+}
+
+/// A `size` x `size` scene with no objects yet.
+pub fn scene(name: &str, group: &str, size: u32, commands: Vec<Command>) -> Scene {
+    Scene {
+        name: name.into(),
+        group: group.into(),
+        default_framebuffer: DefaultFramebuffer {
+            width: size,
+            height: size,
+        },
+        textures: vec![],
+        renderbuffers: vec![],
+        framebuffers: vec![],
+        commands,
+    }
+}
+
+pub fn texture(format: Format, width: u32, height: u32) -> Texture {
+    Texture {
+        format,
+        width,
+        height,
+        levels: 1,
+    }
+}
+
+pub fn renderbuffer(format: Format, width: u32, height: u32) -> Renderbuffer {
+    Renderbuffer {
+        format,
+        width,
+        height,
+    }
+}
+
+/// Level 0 of texture `t`, as an attachment.
+pub fn tex(t: u32) -> Attachment {
+    Attachment::Texture {
+        texture: t,
+        level: 0,
+    }
+}
+
+/// The blit of a whole `w` x `h` colour buffer onto the same rectangle.
+pub fn blit_color(w: u32, h: u32) -> Command {
+    let r = [0, 0, w as i32, h as i32];
+    Command::Blit(Blit {
+        src: r,
+        dst: r,
+        mask: BlitMask {
+            color: true,
+            ..BlitMask::default()
+        },
+        filter: Filter::Nearest,
+    })
+}
+
+/// Window position of a world point under `mvp` on a `size` x `size` viewport (pixels, y up).
+pub fn window(mvp: Mat4, p: Vec3, size: u32) -> Vec3 {
+    let c: Vec4 = mvp * p.extend(1.0);
+    let n = c.truncate() / c.w;
+    Vec3::new(
+        (n.x + 1.0) * size as f32 / 2.0,
+        (n.y + 1.0) * size as f32 / 2.0,
+        n.z,
+    )
+}

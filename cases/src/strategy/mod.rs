@@ -1,0 +1,206 @@
+//! Proptest strategies for random scenes on a 64x64 default framebuffer (and small FBOs): random
+//! per-fragment state, triangles on the 1/256 subpixel grid, flat and interpolated colour,
+//! 3-8 steps of clears, state, draws and blits, then read-backs. [`generate`] makes a fixed,
+//! reproducible set from a seed.
+
+pub mod geometry;
+pub mod plan;
+pub mod state;
+
+use proptest::strategy::{Strategy, ValueTree};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+use crate::ir::{
+    Attachment, AttachmentPoint, Blit, BlitMask, Clear, Command, DefaultFramebuffer, Framebuffer,
+    FramebufferRef, ReadBuffer, Rect, Renderbuffer, Scene, Texture,
+};
+use plan::{edge_state, FboSpec, Plan, Step};
+
+/// Width and height of the default framebuffer of generated scenes.
+pub const SIZE: u32 = 64;
+
+/// Every generated scene: a [`Plan`] assembled into IR.
+pub fn scene() -> impl Strategy<Value = Scene> {
+    plan::plan().prop_map(|p| assemble(&p, "generated"))
+}
+
+/// `n` scenes from `seed`, the same on every machine and run (ChaCha, seeded from `seed`).
+/// Scene `i` is named `gen-<seed>-<i>`.
+pub fn generate(seed: u64, n: usize) -> Vec<Scene> {
+    let mut key = [0u8; 32];
+    for (i, chunk) in key.chunks_exact_mut(8).enumerate() {
+        // Spread the seed over the key so that nearby seeds share no key bytes.
+        let word = seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(i as u64 + 1));
+        chunk.copy_from_slice(&word.to_le_bytes());
+    }
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &key);
+    let mut runner = TestRunner::new_with_rng(Config::default(), rng);
+    let strategy = plan::plan();
+    (0..n)
+        .map(|i| {
+            // A plan strategy never rejects values, so a tree is always produced.
+            let plan = match strategy.new_tree(&mut runner) {
+                Ok(tree) => tree.current(),
+                Err(reason) => unreachable!("the plan strategy has no filters: {reason}"),
+            };
+            let mut scene = assemble(&plan, "generated");
+            scene.name = format!("gen-{seed}-{i}");
+            scene
+        })
+        .collect()
+}
+
+/// Where draws currently land.
+#[derive(Clone, Copy)]
+struct Target {
+    width: u32,
+    height: u32,
+    depth_stencil: bool,
+}
+
+/// The IR scene of `plan`: the FBO's objects; a clear of the default framebuffer, then the
+/// FBO's bind and clear when there is one; the steps; and a read-back of colour (and of depth
+/// and stencil, when planned and present) at the end.
+pub fn assemble(plan: &Plan, group: &str) -> Scene {
+    let default = Target {
+        width: SIZE,
+        height: SIZE,
+        depth_stencil: true,
+    };
+    let mut scene = Scene {
+        name: String::new(),
+        group: group.into(),
+        default_framebuffer: DefaultFramebuffer {
+            width: SIZE,
+            height: SIZE,
+        },
+        textures: vec![],
+        renderbuffers: vec![],
+        framebuffers: vec![],
+        commands: vec![],
+    };
+    let mut target = default;
+    scene.commands.push(Command::Clear(plan.initial[0]));
+    if let Some(fbo) = plan.fbo {
+        add_fbo(&mut scene, fbo);
+        scene
+            .commands
+            .push(Command::BindFramebuffer(FramebufferRef::Fbo(0)));
+        scene
+            .commands
+            .push(Command::Viewport(full(fbo.size, fbo.size)));
+        scene.commands.push(Command::Clear(plan.initial[1]));
+        target = Target {
+            width: fbo.size,
+            height: fbo.size,
+            depth_stencil: fbo.depth_stencil.is_some(),
+        };
+    }
+    for step in &plan.steps {
+        let c = &mut scene.commands;
+        match step {
+            Step::Clear(clear) => c.push(Command::Clear(*clear)),
+            Step::Stencil(s) => c.push(Command::Stencil(*s)),
+            Step::Depth(d) => c.push(Command::Depth(*d)),
+            Step::Blend(b) => c.push(Command::Blend {
+                draw_buffer: None,
+                state: *b,
+            }),
+            Step::BlendColor(k) => c.push(Command::BlendColor(*k)),
+            Step::ColorMask(mask) => c.push(Command::ColorMask {
+                draw_buffer: None,
+                mask: *mask,
+            }),
+            Step::Raster(r) => c.push(Command::Raster(*r)),
+            Step::Scissor(s) => c.push(Command::Scissor(s.map(|[x, y, w, h]| {
+                let (tw, th) = (target.width, target.height);
+                Rect {
+                    x: (x * tw / 16) as i32,
+                    y: (y * th / 16) as i32,
+                    width: w * tw / 16,
+                    height: h * th / 16,
+                }
+            }))),
+            Step::Draw(d) => c.push(Command::Draw(d.to_ir(target.width, target.height))),
+            Step::Blit {
+                dst,
+                filter,
+                depth_stencil,
+            } => {
+                let Some(fbo) = plan.fbo else { continue };
+                let s = fbo.size as i32;
+                let ds = *depth_stencil && fbo.depth_stencil.is_some();
+                c.push(Command::BindReadFramebuffer(FramebufferRef::Fbo(0)));
+                c.push(Command::BindDrawFramebuffer(FramebufferRef::Default));
+                c.push(Command::Blit(Blit {
+                    src: [0, 0, s, s],
+                    dst: *dst,
+                    mask: BlitMask {
+                        color: true,
+                        depth: ds,
+                        stencil: ds,
+                    },
+                    filter: *filter,
+                }));
+                c.push(Command::BindFramebuffer(FramebufferRef::Default));
+                c.push(Command::Viewport(full(SIZE, SIZE)));
+                target = default;
+            }
+            Step::StencilEdge {
+                clear,
+                op,
+                write_mask,
+            } => {
+                c.push(Command::Clear(Clear {
+                    stencil: Some(*clear),
+                    ..Clear::default()
+                }));
+                c.push(Command::Stencil(edge_state(*op, *write_mask)));
+            }
+        }
+    }
+    let c = &mut scene.commands;
+    c.push(Command::ReadBack(ReadBuffer::Color));
+    if target.depth_stencil && plan.read_depth {
+        c.push(Command::ReadBack(ReadBuffer::Depth));
+    }
+    if target.depth_stencil && plan.read_stencil {
+        c.push(Command::ReadBack(ReadBuffer::Stencil));
+    }
+    scene
+}
+
+fn full(width: u32, height: u32) -> Rect {
+    Rect {
+        x: 0,
+        y: 0,
+        width,
+        height,
+    }
+}
+
+fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
+    scene.textures.push(Texture {
+        format: fbo.color,
+        width: fbo.size,
+        height: fbo.size,
+        levels: 1,
+    });
+    let mut attachments = vec![(
+        AttachmentPoint::Color(0),
+        Attachment::Texture {
+            texture: 0,
+            level: 0,
+        },
+    )];
+    if let Some(format) = fbo.depth_stencil {
+        scene.renderbuffers.push(Renderbuffer {
+            format,
+            width: fbo.size,
+            height: fbo.size,
+        });
+        attachments.push((AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)));
+    }
+    // Its draw and read buffers are COLOR_ATTACHMENT0 by default (GL 4.6 §17.4.1).
+    scene.framebuffers.push(Framebuffer { attachments });
+}

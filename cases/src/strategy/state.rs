@@ -1,0 +1,185 @@
+//! Strategies for per-fragment state: stencil (both faces), depth, blend, blend colour, colour
+//! mask, culling and winding. Each is biased towards the values where implementations go wrong.
+
+use proptest::prelude::*;
+
+use crate::ir::{
+    BlendComponent, BlendEquation, BlendFactor, BlendState, CompareFunc, CullFace, DepthState,
+    FrontFace, RasterState, StencilFace, StencilOp, StencilState,
+};
+
+pub fn compare_func() -> impl Strategy<Value = CompareFunc> {
+    proptest::sample::select(CompareFunc::ALL.to_vec())
+}
+
+pub fn stencil_op() -> impl Strategy<Value = StencilOp> {
+    proptest::sample::select(StencilOp::ALL.to_vec())
+}
+
+/// A stencil reference as passed to GL: the ends of the 8-bit range, one past them (GL clamps,
+/// Vulkan truncates), single bits, and anything in range.
+pub fn stencil_reference() -> impl Strategy<Value = i32> {
+    prop_oneof![
+        3 => Just(0),
+        3 => Just(255),
+        1 => Just(1),
+        1 => Just(254),
+        1 => Just(256),
+        1 => Just(-1),
+        1 => Just(300),
+        2 => (0u32..8).prop_map(|b| 1 << b),
+        4 => 0i32..=255,
+    ]
+}
+
+/// A stencil value or write mask: all ones, none, one bit, the low byte, or anything.
+pub fn stencil_mask() -> impl Strategy<Value = u32> {
+    prop_oneof![
+        4 => Just(u32::MAX),
+        2 => Just(0xFF),
+        1 => Just(0),
+        3 => (0u32..8).prop_map(|b| 1 << b),
+        1 => Just(0x0F),
+        1 => Just(0xF0),
+        2 => any::<u32>(),
+    ]
+}
+
+pub fn stencil_face() -> impl Strategy<Value = StencilFace> {
+    (
+        compare_func(),
+        stencil_reference(),
+        stencil_mask(),
+        stencil_mask(),
+        (stencil_op(), stencil_op(), stencil_op()),
+    )
+        .prop_map(
+            |(func, reference, value_mask, write_mask, (sfail, dpfail, dppass))| StencilFace {
+                func,
+                reference,
+                value_mask,
+                write_mask,
+                sfail,
+                dpfail,
+                dppass,
+            },
+        )
+}
+
+/// Stencil state; the back face is often the front face (the common case), else independent.
+pub fn stencil_state() -> impl Strategy<Value = StencilState> {
+    (
+        prop::bool::weighted(0.85),
+        stencil_face(),
+        prop::option::weighted(0.5, stencil_face()),
+    )
+        .prop_map(|(enabled, front, back)| StencilState {
+            enabled,
+            front,
+            back: back.unwrap_or(front),
+        })
+}
+
+/// A depth range end: the ends, the middle, quarter steps, or anything in [0, 1].
+fn depth_value() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        3 => Just(0.0f32),
+        3 => Just(1.0f32),
+        2 => Just(0.5f32),
+        2 => (0u32..=4).prop_map(|q| q as f32 / 4.0),
+        1 => 0.0f32..=1.0,
+    ]
+}
+
+pub fn depth_state() -> impl Strategy<Value = DepthState> {
+    (
+        prop::bool::weighted(0.8),
+        compare_func(),
+        prop::bool::weighted(0.75),
+        prop_oneof![
+            4 => Just([0.0f32, 1.0]),
+            1 => Just([1.0f32, 0.0]),
+            2 => (depth_value(), depth_value()).prop_map(|(n, f)| [n, f]),
+        ],
+    )
+        .prop_map(|(enabled, func, write, range)| DepthState {
+            enabled,
+            func,
+            write,
+            range,
+        })
+}
+
+fn blend_component() -> impl Strategy<Value = BlendComponent> {
+    (
+        proptest::sample::select(BlendEquation::ALL.to_vec()),
+        proptest::sample::select(BlendFactor::ALL.to_vec()),
+        proptest::sample::select(BlendFactor::ALL.to_vec()),
+    )
+        .prop_map(|(equation, src, dst)| BlendComponent { equation, src, dst })
+}
+
+/// Blend state; RGB and alpha share their component half of the time.
+pub fn blend_state() -> impl Strategy<Value = BlendState> {
+    (
+        prop::bool::weighted(0.8),
+        blend_component(),
+        prop::option::weighted(0.5, blend_component()),
+    )
+        .prop_map(|(enabled, color, alpha)| BlendState {
+            enabled,
+            color,
+            alpha: alpha.unwrap_or(color),
+        })
+}
+
+/// A colour channel: 0, 1, a half, an 8-bit step, or out of [0, 1] (clamped by fixed-point
+/// targets, kept by float targets).
+pub fn channel() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        3 => Just(0.0f32),
+        3 => Just(1.0f32),
+        2 => Just(0.5f32),
+        4 => (0u32..=255).prop_map(|v| v as f32 / 255.0),
+        2 => 0.0f32..=1.0,
+        1 => Just(-0.5f32),
+        1 => Just(1.5f32),
+    ]
+}
+
+pub fn color() -> impl Strategy<Value = [f32; 4]> {
+    [channel(), channel(), channel(), channel()]
+}
+
+/// glBlendColor: all zero, all one, above one (stored unclamped in GL core), or a colour.
+pub fn blend_color() -> impl Strategy<Value = [f32; 4]> {
+    prop_oneof![
+        2 => Just([0.0f32; 4]),
+        2 => Just([1.0f32; 4]),
+        2 => (1.0f32..4.0).prop_map(|v| [v, v, v, v]),
+        1 => Just([2.0f32, 0.5, 0.0, 1.5]),
+        4 => color(),
+    ]
+}
+
+pub fn color_mask() -> impl Strategy<Value = [bool; 4]> {
+    prop_oneof![
+        2 => Just([true; 4]),
+        3 => [any::<bool>(), any::<bool>(), any::<bool>(), any::<bool>()],
+    ]
+}
+
+pub fn raster_state() -> impl Strategy<Value = RasterState> {
+    (
+        prop::option::weighted(
+            0.5,
+            proptest::sample::select(vec![
+                CullFace::Front,
+                CullFace::Back,
+                CullFace::FrontAndBack,
+            ]),
+        ),
+        prop_oneof![Just(FrontFace::Ccw), Just(FrontFace::Cw)],
+    )
+        .prop_map(|(cull, front_face)| RasterState { cull, front_face })
+}

@@ -1,0 +1,96 @@
+//! The same scenes on GL (llvmpipe) and on wgpu's Vulkan backend (lavapipe): they must agree
+//! wherever the oracle says the result is determined under both APIs; where they differ within
+//! the spec's freedom, the test reports which rules allow it.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::time::Duration;
+
+use umbra::harness::{stacks, suite};
+use umbra_backends::worker::{CaseResult, Worker, WorkerOptions};
+use umbra_backends::{Outcome, Stack};
+use umbra_cases::ir::RunOutput;
+use umbra_oracle::predict;
+use umbra_oracle::verdict::texel_values;
+
+fn required() -> bool {
+    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
+}
+
+fn spawn(stack: Stack) -> Option<Worker> {
+    let options = WorkerOptions {
+        timeout: Duration::from_secs(60),
+        ..WorkerOptions::default()
+    };
+    match Worker::spawn(Path::new(env!("CARGO_BIN_EXE_umbra")), stack, options) {
+        Ok(w) => Some(w),
+        Err(e) => {
+            assert!(!required(), "{} is required but cannot start: {e}", stack.name());
+            eprintln!("skipping the cross-API test: {e} (install: apt-get install {})", stack.package());
+            None
+        }
+    }
+}
+
+fn ran(r: CaseResult) -> Option<RunOutput> {
+    match r {
+        CaseResult::Outcome(Outcome::Ran(out)) => Some(out),
+        _ => None,
+    }
+}
+
+#[test]
+fn gl_and_vulkan_agree_where_the_spec_decides() {
+    let (Some(mut gl), Some(mut vk)) = (spawn(Stack::GlLlvmpipe), spawn(Stack::WgpuVulkan)) else {
+        return;
+    };
+    let mut disagreements = Vec::new();
+    let mut freedom: BTreeMap<String, usize> = BTreeMap::new();
+    let mut compared = 0usize;
+    for case in suite::all(suite::TEST_SIZE).expect("the suite loads") {
+        let scene = &case.scene;
+        let (Some(a), Some(b)) = (ran(gl.run(scene)), ran(vk.run(scene))) else {
+            continue;
+        };
+        let gl_spec = predict(scene, stacks::spec_model(Stack::GlLlvmpipe));
+        let vk_spec = predict(scene, stacks::spec_model(Stack::WgpuVulkan));
+        for (e_gl, e_vk) in gl_spec.readbacks.iter().zip(&vk_spec.readbacks) {
+            let (Some(ra), Some(rb)) = (
+                a.readbacks.iter().find(|r| r.command == e_gl.command),
+                b.readbacks.iter().find(|r| r.command == e_gl.command),
+            ) else {
+                continue;
+            };
+            let (va, vb) = (texel_values(&ra.image.texels), texel_values(&rb.image.texels));
+            let channels = e_gl.plane.channels();
+            if va.len() != vb.len() {
+                disagreements.push(format!("{} command {}: different sizes", scene.name, e_gl.command));
+                continue;
+            }
+            for (i, (ta, tb)) in e_gl.plane.texels.iter().zip(&e_vk.plane.texels).enumerate() {
+                let (pa, pb) = (&va[i * channels..(i + 1) * channels], &vb[i * channels..(i + 1) * channels]);
+                compared += 1;
+                let determined = ta.is_exact() && tb.is_exact() && ta == tb;
+                if pa == pb {
+                    continue;
+                }
+                if determined {
+                    let (x, y) = (i as u32 % e_gl.plane.width, i as u32 / e_gl.plane.width);
+                    disagreements.push(format!(
+                        "{} command {} pixel ({x},{y}): GL {pa:?}, Vulkan {pb:?}, but the spec fixes it",
+                        scene.name, e_gl.command
+                    ));
+                } else {
+                    for rule in ta.rules.union(tb.rules).iter() {
+                        *freedom.entry(rule.describe().to_string()).or_default() += 1;
+                    }
+                }
+            }
+        }
+    }
+    for (rule, n) in &freedom {
+        eprintln!("GL and Vulkan differ at {n} texels, allowed by {rule}");
+    }
+    assert!(compared > 0, "nothing was compared");
+    assert!(disagreements.is_empty(), "{}", disagreements.join("\n"));
+}
