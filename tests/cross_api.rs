@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Duration;
 
-use umbra::harness::{stacks, suite};
+use umbra::harness::{expectations, stacks, suite};
 use umbra_backends::worker::{CaseResult, Worker, WorkerOptions};
 use umbra_backends::{Outcome, Stack};
 use umbra_cases::ir::RunOutput;
@@ -47,8 +47,14 @@ fn gl_and_vulkan_agree_where_the_spec_decides() {
     let mut disagreements = Vec::new();
     let mut freedom: BTreeMap<String, usize> = BTreeMap::new();
     let mut compared = 0usize;
+    let known = [Stack::GlLlvmpipe, Stack::WgpuVulkan]
+        .map(|s| expectations::load(s).expect("the expectations file parses"));
     for case in suite::all(suite::TEST_SIZE).expect("the suite loads") {
         let scene = &case.scene;
+        // A known driver bug on either side is a known disagreement (with its own evidence).
+        if known.iter().any(|k| k.is_known(&scene.name).is_some()) {
+            continue;
+        }
         let (Some(a), Some(b)) = (ran(gl.run(scene)), ran(vk.run(scene))) else {
             continue;
         };

@@ -165,6 +165,10 @@ impl Executor<'_> {
     /// GL 4.6 §9.4.2: with attachments of different sizes, rendering is limited to their
     /// intersection and pixels outside it are undefined afterwards.
     fn undefined_outside_intersection(&mut self) {
+        // Drivers leave those pixels as they were (the profiles); softpipe writes some of them.
+        if !self.model.is_spec() {
+            return;
+        }
         let fb = self.ctx.draw_framebuffer;
         let (w, h) = framebuffer::size(self.scene, &self.memory, fb);
         for id in framebuffer::all_images(self.scene, fb) {
