@@ -102,7 +102,6 @@ pub fn worker(
     Ok(t)
 }
 
-
 /// The oracle's time over `scenes`: spec mode under the stack's API plus the stack's profile,
 /// as a judgement needs; best of `rounds`.
 pub fn oracle(stack: Stack, scenes: &[Scene], rounds: usize) -> f64 {

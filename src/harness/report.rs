@@ -42,7 +42,7 @@ fn file_name(s: &str) -> String {
 
 /// Writes the files of one case that did not pass (scene, detail, trace).
 pub fn write_case(dir: &Path, scene: &Scene, r: &CaseReport) -> std::io::Result<()> {
-    if r.status == Status::Pass && r.profile_finding.is_none() {
+    if r.status == Status::Pass && r.profile_finding.is_none() && !scene.group.starts_with("effect-") {
         return Ok(());
     }
     let case_dir = dir
@@ -64,6 +64,24 @@ pub fn write_case(dir: &Path, scene: &Scene, r: &CaseReport) -> std::io::Result<
         }
     }
     write_atomic(&case_dir.join("verdict.txt"), text.as_bytes())
+}
+
+/// Writes expected, actual and difference images of every read-back of a case.
+pub fn write_case_images(
+    dir: &Path,
+    scene: &Scene,
+    r: &CaseReport,
+    spec: umbra_oracle::Model,
+    actual: Option<&umbra_cases::ir::RunOutput>,
+) -> std::io::Result<()> {
+    let case_dir = dir.join("cases").join(file_name(&r.column)).join(file_name(&r.scene));
+    let prediction = umbra_oracle::predict(scene, spec);
+    for e in &prediction.readbacks {
+        let a = actual.and_then(|o| o.readbacks.iter().find(|x| x.command == e.command));
+        let stem = format!("command{}-{:?}", e.command, e.buffer).to_lowercase();
+        super::images::write_images(&case_dir, &stem, e, a)?;
+    }
+    Ok(())
 }
 
 /// Writes the summary: matrix, lints and one line per case.

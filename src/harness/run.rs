@@ -3,12 +3,13 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use umbra_backends::worker::{Worker, WorkerOptions};
+use umbra_backends::worker::{CaseResult, Worker, WorkerOptions};
+use umbra_backends::Outcome;
 use umbra_backends::Stack;
 use umbra_oracle::{predict, Driver, Model};
 
-use super::judge::{judge_profile, judge_worker, CaseReport};
-use super::{expectations, matrix, report, suite};
+use super::judge::{judge_profile, judge_worker, CaseReport, Status};
+use super::{expectations, matrix, report, stacks, suite};
 
 /// What to run and where to report.
 #[derive(Debug, Clone)]
@@ -60,10 +61,21 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
     // The oracle's self-check: every driver profile must predict values the spec allows.
     for (driver, name) in PROFILES {
         summary.columns.push(name.to_string());
+        // A profile models its driver's known bugs too: they are expected failures here.
+        let known = Stack::ALL
+            .into_iter()
+            .filter(|s| stacks::profile_model(*s).driver() == Some(driver))
+            .map(expectations::load)
+            .collect::<Result<Vec<_>, _>>()?;
         for case in &cases {
-            summary
-                .reports
-                .push(judge_profile(&case.scene, Model::profile(driver), name));
+            let mut r = judge_profile(&case.scene, Model::profile(driver), name);
+            if r.status == Status::Fail {
+                if let Some(k) = known.iter().find_map(|k| k.is_known(&r.scene)) {
+                    r.status = Status::ExpectedFail;
+                    r.detail = format!("known: {} ({})", k.rule, r.detail);
+                }
+            }
+            summary.reports.push(r);
         }
     }
     let write = |summary: &mut RunSummary| -> Result<(), String> {
@@ -96,9 +108,18 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
         summary.columns.push(stack.name().to_string());
         for case in &cases {
             let result = worker.run(&case.scene);
+            let actual = match &result {
+                CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),
+                _ => None,
+            };
             let r = judge_worker(&case.scene, stack, result, &known);
-            report::write_case(&options.out, &case.scene, &r)
-                .map_err(|e| format!("{}: cannot write the report: {e}", options.out.display()))?;
+            let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", options.out.display());
+            report::write_case(&options.out, &case.scene, &r).map_err(io)?;
+            // Effects are for people to look at; failures for people to debug.
+            if case.scene.group.starts_with("effect-") || r.status.is_bad() || r.profile_finding.is_some() {
+                report::write_case_images(&options.out, &case.scene, &r, stacks::spec_model(stack), actual.as_ref())
+                    .map_err(io)?;
+            }
             summary.reports.push(r);
         }
         write(&mut summary)?;
