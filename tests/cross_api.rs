@@ -25,8 +25,15 @@ fn spawn(stack: Stack) -> Option<Worker> {
     match Worker::spawn(Path::new(env!("CARGO_BIN_EXE_umbra")), stack, options) {
         Ok(w) => Some(w),
         Err(e) => {
-            assert!(!required(), "{} is required but cannot start: {e}", stack.name());
-            eprintln!("skipping the cross-API test: {e} (install: apt-get install {})", stack.package());
+            assert!(
+                !required(),
+                "{} is required but cannot start: {e}",
+                stack.name()
+            );
+            eprintln!(
+                "skipping the cross-API test: {e} (install: apt-get install {})",
+                stack.package()
+            );
             None
         }
     }
@@ -67,14 +74,23 @@ fn gl_and_vulkan_agree_where_the_spec_decides() {
             ) else {
                 continue;
             };
-            let (va, vb) = (texel_values(&ra.image.texels), texel_values(&rb.image.texels));
+            let (va, vb) = (
+                texel_values(&ra.image.texels),
+                texel_values(&rb.image.texels),
+            );
             let channels = e_gl.plane.channels();
             if va.len() != vb.len() {
-                disagreements.push(format!("{} command {}: different sizes", scene.name, e_gl.command));
+                disagreements.push(format!(
+                    "{} command {}: different sizes",
+                    scene.name, e_gl.command
+                ));
                 continue;
             }
             for (i, (ta, tb)) in e_gl.plane.texels.iter().zip(&e_vk.plane.texels).enumerate() {
-                let (pa, pb) = (&va[i * channels..(i + 1) * channels], &vb[i * channels..(i + 1) * channels]);
+                let (pa, pb) = (
+                    &va[i * channels..(i + 1) * channels],
+                    &vb[i * channels..(i + 1) * channels],
+                );
                 compared += 1;
                 let determined = ta.is_exact() && tb.is_exact() && ta == tb;
                 if pa == pb {

@@ -305,10 +305,16 @@ impl Executor<'_> {
                             face: *face,
                             maybe: maybe.union(*face_rules),
                             depth: z,
-                            depth_rules: if z.is_exact() { Rules::NONE } else { interpolation_rules },
+                            depth_rules: if z.is_exact() {
+                                Rules::NONE
+                            } else {
+                                interpolation_rules
+                            },
                             // Each triangle of a draw is its own geometry: only the same
                             // triangle of the same draw is invariant with itself.
-                            origin: Origin(origin.0 ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1),
+                            origin: Origin(
+                                origin.0 ^ (t as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
+                            ),
                             outputs: outputs.clone(),
                             output_rules,
                         },
@@ -606,7 +612,13 @@ impl Executor<'_> {
                 maybe
             };
             let keep_old = skips_color || !maybe.is_empty();
-            self.write_color(targets, f, color_maybe, keep_old, traced.then_some(&mut notes));
+            self.write_color(
+                targets,
+                f,
+                color_maybe,
+                keep_old,
+                traced.then_some(&mut notes),
+            );
         }
         if traced {
             let coverage = if maybe.is_empty() {

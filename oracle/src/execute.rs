@@ -176,7 +176,10 @@ impl Executor<'_> {
             if image.width == w && image.height == h {
                 continue;
             }
-            for plane in [&mut image.color, &mut image.depth, &mut image.stencil].into_iter().flatten() {
+            for plane in [&mut image.color, &mut image.depth, &mut image.stencil]
+                .into_iter()
+                .flatten()
+            {
                 for y in 0..plane.height {
                     for x in 0..plane.width {
                         if x >= w || y >= h {

@@ -131,7 +131,14 @@ fn reversed_rectangles_flip() {
     // spec allows 14 - 2i and 15 - 2i; Mesa measured 15, 13, ..., 1, which is floor(u), the
     // profile's choice off whole axes.
     let src = plane(16, 1, |x, _| x as f64);
-    let spec = run(Model::GL_SPEC, &src, [16, 0, 0, 1], &untouched(8, 1), [0, 0, 8, 1], Filter::Nearest);
+    let spec = run(
+        Model::GL_SPEC,
+        &src,
+        [16, 0, 0, 1],
+        &untouched(8, 1),
+        [0, 0, 8, 1],
+        Filter::Nearest,
+    );
     let llvmpipe = run(
         Model::profile(Driver::Llvmpipe),
         &src,
@@ -143,10 +150,16 @@ fn reversed_rectangles_flip() {
     for i in 0..8u32 {
         let hi = 15.0 - 2.0 * i as f64;
         let t = spec.texel(i, 0);
-        assert!(t.admits(&[hi], 1) && t.admits(&[hi - 1.0], 1), "spec pixel {i}: {t:?}");
+        assert!(
+            t.admits(&[hi], 1) && t.admits(&[hi - 1.0], 1),
+            "spec pixel {i}: {t:?}"
+        );
         assert!(!t.admits(&[hi + 1.0], 1));
         let t = llvmpipe.texel(i, 0);
-        assert!(t.is_exact() && t.admits(&[hi], 1), "llvmpipe pixel {i}: {t:?}");
+        assert!(
+            t.is_exact() && t.admits(&[hi], 1),
+            "llvmpipe pixel {i}: {t:?}"
+        );
     }
 }
 

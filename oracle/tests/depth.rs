@@ -101,11 +101,22 @@ fn equal_against_a_clear_is_open_in_spec_and_decided_by_each_driver() {
     assert!(c.rules.contains(Rule::DepthConversion), "{c:?}");
     // llvmpipe rounds both the same way, so EQUAL passes. softpipe clears 0.5 to 0x800000
     // (nearest) but rasterizes it to 0x7FFFFF (truncation), so EQUAL fails there.
-    let at = |d| predict(&s, Model::profile(d)).readbacks[0].plane.texel(0, 0).clone();
+    let at = |d| {
+        predict(&s, Model::profile(d)).readbacks[0]
+            .plane
+            .texel(0, 0)
+            .clone()
+    };
     let c = at(Driver::Llvmpipe);
-    assert!(c.is_exact() && c.admits(&[0.0, 255.0, 0.0, 255.0], 4), "llvmpipe: {c:?}");
+    assert!(
+        c.is_exact() && c.admits(&[0.0, 255.0, 0.0, 255.0], 4),
+        "llvmpipe: {c:?}"
+    );
     let c = at(Driver::Softpipe);
-    assert!(c.is_exact() && c.admits(&[255.0, 0.0, 0.0, 255.0], 4), "softpipe: {c:?}");
+    assert!(
+        c.is_exact() && c.admits(&[255.0, 0.0, 0.0, 255.0], 4),
+        "softpipe: {c:?}"
+    );
 }
 
 #[test]

@@ -213,7 +213,6 @@ fn every_effect_scene_validates_runs_fast_and_every_profile_conforms() {
     }
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // 1. Stencil basics.
 

@@ -25,13 +25,24 @@ fn accumulation_feedback() -> Scene {
     }];
     s.framebuffers = vec![Framebuffer {
         attachments: vec![
-            (AttachmentPoint::Color(0), Attachment::Texture { texture: 0, level: 0 }),
+            (
+                AttachmentPoint::Color(0),
+                Attachment::Texture {
+                    texture: 0,
+                    level: 0,
+                },
+            ),
             (AttachmentPoint::Color(1), Attachment::Renderbuffer(0)),
         ],
     }];
     let mut vertices = quad(4, 4, [0.0, 0.0, 4.0, 4.0], 0.5, false);
     for v in &mut vertices {
-        v.varyings = vec![[(v.position[0] + 1.0) / 2.0, (v.position[1] + 1.0) / 2.0, 0.0, 0.0]];
+        v.varyings = vec![[
+            (v.position[0] + 1.0) / 2.0,
+            (v.position[1] + 1.0) / 2.0,
+            0.0,
+            0.0,
+        ]];
     }
     s.commands = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
@@ -62,14 +73,20 @@ fn accumulation_feedback() -> Scene {
 fn sampling_an_attached_texture_is_a_feedback_loop_even_when_not_drawn_to() {
     let p = predict(&accumulation_feedback(), Model::GL_SPEC);
     assert!(
-        p.lints
-            .iter()
-            .any(|l| l.command == 3 && l.kind == LintKind::FeedbackLoop { texture: 0, level: 0 }),
+        p.lints.iter().any(|l| l.command == 3
+            && l.kind
+                == LintKind::FeedbackLoop {
+                    texture: 0,
+                    level: 0
+                }),
         "{:?}",
         p.lints
     );
     let t = p.readbacks[0].plane.texel(1, 1);
-    assert!(t.rules.contains(Rule::FeedbackLoop), "the written values are undefined: {t:?}");
+    assert!(
+        t.rules.contains(Rule::FeedbackLoop),
+        "the written values are undefined: {t:?}"
+    );
 }
 
 #[test]
@@ -97,10 +114,20 @@ fn explain_tells_the_story_of_a_pixel_in_words() {
         ],
     );
     let p = explain(&s, Model::GL_SPEC, 1, 0);
-    let text: Vec<String> = p.trace.iter().map(|e| format!("command {}: {}", e.command, e.text)).collect();
+    let text: Vec<String> = p
+        .trace
+        .iter()
+        .map(|e| format!("command {}: {}", e.command, e.text))
+        .collect();
     assert_eq!(text.len(), 2, "{text:#?}");
-    assert!(text[0].starts_with("command 0: cleared at (1,0)"), "{text:#?}");
+    assert!(
+        text[0].starts_with("command 0: cleared at (1,0)"),
+        "{text:#?}"
+    );
     assert!(text[1].starts_with("command 2: triangle "), "{text:#?}");
     assert!(text[1].contains("covered"), "{text:#?}");
-    assert!(text[1].contains("stored 255 -> pass; op Incr gives 255"), "{text:#?}");
+    assert!(
+        text[1].contains("stored 255 -> pass; op Incr gives 255"),
+        "{text:#?}"
+    );
 }

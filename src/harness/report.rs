@@ -42,7 +42,10 @@ fn file_name(s: &str) -> String {
 
 /// Writes the files of one case that did not pass (scene, detail, trace).
 pub fn write_case(dir: &Path, scene: &Scene, r: &CaseReport) -> std::io::Result<()> {
-    if r.status == Status::Pass && r.profile_finding.is_none() && !scene.group.starts_with("effect-") {
+    if r.status == Status::Pass
+        && r.profile_finding.is_none()
+        && !scene.group.starts_with("effect-")
+    {
         return Ok(());
     }
     let case_dir = dir
@@ -74,7 +77,10 @@ pub fn write_case_images(
     spec: umbra_oracle::Model,
     actual: Option<&umbra_cases::ir::RunOutput>,
 ) -> std::io::Result<()> {
-    let case_dir = dir.join("cases").join(file_name(&r.column)).join(file_name(&r.scene));
+    let case_dir = dir
+        .join("cases")
+        .join(file_name(&r.column))
+        .join(file_name(&r.scene));
     let prediction = umbra_oracle::predict(scene, spec);
     for e in &prediction.readbacks {
         let a = actual.and_then(|o| o.readbacks.iter().find(|x| x.command == e.command));

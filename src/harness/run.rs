@@ -113,12 +113,23 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
                 _ => None,
             };
             let r = judge_worker(&case.scene, stack, result, &known);
-            let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", options.out.display());
+            let io = |e: std::io::Error| {
+                format!("{}: cannot write the report: {e}", options.out.display())
+            };
             report::write_case(&options.out, &case.scene, &r).map_err(io)?;
             // Effects are for people to look at; failures for people to debug.
-            if case.scene.group.starts_with("effect-") || r.status.is_bad() || r.profile_finding.is_some() {
-                report::write_case_images(&options.out, &case.scene, &r, stacks::spec_model(stack), actual.as_ref())
-                    .map_err(io)?;
+            if case.scene.group.starts_with("effect-")
+                || r.status.is_bad()
+                || r.profile_finding.is_some()
+            {
+                report::write_case_images(
+                    &options.out,
+                    &case.scene,
+                    &r,
+                    stacks::spec_model(stack),
+                    actual.as_ref(),
+                )
+                .map_err(io)?;
             }
             summary.reports.push(r);
         }
