@@ -234,6 +234,30 @@ impl Job<'_> {
             return Read::Outside;
         }
         let t = self.src.texel(i as u32, j as u32);
+        // llvmpipe and zink blit scaled or flipped D24 depth with a shader: the value is read as
+        // a float (convert.rs gallivm_d24_read) and converted back (measured: 15728639 comes out
+        // as 15728640 in a reversed blit).
+        if self.src.aspect == Aspect::Depth
+            && self.src.format.depth_type() == Some(umbra_cases::ir::ChannelType::Unorm(24))
+            && matches!(self.model.driver(), Some(Driver::Llvmpipe | Driver::Zink))
+            && (self.ax.is_scaled()
+                || self.ay.is_scaled()
+                || self.ax.is_reversed()
+                || self.ay.is_reversed())
+        {
+            if let Some(raw) = t.hull()[0].value() {
+                let z = crate::convert::gallivm_d24_read(raw);
+                let (v, _) =
+                    crate::convert::encode_depth(self.model, self.src.format, Range::exact(z));
+                return Read::Value(
+                    Sample {
+                        value: [v, Range::exact(0.0), Range::exact(0.0), Range::exact(1.0)],
+                        origin: Origin::default(),
+                    },
+                    Rules::NONE,
+                );
+            }
+        }
         if self.src.aspect != Aspect::Color || self.src.format == dst_format {
             return Read::Copy(t.clone());
         }

@@ -246,6 +246,14 @@ pub fn encode_clear_depth(model: Model, format: Format, z: Range) -> (Range, Rul
     }
 }
 
+/// llvmpipe's (gallivm's) read of a D24 value as a float: `fl(raw * fl(1 / (2^24 - 1)))` in
+/// binary32 (the reciprocal rounds up, so some values read one ulp high; measured: 6291456
+/// samples as 0.37500006).
+pub fn gallivm_d24_read(raw: f64) -> f64 {
+    let k = 1.0f32 / 16_777_215.0f32;
+    ((raw as f32) * k) as f64
+}
+
 /// Converts raw stored depth to its value in [0, 1].
 pub fn decode_depth(format: Format, raw: Range) -> Range {
     match format.depth_type() {

@@ -33,10 +33,15 @@ pub fn sample(model: Model, level: &Plane, coord: [Range; 2], filter: Filter) ->
     match (model.driver(), filter) {
         (None, Filter::Nearest) => spec_nearest(level, coord),
         (None, Filter::Linear) => spec_linear(level, coord),
-        (Some(_), Filter::Nearest) => {
+        (Some(d), Filter::Nearest) => {
             let x = nearest_index(coord[0].lo, level.width);
             let y = nearest_index(coord[1].lo, level.height);
-            fetch_rules(level, x, y)
+            let (x, y) = (
+                x.clamp(0, level.width as i64 - 1) as u32,
+                y.clamp(0, level.height as i64 - 1) as u32,
+            );
+            let t = level.texel(x, y);
+            (decode_profile(d, level, t.hull()), t.rules)
         }
         (Some(d), Filter::Linear) => profile_linear(d, level, [coord[0].lo, coord[1].lo]),
     }
@@ -66,6 +71,25 @@ pub fn read(plane: &Plane, x: i64, y: i64, raw: bool) -> (Rgba, Rules) {
         decode(plane, t.hull())
     };
     (v, t.rules)
+}
+
+/// Raw stored values of `plane` as the reals a driver's shader reads.
+pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
+    let gallivm = matches!(driver, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
+    if gallivm
+        && plane.aspect == Aspect::Depth
+        && plane.format.depth_type() == Some(umbra_cases::ir::ChannelType::Unorm(24))
+    {
+        let zero = Range::exact(0.0);
+        let one = Range::exact(1.0);
+        return [
+            raw[0].map_monotonic(crate::convert::gallivm_d24_read),
+            zero,
+            zero,
+            one,
+        ];
+    }
+    decode(plane, raw)
 }
 
 /// Raw stored values of `plane` as the reals a shader reads.

@@ -106,6 +106,11 @@ impl Axis {
         self.s0.min(self.s1) < 0 || self.s0.max(self.s1) > extent as i64
     }
 
+    /// True when one rectangle runs the other way (the blit flips this axis).
+    pub fn is_reversed(self) -> bool {
+        (self.s1 < self.s0) != (self.d1 < self.d0)
+    }
+
     /// True when source and destination extents differ.
     pub fn is_scaled(self) -> bool {
         (self.s1 - self.s0).abs() != (self.d1 - self.d0).abs()
