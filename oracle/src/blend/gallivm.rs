@@ -122,9 +122,23 @@ pub fn float(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
+    float_with(ty, channels, src, dst, k, |c, o| float_channel(state, channels, c, o))
+}
+
+/// The shared frame of the drivers' float blending: binary32 operands (missing destination
+/// channels read 0, alpha 1), one result per stored channel from `channel`, binary16 results
+/// truncated.
+pub fn float_with(
+    ty: ChannelType,
+    channels: usize,
+    src: [f64; 4],
+    dst: [f64; 4],
+    k: [f32; 4],
+    channel: impl Fn(usize, &Operands<F>) -> f32,
+) -> [f64; 4] {
     let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
-    for c in 0..channels {
-        d[c] = F(dst[c] as f32);
+    for (c, dc) in d.iter_mut().enumerate().take(channels) {
+        *dc = F(dst[c] as f32);
     }
     let o = Operands {
         s: src.map(|x| F(x as f32)),
@@ -133,7 +147,7 @@ pub fn float(
     };
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
-        let v = float_channel(state, channels, c, &o) as f64;
+        let v = channel(c, &o) as f64;
         *out = match ty {
             ChannelType::Float16 => half::round_toward_zero(v),
             _ => v,

@@ -6,7 +6,7 @@ use umbra_cases::ir::{BlendEquation, BlendState, ChannelType};
 
 use super::factor::{component, factor, Operands};
 use super::gallivm::F;
-use crate::convert::{half, unorm_rne};
+use crate::convert::unorm_rne;
 
 /// One channel with separate `fmul` and `fadd`.
 fn channel(state: &BlendState, c: usize, o: &Operands<F>) -> f32 {
@@ -56,22 +56,5 @@ pub fn float(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
-    for c in 0..channels {
-        d[c] = F(dst[c] as f32);
-    }
-    let o = Operands {
-        s: src.map(|x| F(x as f32)),
-        d,
-        c: k.map(F),
-    };
-    let mut out = [0.0; 4];
-    for (c, out) in out.iter_mut().enumerate().take(channels) {
-        let v = channel(state, c, &o) as f64;
-        *out = match ty {
-            ChannelType::Float16 => half::round_toward_zero(v),
-            _ => v,
-        };
-    }
-    out
+    super::gallivm::float_with(ty, channels, src, dst, k, |c, o| channel(state, c, o))
 }
