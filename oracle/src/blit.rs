@@ -163,7 +163,7 @@ impl Job<'_> {
             }
         }
         let mut out = Texel {
-            alternatives: Vec::new(),
+            alternatives: Default::default(),
             rules,
         };
         let mut keep_old = self.mesa_clip;

@@ -723,7 +723,7 @@ impl Executor<'_> {
             texel.clone()
         } else {
             Texel {
-                alternatives: Vec::new(),
+                alternatives: Default::default(),
                 rules: Rules::NONE,
             }
         };

@@ -408,7 +408,7 @@ impl Executor<'_> {
         for &(x, y) in pixels {
             let t = plane.texel_mut(x, y);
             let mut next = Texel {
-                alternatives: Vec::new(),
+                alternatives: Default::default(),
                 rules,
             };
             for s in &t.alternatives {
@@ -439,7 +439,7 @@ impl Executor<'_> {
         for &(x, y) in pixels {
             let t = plane.texel_mut(x, y);
             let mut next = Texel {
-                alternatives: Vec::new(),
+                alternatives: Default::default(),
                 rules: Rules::NONE,
             };
             for s in &t.alternatives {

@@ -22,10 +22,13 @@ pub struct Sample {
     pub origin: Origin,
 }
 
+/// The values a texel may hold; one, inline, in the common case.
+pub type Alternatives = smallvec::SmallVec<[Sample; 1]>;
+
 /// A texel: the values it may hold and the rules that allow more than one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Texel {
-    pub alternatives: Vec<Sample>,
+    pub alternatives: Alternatives,
     pub rules: Rules,
 }
 
@@ -33,7 +36,7 @@ impl Texel {
     /// A texel that holds exactly `value`.
     pub fn exact(value: Rgba) -> Texel {
         Texel {
-            alternatives: vec![Sample {
+            alternatives: smallvec::smallvec![Sample {
                 value,
                 origin: Origin::default(),
             }],
@@ -65,7 +68,7 @@ impl Texel {
         self.alternatives.push(s);
         if self.alternatives.len() > MAX_ALTERNATIVES {
             let value = self.hull();
-            self.alternatives = vec![Sample {
+            self.alternatives = smallvec::smallvec![Sample {
                 value,
                 origin: Origin::default(),
             }];

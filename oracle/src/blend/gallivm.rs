@@ -122,7 +122,9 @@ pub fn float(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    float_with(ty, channels, src, dst, k, |c, o| float_channel(state, channels, c, o))
+    float_with(ty, channels, src, dst, k, |c, o| {
+        float_channel(state, channels, c, o)
+    })
 }
 
 /// The shared frame of the drivers' float blending: binary32 operands (missing destination
