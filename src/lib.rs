@@ -2,4 +2,6 @@
 //! each result against the spec and the stack's driver profile, and reports.
 
 pub mod bench;
+pub mod fuzz;
 pub mod harness;
+pub mod repro;

@@ -69,6 +69,46 @@ enum Command {
         #[arg(long, hide = true)]
         child_out: Option<PathBuf>,
     },
+    /// Emit a scene as a standalone program that reproduces it without umbra (exit status 2 and
+    /// the reason when the scene uses something the emitter does not support).
+    Repro {
+        file: PathBuf,
+        /// What to emit: c (EGL surfaceless + GL 3.3 core; link with -lEGL -lGL).
+        #[arg(long, default_value = "c")]
+        emit: String,
+    },
+    /// Fuzz a backend with generated scenes; every failure is minimized and written to
+    /// <out>/fuzz/<backend>/ with its verdict and explain trace.
+    Fuzz {
+        /// A stack name, or a test-only faulty oracle: fault:incr-wrap,
+        /// fault:invert-ignores-mask, fault:swapped-faces, fault:constant-alpha-as-color,
+        /// fault:linear-blit-as-nearest.
+        #[arg(long)]
+        backend: String,
+        /// Number of generated scenes.
+        #[arg(long, default_value_t = umbra::fuzz::DEFAULT_CASES)]
+        cases: usize,
+        /// Seed of the scene generator.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Report directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Replay a scene: the oracle's prediction, or with --backend its verdict (exit 1 on failure).
+    Replay {
+        file: PathBuf,
+        /// A stack name or fault:<name>.
+        #[arg(long)]
+        backend: Option<String>,
+    },
+    /// Minimize a scene that fails on a backend and print the minimized RON.
+    Minimize {
+        file: PathBuf,
+        /// A stack name or fault:<name>.
+        #[arg(long)]
+        backend: String,
+    },
     /// Serve scenes for one driver stack over stdin/stdout (started by the harness).
     Worker {
         /// Stack name (gl-llvmpipe, gl-softpipe, gl-zink, wgpu-vulkan, wgpu-gl).
@@ -103,6 +143,15 @@ fn main() -> ExitCode {
             in_process,
             child_out,
         } => bench(cases, seed, stacks, rounds, json, in_process, child_out),
+        Command::Repro { file, emit } => repro(&file, &emit),
+        Command::Fuzz {
+            backend,
+            cases,
+            seed,
+            out,
+        } => umbra::fuzz::cli::fuzz_command(&backend, cases, seed, out),
+        Command::Replay { file, backend } => umbra::fuzz::cli::replay(&file, backend.as_deref()),
+        Command::Minimize { file, backend } => umbra::fuzz::cli::minimize_command(&file, &backend),
         Command::Worker { stack, test_hooks } => {
             let Some(stack) = Stack::from_name(&stack) else {
                 eprintln!("umbra worker: unknown stack '{stack}'");
@@ -296,4 +345,28 @@ fn bench(
         }
     }
     ExitCode::SUCCESS
+}
+
+fn repro(file: &std::path::Path, emit: &str) -> ExitCode {
+    if umbra::repro::Emit::from_name(emit).is_none() {
+        eprintln!("umbra repro: --emit '{emit}' is not supported (supported: c)");
+        return ExitCode::from(2);
+    }
+    let scene = match umbra_cases::load_file(file) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("umbra repro: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match umbra::repro::emit(&scene) {
+        Ok(c) => {
+            print!("{c}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("umbra repro: {}: {e}", file.display());
+            ExitCode::from(2)
+        }
+    }
 }

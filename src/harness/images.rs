@@ -324,11 +324,8 @@ mod tests {
             exact([0.0, 255.0, 0.0, 255.0]),
             exact([0.0, 0.0, 255.0, 255.0]),
             umbra_oracle::store::Texel {
-                alternatives: vec![umbra_oracle::store::Sample {
-                    value: [Range::new(0.0, 255.0); 4],
-                    origin: Default::default(),
-                }],
                 rules: umbra_oracle::rule::Rules::one(Rule::BlendPrecision),
+                ..umbra_oracle::store::Texel::exact([Range::new(0.0, 255.0); 4])
             },
         ];
         ExpectedReadback {

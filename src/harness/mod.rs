@@ -1,8 +1,10 @@
 //! The conformance run: suite -> (oracle | workers) -> verdicts -> matrix and report.
 
 pub mod expectations;
+pub mod html;
 pub mod images;
 pub mod judge;
+pub mod junit;
 pub mod matrix;
 pub mod report;
 pub mod run;

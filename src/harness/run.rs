@@ -9,7 +9,7 @@ use umbra_backends::Stack;
 use umbra_oracle::{predict, Driver, Model};
 
 use super::judge::{judge_profile, judge_worker, CaseReport, Status};
-use super::{expectations, matrix, report, stacks, suite};
+use super::{expectations, html, junit, matrix, report, stacks, suite};
 
 /// What to run and where to report.
 #[derive(Debug, Clone)]
@@ -86,9 +86,15 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
             .map(|(s, why)| format!("stack {} not available: {why}", s.name()))
             .collect();
         notes.extend(summary.lints.iter().map(|l| format!("lint: {l}")));
+        let io =
+            |e: std::io::Error| format!("{}: cannot write the report: {e}", options.out.display());
         report::write_summary(&options.out, &summary.matrix, &summary.reports, &notes)
-            .map_err(|e| format!("{}: cannot write the report: {e}", options.out.display()))
+            .map_err(io)?;
+        html::write_index(&options.out, &summary.reports, &summary.columns, &notes).map_err(io)?;
+        junit::write_junit(&options.out, &summary.reports, &summary.columns).map_err(io)
     };
+    // A valid report from the start: an interrupted run leaves what it had measured.
+    write(&mut summary)?;
     for &stack in &options.stacks {
         let known = expectations::load(stack)?;
         let worker_options = WorkerOptions {

@@ -1,0 +1,135 @@
+//! The fuzz, replay and minimize subcommands (called by the `umbra` binary).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use umbra_cases::ir::Scene;
+use umbra_oracle::{predict, Model};
+
+use super::{fuzz, minimize_on, verdict_text, Backend};
+use crate::harness::report;
+
+fn fail(cmd: &str, e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("umbra {cmd}: {e}");
+    ExitCode::from(2)
+}
+
+fn open(cmd: &str, name: &str) -> Result<Backend, ExitCode> {
+    let exe = std::env::current_exe().map_err(|e| {
+        fail(
+            cmd,
+            format!("cannot find its own executable to start workers: {e}"),
+        )
+    })?;
+    Backend::open(name, &exe).map_err(|e| fail(cmd, e))
+}
+
+fn load(cmd: &str, file: &Path) -> Result<Scene, ExitCode> {
+    umbra_cases::load_file(file).map_err(|e| fail(cmd, e))
+}
+
+/// `umbra fuzz`: prints the summary; exit status 1 when something failed.
+pub fn fuzz_command(backend: &str, cases: usize, seed: u64, out: Option<PathBuf>) -> ExitCode {
+    let mut b = match open("fuzz", backend) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
+    let out = out.unwrap_or_else(report::default_dir);
+    match fuzz(&mut b, cases, seed, &out, true) {
+        Ok(summary) => {
+            print!("{}", summary.text());
+            if summary.findings.is_empty() {
+                ExitCode::SUCCESS
+            } else {
+                println!(
+                    "minimized scenes: {}",
+                    super::finding_dir(&out, b.name()).display()
+                );
+                ExitCode::FAILURE
+            }
+        }
+        Err(e) => fail("fuzz", e),
+    }
+}
+
+/// `umbra replay`: without a backend the oracle's prediction summary and lints; with one the
+/// verdict and explain trace (exit status 1 on failure).
+pub fn replay(file: &Path, backend: Option<&str>) -> ExitCode {
+    let scene = match load("replay", file) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let Some(name) = backend else {
+        print!("{}", prediction_summary(&scene, Model::GL_SPEC));
+        return ExitCode::SUCCESS;
+    };
+    let mut b = match open("replay", name) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
+    let r = b.run(&scene);
+    print!("{}", verdict_text(&r));
+    if r.status.is_bad() {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// What the oracle predicts for `scene`: per read-back its size and how many texels are exact,
+/// the expected diagnostics, and the lints.
+pub fn prediction_summary(scene: &Scene, model: Model) -> String {
+    let p = predict(scene, model);
+    let mut t = format!("{}: {} commands\n", scene.name, scene.commands.len());
+    for r in &p.readbacks {
+        let exact = r.plane.texels.iter().filter(|x| x.is_exact()).count();
+        t.push_str(&format!(
+            "read-back at command {} ({:?}, {:?}, {}x{}): {} of {} texels exact{}\n",
+            r.command,
+            r.buffer,
+            r.format,
+            r.plane.width,
+            r.plane.height,
+            exact,
+            r.plane.texels.len(),
+            if r.optional { ", may fail" } else { "" }
+        ));
+    }
+    for d in &p.diagnostics {
+        t.push_str(&format!(
+            "command {}: diagnostics {:?}\n",
+            d.command, d.alternatives
+        ));
+    }
+    for l in &p.lints {
+        t.push_str(&format!("lint: {l}\n"));
+    }
+    t
+}
+
+/// `umbra minimize`: prints the minimized RON of a scene that fails on `backend`.
+pub fn minimize_command(file: &Path, backend: &str) -> ExitCode {
+    let scene = match load("minimize", file) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let mut b = match open("minimize", backend) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
+    let first = b.run(&scene);
+    if !first.status.is_bad() {
+        return fail(
+            "minimize",
+            format!(
+                "{}: the scene does not fail on {backend} ({}), nothing to minimize",
+                file.display(),
+                first.status
+            ),
+        );
+    }
+    let f = minimize_on(&mut b, &scene, first);
+    println!("{}", umbra_cases::to_ron(&f.minimized));
+    eprint!("{}", verdict_text(&f.report));
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,188 @@
+//! Test-only backends: the oracle's llvmpipe profile with one injected fault, emulated as a
+//! transformation of the scene before it is predicted. Their output is judged against the spec
+//! prediction of the original scene, so a fuzz run on them must find the fault.
+
+use umbra_backends::Stack;
+use umbra_cases::ir::{
+    BlendFactor, BlendState, Clear, Command, Filter, Scene, StencilFace, StencilOp, StencilState,
+};
+use umbra_oracle::{predict, Driver, Model};
+
+use crate::harness::expectations::Expectations;
+use crate::harness::judge::{judge_output, judge_profile, CaseReport, Status};
+
+/// One injected driver bug.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Fault {
+    /// INCR wraps (acts as INCR_WRAP) instead of saturating.
+    IncrWrap,
+    /// INVERT writes every bit, ignoring the stencil write mask.
+    InvertIgnoresMask,
+    /// Front and back stencil state swapped.
+    SwappedFaces,
+    /// CONSTANT_ALPHA acts as CONSTANT_COLOR (and ONE_MINUS_ likewise).
+    ConstantAlphaAsColor,
+    /// LINEAR blits filter as NEAREST.
+    LinearBlitAsNearest,
+}
+
+impl Fault {
+    pub const ALL: [Fault; 5] = [
+        Fault::IncrWrap,
+        Fault::InvertIgnoresMask,
+        Fault::SwappedFaces,
+        Fault::ConstantAlphaAsColor,
+        Fault::LinearBlitAsNearest,
+    ];
+
+    /// The backend name: `fault:<name>`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fault::IncrWrap => "fault:incr-wrap",
+            Fault::InvertIgnoresMask => "fault:invert-ignores-mask",
+            Fault::SwappedFaces => "fault:swapped-faces",
+            Fault::ConstantAlphaAsColor => "fault:constant-alpha-as-color",
+            Fault::LinearBlitAsNearest => "fault:linear-blit-as-nearest",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Fault> {
+        Fault::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The scene the faulty implementation effectively runs. A stencil fault affects draws
+    /// only: a clear of stencil (which honours the front write mask) runs under the original
+    /// state, restored around it by inserted `Stencil` commands.
+    pub fn inject(self, scene: &Scene) -> Injected {
+        let mut s = scene.clone();
+        s.commands.clear();
+        let mut origin = Vec::new();
+        let mut original = StencilState::default();
+        let mut faulty = original;
+        for (i, c) in scene.commands.iter().enumerate() {
+            let mut c = c.clone();
+            match (self, &mut c) {
+                (_, Command::Stencil(st)) => {
+                    original = *st;
+                    self.stencil(st);
+                    faulty = *st;
+                }
+                (
+                    _,
+                    Command::Clear(Clear {
+                        stencil: Some(_), ..
+                    }),
+                ) if original != faulty => {
+                    s.commands.push(Command::Stencil(original));
+                    s.commands.push(c);
+                    s.commands.push(Command::Stencil(faulty));
+                    origin.extend([i, i, i]);
+                    continue;
+                }
+                (Fault::ConstantAlphaAsColor, Command::Blend { state, .. }) => {
+                    constant_alpha_as_color(state)
+                }
+                // Every blit filters as NEAREST (NEAREST ones already did).
+                (Fault::LinearBlitAsNearest, Command::Blit(b)) => b.filter = Filter::Nearest,
+                _ => {}
+            }
+            s.commands.push(c);
+            origin.push(i);
+        }
+        Injected { scene: s, origin }
+    }
+
+    /// The stencil state the faulty implementation draws with.
+    fn stencil(self, st: &mut StencilState) {
+        match self {
+            Fault::IncrWrap => {
+                for face in [&mut st.front, &mut st.back] {
+                    for op in ops(face) {
+                        if *op == StencilOp::Incr {
+                            *op = StencilOp::IncrWrap;
+                        }
+                    }
+                }
+            }
+            // Exact only where INVERT is the one op the mask matters to: KEEP stores the old
+            // value under any mask; a face that mixes INVERT with a writing op keeps its mask.
+            Fault::InvertIgnoresMask => {
+                for face in [&mut st.front, &mut st.back] {
+                    let only_invert =
+                        ops(face).all(|op| matches!(*op, StencilOp::Keep | StencilOp::Invert));
+                    if only_invert && ops(face).any(|op| *op == StencilOp::Invert) {
+                        face.write_mask = u32::MAX;
+                    }
+                }
+            }
+            Fault::SwappedFaces => std::mem::swap(&mut st.front, &mut st.back),
+            Fault::ConstantAlphaAsColor | Fault::LinearBlitAsNearest => {}
+        }
+    }
+
+    /// Runs `scene` on the faulty llvmpipe profile and judges it against the spec prediction of
+    /// `scene` (as GL on llvmpipe is judged). A scene whose profile prediction is not exact
+    /// (it reads undefined contents) is Unsupported: no faulty output exists for it.
+    pub fn run(self, scene: &Scene) -> CaseReport {
+        let injected = self.inject(scene);
+        let faulty = predict(&injected.scene, Model::profile(Driver::Llvmpipe));
+        let mut report = match faulty.as_run_output() {
+            Some(mut out) => {
+                // Results name the commands of the original scene.
+                for r in &mut out.readbacks {
+                    r.command = injected.origin[r.command];
+                }
+                for d in &mut out.diagnostics {
+                    d.0 = injected.origin[d.0];
+                }
+                judge_output(scene, Stack::GlLlvmpipe, &out, &Expectations::default())
+            }
+            None => CaseReport {
+                scene: scene.name.clone(),
+                group: scene.group.clone(),
+                column: String::new(),
+                status: Status::Unsupported,
+                detail: "the llvmpipe profile leaves a value open (undefined contents)".into(),
+                profile_finding: None,
+                explain: vec![],
+                compared: 0,
+                open: 0,
+            },
+        };
+        report.column = self.name().into();
+        report
+    }
+}
+
+/// The unfaulted llvmpipe profile passes `scene` (the failure is the fault's, not a profile
+/// finding of the oracle).
+pub fn clean_passes(scene: &Scene) -> bool {
+    judge_profile(scene, Model::profile(Driver::Llvmpipe), "llvmpipe").status == Status::Pass
+}
+
+/// A scene as the faulty implementation runs it.
+#[derive(Debug, Clone)]
+pub struct Injected {
+    pub scene: Scene,
+    /// For each command of `scene`, the index of the original command it stands for.
+    pub origin: Vec<usize>,
+}
+
+fn ops(face: &mut StencilFace) -> impl Iterator<Item = &mut StencilOp> {
+    [&mut face.sfail, &mut face.dpfail, &mut face.dppass].into_iter()
+}
+
+fn constant_alpha_as_color(state: &mut BlendState) {
+    for f in [
+        &mut state.color.src,
+        &mut state.color.dst,
+        &mut state.alpha.src,
+        &mut state.alpha.dst,
+    ] {
+        *f = match *f {
+            BlendFactor::ConstantAlpha => BlendFactor::ConstantColor,
+            BlendFactor::OneMinusConstantAlpha => BlendFactor::OneMinusConstantColor,
+            other => other,
+        };
+    }
+}

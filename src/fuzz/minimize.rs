@@ -1,0 +1,358 @@
+//! A domain minimizer for scenes: greedy reductions (drop commands, drop triangles, reset state
+//! fields to GL's defaults, snap vertices to coarser grids, shrink framebuffers) applied until
+//! no single reduction keeps the scene failing. Deterministic: candidates are tried in a fixed
+//! order and the first that still fails is kept.
+
+use umbra_cases::ir::{
+    BlendComponent, BlendState, Clear, Command, DepthState, Draw, RasterState, Rect, Scene,
+    StencilFace, StencilState,
+};
+use umbra_cases::validate::validate;
+
+/// Most predicate calls one minimization makes (a bound on its cost, not a tolerance).
+pub const MAX_TRIES: usize = 4000;
+
+/// Minimizes `scene` under `still_fails`, which must hold for `scene` itself. Every candidate
+/// passes `validate` and keeps at least one `ReadBack`.
+pub fn minimize(scene: &Scene, still_fails: &mut dyn FnMut(&Scene) -> bool) -> Scene {
+    let mut current = scene.clone();
+    let mut tries = 0;
+    'rounds: loop {
+        for candidate in candidates(&current) {
+            if candidate == current || !acceptable(&candidate) {
+                continue;
+            }
+            if tries >= MAX_TRIES {
+                break 'rounds;
+            }
+            tries += 1;
+            if still_fails(&candidate) {
+                current = candidate;
+                continue 'rounds;
+            }
+        }
+        break;
+    }
+    current
+}
+
+/// Valid IR with at least one read-back.
+fn acceptable(scene: &Scene) -> bool {
+    scene
+        .commands
+        .iter()
+        .any(|c| matches!(c, Command::ReadBack(_)))
+        && validate(scene).is_ok()
+}
+
+/// Every single reduction of `scene`, biggest first.
+pub fn candidates(scene: &Scene) -> Vec<Scene> {
+    let mut out = Vec::new();
+    // Dropping commands, from the end: late commands depend on early ones more often.
+    for i in (0..scene.commands.len()).rev() {
+        let mut s = scene.clone();
+        s.commands.remove(i);
+        out.push(s);
+    }
+    out.extend(drop_objects(scene));
+    out.extend(shrink(scene));
+    for (i, c) in scene.commands.iter().enumerate() {
+        let Command::Draw(d) = c else { continue };
+        let triangles = d.vertices.len() / 3;
+        // A draw keeps one triangle; dropping the whole draw is a command drop.
+        let droppable = if triangles > 1 { triangles } else { 0 };
+        for t in 0..droppable {
+            let mut s = scene.clone();
+            if let Command::Draw(d) = &mut s.commands[i] {
+                d.vertices.drain(t * 3..t * 3 + 3);
+            }
+            out.push(s);
+        }
+    }
+    for (i, c) in scene.commands.iter().enumerate() {
+        for reset in resets(c) {
+            let mut s = scene.clone();
+            s.commands[i] = reset;
+            out.push(s);
+        }
+    }
+    for (i, c) in scene.commands.iter().enumerate() {
+        let Command::Draw(d) = c else { continue };
+        for bits in 0..8 {
+            let mut s = scene.clone();
+            s.commands[i] = Command::Draw(snap(d, bits));
+            out.push(s);
+        }
+    }
+    out
+}
+
+/// The vertices of `d` with x, y and z rounded to multiples of `2^-bits` (of w, as w is kept).
+fn snap(d: &Draw, bits: u32) -> Draw {
+    let grid = (1u32 << bits) as f32;
+    let mut d = d.clone();
+    for v in &mut d.vertices {
+        for c in &mut v.position[..3] {
+            *c = (*c * grid).round() / grid;
+        }
+    }
+    d
+}
+
+/// The scene without its last framebuffer, renderbuffer or texture (`validate` rejects the
+/// candidate when the object is still referenced).
+fn drop_objects(scene: &Scene) -> Vec<Scene> {
+    let mut out = Vec::new();
+    if !scene.framebuffers.is_empty() {
+        let mut s = scene.clone();
+        s.framebuffers.pop();
+        out.push(s);
+    }
+    if !scene.renderbuffers.is_empty() {
+        let mut s = scene.clone();
+        s.renderbuffers.pop();
+        out.push(s);
+    }
+    if !scene.textures.is_empty() {
+        let mut s = scene.clone();
+        s.textures.pop();
+        out.push(s);
+    }
+    out
+}
+
+/// `c` with one state field reset to its default, for each field that differs.
+fn resets(c: &Command) -> Vec<Command> {
+    let mut out = Vec::new();
+    match c {
+        Command::Stencil(s) => {
+            let d = StencilState::default();
+            if s.enabled != d.enabled {
+                out.push(Command::Stencil(StencilState {
+                    enabled: d.enabled,
+                    ..*s
+                }));
+            }
+            for front in [true, false] {
+                let face = if front { s.front } else { s.back };
+                for f in face_resets(face) {
+                    let mut n = *s;
+                    if front {
+                        n.front = f;
+                    } else {
+                        n.back = f;
+                    }
+                    out.push(Command::Stencil(n));
+                }
+            }
+            if s.front != s.back {
+                out.push(Command::Stencil(StencilState {
+                    back: s.front,
+                    ..*s
+                }));
+                out.push(Command::Stencil(StencilState {
+                    front: s.back,
+                    ..*s
+                }));
+            }
+        }
+        Command::Depth(s) => {
+            let d = DepthState::default();
+            let mut push = |n: DepthState| {
+                if n != *s {
+                    out.push(Command::Depth(n));
+                }
+            };
+            push(DepthState {
+                enabled: d.enabled,
+                ..*s
+            });
+            push(DepthState { func: d.func, ..*s });
+            push(DepthState {
+                write: d.write,
+                ..*s
+            });
+            push(DepthState {
+                range: d.range,
+                ..*s
+            });
+        }
+        Command::Blend { draw_buffer, state } => {
+            let d = BlendState::default();
+            let mut variants = vec![BlendState {
+                enabled: d.enabled,
+                ..*state
+            }];
+            for alpha in [false, true] {
+                let part = if alpha { state.alpha } else { state.color };
+                for p in component_resets(part) {
+                    let mut n = *state;
+                    if alpha {
+                        n.alpha = p;
+                    } else {
+                        n.color = p;
+                    }
+                    variants.push(n);
+                }
+            }
+            for n in variants {
+                if n != *state {
+                    out.push(Command::Blend {
+                        draw_buffer: *draw_buffer,
+                        state: n,
+                    });
+                }
+            }
+        }
+        Command::BlendColor(k) => {
+            for i in 0..4 {
+                if k[i] != 0.0 {
+                    let mut n = *k;
+                    n[i] = 0.0;
+                    out.push(Command::BlendColor(n));
+                }
+            }
+        }
+        Command::ColorMask { draw_buffer, mask } => {
+            for i in 0..4 {
+                if !mask[i] {
+                    let mut n = *mask;
+                    n[i] = true;
+                    out.push(Command::ColorMask {
+                        draw_buffer: *draw_buffer,
+                        mask: n,
+                    });
+                }
+            }
+        }
+        Command::Raster(r) => {
+            let d = RasterState::default();
+            for n in [
+                RasterState { cull: d.cull, ..*r },
+                RasterState {
+                    front_face: d.front_face,
+                    ..*r
+                },
+            ] {
+                if n != *r {
+                    out.push(Command::Raster(n));
+                }
+            }
+        }
+        Command::Clear(c) => {
+            for n in [
+                Clear { color: None, ..*c },
+                Clear { depth: None, ..*c },
+                Clear {
+                    stencil: None,
+                    ..*c
+                },
+            ] {
+                if n != *c {
+                    out.push(Command::Clear(n));
+                }
+            }
+        }
+        Command::Scissor(Some(_)) => out.push(Command::Scissor(None)),
+        _ => {}
+    }
+    out
+}
+
+fn face_resets(f: StencilFace) -> Vec<StencilFace> {
+    let d = StencilFace::default();
+    [
+        StencilFace { func: d.func, ..f },
+        StencilFace {
+            reference: d.reference,
+            ..f
+        },
+        StencilFace {
+            value_mask: d.value_mask,
+            ..f
+        },
+        StencilFace {
+            write_mask: d.write_mask,
+            ..f
+        },
+        StencilFace {
+            sfail: d.sfail,
+            ..f
+        },
+        StencilFace {
+            dpfail: d.dpfail,
+            ..f
+        },
+        StencilFace {
+            dppass: d.dppass,
+            ..f
+        },
+    ]
+    .into_iter()
+    .filter(|n| *n != f)
+    .collect()
+}
+
+fn component_resets(c: BlendComponent) -> Vec<BlendComponent> {
+    let d = BlendComponent::default();
+    [
+        BlendComponent {
+            equation: d.equation,
+            ..c
+        },
+        BlendComponent { src: d.src, ..c },
+        BlendComponent { dst: d.dst, ..c },
+    ]
+    .into_iter()
+    .filter(|n| *n != c)
+    .collect()
+}
+
+/// The scene at half size: the default framebuffer alone, then everything (framebuffer,
+/// images and every rectangle) together, so that clip-space geometry keeps its place.
+fn shrink(scene: &Scene) -> Vec<Scene> {
+    let mut out = Vec::new();
+    let dfb = scene.default_framebuffer;
+    if dfb.width > 1 || dfb.height > 1 {
+        let mut s = scene.clone();
+        s.default_framebuffer.width = half(dfb.width);
+        s.default_framebuffer.height = half(dfb.height);
+        out.push(s.clone());
+        for t in &mut s.textures {
+            t.width = half(t.width);
+            t.height = half(t.height);
+            t.levels = t
+                .levels
+                .min(umbra_cases::validate::max_levels(t.width, t.height));
+        }
+        for r in &mut s.renderbuffers {
+            r.width = half(r.width);
+            r.height = half(r.height);
+        }
+        for c in &mut s.commands {
+            match c {
+                Command::Viewport(r) | Command::Scissor(Some(r)) => *r = half_rect(*r),
+                Command::Blit(b) => {
+                    b.src = b.src.map(|v| v / 2);
+                    b.dst = b.dst.map(|v| v / 2);
+                }
+                _ => {}
+            }
+        }
+        out.push(s);
+    }
+    out
+}
+
+fn half(v: u32) -> u32 {
+    (v / 2).max(1)
+}
+
+fn half_rect(r: Rect) -> Rect {
+    Rect {
+        x: r.x / 2,
+        y: r.y / 2,
+        width: r.width / 2,
+        height: r.height / 2,
+    }
+}

@@ -1,0 +1,244 @@
+//! index.html of the report directory: the matrix (groups x columns, coloured status counts),
+//! then every case side by side per column with its status, detail, explain trace and the
+//! expected / actual / difference images found in its case directory. Self-contained (inline
+//! CSS and script, relative image links) and written atomically after each stack.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::judge::{CaseReport, Status};
+use super::report::write_atomic;
+
+/// Escapes text for HTML element content and attribute values.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The directory name report.rs uses for a column or scene.
+fn file_name(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn class(s: Status) -> &'static str {
+    match s {
+        Status::Pass => "pass",
+        Status::Fail => "fail",
+        Status::ExpectedFail => "xfail",
+        Status::UnexpectedPass => "xpass",
+        Status::Unsupported => "unsup",
+        Status::Crash => "crash",
+        Status::Timeout => "timeout",
+    }
+}
+
+/// The worst status of a cell decides its colour.
+fn worst(counts: &BTreeMap<Status, usize>) -> Status {
+    const ORDER: [Status; 7] = [
+        Status::Crash,
+        Status::Timeout,
+        Status::Fail,
+        Status::UnexpectedPass,
+        Status::ExpectedFail,
+        Status::Unsupported,
+        Status::Pass,
+    ];
+    ORDER
+        .into_iter()
+        .find(|s| counts.contains_key(s))
+        .unwrap_or(Status::Pass)
+}
+
+const STYLE: &str = "body{font-family:sans-serif;margin:1em}table{border-collapse:collapse}\
+td,th{border:1px solid #999;padding:3px 6px;vertical-align:top;text-align:left}\
+.pass{background:#c8f0c8}.fail,.crash,.timeout{background:#f4a0a0}.xfail{background:#f0e0a0}\
+.xpass{background:#a0c8f4}.unsup{background:#ddd}pre{white-space:pre-wrap;margin:2px;font-size:85%}\
+img{image-rendering:pixelated;width:96px;border:1px solid #666;cursor:zoom-in}\
+img.big{width:auto;height:auto;max-width:95vw;min-width:512px;cursor:zoom-out}";
+
+const SCRIPT: &str = "document.addEventListener('click',function(e){\
+if(e.target.tagName==='IMG'){e.preventDefault();e.target.classList.toggle('big');}});";
+
+/// Renders the page; `dir` is the report directory, searched for the case images.
+pub fn render(dir: &Path, reports: &[CaseReport], columns: &[String], notes: &[String]) -> String {
+    let mut h = String::from("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">");
+    let _ = write!(
+        h,
+        "<title>umbra conformance report</title><style>{STYLE}</style></head><body>\
+         <h1>umbra conformance report</h1>"
+    );
+    let mut groups: Vec<&str> = reports.iter().map(|r| r.group.as_str()).collect();
+    groups.sort_unstable();
+    groups.dedup();
+    let mut cells: BTreeMap<(&str, &str), BTreeMap<Status, usize>> = BTreeMap::new();
+    for r in reports {
+        *cells
+            .entry((r.group.as_str(), r.column.as_str()))
+            .or_default()
+            .entry(r.status)
+            .or_default() += 1;
+    }
+    h.push_str("<h2>Matrix</h2><table id=\"matrix\"><tr><th>group</th>");
+    for c in columns {
+        let _ = write!(h, "<th>{}</th>", escape(c));
+    }
+    h.push_str("</tr>\n");
+    for g in &groups {
+        let _ = write!(h, "<tr><th>{}</th>", escape(g));
+        for c in columns {
+            match cells.get(&(*g, c.as_str())) {
+                None => h.push_str("<td>-</td>"),
+                Some(counts) => {
+                    let text: Vec<String> = Status::ALL
+                        .iter()
+                        .filter_map(|s| counts.get(s).map(|n| format!("{n} {s}")))
+                        .collect();
+                    let _ = write!(
+                        h,
+                        "<td class=\"{}\">{}</td>",
+                        class(worst(counts)),
+                        escape(&text.join(" "))
+                    );
+                }
+            }
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+    if !notes.is_empty() {
+        h.push_str("<h2>Notes</h2><ul>");
+        for n in notes {
+            let _ = write!(h, "<li>{}</li>", escape(n));
+        }
+        h.push_str("</ul>\n");
+    }
+    // Cases: one row per scene, one cell per column.
+    let mut scenes: Vec<&str> = Vec::new();
+    for r in reports {
+        if !scenes.contains(&r.scene.as_str()) {
+            scenes.push(&r.scene);
+        }
+    }
+    h.push_str("<h2>Cases</h2><table id=\"cases\"><tr><th>scene</th>");
+    for c in columns {
+        let _ = write!(h, "<th>{}</th>", escape(c));
+    }
+    h.push_str("</tr>\n");
+    for s in &scenes {
+        let _ = write!(h, "<tr class=\"case\" id=\"{0}\"><th>{0}</th>", escape(s));
+        for c in columns {
+            match reports.iter().find(|r| r.scene == *s && &r.column == c) {
+                None => h.push_str("<td>-</td>"),
+                Some(r) => case_cell(&mut h, dir, r),
+            }
+        }
+        h.push_str("</tr>\n");
+    }
+    let _ = writeln!(h, "</table><script>{SCRIPT}</script></body></html>");
+    h
+}
+
+fn case_cell(h: &mut String, dir: &Path, r: &CaseReport) {
+    let _ = write!(
+        h,
+        "<td class=\"{}\" data-column=\"{}\"><b class=\"status\">{}</b>",
+        class(r.status),
+        escape(&r.column),
+        escape(r.status.short())
+    );
+    if !r.detail.is_empty() {
+        let _ = write!(h, "<pre class=\"detail\">{}</pre>", escape(&r.detail));
+    }
+    if let Some(p) = &r.profile_finding {
+        let _ = write!(
+            h,
+            "<pre class=\"finding\">profile finding: {}</pre>",
+            escape(p)
+        );
+    }
+    let rel = format!("cases/{}/{}", file_name(&r.column), file_name(&r.scene));
+    for img in images(&dir.join(&rel)) {
+        let link = format!("{rel}/{img}");
+        if img.ends_with(".png") {
+            let _ = write!(
+                h,
+                "<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\" title=\"{1}\"></a>",
+                escape(&link),
+                escape(&img)
+            );
+        } else {
+            // Float images (OpenEXR) have no browser viewer: a download link.
+            let _ = write!(
+                h,
+                " <a class=\"file\" href=\"{}\">{}</a>",
+                escape(&link),
+                escape(&img)
+            );
+        }
+    }
+    if !r.explain.is_empty() {
+        let _ = write!(
+            h,
+            "<details><summary>explain</summary><pre class=\"explain\">{}</pre></details>",
+            escape(&r.explain.join("\n"))
+        );
+    }
+    h.push_str("</td>");
+}
+
+/// The finished images (PNG, EXR) of a case directory, sorted: expected, actual, difference
+/// per read-back.
+fn images(case_dir: &Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(case_dir) else {
+        return vec![];
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| (n.ends_with(".png") || n.ends_with(".exr")) && !n.contains(".tmp."))
+        .collect();
+    let rank = |n: &str| {
+        let stem = n.rsplit_once('-').map_or(n, |(s, _)| s).to_string();
+        let order = if n.contains("-expected.") {
+            0
+        } else if n.contains("-actual.") {
+            1
+        } else {
+            2
+        };
+        (stem, order)
+    };
+    names.sort_by_key(|n| rank(n));
+    names
+}
+
+/// Writes `dir/index.html` atomically.
+pub fn write_index(
+    dir: &Path,
+    reports: &[CaseReport],
+    columns: &[String],
+    notes: &[String],
+) -> std::io::Result<()> {
+    write_atomic(
+        &dir.join("index.html"),
+        render(dir, reports, columns, notes).as_bytes(),
+    )
+}

@@ -1,0 +1,93 @@
+//! junit.xml of the report directory: one testsuite per column, one testcase per scene.
+//! FAIL, CRASH and TIMEOUT are failures (with the detail), unsupported cases are skipped, and
+//! expected failures count as passed with a system-out note. Written atomically.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::judge::{CaseReport, Status};
+use super::report::write_atomic;
+
+/// Escapes text for XML content and attribute values; drops characters XML 1.0 forbids.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\t' | '\n' | '\r' => out.push(c),
+            c if (c as u32) < 0x20 || c == '\u{FFFE}' || c == '\u{FFFF}' => {
+                let _ = write!(out, "\\u{{{:x}}}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Renders the document.
+pub fn render(reports: &[CaseReport], columns: &[String]) -> String {
+    let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let bad = reports.iter().filter(|r| r.status.is_bad()).count();
+    let _ = writeln!(
+        x,
+        "<testsuites name=\"umbra\" tests=\"{}\" failures=\"{bad}\">",
+        reports.len()
+    );
+    for c in columns {
+        let cases: Vec<&CaseReport> = reports.iter().filter(|r| &r.column == c).collect();
+        let failures = cases.iter().filter(|r| r.status.is_bad()).count();
+        let skipped = cases
+            .iter()
+            .filter(|r| r.status == Status::Unsupported)
+            .count();
+        let _ = writeln!(
+            x,
+            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" errors=\"0\" skipped=\"{skipped}\">",
+            escape(c),
+            cases.len()
+        );
+        for r in cases {
+            let _ = write!(
+                x,
+                "    <testcase classname=\"{}.{}\" name=\"{}\">",
+                escape(c),
+                escape(&r.group),
+                escape(&r.scene)
+            );
+            let detail = escape(&r.detail);
+            let first = escape(r.detail.lines().next().unwrap_or(""));
+            match r.status {
+                Status::Fail | Status::Crash | Status::Timeout => {
+                    let _ = write!(
+                        x,
+                        "<failure type=\"{}\" message=\"{first}\">{detail}</failure>",
+                        r.status.short()
+                    );
+                }
+                Status::Unsupported => {
+                    let _ = write!(x, "<skipped message=\"{first}\"/>");
+                }
+                Status::ExpectedFail => {
+                    let _ = write!(x, "<system-out>expected failure: {detail}</system-out>");
+                }
+                Status::UnexpectedPass => {
+                    let _ = write!(x, "<system-out>unexpected pass: {detail}</system-out>");
+                }
+                Status::Pass => {}
+            }
+            x.push_str("</testcase>\n");
+        }
+        x.push_str("  </testsuite>\n");
+    }
+    x.push_str("</testsuites>\n");
+    x
+}
+
+/// Writes `dir/junit.xml` atomically.
+pub fn write_junit(dir: &Path, reports: &[CaseReport], columns: &[String]) -> std::io::Result<()> {
+    write_atomic(&dir.join("junit.xml"), render(reports, columns).as_bytes())
+}

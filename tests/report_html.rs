@@ -1,0 +1,291 @@
+//! index.html and junit.xml of a small hand-built report: junit.xml is well-formed and its
+//! counts match the statuses; index.html, loaded by headless Chromium, has the matrix and every
+//! case. Without Chromium the browser part is skipped, unless UMBRA_REQUIRE_BACKENDS=1.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use umbra::harness::judge::{CaseReport, Status};
+use umbra::harness::{html, junit};
+
+fn case(scene: &str, group: &str, column: &str, status: Status, detail: &str) -> CaseReport {
+    CaseReport {
+        scene: scene.into(),
+        group: group.into(),
+        column: column.into(),
+        status,
+        detail: detail.into(),
+        profile_finding: None,
+        explain: if status == Status::Fail {
+            vec!["command 1: fragment <covered> & blended".into()]
+        } else {
+            vec![]
+        },
+        compared: 16,
+        open: 0,
+    }
+}
+
+/// Two columns, seven cases per column with every status once, and detail text full of
+/// characters XML and HTML must escape.
+fn reports() -> (Vec<CaseReport>, Vec<String>) {
+    let columns = vec!["oracle:llvmpipe".to_string(), "gl-llvmpipe".to_string()];
+    let mut r = Vec::new();
+    for c in &columns {
+        r.push(case("stencil-a", "stencil", c, Status::Pass, ""));
+        r.push(case(
+            "stencil-b",
+            "stencil",
+            c,
+            Status::Fail,
+            "pixel (0,0) expected <1> & \"2\", got '3'",
+        ));
+        r.push(case(
+            "blend-a",
+            "blend",
+            c,
+            Status::ExpectedFail,
+            "known: rule <x>",
+        ));
+        r.push(case(
+            "blend-b",
+            "blend",
+            c,
+            Status::UnexpectedPass,
+            "listed",
+        ));
+        r.push(case(
+            "blit-a",
+            "blit",
+            c,
+            Status::Unsupported,
+            "no blit & no luck",
+        ));
+        r.push(case(
+            "blit-b",
+            "blit",
+            c,
+            Status::Crash,
+            "signal 11\nstderr: ]]>",
+        ));
+        r.push(case(
+            "blit-c",
+            "blit",
+            c,
+            Status::Timeout,
+            "no answer after 20s",
+        ));
+    }
+    (r, columns)
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("umbra-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("a temporary directory");
+    d
+}
+
+/// An element's name and attributes.
+type Element = (String, Vec<(String, String)>);
+
+/// A minimal XML checker: tags nest and match, attributes are quoted, `&` starts one of the five
+/// predefined entities or a character reference, no raw `<` in text. Returns element names in
+/// document order with their attributes.
+fn parse_xml(s: &str) -> Result<Vec<Element>, String> {
+    let s = s
+        .strip_prefix("<?xml version=\"1.0\" encoding=\"UTF-8\"?>")
+        .ok_or("no XML declaration")?;
+    let check_text = |t: &str| -> Result<(), String> {
+        let mut rest = t;
+        while let Some(i) = rest.find('&') {
+            rest = &rest[i + 1..];
+            let end = rest.find(';').ok_or_else(|| format!("bare & in {t:?}"))?;
+            let name = &rest[..end];
+            let ok = matches!(name, "amp" | "lt" | "gt" | "quot" | "apos")
+                || (name.starts_with('#') && name[1..].chars().all(|c| c.is_ascii_digit()));
+            if !ok {
+                return Err(format!("unknown entity &{name}; in {t:?}"));
+            }
+        }
+        if t.contains('>') && t.contains("]]>") {
+            return Err(format!("]]> in text {t:?}"));
+        }
+        Ok(())
+    };
+    let mut stack: Vec<String> = Vec::new();
+    let mut elements = Vec::new();
+    let mut rest = s;
+    while let Some(open) = rest.find('<') {
+        check_text(&rest[..open])?;
+        rest = &rest[open + 1..];
+        let close = rest.find('>').ok_or("unterminated tag")?;
+        let tag = &rest[..close];
+        rest = &rest[close + 1..];
+        if let Some(name) = tag.strip_prefix('/') {
+            let top = stack
+                .pop()
+                .ok_or_else(|| format!("</{name}> closes nothing"))?;
+            if top != name {
+                return Err(format!("</{name}> closes <{top}>"));
+            }
+            continue;
+        }
+        let (tag, empty) = match tag.strip_suffix('/') {
+            Some(t) => (t, true),
+            None => (tag, false),
+        };
+        let (name, mut attrs_text) = tag.split_once(' ').unwrap_or((tag, ""));
+        let mut attrs = Vec::new();
+        loop {
+            attrs_text = attrs_text.trim_start();
+            if attrs_text.is_empty() {
+                break;
+            }
+            let (key, after) = attrs_text.split_once("=\"").ok_or("unquoted attribute")?;
+            let end = after.find('"').ok_or("unterminated attribute")?;
+            let value = &after[..end];
+            if value.contains('<') {
+                return Err(format!("raw < in attribute {key}"));
+            }
+            check_text(value)?;
+            attrs.push((key.to_string(), value.to_string()));
+            attrs_text = &after[end + 1..];
+        }
+        elements.push((name.to_string(), attrs));
+        if !empty {
+            stack.push(name.to_string());
+        }
+    }
+    check_text(rest)?;
+    if !stack.is_empty() {
+        return Err(format!("unclosed elements {stack:?}"));
+    }
+    Ok(elements)
+}
+
+#[test]
+fn junit_xml_is_well_formed_and_counts_match() {
+    let (reports, columns) = reports();
+    let dir = temp_dir("junit");
+    junit::write_junit(&dir, &reports, &columns).expect("junit.xml written");
+    let text = std::fs::read_to_string(dir.join("junit.xml")).expect("junit.xml readable");
+    let elements =
+        parse_xml(&text).unwrap_or_else(|e| panic!("junit.xml is not well-formed: {e}\n{text}"));
+    let count = |n: &str| elements.iter().filter(|(e, _)| e == n).count();
+    // One suite per column, one case per report; FAIL, CRASH and TIMEOUT are the three failures
+    // per column, unsupported the one skipped; xfail and XPASS leave a system-out note.
+    assert_eq!(count("testsuites"), 1);
+    assert_eq!(count("testsuite"), 2);
+    assert_eq!(count("testcase"), 14);
+    assert_eq!(count("failure"), 6);
+    assert_eq!(count("skipped"), 2);
+    assert_eq!(count("system-out"), 4);
+    for (name, attrs) in elements.iter().filter(|(e, _)| e == "testsuite") {
+        let get = |k: &str| attrs.iter().find(|(a, _)| a == k).map(|(_, v)| v.as_str());
+        assert_eq!(get("tests"), Some("7"), "{name} {attrs:?}");
+        assert_eq!(get("failures"), Some("3"), "{name} {attrs:?}");
+        assert_eq!(get("skipped"), Some("1"), "{name} {attrs:?}");
+    }
+    // The detail survives escaping.
+    assert!(text.contains("expected &lt;1&gt; &amp; &quot;2&quot;, got &apos;3&apos;"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn chromium() -> Option<PathBuf> {
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .into_iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists())
+}
+
+fn dump_dom(browser: &Path, page: &Path, profile: &Path) -> String {
+    let mut child = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", page.display()))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("chromium starts");
+    let start = Instant::now();
+    loop {
+        match child.try_wait().expect("chromium's status") {
+            Some(_) => break,
+            None if start.elapsed() > Duration::from_secs(90) => {
+                let _ = child.kill();
+                panic!("chromium did not finish loading {} in 90 s", page.display());
+            }
+            None => std::thread::sleep(Duration::from_millis(100)),
+        }
+    }
+    let out = child.wait_with_output().expect("chromium's output");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn index_html_has_matrix_and_cases_in_chromium() {
+    let (reports, columns) = reports();
+    let dir = temp_dir("html");
+    // A case image where report.rs puts it, so the page must link it.
+    let case_dir = dir.join("cases").join("gl-llvmpipe").join("stencil-b");
+    std::fs::create_dir_all(&case_dir).expect("case dir");
+    image::RgbaImage::from_pixel(2, 2, image::Rgba([255, 0, 0, 255]))
+        .save(case_dir.join("command3-color-difference.png"))
+        .expect("a PNG");
+    html::write_index(&dir, &reports, &columns, &["stack x not available".into()])
+        .expect("index.html written");
+    let page = dir.join("index.html");
+    let text = std::fs::read_to_string(&page).expect("index.html readable");
+    assert!(
+        !text.contains("http://") && !text.contains("https://"),
+        "external URL in the page"
+    );
+    let Some(browser) = chromium() else {
+        if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") {
+            panic!("chromium is missing (Debian package chromium) and UMBRA_REQUIRE_BACKENDS=1");
+        }
+        eprintln!("skipping the browser check: chromium is missing (Debian package chromium)");
+        return;
+    };
+    let dom = dump_dom(&browser, &page, &dir.join("chromium-profile"));
+    assert!(
+        dom.contains("<table id=\"matrix\">"),
+        "no matrix table in the DOM:\n{dom}"
+    );
+    assert!(
+        dom.contains("<table id=\"cases\">"),
+        "no case table in the DOM:\n{dom}"
+    );
+    // Groups blend, blit, stencil are the matrix rows; each of 7 scenes a case row.
+    for g in ["blend", "blit", "stencil"] {
+        assert!(
+            dom.contains(&format!("<tr><th>{g}</th>")),
+            "no matrix row {g}"
+        );
+    }
+    let rows = dom.matches("<tr class=\"case\"").count();
+    assert_eq!(rows, 7, "case rows in the DOM");
+    // The stencil row of gl-llvmpipe: 1 pass 1 FAIL, coloured as its worst status.
+    assert!(
+        dom.contains("<td class=\"fail\">1 pass 1 FAIL</td>"),
+        "stencil cell:\n{dom}"
+    );
+    assert!(dom.contains("src=\"cases/gl-llvmpipe/stencil-b/command3-color-difference.png\""));
+    assert!(
+        dom.contains("expected &lt;1&gt; &amp; \"2\", got '3'"),
+        "escaped detail"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
