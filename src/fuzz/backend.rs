@@ -52,15 +52,19 @@ impl Backend {
         }
     }
 
-    /// `scene` fails with `status` again, on its own: a stack runs it in a fresh worker (so
-    /// that no state left by an earlier scene decides), and on a faulty oracle the unfaulted
-    /// profile must pass it (so that minimizing never drifts onto an oracle finding).
+    /// `scene` fails with `status` again, on its own: a stack confirms a failure of its warm
+    /// worker in a fresh one (so that no state left by an earlier scene decides; most candidates
+    /// pass and cost no start-up), and on a faulty oracle the unfaulted profile must pass it (so
+    /// that minimizing never drifts onto an oracle finding).
     pub fn still_fails(&mut self, scene: &Scene, status: Status) -> bool {
-        self.run_alone(scene).status == status
-            && match self {
-                Backend::Fault(_) => super::fault::clean_passes(scene),
-                Backend::Stack { .. } => true,
+        match self {
+            Backend::Fault(_) => {
+                self.run(scene).status == status && super::fault::clean_passes(scene)
             }
+            Backend::Stack { .. } => {
+                self.run(scene).status == status && self.run_alone(scene).status == status
+            }
+        }
     }
 
     /// Runs and judges `scene` on its own: a stack in a fresh worker (a worker that does not

@@ -80,7 +80,7 @@ pub fn commands_without_readbacks(scene: &Scene) -> usize {
 }
 
 /// Runs `cases` scenes generated from `seed` on `backend`, minimizes each failure and writes it
-/// under `out/fuzz/<backend>/`.
+/// under `out/fuzz/<backend>/` (emptied first).
 pub fn fuzz(
     backend: &mut Backend,
     cases: usize,
@@ -100,6 +100,10 @@ pub fn fuzz(
     let mut counts: Vec<(Status, usize)> = Status::ALL.iter().map(|s| (*s, 0)).collect();
     let mut findings = Vec::new();
     let dir = finding_dir(out, backend.name());
+    // The directory holds this run's findings only.
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
     for scene in &scenes {
         let r = backend.run(scene);
         if let Some(c) = counts.iter_mut().find(|(s, _)| *s == r.status) {
