@@ -26,19 +26,6 @@ pub fn escape(s: &str) -> String {
     out
 }
 
-/// The directory name report.rs uses for a column or scene.
-fn file_name(s: &str) -> String {
-    s.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
-}
-
 fn class(s: Status) -> &'static str {
     match s {
         Status::Pass => "pass",
@@ -175,7 +162,11 @@ fn case_cell(h: &mut String, dir: &Path, r: &CaseReport) {
             escape(p)
         );
     }
-    let rel = format!("cases/{}/{}", file_name(&r.column), file_name(&r.scene));
+    let rel = format!(
+        "cases/{}/{}",
+        super::report::file_name(&r.column),
+        super::report::file_name(&r.scene)
+    );
     for img in images(&dir.join(&rel)) {
         let link = format!("{rel}/{img}");
         if img.ends_with(".png") {

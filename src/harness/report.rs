@@ -28,7 +28,8 @@ pub fn default_dir() -> PathBuf {
         .join("umbra-report")
 }
 
-fn file_name(s: &str) -> String {
+/// A report path component for a scene or column name.
+pub fn file_name(s: &str) -> String {
     s.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
