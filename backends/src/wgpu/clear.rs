@@ -97,16 +97,7 @@ fn clear_color(
     let built = programs::build(run.scene, &run.gpu.caps, &program, &[0])?;
     let p = run.cache.get(
         &run.gpu.device,
-        PipelineKey {
-            module: built.module,
-            targets: vec![Some(wgpu::ColorTargetState {
-                format,
-                blend: None,
-                write_mask: write_mask(mask),
-            })],
-            depth_stencil: None,
-            primitive: Default::default(),
-        },
+        PipelineKey::one_target(built.module, format, write_mask(mask)),
     )?;
     let ub = run.uniform_buffer(&built.uniforms);
     let bg = run.bind_group(&p.layout, &ub, &built.binds);

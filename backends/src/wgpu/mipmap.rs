@@ -53,16 +53,7 @@ pub fn generate(run: &mut Run, t: u32) -> Step {
         m.push(BOX);
         let p = run.cache.get(
             &run.gpu.device,
-            PipelineKey {
-                module: m.finish(),
-                targets: vec![Some(wgpu::ColorTargetState {
-                    format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-                depth_stencil: None,
-                primitive: Default::default(),
-            },
+            PipelineKey::one_target(m.finish(), format, wgpu::ColorWrites::ALL),
         )?;
         let mut u = Uniforms::default();
         u.i[7][0] = h as i32;

@@ -15,6 +15,27 @@ pub struct PipelineKey {
     pub primitive: wgpu::PrimitiveState,
 }
 
+impl PipelineKey {
+    /// A pass writing one colour target without blending or depth/stencil (clears, mipmap
+    /// generation and shader read-backs).
+    pub fn one_target(
+        module: Module,
+        format: wgpu::TextureFormat,
+        write_mask: wgpu::ColorWrites,
+    ) -> PipelineKey {
+        PipelineKey {
+            module,
+            targets: vec![Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask,
+            })],
+            depth_stencil: None,
+            primitive: Default::default(),
+        }
+    }
+}
+
 /// Counters of the cache, for the report of pipeline cost.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct CacheStats {

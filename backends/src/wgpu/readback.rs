@@ -301,16 +301,7 @@ fn shader_pass(
     m.push(body);
     let p = run.cache.get(
         &run.gpu.device,
-        PipelineKey {
-            module: m.finish(),
-            targets: vec![Some(wgpu::ColorTargetState {
-                format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-            depth_stencil: None,
-            primitive: Default::default(),
-        },
+        PipelineKey::one_target(m.finish(), format, wgpu::ColorWrites::ALL),
     )?;
     let target = scratch(run, format, w, h);
     let ub = run.uniform_buffer(&Uniforms::default());
