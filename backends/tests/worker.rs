@@ -25,6 +25,7 @@ fn big_outcome() -> Outcome {
                 channels: 4,
                 texels: Texels::Float(texels),
             },
+            observed: Observation::Stored,
         }],
         diagnostics: vec![(1, Diagnostic::Error(GlError::InvalidOperation))],
     })

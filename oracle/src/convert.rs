@@ -254,6 +254,28 @@ pub fn gallivm_d24_read(raw: f64) -> f64 {
     ((raw as f32) * k) as f64
 }
 
+/// A raw UNORM depth value as a shader samples it (GL 4.6 §2.3.5.1: `c / (2^b - 1)`), held in
+/// binary32. The spec fixes the conversion only to floating-point accuracy (GL 4.6 §2.3.4.1,
+/// Rule::FloatPrecision); a gallivm driver computes `gallivm_d24_read` for D24 and the others
+/// divide in binary32.
+pub fn sample_unorm_depth(model: Model, bits: u8, raw: Range) -> (Range, Rules) {
+    let max = unorm_max(bits);
+    match model.driver() {
+        None => {
+            let v = raw.map_monotonic(|x| x / max);
+            let e = crate::interpolate::FLOAT_ACCURACY * v.hi.abs();
+            (v.widen(e), Rules::one(Rule::FloatPrecision))
+        }
+        Some(Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe) if bits == 24 => {
+            (raw.map_monotonic(gallivm_d24_read), Rules::NONE)
+        }
+        Some(_) => (
+            raw.map_monotonic(|x| ((x as f32) / (max as f32)) as f64),
+            Rules::NONE,
+        ),
+    }
+}
+
 /// Converts raw stored depth to its value in [0, 1].
 pub fn decode_depth(format: Format, raw: Range) -> Range {
     match format.depth_type() {

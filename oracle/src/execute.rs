@@ -48,7 +48,10 @@ fn run(scene: &Scene, model: Model, trace_pixel: Option<(u32, u32)>) -> Predicti
         model,
         ctx: Context::new(scene),
         memory: Memory::new(scene),
-        prediction: Prediction::default(),
+        prediction: Prediction {
+            model,
+            ..Prediction::default()
+        },
         trace_pixel,
     };
     for (i, c) in scene.commands.iter().enumerate() {

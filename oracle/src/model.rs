@@ -32,11 +32,17 @@ pub enum Mode {
     Profile(Driver),
 }
 
-/// The target of a prediction.
+/// The target of a prediction (by default GL spec mode).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Model {
     pub mode: Mode,
     pub api: Api,
+}
+
+impl Default for Model {
+    fn default() -> Model {
+        Model::GL_SPEC
+    }
 }
 
 impl Model {

@@ -1,9 +1,12 @@
 //! What the oracle predicts for a scene: expected read-backs, GL diagnostics, lints and traces.
 
-use umbra_cases::ir::{Diagnostic, Format, ReadBuffer};
+use std::borrow::Cow;
+
+use umbra_cases::ir::{ChannelType, Diagnostic, Format, Observation, ReadBuffer};
 
 use crate::lint::Lint;
-use crate::store::Plane;
+use crate::model::Model;
+use crate::store::{Aspect, Plane};
 
 /// The expected content of one `ReadBack`.
 #[derive(Debug, Clone)]
@@ -14,6 +17,28 @@ pub struct ExpectedReadback {
     pub plane: Plane,
     /// The read may also fail (the framebuffer may be incomplete): then no image comes back.
     pub optional: bool,
+}
+
+impl ExpectedReadback {
+    /// What may be observed when the values are read `how`: stored values as they are; UNORM
+    /// depth read by a shader as the binary32 values it samples (`convert::sample_unorm_depth`),
+    /// a `Depth32f` plane.
+    pub fn observed(&self, model: Model, how: Observation) -> Cow<'_, ExpectedReadback> {
+        let bits = match (how, self.plane.aspect, self.plane.format.depth_type()) {
+            (Observation::Sampled, Aspect::Depth, Some(ChannelType::Unorm(b))) => b,
+            _ => return Cow::Borrowed(self),
+        };
+        let mut e = self.clone();
+        e.plane.format = Format::Depth32f;
+        for t in &mut e.plane.texels {
+            for s in &mut t.alternatives {
+                let (v, rules) = crate::convert::sample_unorm_depth(model, bits, s.value[0]);
+                s.value[0] = v;
+                t.rules = t.rules.union(rules);
+            }
+        }
+        Cow::Owned(e)
+    }
 }
 
 /// The diagnostic lists a command may produce (each alternative complete and in order).
@@ -33,6 +58,8 @@ pub struct TraceEvent {
 /// Everything predicted for a scene.
 #[derive(Debug, Clone, Default)]
 pub struct Prediction {
+    /// The model predicted for.
+    pub model: Model,
     pub readbacks: Vec<ExpectedReadback>,
     /// Commands whose diagnostics are anything but "none"; every other command must report
     /// nothing.
@@ -94,6 +121,7 @@ impl Prediction {
                     channels: r.plane.channels() as u8,
                     texels: exact_texels(&r.plane)?,
                 },
+                observed: umbra_cases::ir::Observation::Stored,
             });
         }
         for d in &self.diagnostics {

@@ -80,6 +80,7 @@ pub fn judge(expected: &Prediction, actual: &RunOutput) -> Verdict {
             }
             continue;
         };
+        let e = e.observed(expected.model, a.observed);
         let channels = e.plane.channels();
         let (w, h) = (e.plane.width, e.plane.height);
         if a.image.width != w || a.image.height != h || a.image.channels as usize != channels {

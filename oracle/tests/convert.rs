@@ -302,3 +302,64 @@ fn gl_snorm_clamp_is_flagged_by_spec_mode() {
     let mesa = enc(Model::profile(Driver::Llvmpipe), Format::Rgba8Snorm, -0.5);
     assert!(!spec.contains(mesa.lo));
 }
+
+/// A D24 value read through a shader (the wgpu stacks' depth read-back): the spec fixes it to
+/// floating-point accuracy only; gallivm's reciprocal makes 7556172 sample one ulp above the
+/// nearest binary32 (measured on lavapipe through wgpu), which must not be read back as 7556173.
+#[test]
+fn d24_sampled_by_a_shader() {
+    use umbra_oracle::convert::sample_unorm_depth;
+    let raw = Range::exact(7_556_172.0);
+    let (spec, rules) = sample_unorm_depth(Model::GL_SPEC, 24, raw);
+    assert!(rules.contains(Rule::FloatPrecision));
+    let exact = 7_556_172.0 / 16_777_215.0;
+    assert!(spec.contains(exact) && spec.contains(0.450_383_007_526_397_7));
+    assert!(!spec.contains(exact * (1.0 + 2e-5)));
+    let (lavapipe, rules) = sample_unorm_depth(Model::profile(Driver::Lavapipe), 24, raw);
+    assert!(rules.is_empty());
+    assert_eq!(lavapipe, Range::exact(0.450_383_007_526_397_7));
+    // The value a shader sees, converted back by rounding, is one too high.
+    assert_eq!((lavapipe.lo * 16_777_215.0).round(), 7_556_173.0);
+}
+
+/// The verdict judges a sampled depth read-back through the conversion, and a stored one as is.
+#[test]
+fn sampled_depth_readbacks_are_judged_through_the_conversion() {
+    use umbra_cases::ir::*;
+    let scene = umbra_cases::parse(
+        "(name: \"d\", group: \"t\", default_framebuffer: (width: 1, height: 1), commands: [\
+         Clear((depth: Some(0.45038297))), ReadBack(Depth)])",
+        "inline",
+    )
+    .expect("scene");
+    let out = |texels, observed| RunOutput {
+        readbacks: vec![Readback {
+            command: 1,
+            buffer: ReadBuffer::Depth,
+            format: Format::Depth24Stencil8,
+            image: Image {
+                width: 1,
+                height: 1,
+                channels: 1,
+                texels,
+            },
+            observed,
+        }],
+        diagnostics: vec![],
+    };
+    let lavapipe = umbra_oracle::predict(&scene, Model::profile(Driver::Lavapipe));
+    let judge = umbra_oracle::verdict::judge;
+    let sampled = out(Texels::Float(vec![0.450_383_f32]), Observation::Sampled);
+    assert!(judge(&lavapipe, &sampled).passed());
+    let stored = out(Texels::Unorm(vec![7_556_172]), Observation::Stored);
+    assert!(judge(&lavapipe, &stored).passed());
+    let wrong = out(Texels::Float(vec![0.450_382_98_f32]), Observation::Sampled);
+    assert!(!judge(&lavapipe, &wrong).passed());
+    let spec = umbra_oracle::predict(&scene, Model::GL_SPEC);
+    assert!(judge(&spec, &wrong).passed());
+    assert!(!judge(
+        &spec,
+        &out(Texels::Unorm(vec![7_556_174]), Observation::Stored)
+    )
+    .passed());
+}

@@ -86,7 +86,8 @@ pub fn write_case_images(
     for e in &prediction.readbacks {
         let a = actual.and_then(|o| o.readbacks.iter().find(|x| x.command == e.command));
         let stem = format!("command{}-{:?}", e.command, e.buffer).to_lowercase();
-        super::images::write_images(&case_dir, &stem, e, a)?;
+        let how = a.map(|a| a.observed).unwrap_or_default();
+        super::images::write_images(&case_dir, &stem, &e.observed(spec, how), a)?;
     }
     Ok(())
 }

@@ -44,6 +44,7 @@ pub fn run(
                         buffer: *buffer,
                         format,
                         image,
+                        observed: umbra_cases::ir::Observation::Stored,
                     });
                 }
             }

@@ -9,7 +9,9 @@
 //! target (R32Float is not renderable on wgpu's GL backend), and UNORM
 //! depths are returned as `round(d * (2^bits - 1))` of that float.
 
-use umbra_cases::ir::{ChannelType, Format, GlError, Image, ReadBuffer, Readback, Texels};
+use umbra_cases::ir::{
+    ChannelType, Format, GlError, Image, Observation, ReadBuffer, Readback, Texels,
+};
 
 use super::pass::{self, Call, ColorTarget};
 use super::pipeline::PipelineKey;
@@ -35,10 +37,16 @@ pub fn readback(run: &mut Run, buffer: ReadBuffer) -> Step {
     };
     let format = run.res.tex(image.image).ir_format;
     let (w, h) = run.res.size(image);
-    let (channels, texels) = match buffer {
-        ReadBuffer::Color => color(run, image, format, w, h)?,
-        ReadBuffer::Depth => (1, depth(run, image, format, w, h)?),
-        ReadBuffer::Stencil => (1, stencil(run, image, w, h)?),
+    let (channels, texels, observed) = match buffer {
+        ReadBuffer::Color => {
+            let (c, t) = color(run, image, format, w, h)?;
+            (c, t, Observation::Stored)
+        }
+        ReadBuffer::Depth => {
+            let (t, o) = depth(run, image, format, w, h)?;
+            (1, t, o)
+        }
+        ReadBuffer::Stencil => (1, stencil(run, image, w, h)?, Observation::Stored),
     };
     run.out.readbacks.push(Readback {
         command: run.index,
@@ -50,6 +58,7 @@ pub fn readback(run: &mut Run, buffer: ReadBuffer) -> Step {
             channels,
             texels,
         },
+        observed,
     });
     Ok(None)
 }
@@ -100,11 +109,20 @@ fn f32s(bytes: &[u8]) -> Vec<f32> {
         .collect()
 }
 
-fn depth(run: &mut Run, image: ImageRef, format: Format, w: u32, h: u32) -> Result<Texels, String> {
+/// Depth values: copied where WebGPU allows it, otherwise read by a shader and returned as
+/// the sampled binary32 values (`Observation::Sampled`; converting them back to a stored
+/// UNORM value would depend on the driver's UNORM-to-float conversion).
+fn depth(
+    run: &mut Run,
+    image: ImageRef,
+    format: Format,
+    w: u32,
+    h: u32,
+) -> Result<(Texels, Observation), String> {
     let copyable = run.gpu.caps.depth_copies && format != Format::Depth24Stencil8;
     if copyable {
         let tex = &run.res.tex(image.image).texture;
-        return Ok(match format {
+        let texels = match format {
             Format::Depth16 => {
                 let b = copy(
                     run,
@@ -130,7 +148,8 @@ fn depth(run: &mut Run, image: ImageRef, format: Format, w: u32, h: u32) -> Resu
                 w,
                 h,
             )?)),
-        });
+        };
+        return Ok((texels, Observation::Stored));
     }
     let body = "@fragment fn fs(in: V) -> @location(0) vec4<u32> {
     return vec4<u32>(bitcast<u32>(textureLoad(b1, vec2<i32>(floor(in.pos.xy)), 0).r), 0u, 0u, 1u);
@@ -145,14 +164,7 @@ fn depth(run: &mut Run, image: ImageRef, format: Format, w: u32, h: u32) -> Resu
         w,
         h,
     )?;
-    let f = f32s(&b);
-    Ok(match format.depth_type() {
-        Some(ChannelType::Unorm(bits)) => {
-            let max = ((1u64 << bits) - 1) as f64;
-            Texels::Unorm(f.iter().map(|d| (*d as f64 * max).round() as u32).collect())
-        }
-        _ => Texels::Float(f),
-    })
+    Ok((Texels::Float(f32s(&b)), Observation::Sampled))
 }
 
 fn stencil(run: &mut Run, image: ImageRef, w: u32, h: u32) -> Result<Texels, String> {

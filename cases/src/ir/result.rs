@@ -37,6 +37,20 @@ pub struct Readback {
     /// Internal format of the image read.
     pub format: Format,
     pub image: Image,
+    /// How the values were observed.
+    #[serde(default)]
+    pub observed: Observation,
+}
+
+/// How a backend observed a read-back's values.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Observation {
+    /// The stored values, as glReadPixels or a buffer copy returns them.
+    #[default]
+    Stored,
+    /// Depth read by a shader (WebGPU cannot copy depth24plus): the binary32 value the
+    /// sampler returned, which a UNORM format reaches through the UNORM-to-float conversion.
+    Sampled,
 }
 
 /// GL error codes (GL 4.6 §2.3.1, Table 2.3).
