@@ -310,7 +310,7 @@ fn write_exr(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use umbra_cases::ir::{Format, Image, ReadBuffer, Texels};
+    use umbra_cases::ir::{Format, Image, Observation, ReadBuffer, Texels};
     use umbra_oracle::range::Range;
     use umbra_oracle::rule::Rule;
 
@@ -353,6 +353,7 @@ mod tests {
                     0, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 10, 20, 30, 255,
                 ]),
             },
+            observed: Observation::Stored,
         };
         let paths = write_images(&dir, "t", &expected(), Some(&actual)).expect("written");
         assert_eq!(paths.len(), 3, "{paths:?}");
@@ -426,6 +427,7 @@ mod tests {
                 channels: 1,
                 texels: Texels::Unorm(vec![0, 0]),
             },
+            observed: Observation::Stored,
         };
         let err = write_images(&dir, "d", &e, Some(&wrong)).expect_err("refused");
         assert!(err.to_string().contains("2x1x1"), "{err}");
