@@ -9,8 +9,10 @@ use std::time::Duration;
 use umbra::harness::{expectations, stacks, suite};
 use umbra_backends::worker::{CaseResult, Worker, WorkerOptions};
 use umbra_backends::{Outcome, Stack};
-use umbra_cases::ir::RunOutput;
+use umbra_cases::ir::{ChannelType, Observation, RunOutput};
+use umbra_oracle::convert::sample_unorm_depth;
 use umbra_oracle::predict;
+use umbra_oracle::range::Range;
 use umbra_oracle::verdict::texel_values;
 
 fn required() -> bool {
@@ -79,6 +81,12 @@ fn gl_and_vulkan_agree_where_the_spec_decides() {
                 texel_values(&rb.image.texels),
             );
             let channels = e_gl.plane.channels();
+            // wgpu reads D24 through a shader: GL's stored value is compared with the binary32
+            // value Vulkan sampled, through the conversion the spec allows.
+            let sampled = match (ra.observed, rb.observed, e_gl.plane.format.depth_type()) {
+                (Observation::Stored, Observation::Sampled, Some(ChannelType::Unorm(b))) => Some(b),
+                _ => None,
+            };
             if va.len() != vb.len() {
                 disagreements.push(format!(
                     "{} command {}: different sizes",
@@ -95,6 +103,16 @@ fn gl_and_vulkan_agree_where_the_spec_decides() {
                 let determined = ta.is_exact() && tb.is_exact() && ta == tb;
                 if pa == pb {
                     continue;
+                }
+                if let Some(bits) = sampled {
+                    let (allowed, rules) =
+                        sample_unorm_depth(vk_spec.model, bits, Range::exact(pa[0]));
+                    if allowed.contains(pb[0]) {
+                        for rule in rules.iter() {
+                            *freedom.entry(rule.describe().to_string()).or_default() += 1;
+                        }
+                        continue;
+                    }
                 }
                 if determined {
                     let (x, y) = (i as u32 % e_gl.plane.width, i as u32 / e_gl.plane.width);

@@ -110,11 +110,15 @@ fn depth_and_stencil_clears() {
         // D24 of 0.25: 0.25 * (2^24 - 1) = 4194303.75; both neighbours are allowed (GL 4.6
         // §2.3.5.2), every Mesa driver here rounds to nearest: 4194304.
         let d = readbacks(&out, ReadBuffer::Depth);
-        check_u32(stack, "depth", d[0], |_, _| vec![4194304]);
+        check_d24(stack, "depth", d[0], |_, _| 4194304);
         // The scissored depth clear (a quad at z = 0.75): 0.75 * 16777215 = 12582911.25 ->
         // 12582911 in the scissor box y >= 2, the earlier clear below it.
-        check_u32(stack, "scissored depth clear", d[1], |_, y| {
-            vec![if y >= 2 { 12582911 } else { 4194304 }]
+        check_d24(stack, "scissored depth clear", d[1], |_, y| {
+            if y >= 2 {
+                12582911
+            } else {
+                4194304
+            }
         });
     });
 }
@@ -354,9 +358,12 @@ fn depth_less() {
         }
         // D24: round(0.25 * 16777215) = 4194304 (4194303.75), round(0.75 * 16777215) =
         // 12582911 (12582911.25); nearest on every Mesa driver.
-        check_u32(stack, "D24", d[0], |x, _| {
-            vec![if x < 4 { 4194304 } else { 12582911 }]
-        });
+        check_d24(
+            stack,
+            "D24",
+            d[0],
+            |x, _| if x < 4 { 4194304 } else { 12582911 },
+        );
         // D32F stores window z as is: 0.3f and 0.75.
         for y in 0..4 {
             for x in 0..8 {

@@ -138,6 +138,25 @@ pub fn texel_u32(r: &Readback, x: u32, y: u32) -> Vec<u32> {
     }
 }
 
+/// A D24 read-back checked against raw stored values: wgpu reads depth24plus through a shader
+/// (`Observation::Sampled`), so each texel must be the binary32 value lavapipe's sampler returns
+/// for the raw value, `fl(raw * fl(1 / (2^24 - 1)))` (measured; the reciprocal rounds up).
+pub fn check_d24(stack: Stack, what: &str, r: &Readback, expect: impl Fn(u32, u32) -> u32) {
+    assert_eq!(r.observed, Observation::Sampled, "{}: {what}", stack.name());
+    for y in 0..r.image.height {
+        for x in 0..r.image.width {
+            let got = texel_f32(r, x, y);
+            let want = expect(x, y) as f32 * (1.0f32 / 16_777_215.0f32);
+            assert_eq!(
+                got,
+                vec![want],
+                "{}: {what}: texel ({x}, {y})",
+                stack.name()
+            );
+        }
+    }
+}
+
 /// Texel (x, y) of a float read-back.
 pub fn texel_f32(r: &Readback, x: u32, y: u32) -> Vec<f32> {
     let c = r.image.channels as usize;
