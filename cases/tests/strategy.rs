@@ -4,6 +4,8 @@
 
 use proptest::prelude::*;
 use umbra_cases::ir::*;
+use umbra_cases::strategy::geometry::PERSPECTIVE_W;
+use umbra_cases::strategy::plan::MAX_STEPS;
 use umbra_cases::strategy::{generate, scene, SIZE};
 use umbra_cases::validate::validate;
 
@@ -82,13 +84,13 @@ fn scenes_have_the_promised_shape() {
             assert!(full(&s.commands[3]), "{}: {:?}", s.name, s.commands[3]);
             4
         };
-        // 3-8 steps; a StencilEdge step is two commands (clear, stencil), a blit step one
-        // blit among binds, so the non-structural commands number 3..=16.
+        // 3 to MAX_STEPS steps; a StencilEdge step is two commands (clear, stencil), a blit
+        // step one blit among binds, so the non-structural commands number 3..=2 * MAX_STEPS.
         let n = s.commands[opening..]
             .iter()
             .filter(|c| is_state_or_draw(c))
             .count();
-        assert!((3..=16).contains(&n), "{}: {n} commands", s.name);
+        assert!((3..=2 * MAX_STEPS).contains(&n), "{}: {n} commands", s.name);
         // It ends with read-backs, colour first.
         let first_read = s
             .commands
@@ -103,15 +105,20 @@ fn scenes_have_the_promised_shape() {
             if let Command::Draw(d) = c {
                 for v in &d.vertices {
                     let [x, y, z, w] = v.position;
-                    assert_eq!(w, 1.0);
-                    assert!((0.0..=1.0).contains(&z), "{}: z = {z}", s.name);
-                    // On the 1/256 grid of a 64, 32 or 16 pixel target: (x + 1) * size * 128
-                    // is an integer for the target's size; 16 is the coarsest, so checking that
-                    // the 64 grid holds it (which every coarser grid is part of) suffices.
+                    // w > 0 (the oracle does not clip), one of the perspective values.
+                    assert!(PERSPECTIVE_W.contains(&w), "{}: w = {w}", s.name);
+                    let z = z / w;
+                    assert!((0.0..=1.0).contains(&z), "{}: z / w = {z}", s.name);
+                    // Clip x is `x_ndc * w` rounded once, where x_ndc is on the 1/256 grid of a
+                    // 64, 32 or 16 pixel target: (x_ndc + 1) * size * 128 is an integer for the
+                    // target's size; 16 is the coarsest, so the 64 grid (which every coarser
+                    // grid is part of) holds it. Recover the grid point k from x / w (within
+                    // an ulp of it) and check that k's x_ndc times w is x exactly.
                     for p in [x, y] {
-                        let k = (p + 1.0) * 64.0 * 128.0;
-                        assert_eq!(k, k.round(), "{}: {p} is off the subpixel grid", s.name);
-                        assert!((-1.0..=1.0).contains(&p));
+                        let k = ((p / w + 1.0) * 64.0 * 128.0).round();
+                        let ndc = k / 8192.0 - 1.0;
+                        assert_eq!(ndc * w, p, "{}: {p} (w {w}) is off the grid", s.name);
+                        assert!((-1.0..=1.0).contains(&ndc));
                     }
                 }
             }
@@ -196,4 +203,275 @@ proptest! {
     fn strategy_scenes_validate(s in scene()) {
         prop_assert!(validate(&s).is_ok(), "{:?}", validate(&s));
     }
+}
+
+/// The triangles of a draw as grid points of the 64-pixel reference target (1/256 pixel steps):
+/// `round((x / w + 1) * 8192)` (exact for powers of two; x / w is within an ulp otherwise), with
+/// each vertex's w.
+fn grid_triangles(d: &Draw) -> Vec<[(i64, i64, f32); 3]> {
+    let g = |p: f32, w: f32| ((p / w + 1.0) * 8192.0).round() as i64;
+    d.vertices
+        .chunks(3)
+        .map(|t| {
+            [0, 1, 2].map(|k| {
+                let [x, y, _, w] = t[k].position;
+                (g(x, w), g(y, w), w)
+            })
+        })
+        .collect()
+}
+
+/// Twice the signed area (positive counter-clockwise, y up).
+fn area2(t: &[(i64, i64, f32); 3]) -> i64 {
+    let [a, b, c] = *t;
+    (b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1)
+}
+
+fn draws(scenes: &[Scene]) -> impl Iterator<Item = &Draw> {
+    scenes
+        .iter()
+        .flat_map(|s| &s.commands)
+        .filter_map(|c| match c {
+            Command::Draw(d) => Some(d),
+            _ => None,
+        })
+}
+
+/// Draws of seeds 1..=3, 300 scenes each, that have property `p`, per seed.
+fn draws_with(p: impl Fn(&[[(i64, i64, f32); 3]], &Draw) -> bool) -> Vec<usize> {
+    (1..=3)
+        .map(|seed| {
+            draws(&generate(seed, 300))
+                .filter(|d| p(&grid_triangles(d), d))
+                .count()
+        })
+        .collect()
+}
+
+/// Two triangles share an edge when two vertices of one are two of the other, traversed in
+/// opposite directions, and both have the same non-zero winding (the halves of a quad).
+fn shares_an_edge(a: &[(i64, i64, f32); 3], b: &[(i64, i64, f32); 3]) -> bool {
+    let pos = |v: (i64, i64, f32)| (v.0, v.1);
+    let same_winding = area2(a).signum() == area2(b).signum() && area2(a) != 0;
+    same_winding
+        && (0..3).any(|i| {
+            let (p, q) = (pos(a[i]), pos(a[(i + 1) % 3]));
+            (0..3).any(|j| pos(b[j]) == q && pos(b[(j + 1) % 3]) == p)
+        })
+}
+
+/// `b` is `a` mirrored, vertex by vertex, about one vertical or one horizontal line, so the two
+/// have opposite non-zero windings.
+fn mirrors(a: &[(i64, i64, f32); 3], b: &[(i64, i64, f32); 3]) -> bool {
+    let vertical = (0..3).all(|k| a[k].1 == b[k].1 && a[k].0 + b[k].0 == a[0].0 + b[0].0);
+    let horizontal = (0..3).all(|k| a[k].0 == b[k].0 && a[k].1 + b[k].1 == a[0].1 + b[0].1);
+    area2(a) != 0 && area2(a) == -area2(b) && (vertical || horizontal)
+}
+
+fn any_pair(
+    ts: &[[(i64, i64, f32); 3]],
+    p: impl Fn(&[(i64, i64, f32); 3], &[(i64, i64, f32); 3]) -> bool,
+) -> bool {
+    ts.iter()
+        .enumerate()
+        .any(|(i, a)| ts[i + 1..].iter().any(|b| p(a, b)))
+}
+
+/// Geometry classes. A draw step is one of about 9 steps per scene-chunk, and a scene holds
+/// about 5 draws; of the draws, 2/9 are split quads, 2/9 mirrored pairs, 1/9 hold zero-area
+/// triangles and 1/5 are in perspective, so 300 scenes hold hundreds of each. A free triangle
+/// pair shares an edge or mirrors another with negligible probability (about 1 in 16385^2 per
+/// coordinate pair), so without these classes the counts are near 0; the bounds below are a
+/// fraction of what the weights give, per seed.
+#[test]
+fn geometry_classes_occur() {
+    let quads = draws_with(|ts, _| any_pair(ts, shares_an_edge));
+    assert!(
+        quads.iter().all(|&n| n >= 60),
+        "split quads per seed: {quads:?}"
+    );
+    let mirrored = draws_with(|ts, _| any_pair(ts, mirrors));
+    assert!(
+        mirrored.iter().all(|&n| n >= 60),
+        "mirrored pairs per seed: {mirrored:?}"
+    );
+    // Zero-area triangles (collinear or repeated vertices) beside real ones.
+    let degenerate =
+        draws_with(|ts, _| ts.iter().any(|t| area2(t) == 0) && ts.iter().any(|t| area2(t) != 0));
+    assert!(
+        degenerate.iter().all(|&n| n >= 30),
+        "with zero-area triangles: {degenerate:?}"
+    );
+    // Perspective: w varying over an interpolated triangle (so perspective correction matters).
+    let perspective = draws_with(|ts, d| {
+        !d.vertices[0].varyings.is_empty()
+            && ts.iter().any(|t| t[0].2 != t[1].2 || t[0].2 != t[2].2)
+    });
+    assert!(
+        perspective.iter().all(|&n| n >= 30),
+        "perspective, interpolated: {perspective:?}"
+    );
+    // Both kinds of w: powers of two (exact window positions) and others (1/w rounds).
+    for ws in [[0.5f32, 2.0, 4.0], [1.5, 3.0, 3.0]] {
+        let n = draws_with(|ts, _| ts.iter().flatten().any(|v| ws.contains(&v.2)));
+        assert!(n.iter().all(|&n| n >= 30), "w in {ws:?}: {n:?}");
+    }
+}
+
+/// What the commands before a point of a scene left set: enough to tell whether a draw shows a
+/// given edge.
+#[derive(Default, Clone)]
+struct Tracked {
+    stencil: StencilState,
+    stencil_clear: Option<i32>,
+    blend: BlendState,
+    blend_color: [f32; 4],
+    raster: RasterState,
+    in_fbo: bool,
+    drew_in_fbo: bool,
+}
+
+/// Calls `at` with the state before each command of `s`.
+fn walk(s: &Scene, mut at: impl FnMut(&Tracked, &Command)) {
+    let mut t = Tracked::default();
+    for c in &s.commands {
+        at(&t, c);
+        match c {
+            Command::Stencil(st) => t.stencil = *st,
+            Command::Clear(Clear {
+                stencil: Some(v), ..
+            }) => t.stencil_clear = Some(*v),
+            Command::Blend { state, .. } => t.blend = *state,
+            Command::BlendColor(k) => t.blend_color = *k,
+            Command::Raster(r) => t.raster = *r,
+            Command::BindFramebuffer(f) | Command::BindDrawFramebuffer(f) => {
+                t.in_fbo = *f != FramebufferRef::Default
+            }
+            Command::Draw(_) => {
+                t.drew_in_fbo |= t.in_fbo;
+                // Stored stencil values are no longer the clear value's.
+                t.stencil_clear = None;
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Per seed 1..=5, how many of the first 200 scenes hold a command `p` accepts in the state
+/// before it.
+fn scenes_with(p: impl Fn(&Tracked, &Command) -> bool) -> Vec<usize> {
+    (1..=5)
+        .map(|seed| {
+            generate(seed, 200)
+                .iter()
+                .filter(|s| {
+                    let mut hit = false;
+                    walk(s, |t, c| hit |= p(t, c));
+                    hit
+                })
+                .count()
+        })
+        .collect()
+}
+
+fn faces(st: &StencilState) -> [StencilFace; 2] {
+    [st.front, st.back]
+}
+
+fn ops(f: &StencilFace) -> [StencilOp; 3] {
+    [f.sfail, f.dpfail, f.dppass]
+}
+
+/// Both windings among a draw's triangles.
+fn two_faced(d: &Draw) -> bool {
+    let ts = grid_triangles(d);
+    ts.iter().any(|t| area2(t) > 0) && ts.iter().any(|t| area2(t) < 0)
+}
+
+/// The edges of the injected faults of the fuzzer (src/fuzz/fault.rs) occur in a form that
+/// shows them, in every seed: each recipe is 1 in 6 chunks, a scene holds 3-6 chunks, so about
+/// 70% of the scenes hold a recipe and each of the four recipes (blit: only with an FBO, a
+/// quarter of the plans) appears in 10-20% of them: 200 scenes give 20-40 of each, the bounds
+/// below are a third of that. Without the recipes a random step sequence hits these edges in a
+/// few scenes per 200 (measured before them: the constant-alpha fault was found on seeds 1 and 4
+/// only, in one scene each; INCR-wrap in 1 or 2 scenes per seed).
+#[test]
+fn fault_edges_occur_on_every_seed() {
+    // A draw with blending enabled, CONSTANT_ALPHA or ONE_MINUS_CONSTANT_ALPHA on the colour
+    // part under ADD/SUBTRACT/REVERSE_SUBTRACT, and a constant whose alpha differs from every
+    // colour channel once clamped to [0, 1].
+    let constant_alpha = scenes_with(|t, c| {
+        let uses = |f: BlendFactor| {
+            matches!(
+                f,
+                BlendFactor::ConstantAlpha | BlendFactor::OneMinusConstantAlpha
+            )
+        };
+        let k = t.blend_color;
+        matches!(c, Command::Draw(_))
+            && t.blend.enabled
+            && !matches!(
+                t.blend.color.equation,
+                BlendEquation::Min | BlendEquation::Max
+            )
+            && (uses(t.blend.color.src) || uses(t.blend.color.dst))
+            && k[..3].iter().all(|&v| v.clamp(0.0, 1.0) != k[3])
+    });
+    assert!(
+        constant_alpha.iter().all(|&n| n >= 8),
+        "constant alpha: {constant_alpha:?}"
+    );
+    // A draw right after a stencil clear to 255 under INCR on both faces.
+    let incr = scenes_with(|t, c| {
+        matches!(c, Command::Draw(_))
+            && t.stencil.enabled
+            && t.stencil_clear == Some(255)
+            && faces(&t.stencil)
+                .iter()
+                .all(|f| ops(f).contains(&StencilOp::Incr))
+    });
+    assert!(incr.iter().all(|&n| n >= 5), "INCR at 255: {incr:?}");
+    // A draw under INVERT (and only KEEP besides) with a partial write mask.
+    let invert = scenes_with(|t, c| {
+        matches!(c, Command::Draw(_))
+            && t.stencil.enabled
+            && faces(&t.stencil).iter().any(|f| {
+                let m = f.write_mask & 0xFF;
+                ops(f).contains(&StencilOp::Invert)
+                    && ops(f)
+                        .iter()
+                        .all(|o| matches!(o, StencilOp::Keep | StencilOp::Invert))
+                    && m != 0
+                    && m != 0xFF
+            })
+    });
+    assert!(
+        invert.iter().all(|&n| n >= 5),
+        "INVERT, partial mask: {invert:?}"
+    );
+    // A draw facing both ways, no culling, under differing front and back stencil state.
+    let swapped = scenes_with(|t, c| match c {
+        Command::Draw(d) => {
+            t.stencil.enabled
+                && t.stencil.front != t.stencil.back
+                && t.raster.cull.is_none()
+                && two_faced(d)
+        }
+        _ => false,
+    });
+    assert!(swapped.iter().all(|&n| n >= 8), "two-faced: {swapped:?}");
+    // A LINEAR blit scaled on an axis, of an FBO drawn into.
+    let linear = scenes_with(|t, c| match c {
+        Command::Blit(b) => {
+            let span = |r: [i32; 4], axis: usize| (r[axis + 2] - r[axis]).abs();
+            b.filter == Filter::Linear
+                && t.drew_in_fbo
+                && (0..2).any(|a| span(b.src, a) != span(b.dst, a))
+        }
+        _ => false,
+    });
+    assert!(
+        linear.iter().all(|&n| n >= 5),
+        "scaled LINEAR blits: {linear:?}"
+    );
 }

@@ -1,5 +1,7 @@
-//! Strategies for draws: triangles whose window positions lie on the 1/256 subpixel grid (w = 1),
-//! with constant or sloped depth, drawn with a flat or an interpolated colour program.
+//! Strategies for draws: triangles whose window positions lie on the 1/256 subpixel grid, with
+//! constant or sloped depth, drawn with a flat or an interpolated colour program. Classes: free
+//! triangles, quads split on a diagonal (a shared edge), a triangle with its mirror image (both
+//! facings), zero-area triangles beside real ones, and any of these in perspective (clip w != 1).
 
 use proptest::prelude::*;
 
@@ -10,13 +12,31 @@ use crate::ir::{Draw, Program, Source, Vertex};
 pub const SUBPIXEL: u32 = 256;
 /// Size of the reference target the generators draw for; smaller targets scale it down.
 pub const REFERENCE_SIZE: u32 = 64;
-const GRID: u32 = SUBPIXEL * REFERENCE_SIZE;
+/// Grid steps across the reference target.
+pub const GRID: u32 = SUBPIXEL * REFERENCE_SIZE;
+
+/// One generated vertex: window position in 1/256 pixel steps of a 64x64 target, window depth
+/// `z` and clip `w`. The clip position is `(x_ndc * w, y_ndc * w, z * w, w)`, so the window
+/// position is the grid point again (exactly for powers of two; within an ulp otherwise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GenVertex {
+    pub x: u32,
+    pub y: u32,
+    pub z: f32,
+    pub w: f32,
+}
+
+impl GenVertex {
+    /// A vertex at w = 1.
+    pub fn new(x: u32, y: u32, z: f32) -> GenVertex {
+        GenVertex { x, y, z, w: 1.0 }
+    }
+}
 
 /// A generated draw, independent of the size of the target it lands on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GenDraw {
-    /// Window positions in 1/256 pixel steps of a 64x64 target, and clip z, per vertex.
-    pub triangles: Vec<[(u32, u32, f32); 3]>,
+    pub triangles: Vec<[GenVertex; 3]>,
     pub shading: Shading,
 }
 
@@ -27,6 +47,10 @@ pub enum Shading {
     /// One colour per vertex, in the order of `triangles`.
     Interpolated(Vec<[[f32; 4]; 3]>),
 }
+
+/// Clip w values of the perspective class: powers of two (the window position stays exact) and
+/// others (1/w rounds), all > 0 (the oracle does not clip).
+pub const PERSPECTIVE_W: [f32; 6] = [0.5, 2.0, 4.0, 1.5, 3.0, 1.0];
 
 /// A coordinate on the grid: anywhere, a pixel centre (tie-prone), a pixel corner, or an edge.
 fn coordinate() -> impl Strategy<Value = u32> {
@@ -39,7 +63,11 @@ fn coordinate() -> impl Strategy<Value = u32> {
     ]
 }
 
-/// Clip z in [0, 1]: the planes, the middle, steps of 1/256, or anything.
+fn point() -> impl Strategy<Value = (u32, u32)> {
+    (coordinate(), coordinate())
+}
+
+/// Window z in [0, 1]: the planes, the middle, steps of 1/256, or anything.
 fn depth() -> impl Strategy<Value = f32> {
     prop_oneof![
         2 => Just(0.0f32),
@@ -50,33 +78,216 @@ fn depth() -> impl Strategy<Value = f32> {
     ]
 }
 
-fn triangle() -> impl Strategy<Value = [(u32, u32, f32); 3]> {
-    let xy = || (coordinate(), coordinate());
+/// `n` depths: one constant (half of the time) or `n` independent ones (sloped).
+fn depths<const N: usize>() -> impl Strategy<Value = [f32; N]> {
+    (prop::bool::weighted(0.5), [(); N].map(|_| depth())).prop_map(|(constant, z)| {
+        if constant {
+            [z[0]; N]
+        } else {
+            z
+        }
+    })
+}
+
+fn triangle() -> impl Strategy<Value = [GenVertex; 3]> {
+    ([point(), point(), point()], depths::<3>())
+        .prop_map(|(p, z)| [0, 1, 2].map(|k| GenVertex::new(p[k].0, p[k].1, z[k])))
+}
+
+/// Twice the signed area of a triangle on the grid (positive: counter-clockwise, y up).
+pub fn signed_area2(t: &[GenVertex; 3]) -> i64 {
+    let [a, b, c] = t.map(|v| (v.x as i64, v.y as i64));
+    (b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1)
+}
+
+/// A quad as two triangles sharing a diagonal, both wound as the quad is. The corners lie in
+/// the four quadrants around a centre (a simple quad); the diagonal taken is one along which
+/// both halves have the quad's winding; `clockwise` reverses the corner order.
+fn quad() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    let half = GRID / 2;
     (
-        [xy(), xy(), xy()],
-        prop::bool::weighted(0.5),
-        [depth(), depth(), depth()],
+        point(),
+        [0..=half, 0..=half, 0..=half, 0..=half],
+        [0..=half, 0..=half, 0..=half, 0..=half],
+        depths::<4>(),
+        any::<bool>(),
+        any::<bool>(),
     )
-        .prop_map(|(p, constant, z)| {
-            let z = if constant { [z[0]; 3] } else { z };
-            [
-                (p[0].0, p[0].1, z[0]),
-                (p[1].0, p[1].1, z[1]),
-                (p[2].0, p[2].1, z[2]),
-            ]
+        .prop_map(move |((cx, cy), dx, dy, z, axis_aligned, clockwise)| {
+            let (cx, cy) = (cx.clamp(1, GRID - 1), cy.clamp(1, GRID - 1));
+            // Counter-clockwise quadrants: (+,+), (-,+), (-,-), (+,-), each clamped to the grid.
+            let signs = [(1i64, 1i64), (-1, 1), (-1, -1), (1, -1)];
+            let (ex, ey) = if axis_aligned {
+                ([dx[0]; 4], [dy[0]; 4])
+            } else {
+                (dx, dy)
+            };
+            let mut corners: Vec<GenVertex> = (0..4)
+                .map(|k| {
+                    let at = |c: u32, s: i64, d: u32| {
+                        (c as i64 + s * d as i64).clamp(0, GRID as i64) as u32
+                    };
+                    GenVertex::new(at(cx, signs[k].0, ex[k]), at(cy, signs[k].1, ey[k]), z[k])
+                })
+                .collect();
+            if clockwise {
+                corners.reverse();
+            }
+            let [a, b, c, d] = [corners[0], corners[1], corners[2], corners[3]];
+            let along_ac = [[a, b, c], [a, c, d]];
+            let along_bd = [[b, c, d], [b, d, a]];
+            let sign = |t: &[GenVertex; 3]| signed_area2(t).signum();
+            let consistent =
+                |h: &[[GenVertex; 3]; 2]| sign(&h[0]) == sign(&h[1]) && sign(&h[0]) != 0;
+            if consistent(&along_ac) || !consistent(&along_bd) {
+                along_ac.to_vec()
+            } else {
+                along_bd.to_vec()
+            }
         })
 }
 
-/// One to three triangles, flat or interpolated.
-pub fn draw() -> impl Strategy<Value = GenDraw> {
-    prop::collection::vec(triangle(), 1..=3).prop_flat_map(|triangles| {
-        let n = triangles.len();
-        let shading = prop_oneof![
-            color().prop_map(Shading::Flat),
-            prop::collection::vec([color(), color(), color()], n).prop_map(Shading::Interpolated),
-        ];
-        (Just(triangles), shading).prop_map(|(triangles, shading)| GenDraw { triangles, shading })
+/// A triangle and its mirror image (reversed winding) about the vertical or horizontal line
+/// through the target's centre or through one of its vertices (sharing that vertex; the centre
+/// where the image would leave the grid).
+fn mirrored() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    (triangle(), any::<bool>(), prop::option::of(0usize..3)).prop_map(|(t, vertical, through)| {
+        let key = |v: &GenVertex| if vertical { v.x } else { v.y };
+        let axis2 = through.map_or(GRID, |k| 2 * key(&t[k]));
+        let fits = t.iter().all(|v| key(v) <= axis2 && axis2 - key(v) <= GRID);
+        let axis2 = if fits { axis2 } else { GRID };
+        let image = t.map(|v| {
+            let mut m = v;
+            if vertical {
+                m.x = axis2 - v.x;
+            } else {
+                m.y = axis2 - v.y;
+            }
+            m
+        });
+        vec![t, image]
     })
+}
+
+/// A zero-area triangle: three collinear grid points (the middle one exactly halfway, in any
+/// order) or a repeated vertex.
+fn degenerate_triangle() -> impl Strategy<Value = [GenVertex; 3]> {
+    (point(), point(), depths::<3>(), 0usize..4).prop_map(|(a, b, z, kind)| {
+        // Make a + b even per axis so that the midpoint is on the grid.
+        let even = |a: u32, b: u32| match (a + b) % 2 {
+            0 => b,
+            _ if b > 0 => b - 1,
+            _ => b + 1,
+        };
+        let b = (even(a.0, b.0), even(a.1, b.1));
+        let m = ((a.0 + b.0) / 2, (a.1 + b.1) / 2);
+        let v = |p: (u32, u32), k: usize| GenVertex::new(p.0, p.1, z[k]);
+        match kind {
+            0 => [v(a, 0), v(m, 1), v(b, 2)],
+            1 => [v(a, 0), v(b, 1), v(m, 2)],
+            2 => [v(a, 0), v(a, 1), v(b, 2)],
+            _ => [v(a, 0), v(a, 1), v(a, 2)],
+        }
+    })
+}
+
+/// One or two zero-area triangles among one or two real ones, in any order.
+fn with_degenerates() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    (
+        prop::collection::vec(triangle(), 1..=2),
+        prop::collection::vec(degenerate_triangle(), 1..=2),
+        any::<bool>(),
+    )
+        .prop_map(|(real, zero, first)| {
+            if first {
+                [zero, real].concat()
+            } else {
+                [real, zero].concat()
+            }
+        })
+}
+
+/// Triangles with w != 1: each distinct window position gets a w of [`PERSPECTIVE_W`] (so that
+/// vertices shared between triangles keep one clip position), at least one differing from 1.
+fn perspective(base: Vec<[GenVertex; 3]>) -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    let pick = || proptest::sample::select(PERSPECTIVE_W.to_vec());
+    ([pick(), pick(), pick(), pick()], 0..5usize).prop_map(move |(ws, forced)| {
+        let mut seen: Vec<(u32, u32)> = Vec::new();
+        let mut out = base.clone();
+        for v in out.iter_mut().flatten() {
+            let i = match seen.iter().position(|&p| p == (v.x, v.y)) {
+                Some(i) => i,
+                None => {
+                    seen.push((v.x, v.y));
+                    seen.len() - 1
+                }
+            };
+            v.w = ws[i % ws.len()];
+            // The first vertex is forced off w = 1 (to one of the five others) when every
+            // pick was 1.
+            if ws.iter().all(|&w| w == 1.0) && i == 0 {
+                v.w = PERSPECTIVE_W[forced];
+            }
+        }
+        out
+    })
+}
+
+/// The geometry classes at w = 1.
+fn flat_geometry() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    prop_oneof![
+        4 => prop::collection::vec(triangle(), 1..=3).boxed(),
+        2 => quad().boxed(),
+        2 => mirrored().boxed(),
+        1 => with_degenerates().boxed(),
+    ]
+}
+
+/// Triangles of any class; a fifth of them in perspective.
+pub fn geometry() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    prop_oneof![
+        4 => flat_geometry().boxed(),
+        1 => flat_geometry().prop_flat_map(perspective).boxed(),
+    ]
+}
+
+/// A draw of `triangles`, flat or interpolated.
+pub fn shaded(triangles: Vec<[GenVertex; 3]>) -> impl Strategy<Value = GenDraw> {
+    let n = triangles.len();
+    let shading = prop_oneof![
+        color().prop_map(Shading::Flat),
+        prop::collection::vec([color(), color(), color()], n).prop_map(Shading::Interpolated),
+    ];
+    (Just(triangles), shading).prop_map(|(triangles, shading)| GenDraw { triangles, shading })
+}
+
+/// A draw of any geometry class, flat or interpolated.
+pub fn draw() -> BoxedStrategy<GenDraw> {
+    geometry().prop_flat_map(shaded).boxed()
+}
+
+/// A draw whose triangles face both ways: a triangle with its mirror image, perhaps in
+/// perspective.
+pub fn two_faced_draw() -> impl Strategy<Value = GenDraw> {
+    prop_oneof![
+        3 => mirrored().boxed(),
+        1 => mirrored().prop_flat_map(perspective).boxed(),
+    ]
+    .prop_flat_map(shaded)
+}
+
+/// A draw that covers much of the target: a quad split on its diagonal, half of the time the
+/// whole target.
+pub fn covering_draw() -> impl Strategy<Value = GenDraw> {
+    prop_oneof![
+        1 => quad(),
+        1 => depths::<4>().prop_map(|z| {
+            let c = [(0, 0), (GRID, 0), (GRID, GRID), (0, GRID)];
+            let v = |k: usize| GenVertex::new(c[k].0, c[k].1, z[k]);
+            vec![[v(0), v(1), v(2)], [v(0), v(2), v(3)]]
+        }),
+    ]
+    .prop_flat_map(shaded)
 }
 
 /// Clip coordinate of grid position `k` (reference target) on a target `size` pixels wide: the
@@ -92,13 +303,14 @@ impl GenDraw {
     pub fn to_ir(&self, width: u32, height: u32) -> Draw {
         let mut vertices = Vec::with_capacity(self.triangles.len() * 3);
         for (t, tri) in self.triangles.iter().enumerate() {
-            for (v, &(x, y, z)) in tri.iter().enumerate() {
+            for (k, v) in tri.iter().enumerate() {
                 let varyings = match &self.shading {
                     Shading::Flat(_) => vec![],
-                    Shading::Interpolated(c) => vec![c[t][v]],
+                    Shading::Interpolated(c) => vec![c[t][k]],
                 };
+                let w = v.w;
                 vertices.push(Vertex {
-                    position: [clip(x, width), clip(y, height), z, 1.0],
+                    position: [clip(v.x, width) * w, clip(v.y, height) * w, v.z * w, w],
                     varyings,
                 });
             }
@@ -125,5 +337,13 @@ mod tests {
         assert_eq!(clip(896, 64), 896.0 / 8192.0 - 1.0);
         // On a 16 target the same point is 896 * 16 / 64 = 224 steps: 224 / 2048 - 1.
         assert_eq!(clip(896, 16), 224.0 / 2048.0 - 1.0);
+    }
+
+    #[test]
+    fn signed_area_is_positive_counter_clockwise() {
+        // (0,0), (2,0), (0,2): twice the area is 4, counter-clockwise with y up.
+        let t = [(0, 0), (2, 0), (0, 2)].map(|(x, y)| GenVertex::new(x, y, 0.0));
+        assert_eq!(signed_area2(&t), 4);
+        assert_eq!(signed_area2(&[t[0], t[2], t[1]]), -4);
     }
 }

@@ -5,9 +5,11 @@
 
 pub mod geometry;
 pub mod plan;
+pub mod regression;
 pub mod state;
 
-use proptest::strategy::{Strategy, ValueTree};
+use proptest::strategy::Strategy;
+pub use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 use crate::ir::{
@@ -24,30 +26,55 @@ pub fn scene() -> impl Strategy<Value = Scene> {
     plan::plan().prop_map(|p| assemble(&p, "generated"))
 }
 
-/// `n` scenes from `seed`, the same on every machine and run (ChaCha, seeded from `seed`).
-/// Scene `i` is named `gen-<seed>-<i>`.
-pub fn generate(seed: u64, n: usize) -> Vec<Scene> {
+/// The ChaCha key of case `index` of `seed`: each case has its own RNG, so a case is
+/// regenerated from `(seed, index)` alone, and its key is what a regression file stores.
+pub fn case_key(seed: u64, index: usize) -> [u8; 32] {
     let mut key = [0u8; 32];
-    for (i, chunk) in key.chunks_exact_mut(8).enumerate() {
-        // Spread the seed over the key so that nearby seeds share no key bytes.
-        let word = seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(i as u64 + 1));
-        chunk.copy_from_slice(&word.to_le_bytes());
+    for (k, chunk) in key.chunks_exact_mut(8).enumerate() {
+        // splitmix64 over (seed, index, word): nearby seeds and indices share no key bytes.
+        let mut z = seed
+            .wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(index as u64 * 4 + k as u64 + 1));
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        chunk.copy_from_slice(&(z ^ (z >> 31)).to_le_bytes());
     }
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &key);
+    key
+}
+
+/// The shrinkable proptest value tree of the plan drawn with ChaCha key `key`.
+pub fn plan_tree(key: &[u8; 32]) -> Box<dyn ValueTree<Value = Plan>> {
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, key);
     let mut runner = TestRunner::new_with_rng(Config::default(), rng);
-    let strategy = plan::plan();
-    (0..n)
-        .map(|i| {
-            // A plan strategy never rejects values, so a tree is always produced.
-            let plan = match strategy.new_tree(&mut runner) {
-                Ok(tree) => tree.current(),
-                Err(reason) => unreachable!("the plan strategy has no filters: {reason}"),
-            };
-            let mut scene = assemble(&plan, "generated");
-            scene.name = format!("gen-{seed}-{i}");
-            scene
-        })
-        .collect()
+    // A plan strategy never rejects values, so a tree is always produced.
+    match plan::plan().boxed().new_tree(&mut runner) {
+        Ok(tree) => tree,
+        Err(reason) => unreachable!("the plan strategy has no filters: {reason}"),
+    }
+}
+
+/// The name of case `index` of `seed`: `gen-<seed>-<index>`.
+pub fn case_name(seed: u64, index: usize) -> String {
+    format!("gen-{seed}-{index}")
+}
+
+/// `plan` assembled as a generated scene called `name`.
+pub fn named(plan: &Plan, name: &str) -> Scene {
+    let mut scene = assemble(plan, "generated");
+    scene.name = name.to_string();
+    scene
+}
+
+/// Case `index` of `seed`, the same on every machine and run.
+pub fn case(seed: u64, index: usize) -> Scene {
+    named(
+        &plan_tree(&case_key(seed, index)).current(),
+        &case_name(seed, index),
+    )
+}
+
+/// Cases `0..n` of `seed`; scene `i` is [`case`]`(seed, i)`.
+pub fn generate(seed: u64, n: usize) -> Vec<Scene> {
+    (0..n).map(|i| case(seed, i)).collect()
 }
 
 /// Where draws currently land.

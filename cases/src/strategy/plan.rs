@@ -1,15 +1,18 @@
-//! A generated scene before assembly: an optional small framebuffer object and 3-8 steps, each
-//! one IR command (or a short recipe aimed at a known edge), then read-backs.
+//! A generated scene before assembly: an optional small framebuffer object and 3 to
+//! [`MAX_STEPS`] steps, each one IR command or a short recipe aimed at a known edge, then
+//! read-backs.
 
 use proptest::prelude::*;
 
-use super::geometry::{draw, GenDraw};
+use super::geometry::{covering_draw, draw, two_faced_draw, GenDraw};
 use super::state::{
-    blend_color, blend_state, color, color_mask, depth_state, raster_state, stencil_state,
+    alpha_apart_blend_color, blend_color, blend_state, color, color_mask,
+    constant_alpha_blend_state, depth_state, raster_state, stencil_state, two_faced_stencil_state,
 };
+use super::SIZE;
 use crate::ir::{
-    BlendState, Clear, CompareFunc, DepthState, Filter, Format, RasterState, StencilFace,
-    StencilOp, StencilState,
+    BlendState, Clear, CompareFunc, DepthState, Filter, Format, FrontFace, RasterState,
+    StencilFace, StencilOp, StencilState,
 };
 
 /// A framebuffer object: a `size` x `size` colour texture and an optional depth/stencil
@@ -125,12 +128,14 @@ fn clear() -> impl Strategy<Value = Clear> {
 /// INCR at 255, DECR at 0, the wrapping ops at both ends, INVERT under a partial write mask.
 fn stencil_edge() -> impl Strategy<Value = Step> {
     prop_oneof![
-        Just((255, StencilOp::Incr, u32::MAX)),
-        Just((0, StencilOp::Decr, u32::MAX)),
-        Just((255, StencilOp::IncrWrap, u32::MAX)),
-        Just((0, StencilOp::DecrWrap, u32::MAX)),
-        (0i32..=255, (0u32..8).prop_map(|b| 1 << b)).prop_map(|(c, m)| (c, StencilOp::Invert, m)),
-        (0i32..=255).prop_map(|c| (c, StencilOp::Invert, 0x0F)),
+        3 => Just((255, StencilOp::Incr, u32::MAX)),
+        1 => (0u32..8).prop_map(|b| (255, StencilOp::Incr, !(1 << b))),
+        2 => Just((0, StencilOp::Decr, u32::MAX)),
+        1 => Just((255, StencilOp::IncrWrap, u32::MAX)),
+        1 => Just((0, StencilOp::DecrWrap, u32::MAX)),
+        2 => (0i32..=255, (0u32..8).prop_map(|b| 1 << b))
+            .prop_map(|(c, m)| (c, StencilOp::Invert, m)),
+        1 => (0i32..=255).prop_map(|c| (c, StencilOp::Invert, 0x0F)),
     ]
     .prop_map(|(clear, op, write_mask)| Step::StencilEdge {
         clear,
@@ -146,14 +151,48 @@ fn scissor() -> impl Strategy<Value = Option<[u32; 4]>> {
     )
 }
 
-fn blit() -> impl Strategy<Value = Step> {
+/// One axis of a blit destination for a source `size` wide, inside the 64-pixel default
+/// framebuffer: the same size, scaled by 2, 1/2, 4, 3/2, 2/3 or to 6 (ratios whose NEAREST
+/// centres tie or round), or any; reversed a fifth of the time. `scaled` excludes ratio 1.
+fn blit_span(size: u32, scaled: bool) -> impl Strategy<Value = (i32, i32)> {
+    let s = size as i32;
+    let mut widths = vec![2 * s, s / 2, 4 * s, 3 * s / 2, 2 * s / 3, 6];
+    if !scaled {
+        widths.push(s);
+        widths.push(s);
+    }
+    let widths: Vec<i32> = widths
+        .into_iter()
+        .map(|w| w.clamp(1, SIZE as i32))
+        .filter(|&w| !scaled || w != s)
+        .collect();
     (
-        [0i32..=64, 0i32..=64, 0i32..=64, 0i32..=64],
+        prop_oneof![
+            3 => proptest::sample::select(widths),
+            1 => 0i32..=SIZE as i32,
+        ],
+        0.0f64..=1.0,
+        prop::bool::weighted(0.2),
+    )
+        .prop_map(|(w, at, flip)| {
+            let x0 = ((SIZE as i32 - w) as f64 * at) as i32;
+            if flip {
+                (x0 + w, x0)
+            } else {
+                (x0, x0 + w)
+            }
+        })
+}
+
+fn blit(size: u32) -> impl Strategy<Value = Step> {
+    (
+        blit_span(size, false),
+        blit_span(size, false),
         prop_oneof![Just(Filter::Nearest), Just(Filter::Linear)],
         prop::bool::weighted(0.2),
     )
-        .prop_map(|(dst, filter, depth_stencil)| Step::Blit {
-            dst,
+        .prop_map(|((x0, x1), (y0, y1), filter, depth_stencil)| Step::Blit {
+            dst: [x0, y0, x1, y1],
             // Depth and stencil blits must use NEAREST (LINEAR is INVALID_OPERATION).
             filter: if depth_stencil {
                 Filter::Nearest
@@ -164,44 +203,121 @@ fn blit() -> impl Strategy<Value = Step> {
         })
 }
 
-fn step(with_fbo: bool) -> impl Strategy<Value = Step> {
+/// A LINEAR colour blit scaled on at least one axis (where LINEAR and NEAREST differ).
+fn scaled_linear_blit(size: u32) -> impl Strategy<Value = Step> {
+    (blit_span(size, true), blit_span(size, false), any::<bool>()).prop_map(|(a, b, swap)| {
+        let ((x0, x1), (y0, y1)) = if swap { (b, a) } else { (a, b) };
+        Step::Blit {
+            dst: [x0, y0, x1, y1],
+            filter: Filter::Linear,
+            depth_stencil: false,
+        }
+    })
+}
+
+fn step(fbo: Option<FboSpec>) -> impl Strategy<Value = Step> {
     // Without an FBO there is nothing to blit from: the blit's share goes to draws.
-    let blit_or_draw = if with_fbo {
-        blit().boxed()
-    } else {
-        draw().prop_map(Step::Draw).boxed()
+    let blit_or_draw = match fbo {
+        Some(f) => blit(f.size).boxed(),
+        None => draw().prop_map(Step::Draw).boxed(),
     };
     prop_oneof![
-        3 => clear().prop_map(Step::Clear),
-        3 => stencil_state().prop_map(Step::Stencil),
-        3 => depth_state().prop_map(Step::Depth),
-        3 => blend_state().prop_map(Step::Blend),
-        1 => blend_color().prop_map(Step::BlendColor),
-        1 => color_mask().prop_map(Step::ColorMask),
-        1 => raster_state().prop_map(Step::Raster),
-        1 => scissor().prop_map(Step::Scissor),
-        6 => draw().prop_map(Step::Draw),
+        3 => clear().prop_map(Step::Clear).boxed(),
+        3 => stencil_state().prop_map(Step::Stencil).boxed(),
+        3 => depth_state().prop_map(Step::Depth).boxed(),
+        3 => blend_state().prop_map(Step::Blend).boxed(),
+        1 => blend_color().prop_map(Step::BlendColor).boxed(),
+        1 => color_mask().prop_map(Step::ColorMask).boxed(),
+        1 => raster_state().prop_map(Step::Raster).boxed(),
+        1 => scissor().prop_map(Step::Scissor).boxed(),
+        6 => draw().prop_map(Step::Draw).boxed(),
         2 => blit_or_draw,
-        1 => stencil_edge(),
+        1 => stencil_edge().boxed(),
     ]
 }
 
-/// A plan: a quarter of the scenes draw into a small FBO first; 3-8 steps.
+/// Culling off, either winding front.
+fn no_culling() -> impl Strategy<Value = Step> {
+    prop_oneof![Just(FrontFace::Ccw), Just(FrontFace::Cw)].prop_map(|front_face| {
+        Step::Raster(RasterState {
+            cull: None,
+            front_face,
+        })
+    })
+}
+
+/// Short sequences aimed at the edges where implementations go wrong, each ending in the draw
+/// or blit that shows it: a blend constant whose alpha differs from its colour under a
+/// CONSTANT_ALPHA factor; a stencil edge (INCR at 255, INVERT under a partial mask, ...) then a
+/// large draw; differing front and back stencil state then a triangle with its mirror image;
+/// a draw then a scaled LINEAR blit.
+fn recipe(fbo: Option<FboSpec>) -> impl Strategy<Value = Vec<Step>> {
+    let constant_alpha = (
+        alpha_apart_blend_color(),
+        constant_alpha_blend_state(),
+        draw(),
+    )
+        .prop_map(|(k, b, d)| vec![Step::BlendColor(k), Step::Blend(b), Step::Draw(d)])
+        .boxed();
+    let stencil_edge = (stencil_edge(), covering_draw())
+        .prop_map(|(edge, d)| vec![edge, Step::Draw(d)])
+        .boxed();
+    let two_faced = (
+        two_faced_stencil_state(),
+        prop::option::weighted(0.5, no_culling()),
+        two_faced_draw(),
+    )
+        .prop_map(|(st, raster, d)| {
+            let mut v = vec![Step::Stencil(st)];
+            v.extend(raster);
+            v.push(Step::Draw(d));
+            v
+        })
+        .boxed();
+    // Blits happen only with an FBO (a quarter of the plans): those plans favour them.
+    let blit_weight = if fbo.is_some() { 3 } else { 1 };
+    let blit = match fbo {
+        Some(f) => (draw(), scaled_linear_blit(f.size))
+            .prop_map(|(d, b)| vec![Step::Draw(d), b])
+            .boxed(),
+        None => draw().prop_map(|d| vec![Step::Draw(d)]).boxed(),
+    };
+    prop_oneof![
+        1 => constant_alpha,
+        2 => stencil_edge,
+        1 => two_faced,
+        blit_weight => blit,
+    ]
+}
+
+/// Most steps a plan holds.
+pub const MAX_STEPS: usize = 10;
+
+/// A plan: a quarter of the scenes draw into a small FBO first; 3 to 6 single steps or recipes,
+/// at most [`MAX_STEPS`] steps.
 pub fn plan() -> impl Strategy<Value = Plan> {
     prop::option::weighted(0.25, fbo_spec()).prop_flat_map(|fbo| {
+        let chunk = prop_oneof![
+            10 => step(fbo).prop_map(|s| vec![s]).boxed(),
+            2 => recipe(fbo).boxed(),
+        ];
         (
             Just(fbo),
             [full_clear(), full_clear()],
-            prop::collection::vec(step(fbo.is_some()), 3..=8),
+            prop::collection::vec(chunk, 3..=6),
             prop::bool::weighted(0.7),
-            prop::bool::weighted(0.7),
+            prop::bool::weighted(0.8),
         )
-            .prop_map(|(fbo, initial, steps, read_depth, read_stencil)| Plan {
-                fbo,
-                initial,
-                steps,
-                read_depth,
-                read_stencil,
+            .prop_map(|(fbo, initial, chunks, read_depth, read_stencil)| {
+                let mut steps: Vec<Step> = chunks.into_iter().flatten().collect();
+                steps.truncate(MAX_STEPS);
+                Plan {
+                    fbo,
+                    initial,
+                    steps,
+                    read_depth,
+                    read_stencil,
+                }
             })
     })
 }

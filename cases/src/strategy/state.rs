@@ -80,6 +80,44 @@ pub fn stencil_state() -> impl Strategy<Value = StencilState> {
         })
 }
 
+/// Stencil enabled with front and back state that differ where a draw shows it: either both
+/// faces REPLACE everything with distinct references, or independent faces (made to differ).
+pub fn two_faced_stencil_state() -> impl Strategy<Value = StencilState> {
+    let replace = |reference: i32| StencilFace {
+        func: CompareFunc::Always,
+        reference,
+        value_mask: u32::MAX,
+        write_mask: u32::MAX,
+        sfail: StencilOp::Replace,
+        dpfail: StencilOp::Replace,
+        dppass: StencilOp::Replace,
+    };
+    prop_oneof![
+        (0i32..=255, 1i32..=255).prop_map(move |(f, d)| StencilState {
+            enabled: true,
+            front: replace(f),
+            back: replace((f + d) % 256),
+        }),
+        (stencil_face(), stencil_face()).prop_map(|(front, mut back)| {
+            if back == front {
+                back.func = CompareFunc::Never;
+                back.sfail = StencilOp::Invert;
+                back.write_mask = u32::MAX;
+                if front.func == CompareFunc::Never {
+                    back.func = CompareFunc::Always;
+                    back.dpfail = StencilOp::Invert;
+                    back.dppass = StencilOp::Invert;
+                }
+            }
+            StencilState {
+                enabled: true,
+                front,
+                back,
+            }
+        }),
+    ]
+}
+
 /// A depth range end: the ends, the middle, quarter steps, or anything in [0, 1].
 fn depth_value() -> impl Strategy<Value = f32> {
     prop_oneof![
@@ -158,8 +196,81 @@ pub fn blend_color() -> impl Strategy<Value = [f32; 4]> {
         2 => Just([1.0f32; 4]),
         2 => (1.0f32..4.0).prop_map(|v| [v, v, v, v]),
         1 => Just([2.0f32, 0.5, 0.0, 1.5]),
+        3 => alpha_apart_blend_color(),
         4 => color(),
     ]
+}
+
+/// A blend constant whose alpha differs from each of its colour channels (so CONSTANT_ALPHA
+/// and CONSTANT_COLOR give different results), alpha in [0, 1] and colour possibly above 1.
+pub fn alpha_apart_blend_color() -> impl Strategy<Value = [f32; 4]> {
+    let rgb = prop_oneof![
+        2 => Just(0.0f32),
+        2 => Just(1.0f32),
+        1 => Just(2.0f32),
+        3 => (0u32..=255).prop_map(|v| v as f32 / 255.0),
+    ];
+    (
+        [rgb.clone(), rgb.clone(), rgb],
+        prop_oneof![
+            Just(0.0f32),
+            Just(0.25f32),
+            Just(0.5f32),
+            Just(0.75f32),
+            Just(1.0f32),
+            (0u32..=255).prop_map(|v| v as f32 / 255.0),
+        ],
+    )
+        .prop_map(|([r, g, b], a)| {
+            // Move each colour channel that equals alpha once clamped to [0, 1] (as fixed-point
+            // targets clamp it) to the far end of [0, 1].
+            let apart = |c: f32| {
+                if c.clamp(0.0, 1.0) != a {
+                    c
+                } else if a < 0.5 {
+                    1.0
+                } else {
+                    0.0
+                }
+            };
+            [apart(r), apart(g), apart(b), a]
+        })
+}
+
+/// The factors that read the constant's alpha.
+const CONSTANT_ALPHA_FACTORS: [BlendFactor; 2] = [
+    BlendFactor::ConstantAlpha,
+    BlendFactor::OneMinusConstantAlpha,
+];
+
+/// Blending enabled with a factor of CONSTANT_ALPHA or ONE_MINUS_CONSTANT_ALPHA on the source
+/// or destination of the colour part, under an equation that uses the factors (not MIN/MAX).
+pub fn constant_alpha_blend_state() -> impl Strategy<Value = BlendState> {
+    let equation = proptest::sample::select(vec![
+        BlendEquation::Add,
+        BlendEquation::Subtract,
+        BlendEquation::ReverseSubtract,
+    ]);
+    (
+        equation,
+        proptest::sample::select(CONSTANT_ALPHA_FACTORS.to_vec()),
+        proptest::sample::select(BlendFactor::ALL.to_vec()),
+        any::<bool>(),
+        prop::option::weighted(0.5, blend_component()),
+    )
+        .prop_map(|(equation, constant, other, on_src, alpha)| {
+            let (src, dst) = if on_src {
+                (constant, other)
+            } else {
+                (other, constant)
+            };
+            let color = BlendComponent { equation, src, dst };
+            BlendState {
+                enabled: true,
+                color,
+                alpha: alpha.unwrap_or(color),
+            }
+        })
 }
 
 pub fn color_mask() -> impl Strategy<Value = [bool; 4]> {
