@@ -33,6 +33,12 @@ enum Command {
         /// Seconds a worker may take for one case.
         #[arg(long, default_value_t = 20)]
         timeout: u64,
+        /// Generated cases per stack after the suite (after the stack's regression file).
+        #[arg(long, default_value_t = umbra::harness::run::DEFAULT_FUZZ_CASES)]
+        fuzz_cases: usize,
+        /// Seed of the generated cases.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
     },
     /// Trace every fragment that reaches a pixel of a scene, in words.
     Explain {
@@ -59,6 +65,10 @@ enum Command {
         /// Warm rounds per measurement; the best is kept.
         #[arg(long, default_value_t = 3)]
         rounds: usize,
+        /// Measure fuzz throughput (new-state and warm cases per second, time to minimize)
+        /// per stack and fault backend instead, over --cases generated cases.
+        #[arg(long)]
+        fuzz: bool,
         /// Also write the figures as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
@@ -77,8 +87,10 @@ enum Command {
         #[arg(long, default_value = "c")]
         emit: String,
     },
-    /// Fuzz a backend with generated scenes; every failure is minimized and written to
-    /// <out>/fuzz/<backend>/ with its verdict and explain trace.
+    /// Fuzz a backend with generated scenes (its regression file first): every case is judged
+    /// against the spec and bit for bit against the driver profile; every failure is shrunk
+    /// (proptest, then the domain minimizer) and reported in <out> (index.html, junit.xml,
+    /// a case directory with the minimized scene, images and explain trace).
     Fuzz {
         /// A stack name, or a test-only faulty oracle: fault:incr-wrap,
         /// fault:invert-ignores-mask, fault:swapped-faces, fault:constant-alpha-as-color,
@@ -94,6 +106,13 @@ enum Command {
         /// Report directory.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Persist findings: a line in cases/regressions/<backend>.txt (replayed first by
+        /// every later fuzz run and by cargo test) and the minimized scene in cases/corpus/.
+        #[arg(long)]
+        persist: bool,
+        /// Report failures as found, without shrinking them (a quick triage).
+        #[arg(long)]
+        no_minimize: bool,
     },
     /// Replay a scene: the oracle's prediction, or with --backend its verdict (exit 1 on failure).
     Replay {
@@ -126,14 +145,25 @@ fn main() -> ExitCode {
         stacks: vec![],
         out: None,
         timeout: 20,
+        fuzz_cases: umbra::harness::run::DEFAULT_FUZZ_CASES,
+        seed: 1,
     });
     match command {
         Command::Run {
             stacks,
             out,
             timeout,
-        } => conformance_run(stacks, out, timeout),
+            fuzz_cases,
+            seed,
+        } => conformance_run(stacks, out, timeout, fuzz_cases, seed),
         Command::Explain { file, pixel, model } => explain(&file, &pixel, &model),
+        Command::Bench {
+            cases,
+            seed,
+            stacks,
+            fuzz: true,
+            ..
+        } => bench_fuzz(cases, seed, stacks),
         Command::Bench {
             cases,
             seed,
@@ -142,6 +172,7 @@ fn main() -> ExitCode {
             json,
             in_process,
             child_out,
+            fuzz: false,
         } => bench(cases, seed, stacks, rounds, json, in_process, child_out),
         Command::Repro { file, emit } => repro(&file, &emit),
         Command::Fuzz {
@@ -149,7 +180,9 @@ fn main() -> ExitCode {
             cases,
             seed,
             out,
-        } => umbra::fuzz::cli::fuzz_command(&backend, cases, seed, out),
+            persist,
+            no_minimize,
+        } => umbra::fuzz::cli::fuzz_command(&backend, cases, seed, out, persist, !no_minimize),
         Command::Replay { file, backend } => umbra::fuzz::cli::replay(&file, backend.as_deref()),
         Command::Minimize { file, backend } => umbra::fuzz::cli::minimize_command(&file, &backend),
         Command::Worker { stack, test_hooks } => {
@@ -177,7 +210,13 @@ fn parse_stacks(names: &[String]) -> Result<Vec<Stack>, String> {
         .collect()
 }
 
-fn conformance_run(stacks: Vec<String>, out: Option<PathBuf>, timeout: u64) -> ExitCode {
+fn conformance_run(
+    stacks: Vec<String>,
+    out: Option<PathBuf>,
+    timeout: u64,
+    fuzz_cases: usize,
+    seed: u64,
+) -> ExitCode {
     let stacks = match parse_stacks(&stacks) {
         Ok(s) => s,
         Err(e) => {
@@ -198,6 +237,8 @@ fn conformance_run(stacks: Vec<String>, out: Option<PathBuf>, timeout: u64) -> E
         out: out.unwrap_or_else(report::default_dir),
         timeout: Duration::from_secs(timeout),
         effect_size: umbra::harness::suite::PRESENTABLE_SIZE,
+        fuzz_cases,
+        seed,
     };
     let summary = match run::run(&options) {
         Ok(s) => s,
@@ -345,6 +386,28 @@ fn bench(
         }
     }
     ExitCode::SUCCESS
+}
+
+fn bench_fuzz(cases: usize, seed: u64, stacks: Vec<String>) -> ExitCode {
+    let fail = |e: String| {
+        eprintln!("umbra bench --fuzz: {e}");
+        ExitCode::from(2)
+    };
+    let stacks = match parse_stacks(&stacks) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let exe = match std::env::current_exe() {
+        Ok(e) => e,
+        Err(e) => return fail(format!("cannot find its own executable: {e}")),
+    };
+    match umbra::bench::fuzz::run(&exe, &stacks, cases, seed) {
+        Ok(rows) => {
+            println!("{}", umbra::bench::fuzz::table(&rows));
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e),
+    }
 }
 
 fn repro(file: &std::path::Path, emit: &str) -> ExitCode {

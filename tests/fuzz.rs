@@ -1,6 +1,6 @@
 //! The fuzzer against the test-only faulty backends (the llvmpipe profile with one injected
-//! fault): with the default budget and seed 1 it finds each fault, and minimizes a failure to a
-//! scene of at most 3 commands besides its read-backs.
+//! fault): with the default budget it finds each fault on every seed of `SEEDS`, minimizes a
+//! failure to a scene of at most 3 commands besides its read-backs, and shows it in the report.
 //!
 //! What is counted: commands that are not `ReadBack`. A stencil fault cannot be shown in fewer
 //! than a stencil clear (new storage is undefined), the stencil state, a draw and a read-back of
@@ -10,10 +10,20 @@ use std::path::PathBuf;
 use std::process::Command as Process;
 
 use umbra::fuzz::fault::{clean_passes, Fault};
-use umbra::fuzz::{commands_without_readbacks, fuzz, Backend, DEFAULT_CASES};
+use umbra::fuzz::{
+    case_ids, commands_without_readbacks, fuzz_ids, minimize_generated, write_findings,
+    write_report, Backend, CaseId, Finding, FuzzOptions, DEFAULT_CASES,
+};
 use umbra_cases::ir::{Command, ReadBuffer, StencilOp};
+use umbra_oracle::Model;
 
 const SEED: u64 = 1;
+/// Failures minimized per seed; the smallest must have at most 3 commands (a failure of
+/// CONSTANT_ALPHA on a partly covered framebuffer needs a clear besides the blend colour, the
+/// blend state and the draw).
+const MINIMIZED: usize = 3;
+/// The seeds every fault must be found on.
+const SEEDS: std::ops::RangeInclusive<u64> = 1..=5;
 
 fn out_dir(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
@@ -22,50 +32,101 @@ fn out_dir(name: &str) -> PathBuf {
 }
 
 fn finds_and_minimizes(fault: Fault) {
-    let out = out_dir(&fault.name().replace(':', "-"));
+    for seed in SEEDS {
+        finds_and_minimizes_on(fault, seed);
+    }
+}
+
+fn finds_and_minimizes_on(fault: Fault, seed: u64) {
+    let out = out_dir(&format!("{}-{seed}", fault.name().replace(':', "-")));
     let mut backend = Backend::Fault(fault);
-    let summary = match fuzz(&mut backend, DEFAULT_CASES, SEED, &out, false) {
-        Ok(s) => s,
-        Err(e) => panic!("fuzz {}: {e}", fault.name()),
+    let quick = FuzzOptions {
+        progress: false,
+        minimize: false,
     };
+    let mut summary = fuzz_ids(
+        &mut backend,
+        &case_ids(&[], DEFAULT_CASES, seed),
+        seed,
+        quick,
+    );
     assert!(
         !summary.findings.is_empty(),
-        "{}: no failure in {DEFAULT_CASES} cases\n{}",
+        "{} seed {seed}: no failure in {DEFAULT_CASES} cases\n{}",
         fault.name(),
         summary.text()
     );
-    for f in &summary.findings {
-        let m = &f.minimized;
-        // The minimizer only removes: never more commands than the original.
-        assert!(m.commands.len() <= f.original.commands.len(), "{}", m.name);
-        assert!(
-            m.commands.iter().any(|c| matches!(c, Command::ReadBack(_))),
-            "{}: the minimized scene reads nothing back",
-            m.name
-        );
-        // The minimized scene is a failure of the fault: it fails on the faulty backend and
-        // the unfaulted profile passes it.
-        assert!(fault.run(m).status.is_bad(), "{}: no longer fails", m.name);
-        assert!(clean_passes(m), "{}: fails without the fault too", m.name);
-        // It was written to the report directory and reads back as the same scene.
-        let file = umbra::fuzz::finding_dir(&out, fault.name()).join(format!("{}.ron", m.name));
-        match umbra_cases::load_file(&file) {
-            Ok(s) => assert_eq!(&s, m, "{}", file.display()),
-            Err(e) => panic!("{e}"),
-        }
-    }
-    let smallest = summary
+    // The first few failures, minimized as `umbra fuzz` does; the smallest replaces its case.
+    let mut minimized: Vec<Finding> = summary
         .findings
         .iter()
-        .map(|f| commands_without_readbacks(&f.minimized))
-        .min()
-        .unwrap_or(usize::MAX);
+        .take(MINIMIZED)
+        .map(|first| {
+            let id = CaseId {
+                key: first.key,
+                name: first.original.name.clone(),
+            };
+            minimize_generated(&mut backend, &id)
+                .unwrap_or_else(|| panic!("{}: {} no longer fails", fault.name(), id.name))
+        })
+        .collect();
+    minimized.sort_by_key(|f| commands_without_readbacks(&f.minimized));
+    let f = minimized.swap_remove(0);
+    for (scene, r) in summary.scenes.iter_mut().zip(summary.reports.iter_mut()) {
+        if r.scene == f.original.name {
+            *scene = f.minimized.clone();
+            *r = f.report.clone();
+        }
+    }
+    summary.findings = vec![f.clone()];
+    if let Err(e) =
+        write_findings(&out, &summary, Model::GL_SPEC).and_then(|()| write_report(&out, &summary))
+    {
+        panic!("{e}");
+    }
+    let m = &f.minimized;
+    // The minimizer only removes: never more commands than the original.
+    assert!(m.commands.len() <= f.original.commands.len(), "{}", m.name);
+    // The minimized scene is a failure of the fault: it fails on the faulty backend and the
+    // unfaulted profile passes it.
+    assert!(fault.run(m).status.is_bad(), "{}: no longer fails", m.name);
+    assert!(clean_passes(m), "{}: fails without the fault too", m.name);
     assert!(
-        smallest <= 3,
-        "{}: smallest minimized scene has {smallest} commands besides read-backs\n{}",
+        commands_without_readbacks(m) <= 3,
+        "{} seed {seed}: the smallest of {MINIMIZED} failures, {}, minimized to {} commands besides read-backs:\n{}",
         fault.name(),
-        summary.text()
+        m.name,
+        commands_without_readbacks(m),
+        umbra_cases::to_ron(m)
     );
+    // It is shown in the report: in index.html, and in its case directory as the minimized
+    // scene (which reads back as the same scene), the verdict with the explain trace, and
+    // expected / actual / difference images.
+    let index = std::fs::read_to_string(out.join("index.html")).unwrap_or_default();
+    assert!(index.contains(&m.name), "{} not in index.html", m.name);
+    let dir = umbra::harness::report::case_dir(&out, &f.report);
+    match umbra_cases::load_file(&dir.join("scene.ron")) {
+        Ok(s) => assert_eq!(&s, m, "{}", dir.display()),
+        Err(e) => panic!("{e}"),
+    }
+    let verdict = std::fs::read_to_string(dir.join("verdict.txt")).unwrap_or_default();
+    assert!(
+        verdict.contains("explain") && verdict.contains("expected"),
+        "{verdict}"
+    );
+    let files: Vec<String> = std::fs::read_dir(&dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    for kind in ["-expected.", "-actual.", "-difference.png"] {
+        assert!(
+            files.iter().any(|f| f.contains(kind)),
+            "{kind} in {files:?}"
+        );
+    }
 }
 
 #[test]
@@ -93,26 +154,31 @@ fn finds_linear_blits_filtering_as_nearest() {
     finds_and_minimizes(Fault::LinearBlitAsNearest);
 }
 
-/// The same seed gives the same findings, minimized the same way.
+/// The same seed gives the same findings, and a finding minimizes the same way twice.
 #[test]
 fn fuzzing_is_deterministic() {
     let fault = Fault::ConstantAlphaAsColor;
-    let run = |dir: &str| {
-        let mut b = Backend::Fault(fault);
-        match fuzz(&mut b, DEFAULT_CASES, SEED, &out_dir(dir), false) {
-            Ok(s) => s,
-            Err(e) => panic!("{e}"),
-        }
+    let quick = FuzzOptions {
+        progress: false,
+        minimize: false,
     };
-    let (a, b) = (run("det-a"), run("det-b"));
+    let ids = case_ids(&[], DEFAULT_CASES, SEED);
+    let run = || fuzz_ids(&mut Backend::Fault(fault), &ids, SEED, quick);
+    let (a, b) = (run(), run());
     assert_eq!(a.text(), b.text());
-    let scenes = |s: &umbra::fuzz::FuzzSummary| {
-        s.findings
-            .iter()
-            .map(|f| f.minimized.clone())
-            .collect::<Vec<_>>()
+    let Some(first) = a.findings.first() else {
+        panic!("no finding\n{}", a.text())
     };
-    assert_eq!(scenes(&a), scenes(&b));
+    let id = CaseId {
+        key: first.key,
+        name: first.original.name.clone(),
+    };
+    let minimized = || {
+        minimize_generated(&mut Backend::Fault(fault), &id)
+            .map(|f| f.minimized)
+            .unwrap_or_else(|| panic!("{} no longer fails", id.name))
+    };
+    assert_eq!(minimized(), minimized());
 }
 
 /// Against a predicate that only asks for an INCR somewhere, the smallest valid scene is the

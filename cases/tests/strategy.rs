@@ -81,8 +81,31 @@ fn scenes_have_the_promised_shape() {
                 s.commands[1],
                 Command::BindFramebuffer(FramebufferRef::Fbo(0))
             );
-            assert!(full(&s.commands[3]), "{}: {:?}", s.name, s.commands[3]);
-            4
+            // An MRT FBO draws to both attachments before its clear.
+            let mrt = s.framebuffers[0].attachments.len() > 1
+                && s.framebuffers[0]
+                    .attachments
+                    .iter()
+                    .any(|(p, _)| *p == AttachmentPoint::Color(1));
+            let clear_at = if mrt {
+                assert_eq!(
+                    s.commands[3],
+                    Command::DrawBuffers(vec![
+                        ColorBuffer::Attachment(0),
+                        ColorBuffer::Attachment(1)
+                    ])
+                );
+                4
+            } else {
+                3
+            };
+            assert!(
+                full(&s.commands[clear_at]),
+                "{}: {:?}",
+                s.name,
+                s.commands[clear_at]
+            );
+            clear_at + 1
         };
         // 3 to MAX_STEPS steps; a StencilEdge step is two commands (clear, stencil), a blit
         // step one blit among binds, so the non-structural commands number 3..=2 * MAX_STEPS.
@@ -98,9 +121,11 @@ fn scenes_have_the_promised_shape() {
             .position(|c| matches!(c, Command::ReadBack(_)))
             .expect("a read-back");
         assert_eq!(s.commands[first_read], Command::ReadBack(ReadBuffer::Color));
-        assert!(s.commands[first_read..]
-            .iter()
-            .all(|c| matches!(c, Command::ReadBack(_))));
+        // (An MRT FBO's second attachment is selected for its own colour read-back.)
+        assert!(s.commands[first_read..].iter().all(|c| matches!(
+            c,
+            Command::ReadBack(_) | Command::ReadBuffer(ColorBuffer::Attachment(1))
+        )));
         for c in &s.commands {
             if let Command::Draw(d) = c {
                 for v in &d.vertices {
@@ -473,5 +498,59 @@ fn fault_edges_occur_on_every_seed() {
     assert!(
         linear.iter().all(|&n| n >= 5),
         "scaled LINEAR blits: {linear:?}"
+    );
+}
+
+/// MRT: some FBOs have a second colour attachment, drawn to through DrawBuffers with two
+/// different outputs, with per-buffer blend state and colour masks, and both buffers read back.
+#[test]
+fn mrt_with_per_buffer_state_occurs() {
+    let (mut mrt, mut indexed, mut read_both) = (0, 0, 0);
+    for s in generate(1, 300) {
+        let two = s.commands.contains(&Command::DrawBuffers(vec![
+            ColorBuffer::Attachment(0),
+            ColorBuffer::Attachment(1),
+        ]));
+        if !two {
+            continue;
+        }
+        mrt += 1;
+        if s.commands.iter().any(|c| {
+            matches!(
+                c,
+                Command::Blend {
+                    draw_buffer: Some(1),
+                    ..
+                } | Command::ColorMask {
+                    draw_buffer: Some(1),
+                    ..
+                }
+            )
+        }) {
+            indexed += 1;
+        }
+        let reads = s
+            .commands
+            .iter()
+            .filter(|c| **c == Command::ReadBack(ReadBuffer::Color))
+            .count();
+        if reads == 2 {
+            read_both += 1;
+        }
+        // Every draw into it writes two different outputs.
+        for c in &s.commands {
+            if let Command::Draw(d) = c {
+                if let Program::Outputs(o) = &d.program {
+                    assert!(o.len() <= 2, "{}", s.name);
+                }
+            }
+        }
+    }
+    // A quarter of the scenes have an FBO, a third of those two attachments: about 25 in 300.
+    assert!(mrt >= 10, "{mrt} MRT scenes");
+    assert!(indexed >= 5, "{indexed} MRT scenes with per-buffer state");
+    assert!(
+        read_both >= 5,
+        "{read_both} MRT scenes reading both buffers"
     );
 }

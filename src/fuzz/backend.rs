@@ -3,13 +3,33 @@
 
 use std::path::{Path, PathBuf};
 
-use umbra_backends::worker::{Worker, WorkerOptions};
-use umbra_backends::Stack;
-use umbra_cases::ir::Scene;
+use umbra_backends::worker::{CaseResult, Worker, WorkerOptions};
+use umbra_backends::{Outcome, Stack};
+use umbra_cases::ir::{RunOutput, Scene};
 
 use super::fault::Fault;
 use crate::harness::expectations::{self, Expectations};
 use crate::harness::judge::{judge_worker, CaseReport, Status};
+
+/// The property a case broke on a backend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Broken {
+    /// The conformance verdict (the spec's allowed set): an unexpected failure, a crash or a
+    /// timeout, with its status.
+    Conformance(Status),
+    /// The stack's driver profile does not match bit for bit, and the case is not a known
+    /// profile finding of the stack.
+    Profile,
+}
+
+impl std::fmt::Display for Broken {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Broken::Conformance(s) => write!(f, "conformance {s}"),
+            Broken::Profile => f.write_str("profile mismatch"),
+        }
+    }
+}
 
 /// A backend scenes are run and judged on.
 pub enum Backend {
@@ -22,6 +42,15 @@ pub enum Backend {
 }
 
 impl Backend {
+    /// A stack backend around a running worker.
+    pub fn from_worker(worker: Worker, exe: &Path) -> Result<Backend, String> {
+        Ok(Backend::Stack {
+            known: expectations::load(worker.stack())?,
+            worker: Box::new(worker),
+            exe: exe.to_path_buf(),
+        })
+    }
+
     /// Opens `name`: a stack name (its worker started from `exe`) or `fault:<fault>`.
     pub fn open(name: &str, exe: &Path) -> Result<Backend, String> {
         if let Some(f) = Fault::from_name(name) {
@@ -52,17 +81,37 @@ impl Backend {
         }
     }
 
-    /// `scene` fails with `status` again, on its own: a stack confirms a failure of its warm
+    /// The property `r` breaks, if any. A stack is held to both properties (known driver bugs
+    /// and known profile findings of its expectations file excepted); a faulty oracle to the
+    /// conformance verdict only (its faults must be caught by the spec).
+    pub fn broken(&self, r: &CaseReport) -> Option<Broken> {
+        if r.status.is_bad() {
+            return Some(Broken::Conformance(r.status));
+        }
+        match self {
+            Backend::Stack { known, .. }
+                if r.profile_finding.is_some() && !known.is_known_profile_finding(&r.scene) =>
+            {
+                Some(Broken::Profile)
+            }
+            _ => None,
+        }
+    }
+
+    /// `scene` breaks `property` again, on its own: a stack confirms a failure of its warm
     /// worker in a fresh one (so that no state left by an earlier scene decides; most candidates
     /// pass and cost no start-up), and on a faulty oracle the unfaulted profile must pass it (so
     /// that minimizing never drifts onto an oracle finding).
-    pub fn still_fails(&mut self, scene: &Scene, status: Status) -> bool {
+    pub fn still_fails(&mut self, scene: &Scene, property: Broken) -> bool {
+        let r = self.run(scene);
+        if self.broken(&r) != Some(property) {
+            return false;
+        }
         match self {
-            Backend::Fault(_) => {
-                self.run(scene).status == status && super::fault::clean_passes(scene)
-            }
+            Backend::Fault(_) => super::fault::clean_passes(scene),
             Backend::Stack { .. } => {
-                self.run(scene).status == status && self.run_alone(scene).status == status
+                let again = self.run_alone(scene);
+                self.broken(&again) == Some(property)
             }
         }
     }
@@ -70,6 +119,11 @@ impl Backend {
     /// Runs and judges `scene` on its own: a stack in a fresh worker (a worker that does not
     /// start is reported as a crash).
     pub fn run_alone(&mut self, scene: &Scene) -> CaseReport {
+        self.run_alone_with_output(scene).0
+    }
+
+    /// [`Backend::run_alone`], with what the backend produced.
+    pub fn run_alone_with_output(&mut self, scene: &Scene) -> (CaseReport, Option<RunOutput>) {
         if let Backend::Stack { worker, exe, .. } = self {
             let stack = worker.stack();
             match Worker::spawn(exe, stack, WorkerOptions::default()) {
@@ -79,21 +133,58 @@ impl Backend {
                         status: format!("a fresh worker did not start: {e}"),
                         stderr: String::new(),
                     };
-                    return judge_worker(scene, stack, result, &Expectations::default());
+                    let r = judge_worker(scene, stack, result, &Expectations::default());
+                    return (r, None);
                 }
             }
         }
-        self.run(scene)
+        self.run_with_output(scene)
     }
 
-    /// Runs and judges one scene (conformance verdict).
+    /// Runs and judges one scene (conformance verdict and profile comparison).
     pub fn run(&mut self, scene: &Scene) -> CaseReport {
+        self.run_with_output(scene).0
+    }
+
+    /// [`Backend::run`], with what the backend produced (none for a crash, a timeout or an
+    /// unsupported case).
+    pub fn run_with_output(&mut self, scene: &Scene) -> (CaseReport, Option<RunOutput>) {
         match self {
             Backend::Stack { worker, known, .. } => {
                 let stack = worker.stack();
-                judge_worker(scene, stack, worker.run(scene), known)
+                let result = worker.run(scene);
+                let output = match &result {
+                    CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),
+                    _ => None,
+                };
+                (judge_worker(scene, stack, result, known), output)
             }
-            Backend::Fault(f) => f.run(scene),
+            Backend::Fault(f) => f.run_with_output(scene),
+        }
+    }
+
+    /// This backend judged without its expectations file: known driver bugs and profile
+    /// findings count as failures (to measure minimization on them).
+    pub fn without_expectations(mut self) -> Backend {
+        if let Backend::Stack { known, .. } = &mut self {
+            *known = Expectations::default();
+        }
+        self
+    }
+
+    /// The stack, for a stack backend.
+    pub fn stack(&self) -> Option<Stack> {
+        match self {
+            Backend::Stack { worker, .. } => Some(worker.stack()),
+            Backend::Fault(_) => None,
+        }
+    }
+
+    /// The worker of a stack backend (to run more cases on it).
+    pub fn into_worker(self) -> Option<Worker> {
+        match self {
+            Backend::Stack { worker, .. } => Some(*worker),
+            Backend::Fault(_) => None,
         }
     }
 }

@@ -6,8 +6,10 @@ use std::process::ExitCode;
 use umbra_cases::ir::Scene;
 use umbra_oracle::{predict, Model};
 
-use super::{fuzz, minimize_on, verdict_text, Backend};
-use crate::harness::report;
+use umbra_cases::strategy::regression;
+
+use super::{minimize_on, verdict_text, Backend};
+use crate::harness::{report, stacks, suite};
 
 fn fail(cmd: &str, e: impl std::fmt::Display) -> ExitCode {
     eprintln!("umbra {cmd}: {e}");
@@ -28,27 +30,68 @@ fn load(cmd: &str, file: &Path) -> Result<Scene, ExitCode> {
     umbra_cases::load_file(file).map_err(|e| fail(cmd, e))
 }
 
-/// `umbra fuzz`: prints the summary; exit status 1 when something failed.
-pub fn fuzz_command(backend: &str, cases: usize, seed: u64, out: Option<PathBuf>) -> ExitCode {
+/// `umbra fuzz`: the backend's regressions, then `cases` generated cases; prints the summary
+/// and writes the report (matrix, index.html, JUnit, a case directory per finding) to `out`.
+/// With `persist`, findings go to the regression file and the corpus; without `minimize` they
+/// are reported as found. Exit status 1 when a
+/// property broke.
+pub fn fuzz_command(
+    backend: &str,
+    cases: usize,
+    seed: u64,
+    out: Option<PathBuf>,
+    persist: bool,
+    minimize: bool,
+) -> ExitCode {
     let mut b = match open("fuzz", backend) {
         Ok(b) => b,
         Err(code) => return code,
     };
     let out = out.unwrap_or_else(report::default_dir);
-    match fuzz(&mut b, cases, seed, &out, true) {
-        Ok(summary) => {
-            print!("{}", summary.text());
-            if summary.findings.is_empty() {
-                ExitCode::SUCCESS
-            } else {
-                println!(
-                    "minimized scenes: {}",
-                    super::finding_dir(&out, b.name()).display()
-                );
-                ExitCode::FAILURE
+    let regressions = super::regression_file(b.name());
+    let persisted = match std::fs::read_to_string(&regressions) {
+        Ok(text) => match regression::parse(&text) {
+            Ok(r) => r,
+            Err(e) => return fail("fuzz", format!("{}: {e}", regressions.display())),
+        },
+        Err(_) => vec![],
+    };
+    let ids = super::case_ids(&persisted, cases, seed);
+    let options = super::FuzzOptions {
+        progress: true,
+        minimize,
+    };
+    let summary = super::fuzz_ids(&mut b, &ids, seed, options);
+    print!("{}", summary.text());
+    let spec = match b.stack() {
+        Some(stack) => stacks::spec_model(stack),
+        None => Model::GL_SPEC,
+    };
+    let written = super::write_findings(&out, &summary, spec)
+        .and_then(|()| super::write_report(&out, &summary));
+    if let Err(e) = written {
+        return fail("fuzz", e);
+    }
+    println!("report: {}", out.join("index.html").display());
+    if persist {
+        match super::persist(
+            &summary.findings,
+            b.name(),
+            &regressions,
+            &suite::corpus_dir(),
+        ) {
+            Ok(files) => {
+                for f in files {
+                    println!("persisted: {}", f.display());
+                }
             }
+            Err(e) => return fail("fuzz", e),
         }
-        Err(e) => fail("fuzz", e),
+    }
+    if summary.findings.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
     }
 }
 

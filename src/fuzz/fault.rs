@@ -4,7 +4,8 @@
 
 use umbra_backends::Stack;
 use umbra_cases::ir::{
-    BlendFactor, BlendState, Clear, Command, Filter, Scene, StencilFace, StencilOp, StencilState,
+    BlendFactor, BlendState, Clear, Command, Filter, RunOutput, Scene, StencilFace, StencilOp,
+    StencilState,
 };
 use umbra_oracle::{predict, Driver, Model};
 
@@ -124,19 +125,25 @@ impl Fault {
     /// `scene` (as GL on llvmpipe is judged). A scene whose profile prediction is not exact
     /// (it reads undefined contents) is Unsupported: no faulty output exists for it.
     pub fn run(self, scene: &Scene) -> CaseReport {
+        self.run_with_output(scene).0
+    }
+
+    /// [`Fault::run`], with the faulty output.
+    pub fn run_with_output(self, scene: &Scene) -> (CaseReport, Option<RunOutput>) {
         let injected = self.inject(scene);
         let faulty = predict(&injected.scene, Model::profile(Driver::Llvmpipe));
-        let mut report = match faulty.as_run_output() {
-            Some(mut out) => {
-                // Results name the commands of the original scene.
-                for r in &mut out.readbacks {
-                    r.command = injected.origin[r.command];
-                }
-                for d in &mut out.diagnostics {
-                    d.0 = injected.origin[d.0];
-                }
-                judge_output(scene, Stack::GlLlvmpipe, &out, &Expectations::default())
+        let output = faulty.as_run_output().map(|mut out| {
+            // Results name the commands of the original scene.
+            for r in &mut out.readbacks {
+                r.command = injected.origin[r.command];
             }
+            for d in &mut out.diagnostics {
+                d.0 = injected.origin[d.0];
+            }
+            out
+        });
+        let mut report = match &output {
+            Some(out) => judge_output(scene, Stack::GlLlvmpipe, out, &Expectations::default()),
             None => CaseReport {
                 scene: scene.name.clone(),
                 group: scene.group.clone(),
@@ -150,7 +157,7 @@ impl Fault {
             },
         };
         report.column = self.name().into();
-        report
+        (report, output)
     }
 }
 

@@ -1,11 +1,11 @@
 //! A domain minimizer for scenes: greedy reductions (drop commands, drop triangles, reset state
 //! fields to GL's defaults, snap vertices to coarser grids, shrink framebuffers) applied until
 //! no single reduction keeps the scene failing. Deterministic: candidates are tried in a fixed
-//! order and the first that still fails is kept.
+//! order and each that still fails is kept.
 
 use umbra_cases::ir::{
     BlendComponent, BlendState, Clear, Command, DepthState, Draw, RasterState, Rect, Scene,
-    StencilFace, StencilState,
+    StencilFace, StencilState, Vertex,
 };
 use umbra_cases::validate::validate;
 
@@ -17,21 +17,30 @@ pub const MAX_TRIES: usize = 4000;
 pub fn minimize(scene: &Scene, still_fails: &mut dyn FnMut(&Scene) -> bool) -> Scene {
     let mut current = scene.clone();
     let mut tries = 0;
-    'rounds: loop {
-        for candidate in candidates(&current) {
+    // Passes over the reductions; after a kept one the pass goes on from the same position in
+    // the new list (not from the start), and the passes end when one keeps nothing: then no
+    // single reduction keeps the scene failing.
+    'passes: loop {
+        let mut changed = false;
+        let mut i = 0;
+        while let Some(candidate) = candidates(&current).into_iter().nth(i) {
+            i += 1;
             if candidate == current || !acceptable(&candidate) {
                 continue;
             }
             if tries >= MAX_TRIES {
-                break 'rounds;
+                break 'passes;
             }
             tries += 1;
             if still_fails(&candidate) {
                 current = candidate;
-                continue 'rounds;
+                changed = true;
+                i -= 1;
             }
         }
-        break;
+        if !changed {
+            break;
+        }
     }
     current
 }
@@ -69,6 +78,17 @@ pub fn candidates(scene: &Scene) -> Vec<Scene> {
             out.push(s);
         }
     }
+    // A draw's geometry replaced by one triangle covering the whole target (at its first
+    // vertex's depth and varyings): what needed a clear around a small triangle may not.
+    for (i, c) in scene.commands.iter().enumerate() {
+        let Command::Draw(d) = c else { continue };
+        let covering = covering(d);
+        if covering != *d {
+            let mut s = scene.clone();
+            s.commands[i] = Command::Draw(covering);
+            out.push(s);
+        }
+    }
     for (i, c) in scene.commands.iter().enumerate() {
         for reset in resets(c) {
             let mut s = scene.clone();
@@ -85,6 +105,27 @@ pub fn candidates(scene: &Scene) -> Vec<Scene> {
         }
     }
     out
+}
+
+/// `d` as one counter-clockwise triangle over all of clip space, each vertex with the first
+/// vertex's window depth (z / w) and varyings, w = 1.
+fn covering(d: &Draw) -> Draw {
+    let Some(first) = d.vertices.first() else {
+        return d.clone();
+    };
+    let z = if first.position[3] != 0.0 {
+        first.position[2] / first.position[3]
+    } else {
+        first.position[2]
+    };
+    let corner = |x: f32, y: f32| Vertex {
+        position: [x, y, z, 1.0],
+        varyings: first.varyings.clone(),
+    };
+    Draw {
+        vertices: vec![corner(-1.0, -1.0), corner(3.0, -1.0), corner(-1.0, 3.0)],
+        program: d.program.clone(),
+    }
 }
 
 /// The vertices of `d` with x, y and z rounded to multiples of `2^-bits` (of w, as w is kept).

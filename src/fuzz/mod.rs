@@ -8,25 +8,39 @@ pub mod fault;
 pub mod minimize;
 
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
-use umbra_cases::ir::{Command, Scene};
+use umbra_cases::ir::{Command, RunOutput, Scene};
+use umbra_cases::strategy::plan::Plan;
+use umbra_cases::strategy::{self, regression, ValueTree};
 
 use crate::harness::judge::{CaseReport, Status};
 use crate::harness::report;
-pub use backend::Backend;
+pub use backend::{Backend, Broken};
 
-/// Generated scenes per run by default: enough for each injected fault to be found (measured
-/// with seed 1; see tests/fuzz.rs).
+/// Generated scenes per run by default: enough for each injected fault to be found (see
+/// tests/fuzz.rs).
 pub const DEFAULT_CASES: usize = 200;
+
+/// Most proptest shrink steps per failure (a bound on cost; the domain minimizer follows).
+pub const MAX_SHRINK_STEPS: usize = 256;
 
 /// A failure found by the fuzzer.
 #[derive(Debug, Clone)]
 pub struct Finding {
+    /// The ChaCha key the case was drawn with (what a regression file stores).
+    pub key: [u8; 32],
     pub original: Scene,
     pub minimized: Scene,
-    /// The verdict of the minimized scene.
+    /// The property it broke.
+    pub broken: Broken,
+    /// The verdict of the minimized scene, and what the backend produced for it.
     pub report: CaseReport,
+    pub output: Option<RunOutput>,
+    /// Accepted proptest shrink steps, then the time both minimizers took.
+    pub shrink_steps: usize,
+    pub minimize_time: Duration,
 }
 
 /// What one fuzz run found.
@@ -37,7 +51,13 @@ pub struct FuzzSummary {
     pub cases: usize,
     /// Cases per status, in `Status::ALL` order.
     pub counts: Vec<(Status, usize)>,
+    /// One report per case run (regressions first): a finding's is its minimized scene's.
+    pub reports: Vec<CaseReport>,
+    /// The scene of each report.
+    pub scenes: Vec<Scene>,
     pub findings: Vec<Finding>,
+    /// Time spent running cases (not minimizing).
+    pub run_time: Duration,
 }
 
 impl FuzzSummary {
@@ -57,13 +77,18 @@ impl FuzzSummary {
             counts.join(", ")
         );
         for f in &self.findings {
+            let why = match f.broken {
+                Broken::Profile => f.report.profile_finding.clone().unwrap_or_default(),
+                Broken::Conformance(_) => f.report.detail.clone(),
+            };
             t.push_str(&format!(
-                "{}: {} commands -> {} ({} without read-backs): {}\n",
+                "{} ({}): {} commands -> {} ({} without read-backs): {}\n",
                 f.original.name,
+                f.broken,
                 f.original.commands.len(),
                 f.minimized.commands.len(),
                 commands_without_readbacks(&f.minimized),
-                f.report.detail.lines().next().unwrap_or("")
+                why.lines().next().unwrap_or("")
             ));
         }
         t
@@ -79,18 +104,55 @@ pub fn commands_without_readbacks(scene: &Scene) -> usize {
         .count()
 }
 
-/// Runs `cases` scenes generated from `seed` on `backend`, minimizes each failure and writes it
-/// under `out/fuzz/<backend>/` (emptied first).
-pub fn fuzz(
+/// A case to run: its key and name.
+#[derive(Debug, Clone)]
+pub struct CaseId {
+    pub key: [u8; 32],
+    pub name: String,
+}
+
+/// The persisted regressions (replayed first), then the other cases of `0..cases` of `seed`.
+pub fn case_ids(regressions: &[regression::Regression], cases: usize, seed: u64) -> Vec<CaseId> {
+    let mut ids: Vec<CaseId> = regressions
+        .iter()
+        .map(|r| CaseId {
+            key: r.key,
+            name: r.name.clone(),
+        })
+        .collect();
+    for i in 0..cases {
+        let key = strategy::case_key(seed, i);
+        // A persisted case of this seed runs once, first.
+        if !regressions.iter().any(|r| r.key == key) {
+            ids.push(CaseId {
+                key,
+                name: strategy::case_name(seed, i),
+            });
+        }
+    }
+    ids
+}
+
+/// How a fuzz run behaves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FuzzOptions {
+    /// Show a progress bar.
+    pub progress: bool,
+    /// Shrink every failure (otherwise it is reported as found, for a quick triage).
+    pub minimize: bool,
+}
+
+/// Runs `ids` on `backend`; with `options.minimize` every case that breaks a property is shrunk
+/// (proptest, then the domain minimizer) on the same backend.
+pub fn fuzz_ids(
     backend: &mut Backend,
-    cases: usize,
+    ids: &[CaseId],
     seed: u64,
-    out: &Path,
-    progress: bool,
-) -> Result<FuzzSummary, String> {
-    let scenes = umbra_cases::strategy::generate(seed, cases);
+    options: FuzzOptions,
+) -> FuzzSummary {
+    let progress = options.progress;
     let bar = if progress {
-        ProgressBar::new(cases as u64)
+        ProgressBar::new(ids.len() as u64)
     } else {
         ProgressBar::hidden()
     };
@@ -98,100 +160,308 @@ pub fn fuzz(
         bar.set_style(style);
     }
     let mut counts: Vec<(Status, usize)> = Status::ALL.iter().map(|s| (*s, 0)).collect();
+    let mut reports = Vec::new();
+    let mut scenes = Vec::new();
     let mut findings = Vec::new();
-    let dir = finding_dir(out, backend.name());
-    // The directory holds this run's findings only.
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    for scene in &scenes {
-        let r = backend.run(scene);
+    let mut run_time = Duration::ZERO;
+    for id in ids {
+        let mut tree = strategy::plan_tree(&id.key);
+        let scene = strategy::named(&tree.current(), &id.name);
+        let started = Instant::now();
+        let (r, output) = backend.run_with_output(&scene);
+        run_time += started.elapsed();
         if let Some(c) = counts.iter_mut().find(|(s, _)| *s == r.status) {
             c.1 += 1;
         }
-        if r.status.is_bad() {
-            bar.set_message(format!("minimizing {}", scene.name));
-            let finding = minimize_on(backend, scene, r);
-            write_finding(&dir, &finding).map_err(|e| format!("{}: {e}", dir.display()))?;
-            findings.push(finding);
-            bar.set_message(format!("{} failures", findings.len()));
+        match backend.broken(&r) {
+            Some(broken) => {
+                bar.set_message(format!("minimizing {}", scene.name));
+                let f = if options.minimize {
+                    minimize_case(backend, &mut *tree, scene, broken, (r, output), id.key)
+                } else {
+                    unminimized(scene, broken, (r, output), id.key)
+                };
+                reports.push(f.report.clone());
+                scenes.push(f.minimized.clone());
+                findings.push(f);
+                bar.set_message(format!("{} failures", findings.len()));
+            }
+            None => {
+                reports.push(r);
+                scenes.push(scene);
+            }
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    Ok(FuzzSummary {
+    FuzzSummary {
         backend: backend.name().into(),
         seed,
-        cases,
+        cases: ids.len(),
         counts,
+        reports,
+        scenes,
         findings,
-    })
+        run_time,
+    }
 }
 
-/// Minimizes a failing `scene` (its report `first`) on `backend`: a candidate is kept while it
-/// still fails with the same status when run on its own ([`Backend::still_fails`]). A scene that
-/// does not fail on its own (state left by an earlier case, or on a faulty oracle a failure of
-/// the unfaulted profile too) is kept whole, and its detail says so.
-pub fn minimize_on(backend: &mut Backend, scene: &Scene, first: CaseReport) -> Finding {
-    let status = first.status;
-    if !backend.still_fails(scene, status) {
-        let mut report = first;
-        report.detail = format!(
+/// Runs `cases` scenes generated from `seed` on `backend`, minimizing every failure (see
+/// [`fuzz_ids`]).
+pub fn fuzz(backend: &mut Backend, cases: usize, seed: u64, progress: bool) -> FuzzSummary {
+    let options = FuzzOptions {
+        progress,
+        minimize: true,
+    };
+    fuzz_ids(backend, &case_ids(&[], cases, seed), seed, options)
+}
+
+/// A failure kept as found.
+fn unminimized(
+    scene: Scene,
+    broken: Broken,
+    (report, output): (CaseReport, Option<RunOutput>),
+    key: [u8; 32],
+) -> Finding {
+    Finding {
+        key,
+        original: scene.clone(),
+        minimized: scene,
+        broken,
+        report,
+        output,
+        shrink_steps: 0,
+        minimize_time: Duration::ZERO,
+    }
+}
+
+/// Runs generated case `id` on `backend` and, when it breaks a property, shrinks it (as
+/// [`fuzz_ids`] does); `None` when it breaks none.
+pub fn minimize_generated(backend: &mut Backend, id: &CaseId) -> Option<Finding> {
+    let mut tree = strategy::plan_tree(&id.key);
+    let scene = strategy::named(&tree.current(), &id.name);
+    let first = backend.run_with_output(&scene);
+    let broken = backend.broken(&first.0)?;
+    Some(minimize_case(
+        backend, &mut *tree, scene, broken, first, id.key,
+    ))
+}
+
+/// Shrinks a failing generated case: proptest's shrinking over its plan `tree`, then the domain
+/// minimizer, keeping a candidate while it breaks `broken` again on its own
+/// ([`Backend::still_fails`]). A case that does not fail on its own (state left by an earlier
+/// case; on a faulty oracle, a failure of the unfaulted profile too) is kept whole, and its
+/// detail says so.
+fn minimize_case(
+    backend: &mut Backend,
+    tree: &mut dyn ValueTree<Value = Plan>,
+    scene: Scene,
+    broken: Broken,
+    first: (CaseReport, Option<RunOutput>),
+    key: [u8; 32],
+) -> Finding {
+    let started = Instant::now();
+    let name = scene.name.clone();
+    if !backend.still_fails(&scene, broken) {
+        let mut f = unminimized(scene, broken, first, key);
+        f.report.detail = format!(
             "not minimized: it does not fail this way on its own\n{}",
-            report.detail
+            f.report.detail
         );
+        f.minimize_time = started.elapsed();
+        return f;
+    }
+    let mut fails = |s: &Scene| backend.still_fails(s, broken);
+    let (shrunk, shrink_steps) = shrink(tree, &name, &mut fails);
+    let minimized = minimize::minimize(&shrunk, &mut fails);
+    let (report, output) = backend.run_alone_with_output(&minimized);
+    Finding {
+        key,
+        original: scene,
+        minimized,
+        broken,
+        report,
+        output,
+        shrink_steps,
+        minimize_time: started.elapsed(),
+    }
+}
+
+/// proptest's shrinking loop over `tree` (whose current value fails): simplify while the
+/// simpler plan still fails, complicate when it passes, until neither moves. Returns the
+/// simplest failing scene and the number of accepted steps.
+fn shrink(
+    tree: &mut dyn ValueTree<Value = Plan>,
+    name: &str,
+    fails: &mut dyn FnMut(&Scene) -> bool,
+) -> (Scene, usize) {
+    let mut best = strategy::named(&tree.current(), name);
+    let mut accepted = 0;
+    if !tree.simplify() {
+        return (best, 0);
+    }
+    for _ in 0..MAX_SHRINK_STEPS {
+        let candidate = strategy::named(&tree.current(), name);
+        if fails(&candidate) {
+            best = candidate;
+            accepted += 1;
+            if !tree.simplify() {
+                break;
+            }
+        } else if !tree.complicate() {
+            break;
+        }
+    }
+    (best, accepted)
+}
+
+/// Runs the same minimization on a scene read from a file (no plan to shrink with proptest).
+pub fn minimize_on(backend: &mut Backend, scene: &Scene, first: CaseReport) -> Finding {
+    let started = Instant::now();
+    let Some(broken) = backend.broken(&first) else {
         return Finding {
+            key: [0; 32],
             original: scene.clone(),
             minimized: scene.clone(),
-            report,
+            broken: Broken::Conformance(first.status),
+            report: first,
+            output: None,
+            shrink_steps: 0,
+            minimize_time: started.elapsed(),
         };
-    }
-    let minimized = minimize::minimize(scene, &mut |s| backend.still_fails(s, status));
-    let report = backend.run_alone(&minimized);
+    };
+    let minimized = if backend.still_fails(scene, broken) {
+        minimize::minimize(scene, &mut |s| backend.still_fails(s, broken))
+    } else {
+        scene.clone()
+    };
+    let (report, output) = backend.run_alone_with_output(&minimized);
     Finding {
+        key: [0; 32],
         original: scene.clone(),
         minimized,
+        broken,
         report,
+        output,
+        shrink_steps: 0,
+        minimize_time: started.elapsed(),
     }
 }
 
-/// `out/fuzz/<backend name, made a file name>`.
-pub fn finding_dir(out: &Path, backend: &str) -> PathBuf {
-    let name: String = backend
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' {
-                c
-            } else {
-                '-'
-            }
-        })
-        .collect();
-    out.join("fuzz").join(name)
+/// Writes the cases of a fuzz run into the report directory `out` (column: the backend): every
+/// case that did not pass cleanly (`report::write_case`), and for every finding the minimized
+/// scene, its verdict and explain trace, expected / actual / difference images, and the
+/// original scene next to it.
+pub fn write_findings(
+    out: &Path,
+    summary: &FuzzSummary,
+    spec: umbra_oracle::Model,
+) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", out.display());
+    for (scene, r) in summary.scenes.iter().zip(&summary.reports) {
+        report::write_case(out, scene, r).map_err(io)?;
+    }
+    for f in &summary.findings {
+        report::write_case(out, &f.minimized, &f.report).map_err(io)?;
+        report::write_case_images(out, &f.minimized, &f.report, spec, f.output.as_ref())
+            .map_err(io)?;
+        report::write_atomic(
+            &report::case_dir(out, &f.report).join("original.ron"),
+            umbra_cases::to_ron(&f.original).as_bytes(),
+        )
+        .map_err(io)?;
+    }
+    Ok(())
 }
 
-/// The verdict text of a report: status, detail and explain trace.
+/// Persists findings: a proptest-format line per finding in `regressions` (the file is created
+/// when missing; a key already there is not added twice), and the minimized scene of each
+/// conformance failure as `<corpus>/fuzz-<backend>-<case>.ron`, replayed on every stack by every
+/// later run (a profile mismatch is the model's to fix and stays in the regression file only).
+/// Returns the files written.
+pub fn persist(
+    findings: &[Finding],
+    backend: &str,
+    regressions: &Path,
+    corpus: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    let mut written = Vec::new();
+    let old = std::fs::read_to_string(regressions).unwrap_or_default();
+    let known = regression::parse(&old).map_err(|e| format!("{}: {e}", regressions.display()))?;
+    let mut text = if old.is_empty() {
+        format!(
+            "# Failure cases of {backend} found by umbra's fuzzer, replayed before new cases.\n\
+             # proptest persistence format: the ChaCha key of the case, then its name and failure.\n"
+        )
+    } else {
+        old.clone()
+    };
+    for f in findings {
+        if f.key == [0; 32] || known.iter().any(|k| k.key == f.key) {
+            continue;
+        }
+        if !text.ends_with('\n') {
+            text.push('\n');
+        }
+        text.push_str(&regression::line(
+            &f.key,
+            &f.original.name,
+            &format!("{} ({})", f.broken, f.report.detail),
+        ));
+        text.push('\n');
+    }
+    if text != old {
+        report::write_atomic(regressions, text.as_bytes())
+            .map_err(|e| format!("{}: {e}", regressions.display()))?;
+        written.push(regressions.to_path_buf());
+    }
+    for f in findings.iter().filter(|f| f.broken != Broken::Profile) {
+        let stem = report::file_name(&format!("fuzz-{backend}-{}", f.original.name));
+        let mut scene = f.minimized.clone();
+        scene.name = format!("corpus-{stem}");
+        scene.group = "corpus".into();
+        let path = corpus.join(format!("{stem}.ron"));
+        report::write_atomic(&path, umbra_cases::to_ron(&scene).as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Writes the summary, index.html and junit.xml of a fuzz run (group `generated`, one column).
+pub fn write_report(out: &Path, summary: &FuzzSummary) -> Result<(), String> {
+    use crate::harness::{html, junit, matrix};
+    let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", out.display());
+    let columns = vec![summary.backend.clone()];
+    let table = matrix::render(&summary.reports, &columns);
+    let notes = vec![format!(
+        "fuzz seed {}: {} cases, {} findings",
+        summary.seed,
+        summary.cases,
+        summary.findings.len()
+    )];
+    report::write_summary(out, &table, &summary.reports, &notes).map_err(io)?;
+    html::write_index(out, &summary.reports, &columns, &notes).map_err(io)?;
+    junit::write_junit(out, &summary.reports, &columns).map_err(io)
+}
+
+/// The regression file of a backend in the workspace: `cases/regressions/<backend>.txt`.
+pub fn regression_file(backend: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join("regressions")
+        .join(format!("{}.txt", report::file_name(backend)))
+}
+
+/// The verdict text of a report: status, detail, profile finding and explain trace.
 pub fn verdict_text(r: &CaseReport) -> String {
     let mut t = format!("{} on {}: {}\n{}\n", r.scene, r.column, r.status, r.detail);
+    if let Some(p) = &r.profile_finding {
+        t.push_str(&format!("profile finding (bit-exact comparison): {p}\n"));
+    }
     for line in &r.explain {
         t.push_str(line);
         t.push('\n');
     }
     t
-}
-
-fn write_finding(dir: &Path, f: &Finding) -> std::io::Result<()> {
-    let name = &f.original.name;
-    report::write_atomic(
-        &dir.join(format!("{name}.ron")),
-        umbra_cases::to_ron(&f.minimized).as_bytes(),
-    )?;
-    report::write_atomic(
-        &dir.join(format!("{name}.txt")),
-        verdict_text(&f.report).as_bytes(),
-    )?;
-    report::write_atomic(
-        &dir.join(format!("{name}.original.ron")),
-        umbra_cases::to_ron(&f.original).as_bytes(),
-    )
 }

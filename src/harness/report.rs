@@ -41,6 +41,13 @@ pub fn file_name(s: &str) -> String {
         .collect()
 }
 
+/// The directory of a case in the report: `cases/<column>/<scene>/`.
+pub fn case_dir(dir: &Path, r: &CaseReport) -> PathBuf {
+    dir.join("cases")
+        .join(file_name(&r.column))
+        .join(file_name(&r.scene))
+}
+
 /// Writes the files of one case that did not pass (scene, detail, trace).
 pub fn write_case(dir: &Path, scene: &Scene, r: &CaseReport) -> std::io::Result<()> {
     if r.status == Status::Pass
@@ -49,10 +56,7 @@ pub fn write_case(dir: &Path, scene: &Scene, r: &CaseReport) -> std::io::Result<
     {
         return Ok(());
     }
-    let case_dir = dir
-        .join("cases")
-        .join(file_name(&r.column))
-        .join(file_name(&r.scene));
+    let case_dir = case_dir(dir, r);
     write_atomic(
         &case_dir.join("scene.ron"),
         umbra_cases::to_ron(scene).as_bytes(),
@@ -78,10 +82,7 @@ pub fn write_case_images(
     spec: umbra_oracle::Model,
     actual: Option<&umbra_cases::ir::RunOutput>,
 ) -> std::io::Result<()> {
-    let case_dir = dir
-        .join("cases")
-        .join(file_name(&r.column))
-        .join(file_name(&r.scene));
+    let case_dir = case_dir(dir, r);
     let prediction = umbra_oracle::predict(scene, spec);
     for e in &prediction.readbacks {
         let a = actual.and_then(|o| o.readbacks.iter().find(|x| x.command == e.command));

@@ -11,6 +11,10 @@ use umbra_oracle::{predict, Driver, Model};
 use super::judge::{judge_profile, judge_worker, CaseReport, Status};
 use super::{expectations, html, junit, matrix, report, stacks, suite};
 
+/// Generated cases per stack in a run by default (seed 1: the first of the cases the property
+/// tests run, so that both share the stacks' expectations).
+pub const DEFAULT_FUZZ_CASES: usize = 100;
+
 /// What to run and where to report.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -21,6 +25,10 @@ pub struct RunOptions {
     pub timeout: Duration,
     /// Framebuffer size of the effect scenes.
     pub effect_size: u32,
+    /// Generated cases per stack after the suite (the stack's regression file first), and
+    /// their seed.
+    pub fuzz_cases: usize,
+    pub seed: u64,
 }
 
 /// What a run found.
@@ -139,6 +147,26 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
             }
             summary.reports.push(r);
         }
+        write(&mut summary)?;
+        let mut backend = crate::fuzz::Backend::from_worker(worker, &options.exe)?;
+        let regressions = crate::fuzz::regression_file(stack.name());
+        let persisted = match std::fs::read_to_string(&regressions) {
+            Ok(text) => umbra_cases::strategy::regression::parse(&text)
+                .map_err(|e| format!("{}: {e}", regressions.display()))?,
+            Err(_) => vec![],
+        };
+        let ids = crate::fuzz::case_ids(&persisted, options.fuzz_cases, options.seed);
+        let fuzzed = crate::fuzz::fuzz_ids(
+            &mut backend,
+            &ids,
+            options.seed,
+            crate::fuzz::FuzzOptions {
+                progress: true,
+                minimize: true,
+            },
+        );
+        crate::fuzz::write_findings(&options.out, &fuzzed, stacks::spec_model(stack))?;
+        summary.reports.extend(fuzzed.reports);
         write(&mut summary)?;
     }
     write(&mut summary)?;

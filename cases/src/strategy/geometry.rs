@@ -301,11 +301,19 @@ fn clip(k: u32, size: u32) -> f32 {
 impl GenDraw {
     /// The IR draw on a `width` x `height` target (powers of two).
     pub fn to_ir(&self, width: u32, height: u32) -> Draw {
+        self.to_ir_outputs(width, height, 1)
+    }
+
+    /// The IR draw writing `outputs` colour outputs (1 or 2): the second is the first with its
+    /// channels rotated (r, g, b, a) -> (b, r, g, 1 - a), so that the buffers differ.
+    pub fn to_ir_outputs(&self, width: u32, height: u32, outputs: usize) -> Draw {
+        let second = |c: [f32; 4]| [c[2], c[0], c[1], 1.0 - c[3]];
         let mut vertices = Vec::with_capacity(self.triangles.len() * 3);
         for (t, tri) in self.triangles.iter().enumerate() {
             for (k, v) in tri.iter().enumerate() {
                 let varyings = match &self.shading {
                     Shading::Flat(_) => vec![],
+                    Shading::Interpolated(c) if outputs > 1 => vec![c[t][k], second(c[t][k])],
                     Shading::Interpolated(c) => vec![c[t][k]],
                 };
                 let w = v.w;
@@ -315,9 +323,15 @@ impl GenDraw {
                 });
             }
         }
-        let program = match self.shading {
-            Shading::Flat(c) => Program::Outputs(vec![Source::Constant(c)]),
-            Shading::Interpolated(_) => Program::Outputs(vec![Source::Varying(0)]),
+        let program = match (&self.shading, outputs > 1) {
+            (Shading::Flat(c), false) => Program::Outputs(vec![Source::Constant(*c)]),
+            (Shading::Flat(c), true) => {
+                Program::Outputs(vec![Source::Constant(*c), Source::Constant(second(*c))])
+            }
+            (Shading::Interpolated(_), false) => Program::Outputs(vec![Source::Varying(0)]),
+            (Shading::Interpolated(_), true) => {
+                Program::Outputs(vec![Source::Varying(0), Source::Varying(1)])
+            }
         };
         Draw { vertices, program }
     }

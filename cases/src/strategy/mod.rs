@@ -1,6 +1,6 @@
 //! Proptest strategies for random scenes on a 64x64 default framebuffer (and small FBOs): random
 //! per-fragment state, triangles on the 1/256 subpixel grid, flat and interpolated colour,
-//! 3-8 steps of clears, state, draws and blits, then read-backs. [`generate`] makes a fixed,
+//! 3 to plan::MAX_STEPS (10) steps of clears, state, draws and blits, then read-backs. [`generate`] makes a fixed,
 //! reproducible set from a seed.
 
 pub mod geometry;
@@ -13,8 +13,8 @@ pub use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 use crate::ir::{
-    Attachment, AttachmentPoint, Blit, BlitMask, Clear, Command, DefaultFramebuffer, Framebuffer,
-    FramebufferRef, ReadBuffer, Rect, Renderbuffer, Scene, Texture,
+    Attachment, AttachmentPoint, Blit, BlitMask, Clear, ColorBuffer, Command, DefaultFramebuffer,
+    Framebuffer, FramebufferRef, ReadBuffer, Rect, Renderbuffer, Scene, Texture,
 };
 use plan::{edge_state, FboSpec, Plan, Step};
 
@@ -83,6 +83,8 @@ struct Target {
     width: u32,
     height: u32,
     depth_stencil: bool,
+    /// Colour buffers drawn to (2 in an MRT FBO).
+    outputs: usize,
 }
 
 /// The IR scene of `plan`: the FBO's objects; a clear of the default framebuffer, then the
@@ -93,6 +95,7 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
         width: SIZE,
         height: SIZE,
         depth_stencil: true,
+        outputs: 1,
     };
     let mut scene = Scene {
         name: String::new(),
@@ -116,11 +119,18 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
         scene
             .commands
             .push(Command::Viewport(full(fbo.size, fbo.size)));
+        if fbo.color1.is_some() {
+            scene.commands.push(Command::DrawBuffers(vec![
+                ColorBuffer::Attachment(0),
+                ColorBuffer::Attachment(1),
+            ]));
+        }
         scene.commands.push(Command::Clear(plan.initial[1]));
         target = Target {
             width: fbo.size,
             height: fbo.size,
             depth_stencil: fbo.depth_stencil.is_some(),
+            outputs: if fbo.color1.is_some() { 2 } else { 1 },
         };
     }
     for step in &plan.steps {
@@ -134,6 +144,14 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
                 state: *b,
             }),
             Step::BlendColor(k) => c.push(Command::BlendColor(*k)),
+            Step::BlendIndexed { draw_buffer, state } => c.push(Command::Blend {
+                draw_buffer: Some(*draw_buffer),
+                state: *state,
+            }),
+            Step::ColorMaskIndexed { draw_buffer, mask } => c.push(Command::ColorMask {
+                draw_buffer: Some(*draw_buffer),
+                mask: *mask,
+            }),
             Step::ColorMask(mask) => c.push(Command::ColorMask {
                 draw_buffer: None,
                 mask: *mask,
@@ -148,7 +166,11 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
                     height: h * th / 16,
                 }
             }))),
-            Step::Draw(d) => c.push(Command::Draw(d.to_ir(target.width, target.height))),
+            Step::Draw(d) => c.push(Command::Draw(d.to_ir_outputs(
+                target.width,
+                target.height,
+                target.outputs,
+            ))),
             Step::Blit {
                 dst,
                 filter,
@@ -188,6 +210,10 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
     }
     let c = &mut scene.commands;
     c.push(Command::ReadBack(ReadBuffer::Color));
+    if target.outputs == 2 {
+        c.push(Command::ReadBuffer(ColorBuffer::Attachment(1)));
+        c.push(Command::ReadBack(ReadBuffer::Color));
+    }
     if target.depth_stencil && plan.read_depth {
         c.push(Command::ReadBack(ReadBuffer::Depth));
     }
@@ -220,6 +246,21 @@ fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
             level: 0,
         },
     )];
+    if let Some(format) = fbo.color1 {
+        scene.textures.push(Texture {
+            format,
+            width: fbo.size,
+            height: fbo.size,
+            levels: 1,
+        });
+        attachments.push((
+            AttachmentPoint::Color(1),
+            Attachment::Texture {
+                texture: 1,
+                level: 0,
+            },
+        ));
+    }
     if let Some(format) = fbo.depth_stencil {
         scene.renderbuffers.push(Renderbuffer {
             format,
@@ -228,6 +269,7 @@ fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
         });
         attachments.push((AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)));
     }
-    // Its draw and read buffers are COLOR_ATTACHMENT0 by default (GL 4.6 §17.4.1).
+    // Its draw and read buffers are COLOR_ATTACHMENT0 by default (GL 4.6 §17.4.1); an MRT
+    // FBO's draw buffers are set after it is bound.
     scene.framebuffers.push(Framebuffer { attachments });
 }

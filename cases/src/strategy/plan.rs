@@ -21,6 +21,8 @@ use crate::ir::{
 pub struct FboSpec {
     pub size: u32,
     pub color: Format,
+    /// A second colour texture at COLOR_ATTACHMENT1, both drawn to (MRT).
+    pub color1: Option<Format>,
     pub depth_stencil: Option<Format>,
 }
 
@@ -31,8 +33,18 @@ pub enum Step {
     Stencil(StencilState),
     Depth(DepthState),
     Blend(BlendState),
+    /// Blend state of one draw buffer (glBlendFuncSeparatei and friends).
+    BlendIndexed {
+        draw_buffer: u8,
+        state: BlendState,
+    },
     BlendColor([f32; 4]),
     ColorMask([bool; 4]),
+    /// Colour mask of one draw buffer (glColorMaski).
+    ColorMaskIndexed {
+        draw_buffer: u8,
+        mask: [bool; 4],
+    },
     Raster(RasterState),
     /// Scissor box as fractions (in 1/16) of the target: x, y, width, height.
     Scissor(Option<[u32; 4]>),
@@ -80,10 +92,20 @@ fn fbo_spec() -> impl Strategy<Value = FboSpec> {
             1 => Just(Some(Format::Depth32fStencil8)),
             1 => Just(None),
         ],
+        // A second colour attachment (MRT) in a third of the FBOs.
+        prop::option::weighted(
+            0.35,
+            prop_oneof![
+                2 => Just(Format::Rgba8),
+                1 => Just(Format::Rgba16f),
+                1 => Just(Format::Rgba32f),
+            ],
+        ),
     )
-        .prop_map(|(size, color, depth_stencil)| FboSpec {
+        .prop_map(|(size, color, depth_stencil, color1)| FboSpec {
             size,
             color,
+            color1,
             depth_stencil,
         })
 }
@@ -221,19 +243,35 @@ fn step(fbo: Option<FboSpec>) -> impl Strategy<Value = Step> {
         Some(f) => blit(f.size).boxed(),
         None => draw().prop_map(Step::Draw).boxed(),
     };
-    prop_oneof![
-        3 => clear().prop_map(Step::Clear).boxed(),
-        3 => stencil_state().prop_map(Step::Stencil).boxed(),
-        3 => depth_state().prop_map(Step::Depth).boxed(),
-        3 => blend_state().prop_map(Step::Blend).boxed(),
-        1 => blend_color().prop_map(Step::BlendColor).boxed(),
-        1 => color_mask().prop_map(Step::ColorMask).boxed(),
-        1 => raster_state().prop_map(Step::Raster).boxed(),
-        1 => scissor().prop_map(Step::Scissor).boxed(),
-        6 => draw().prop_map(Step::Draw).boxed(),
-        2 => blit_or_draw,
-        1 => stencil_edge().boxed(),
-    ]
+    let mut arms = vec![
+        (3, clear().prop_map(Step::Clear).boxed()),
+        (3, stencil_state().prop_map(Step::Stencil).boxed()),
+        (3, depth_state().prop_map(Step::Depth).boxed()),
+        (3, blend_state().prop_map(Step::Blend).boxed()),
+        (1, blend_color().prop_map(Step::BlendColor).boxed()),
+        (1, color_mask().prop_map(Step::ColorMask).boxed()),
+        (1, raster_state().prop_map(Step::Raster).boxed()),
+        (1, scissor().prop_map(Step::Scissor).boxed()),
+        (6, draw().prop_map(Step::Draw).boxed()),
+        (2, blit_or_draw),
+        (1, stencil_edge().boxed()),
+    ];
+    // Per-draw-buffer state differing between the buffers (only an MRT FBO has two).
+    if fbo.is_some_and(|f| f.color1.is_some()) {
+        arms.push((
+            2,
+            (0u8..2, blend_state())
+                .prop_map(|(draw_buffer, state)| Step::BlendIndexed { draw_buffer, state })
+                .boxed(),
+        ));
+        arms.push((
+            2,
+            (0u8..2, color_mask())
+                .prop_map(|(draw_buffer, mask)| Step::ColorMaskIndexed { draw_buffer, mask })
+                .boxed(),
+        ));
+    }
+    proptest::strategy::Union::new_weighted(arms)
 }
 
 /// Culling off, either winding front.
