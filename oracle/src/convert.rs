@@ -235,13 +235,17 @@ pub fn encode_depth(model: Model, format: Format, z: Range) -> (Range, Rules) {
 }
 
 /// Converts a depth clear value (already clamped to [0, 1]) to the raw stored depth (GL 4.6
-/// §17.4.3). The spec's rule is the same as for fragments; softpipe's clear rounds to nearest
-/// where its rasterizer truncates (measured: 0.5 clears to 0x800000 but draws to 0x7FFFFF).
+/// §17.4.3). The spec's rule is the same as for fragments. Every Mesa driver here packs a UNORM
+/// depth clear in double precision, `round(z * (2^b - 1))`, not as its rasterizer converts
+/// fragments (measured on llvmpipe, softpipe, zink and lavapipe: D24 0.0806723f clears to
+/// 1353457 and D16 0.30000001f to 19661, where the binary32 products 1353456.5 and 19660.5
+/// would round to even; softpipe's clear of 0.5 gives 0x800000 where its fragments truncate).
 pub fn encode_clear_depth(model: Model, format: Format, z: Range) -> (Range, Rules) {
     match (format.depth_type(), model.driver()) {
-        (Some(ChannelType::Unorm(b)), Some(Driver::Softpipe)) => {
-            (z.map_monotonic(|x| unorm_rne(x, b)), Rules::NONE)
-        }
+        (Some(ChannelType::Unorm(b)), Some(_)) => (
+            z.map_monotonic(|x| (x.clamp(0.0, 1.0) * unorm_max(b)).round()),
+            Rules::NONE,
+        ),
         _ => encode_depth(model, format, z),
     }
 }

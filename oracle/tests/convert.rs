@@ -363,3 +363,34 @@ fn sampled_depth_readbacks_are_judged_through_the_conversion() {
     )
     .passed());
 }
+
+/// Depth clears are packed in double precision by every Mesa driver here (measured): D24 of
+/// 0.0806723f is 1353456.544 -> 1353457 (the binary32 product is the tie 1353456.5, which
+/// would round to even), D16 of 0.30000001f is 19660.5007 -> 19661.
+#[test]
+fn depth_clears_round_in_double_precision_on_the_profiles() {
+    use umbra_oracle::convert::encode_clear_depth;
+    for driver in [
+        Driver::Llvmpipe,
+        Driver::Softpipe,
+        Driver::Zink,
+        Driver::Lavapipe,
+    ] {
+        let m = Model::profile(driver);
+        let d24 = encode_clear_depth(
+            m,
+            Format::Depth24Stencil8,
+            Range::exact(0.080_672_3_f32 as f64),
+        );
+        assert_eq!(d24.0, Range::exact(1_353_457.0), "{driver:?}");
+        let d16 = encode_clear_depth(m, Format::Depth16, Range::exact(0.300_000_01_f32 as f64));
+        assert_eq!(d16.0, Range::exact(19_661.0), "{driver:?}");
+    }
+    // The spec allows both neighbours.
+    let spec = encode_clear_depth(
+        Model::GL_SPEC,
+        Format::Depth24Stencil8,
+        Range::exact(0.080_672_3_f32 as f64),
+    );
+    assert!(spec.0.contains(1_353_456.0) && spec.0.contains(1_353_457.0));
+}
