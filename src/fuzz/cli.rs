@@ -150,7 +150,8 @@ pub fn prediction_summary(scene: &Scene, model: Model) -> String {
     t
 }
 
-/// `umbra minimize`: prints the minimized RON of a scene that fails on `backend`.
+/// `umbra minimize`: prints the minimized RON of a scene that breaks a property on `backend`
+/// (an unexpected conformance failure, or a profile mismatch not in its expectations).
 pub fn minimize_command(file: &Path, backend: &str) -> ExitCode {
     let scene = match load("minimize", file) {
         Ok(s) => s,
@@ -161,13 +162,18 @@ pub fn minimize_command(file: &Path, backend: &str) -> ExitCode {
         Err(code) => return code,
     };
     let first = b.run(&scene);
-    if !first.status.is_bad() {
+    if b.broken(&first).is_none() {
         return fail(
             "minimize",
             format!(
-                "{}: the scene does not fail on {backend} ({}), nothing to minimize",
+                "{}: the scene breaks no property on {backend} ({}, profile {}), nothing to minimize",
                 file.display(),
-                first.status
+                first.status,
+                if first.profile_finding.is_some() {
+                    "mismatch listed in the expectations"
+                } else {
+                    "matches"
+                }
             ),
         );
     }
