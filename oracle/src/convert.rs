@@ -238,7 +238,7 @@ pub fn encode_depth(model: Model, format: Format, z: Range) -> (Range, Rules) {
 /// §17.4.3). The spec's rule is the same as for fragments. Every Mesa driver here packs a UNORM
 /// depth clear in double precision, `round(z * (2^b - 1))`, not as its rasterizer converts
 /// fragments (measured on llvmpipe, softpipe, zink and lavapipe: D24 0.0806723f clears to
-/// 1353457 and D16 0.30000001f to 19661, where the binary32 products 1353456.5 and 19660.5
+/// 1353457 and D16 0.3f to 19661, where the binary32 products 1353456.5 and 19660.5
 /// would round to even; softpipe's clear of 0.5 gives 0x800000 where its fragments truncate).
 pub fn encode_clear_depth(model: Model, format: Format, z: Range) -> (Range, Rules) {
     match (format.depth_type(), model.driver()) {

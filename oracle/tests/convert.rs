@@ -366,7 +366,7 @@ fn sampled_depth_readbacks_are_judged_through_the_conversion() {
 
 /// Depth clears are packed in double precision by every Mesa driver here (measured): D24 of
 /// 0.0806723f is 1353456.544 -> 1353457 (the binary32 product is the tie 1353456.5, which
-/// would round to even), D16 of 0.30000001f is 19660.5007 -> 19661.
+/// would round to even), D16 of 0.3f (0.30000001192...) is 19660.5008 -> 19661.
 #[test]
 fn depth_clears_round_in_double_precision_on_the_profiles() {
     use umbra_oracle::convert::encode_clear_depth;
@@ -383,7 +383,7 @@ fn depth_clears_round_in_double_precision_on_the_profiles() {
             Range::exact(0.080_672_3_f32 as f64),
         );
         assert_eq!(d24.0, Range::exact(1_353_457.0), "{driver:?}");
-        let d16 = encode_clear_depth(m, Format::Depth16, Range::exact(0.300_000_01_f32 as f64));
+        let d16 = encode_clear_depth(m, Format::Depth16, Range::exact(0.3_f32 as f64));
         assert_eq!(d16.0, Range::exact(19_661.0), "{driver:?}");
     }
     // The spec allows both neighbours.
