@@ -128,6 +128,17 @@ enum Command {
         #[arg(long)]
         backend: String,
     },
+    /// Compare a stack's profile findings on what `cargo test` runs there (the suite, its fuzz
+    /// regressions, the property cases) with expectations/<stack>.ron; --write makes the known
+    /// profile findings what was found (known failures are left to people).
+    Expectations {
+        /// Stacks, comma-separated (default: all).
+        #[arg(long, value_delimiter = ',')]
+        stacks: Vec<String>,
+        /// Rewrite known_profile_findings.
+        #[arg(long)]
+        write: bool,
+    },
     /// Serve scenes for one driver stack over stdin/stdout (started by the harness).
     Worker {
         /// Stack name (gl-llvmpipe, gl-softpipe, gl-zink, wgpu-vulkan, wgpu-gl).
@@ -185,6 +196,7 @@ fn main() -> ExitCode {
         } => umbra::fuzz::cli::fuzz_command(&backend, cases, seed, out, persist, !no_minimize),
         Command::Replay { file, backend } => umbra::fuzz::cli::replay(&file, backend.as_deref()),
         Command::Minimize { file, backend } => umbra::fuzz::cli::minimize_command(&file, &backend),
+        Command::Expectations { stacks, write } => expectations_command(&stacks, write),
         Command::Worker { stack, test_hooks } => {
             let Some(stack) = Stack::from_name(&stack) else {
                 eprintln!("umbra worker: unknown stack '{stack}'");
@@ -192,6 +204,56 @@ fn main() -> ExitCode {
             };
             ExitCode::from(umbra_backends::worker::serve(stack, test_hooks) as u8)
         }
+    }
+}
+
+fn expectations_command(stacks: &[String], write: bool) -> ExitCode {
+    let fail = |e: String| {
+        eprintln!("umbra expectations: {e}");
+        ExitCode::from(2)
+    };
+    let stacks = match parse_stacks(stacks) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let exe = match std::env::current_exe() {
+        Ok(e) => e,
+        Err(e) => return fail(format!("cannot find its own executable: {e}")),
+    };
+    let mut clean = true;
+    for stack in stacks {
+        let r = match umbra::harness::refresh::refresh(&exe, stack) {
+            Ok(r) => r,
+            Err(e) => return fail(e),
+        };
+        println!(
+            "{}: {} profile findings ({} new, {} gone), {} conformance results need a person",
+            stack.name(),
+            r.findings.len(),
+            r.new.len(),
+            r.gone.len(),
+            r.unexpected.len()
+        );
+        for n in &r.new {
+            println!("  new: {n}");
+        }
+        for g in &r.gone {
+            println!("  gone: {g}");
+        }
+        for u in &r.unexpected {
+            println!("  {u}");
+        }
+        clean &= r.new.is_empty() && r.gone.is_empty() && r.unexpected.is_empty();
+        if write {
+            if let Err(e) = umbra::harness::refresh::write(stack, r.findings) {
+                return fail(e);
+            }
+        }
+    }
+    if clean {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
     }
 }
 

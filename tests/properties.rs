@@ -18,10 +18,9 @@ use umbra_backends::worker::{Worker, WorkerOptions};
 use umbra_backends::Stack;
 use umbra_cases::strategy::regression;
 
-/// Generated cases per stack (`UMBRA_PROPERTY_CASES` overrides), sized to keep CI within its
-/// time on two cores.
-const CASES: usize = 200;
-const SEED: u64 = 1;
+/// Generated cases per stack (`UMBRA_PROPERTY_CASES` overrides) and their seed.
+const CASES: usize = fuzz::PROPERTY_CASES;
+const SEED: u64 = fuzz::PROPERTY_SEED;
 
 fn required() -> bool {
     std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")

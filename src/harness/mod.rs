@@ -6,6 +6,7 @@ pub mod images;
 pub mod judge;
 pub mod junit;
 pub mod matrix;
+pub mod refresh;
 pub mod report;
 pub mod run;
 pub mod stacks;

@@ -1,0 +1,142 @@
+//! `umbra expectations`: runs on one stack what `cargo test` runs there (the suite with the
+//! effect scenes at the test size, then the stack's fuzz regressions and the property cases, in
+//! separate workers as the tests do) and compares the profile findings with
+//! `expectations/<stack>.ron`. With `write`, its `known_profile_findings` become what was found,
+//! with fresh evidence; the known failures are left to people: an unexpected conformance
+//! failure is either a driver bug to minimize and document, or an oracle bug to fix.
+
+use std::path::Path;
+use std::time::Duration;
+
+use umbra_backends::worker::{Worker, WorkerOptions};
+use umbra_backends::Stack;
+
+use super::expectations::{self, Expectations, KnownProfileFinding};
+use super::judge::{judge_worker, CaseReport, Status};
+use super::suite;
+use crate::fuzz::{self, Backend, FuzzOptions};
+
+/// What a refresh found.
+#[derive(Debug, Clone, Default)]
+pub struct Refresh {
+    /// Every profile finding, in run order.
+    pub findings: Vec<KnownProfileFinding>,
+    /// Findings not listed yet, and listed scenes that now match.
+    pub new: Vec<String>,
+    pub gone: Vec<String>,
+    /// Conformance results that need a person: unexpected failures, crashes, timeouts and
+    /// listed failures that passed.
+    pub unexpected: Vec<String>,
+}
+
+fn spawn(exe: &Path, stack: Stack) -> Result<Worker, String> {
+    let options = WorkerOptions {
+        timeout: Duration::from_secs(60),
+        ..WorkerOptions::default()
+    };
+    Worker::spawn(exe, stack, options).map_err(|e| format!("{}: {e}", stack.name()))
+}
+
+/// Runs the suite and the property cases of `stack` and compares them with its expectations.
+pub fn refresh(exe: &Path, stack: Stack) -> Result<Refresh, String> {
+    let known = expectations::load(stack)?;
+    let mut reports: Vec<CaseReport> = Vec::new();
+    let mut worker = spawn(exe, stack)?;
+    for case in suite::all(suite::TEST_SIZE)? {
+        reports.push(judge_worker(
+            &case.scene,
+            stack,
+            worker.run(&case.scene),
+            &known,
+        ));
+    }
+    let mut backend = Backend::from_worker(spawn(exe, stack)?, exe)?;
+    let file = fuzz::regression_file(stack.name());
+    let persisted = match std::fs::read_to_string(&file) {
+        Ok(text) => umbra_cases::strategy::regression::parse(&text)
+            .map_err(|e| format!("{}: {e}", file.display()))?,
+        Err(_) => vec![],
+    };
+    let ids = fuzz::case_ids(&persisted, fuzz::PROPERTY_CASES, fuzz::PROPERTY_SEED);
+    let quick = FuzzOptions {
+        progress: true,
+        minimize: false,
+    };
+    reports.extend(fuzz::fuzz_ids(&mut backend, &ids, fuzz::PROPERTY_SEED, quick).reports);
+    let mut out = Refresh::default();
+    for r in &reports {
+        match r.status {
+            Status::Fail | Status::Crash | Status::Timeout | Status::UnexpectedPass => out
+                .unexpected
+                .push(format!("{} {}: {}", r.status, r.scene, r.detail)),
+            _ => {}
+        }
+        let listed = known.is_known_profile_finding(&r.scene);
+        match &r.profile_finding {
+            Some(p) => {
+                if !listed {
+                    out.new.push(format!("{}: {p}", r.scene));
+                }
+                out.findings.push(KnownProfileFinding {
+                    scene: r.scene.clone(),
+                    evidence: p.clone(),
+                });
+            }
+            None if listed && r.status != Status::Unsupported => out.gone.push(r.scene.clone()),
+            None => {}
+        }
+    }
+    Ok(out)
+}
+
+/// Rewrites `expectations/<stack>.ron` with `findings` as its known profile findings, keeping
+/// its known failures and the comment lines that open the file.
+pub fn write(stack: Stack, findings: Vec<KnownProfileFinding>) -> Result<(), String> {
+    let path = expectations::path(stack);
+    let old = std::fs::read_to_string(&path).unwrap_or_default();
+    let updated = Expectations {
+        known_failures: expectations::load(stack)?.known_failures,
+        known_profile_findings: findings,
+    };
+    let text = render(&old, &updated).map_err(|e| format!("{}: {e}", path.display()))?;
+    super::report::write_atomic(&path, text.as_bytes())
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// `expectations` as RON, after the comment lines that open `old`.
+pub fn render(old: &str, expectations: &Expectations) -> Result<String, String> {
+    let header: String = old
+        .lines()
+        .take_while(|l| l.starts_with("//"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let config = ron::ser::PrettyConfig::new().struct_names(false);
+    let body = ron::ser::to_string_pretty(expectations, config).map_err(|e| e.to_string())?;
+    Ok(format!("{header}{body}\n"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::harness::expectations::KnownFailure;
+
+    #[test]
+    fn render_keeps_the_header_and_reads_back() {
+        let e = Expectations {
+            known_failures: vec![KnownFailure {
+                scene: "a".into(),
+                rule: "GL 4.6 §17.3.6: it's clamped".into(),
+                evidence: "x".into(),
+                minimized: "cases/corpus/a.ron".into(),
+            }],
+            known_profile_findings: vec![KnownProfileFinding {
+                scene: "gen-1-2".into(),
+                evidence: "command 1: pixel (0,0)".into(),
+            }],
+        };
+        let text = render("// one\n// two\n(\n  known_failures: [],\n)\n", &e).expect("renders");
+        assert!(text.starts_with("// one\n// two\n("), "{text}");
+        let back: Expectations = ron::from_str(&text).expect("parses");
+        assert_eq!(back, e);
+    }
+}
