@@ -5,7 +5,7 @@
 //! `expectations/<stack>.ron` excepted. A case that breaks a property is shrunk (proptest, then
 //! the domain minimizer), persisted (its line in the regression file; a conformance failure's
 //! minimized scene in `cases/corpus/`, replayed by tests/conformance.rs on every stack), and
-//! reported under `target/umbra-properties/` with images and the explain trace.
+//! reported under `target/umbra-properties/<stack>/` (index.html, images, explain traces).
 //! With UMBRA_REQUIRE_BACKENDS=1 (CI) a stack that cannot be started fails its test.
 
 use std::path::{Path, PathBuf};
@@ -98,9 +98,9 @@ fn property(stack: Stack) {
     }
     let mut text = String::new();
     if !summary.findings.is_empty() {
-        let out = report_dir();
+        let out = report_dir().join(stack.name());
         fuzz::write_findings(&out, &summary, stacks::spec_model(stack)).expect("report written");
-        fuzz::write_report(&out.join(stack.name()), &summary).expect("report written");
+        fuzz::write_report(&out, &summary).expect("report written");
         let written = fuzz::persist(&summary.findings, stack.name(), &file, &suite::corpus_dir())
             .expect("findings persisted");
         text.push_str(&summary.text());
