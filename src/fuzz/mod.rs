@@ -49,6 +49,16 @@ pub struct Finding {
     pub minimize_time: Duration,
 }
 
+impl Finding {
+    /// The broken property's evidence: the profile mismatch or the conformance detail.
+    pub fn why(&self) -> String {
+        match self.broken {
+            Broken::Profile => self.report.profile_finding.clone().unwrap_or_default(),
+            Broken::Conformance(_) => self.report.detail.clone(),
+        }
+    }
+}
+
 /// What one fuzz run found.
 #[derive(Debug, Clone)]
 pub struct FuzzSummary {
@@ -83,10 +93,7 @@ impl FuzzSummary {
             counts.join(", ")
         );
         for f in &self.findings {
-            let why = match f.broken {
-                Broken::Profile => f.report.profile_finding.clone().unwrap_or_default(),
-                Broken::Conformance(_) => f.report.detail.clone(),
-            };
+            let why = f.why();
             t.push_str(&format!(
                 "{} ({}): {} commands -> {} ({} without read-backs): {}\n",
                 f.original.name,
@@ -412,7 +419,7 @@ pub fn persist(
         text.push_str(&regression::line(
             &f.key,
             &f.original.name,
-            &format!("{} ({})", f.broken, f.report.detail),
+            &format!("{}: {}", f.broken, f.why()),
         ));
         text.push('\n');
     }
