@@ -26,7 +26,7 @@ pub const DEFAULT_CASES: usize = 200;
 /// The generated cases `cargo test` holds every stack to (tests/properties.rs), after the
 /// stack's regressions: `PROPERTY_CASES` cases of `PROPERTY_SEED`, sized to keep CI within its
 /// time on two cores.
-pub const PROPERTY_CASES: usize = 200;
+pub const PROPERTY_CASES: usize = 400;
 pub const PROPERTY_SEED: u64 = 1;
 
 /// Most proptest shrink steps per failure (a bound on cost; the domain minimizer follows).
