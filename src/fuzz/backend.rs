@@ -179,12 +179,4 @@ impl Backend {
             Backend::Fault(_) => None,
         }
     }
-
-    /// The worker of a stack backend (to run more cases on it).
-    pub fn into_worker(self) -> Option<Worker> {
-        match self {
-            Backend::Stack { worker, .. } => Some(*worker),
-            Backend::Fault(_) => None,
-        }
-    }
 }

@@ -72,8 +72,6 @@ pub struct FuzzSummary {
     /// The scene of each report.
     pub scenes: Vec<Scene>,
     pub findings: Vec<Finding>,
-    /// Time spent running cases (not minimizing).
-    pub run_time: Duration,
 }
 
 impl FuzzSummary {
@@ -95,12 +93,13 @@ impl FuzzSummary {
         for f in &self.findings {
             let why = f.why();
             t.push_str(&format!(
-                "{} ({}): {} commands -> {} ({} without read-backs): {}\n",
+                "{} ({}): {} commands -> {} ({} without read-backs; {} proptest shrink steps): {}\n",
                 f.original.name,
                 f.broken,
                 f.original.commands.len(),
                 f.minimized.commands.len(),
                 commands_without_readbacks(&f.minimized),
+                f.shrink_steps,
                 why.lines().next().unwrap_or("")
             ));
         }
@@ -176,13 +175,10 @@ pub fn fuzz_ids(
     let mut reports = Vec::new();
     let mut scenes = Vec::new();
     let mut findings = Vec::new();
-    let mut run_time = Duration::ZERO;
     for id in ids {
         let mut tree = strategy::plan_tree(&id.key);
         let scene = strategy::named(&tree.current(), &id.name);
-        let started = Instant::now();
         let (r, output) = backend.run_with_output(&scene);
-        run_time += started.elapsed();
         if let Some(c) = counts.iter_mut().find(|(s, _)| *s == r.status) {
             c.1 += 1;
         }
@@ -215,7 +211,6 @@ pub fn fuzz_ids(
         reports,
         scenes,
         findings,
-        run_time,
     }
 }
 
