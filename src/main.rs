@@ -22,7 +22,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// The conformance run on every stack found: matrix printed, report written (the default).
+    /// The conformance run on every stack found (the suite, then each stack's fuzz regressions
+    /// and generated cases): matrix printed, report written (the default).
     Run {
         /// Stacks to run, comma-separated (default: all).
         #[arg(long, value_delimiter = ',')]
@@ -121,7 +122,8 @@ enum Command {
         #[arg(long)]
         backend: Option<String>,
     },
-    /// Minimize a scene that fails on a backend and print the minimized RON.
+    /// Minimize a scene that breaks a property on a backend (a conformance failure, or a profile
+    /// mismatch not in its expectations) and print the minimized RON.
     Minimize {
         file: PathBuf,
         /// A stack name or fault:<name>.

@@ -16,7 +16,6 @@ use umbra::harness::judge::Status;
 use umbra::harness::{expectations, stacks, suite};
 use umbra_backends::worker::{Worker, WorkerOptions};
 use umbra_backends::Stack;
-use umbra_cases::strategy::regression;
 
 /// Generated cases per stack (`UMBRA_PROPERTY_CASES` overrides) and their seed.
 const CASES: usize = fuzz::PROPERTY_CASES;
@@ -64,11 +63,7 @@ fn property(stack: Stack) {
     let known = expectations::load(stack).expect("the expectations file parses");
     let mut backend = Backend::from_worker(worker, exe).expect("expectations load");
     let file = fuzz::regression_file(stack.name());
-    let persisted = match std::fs::read_to_string(&file) {
-        Ok(text) => regression::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", file.display())),
-        Err(_) => vec![],
-    };
-    let ids = fuzz::case_ids(&persisted, cases(), SEED);
+    let ids = fuzz::backend_case_ids(stack.name(), cases(), SEED).unwrap_or_else(|e| panic!("{e}"));
     let summary = fuzz::fuzz_ids(
         &mut backend,
         &ids,

@@ -6,8 +6,6 @@ use std::process::ExitCode;
 use umbra_cases::ir::Scene;
 use umbra_oracle::{predict, Model};
 
-use umbra_cases::strategy::regression;
-
 use super::{minimize_on, verdict_text, Backend};
 use crate::harness::{report, stacks, suite};
 
@@ -49,14 +47,10 @@ pub fn fuzz_command(
     };
     let out = out.unwrap_or_else(report::default_dir);
     let regressions = super::regression_file(b.name());
-    let persisted = match std::fs::read_to_string(&regressions) {
-        Ok(text) => match regression::parse(&text) {
-            Ok(r) => r,
-            Err(e) => return fail("fuzz", format!("{}: {e}", regressions.display())),
-        },
-        Err(_) => vec![],
+    let ids = match super::backend_case_ids(b.name(), cases, seed) {
+        Ok(ids) => ids,
+        Err(e) => return fail("fuzz", e),
     };
-    let ids = super::case_ids(&persisted, cases, seed);
     let options = super::FuzzOptions {
         progress: true,
         minimize,

@@ -123,6 +123,17 @@ pub struct CaseId {
     pub name: String,
 }
 
+/// The regressions persisted for `backend` (`cases/regressions/<backend>.txt`; none when the
+/// file does not exist), then `cases` cases of `seed`: what a fuzz run of `backend` runs.
+pub fn backend_case_ids(backend: &str, cases: usize, seed: u64) -> Result<Vec<CaseId>, String> {
+    let file = regression_file(backend);
+    let persisted = match std::fs::read_to_string(&file) {
+        Ok(text) => regression::parse(&text).map_err(|e| format!("{}: {e}", file.display()))?,
+        Err(_) => vec![],
+    };
+    Ok(case_ids(&persisted, cases, seed))
+}
+
 /// The persisted regressions (replayed first), then the other cases of `0..cases` of `seed`.
 pub fn case_ids(regressions: &[regression::Regression], cases: usize, seed: u64) -> Vec<CaseId> {
     let mut ids: Vec<CaseId> = regressions

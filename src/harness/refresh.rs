@@ -51,13 +51,7 @@ pub fn refresh(exe: &Path, stack: Stack) -> Result<Refresh, String> {
         ));
     }
     let mut backend = Backend::from_worker(spawn(exe, stack)?, exe)?;
-    let file = fuzz::regression_file(stack.name());
-    let persisted = match std::fs::read_to_string(&file) {
-        Ok(text) => umbra_cases::strategy::regression::parse(&text)
-            .map_err(|e| format!("{}: {e}", file.display()))?,
-        Err(_) => vec![],
-    };
-    let ids = fuzz::case_ids(&persisted, fuzz::PROPERTY_CASES, fuzz::PROPERTY_SEED);
+    let ids = fuzz::backend_case_ids(stack.name(), fuzz::PROPERTY_CASES, fuzz::PROPERTY_SEED)?;
     let quick = FuzzOptions {
         progress: true,
         minimize: false,

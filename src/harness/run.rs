@@ -149,13 +149,7 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
         }
         write(&mut summary)?;
         let mut backend = crate::fuzz::Backend::from_worker(worker, &options.exe)?;
-        let regressions = crate::fuzz::regression_file(stack.name());
-        let persisted = match std::fs::read_to_string(&regressions) {
-            Ok(text) => umbra_cases::strategy::regression::parse(&text)
-                .map_err(|e| format!("{}: {e}", regressions.display()))?,
-            Err(_) => vec![],
-        };
-        let ids = crate::fuzz::case_ids(&persisted, options.fuzz_cases, options.seed);
+        let ids = crate::fuzz::backend_case_ids(stack.name(), options.fuzz_cases, options.seed)?;
         let fuzzed = crate::fuzz::fuzz_ids(
             &mut backend,
             &ids,
