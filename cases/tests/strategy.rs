@@ -82,11 +82,10 @@ fn scenes_have_the_promised_shape() {
                 Command::BindFramebuffer(FramebufferRef::Fbo(0))
             );
             // An MRT FBO draws to both attachments before its clear.
-            let mrt = s.framebuffers[0].attachments.len() > 1
-                && s.framebuffers[0]
-                    .attachments
-                    .iter()
-                    .any(|(p, _)| *p == AttachmentPoint::Color(1));
+            let mrt = s.framebuffers[0]
+                .attachments
+                .iter()
+                .any(|(p, _)| *p == AttachmentPoint::Color(1));
             let clear_at = if mrt {
                 assert_eq!(
                     s.commands[3],
@@ -537,12 +536,23 @@ fn mrt_with_per_buffer_state_occurs() {
         if reads == 2 {
             read_both += 1;
         }
-        // Every draw into it writes two different outputs.
-        for c in &s.commands {
+        // Every draw into it (after its DrawBuffers, before a blit binds the default
+        // framebuffer or the read-backs) writes two outputs, one per buffer, which differ.
+        let start = s
+            .commands
+            .iter()
+            .position(|c| matches!(c, Command::DrawBuffers(_)))
+            .expect("DrawBuffers");
+        for c in s.commands[start..]
+            .iter()
+            .take_while(|c| !matches!(c, Command::BindReadFramebuffer(_) | Command::ReadBack(_)))
+        {
             if let Command::Draw(d) = c {
-                if let Program::Outputs(o) = &d.program {
-                    assert!(o.len() <= 2, "{}", s.name);
-                }
+                let Program::Outputs(o) = &d.program else {
+                    panic!("{}: {:?}", s.name, d.program)
+                };
+                assert_eq!(o.len(), 2, "{}: {:?}", s.name, d.program);
+                assert_ne!(o[0], o[1], "{}", s.name);
             }
         }
     }

@@ -197,7 +197,14 @@ pub fn fuzz_ids(
             Some(broken) => {
                 bar.set_message(format!("minimizing {}", scene.name));
                 let f = if options.minimize {
-                    minimize_case(backend, &mut *tree, scene, broken, (r, output), id.key)
+                    minimize_case(
+                        backend,
+                        Some(&mut *tree),
+                        scene,
+                        broken,
+                        (r, output),
+                        id.key,
+                    )
                 } else {
                     unminimized(scene, broken, (r, output), id.key)
                 };
@@ -262,18 +269,23 @@ pub fn minimize_generated(backend: &mut Backend, id: &CaseId) -> Option<Finding>
     let first = backend.run_with_output(&scene);
     let broken = backend.broken(&first.0)?;
     Some(minimize_case(
-        backend, &mut *tree, scene, broken, first, id.key,
+        backend,
+        Some(&mut *tree),
+        scene,
+        broken,
+        first,
+        id.key,
     ))
 }
 
-/// Shrinks a failing generated case: proptest's shrinking over its plan `tree`, then the domain
-/// minimizer, keeping a candidate while it breaks `broken` again on its own
+/// Shrinks a failing case: proptest's shrinking over its plan `tree` (a generated case; none for
+/// a scene from a file), then the domain minimizer, keeping a candidate while it breaks `broken` again on its own
 /// ([`Backend::still_fails`]). A case that does not fail on its own (state left by an earlier
 /// case; on a faulty oracle, a failure of the unfaulted profile too) is kept whole, and its
 /// detail says so.
 fn minimize_case(
     backend: &mut Backend,
-    tree: &mut dyn ValueTree<Value = Plan>,
+    tree: Option<&mut dyn ValueTree<Value = Plan>>,
     scene: Scene,
     broken: Broken,
     first: (CaseReport, Option<RunOutput>),
@@ -291,7 +303,10 @@ fn minimize_case(
         return f;
     }
     let mut fails = |s: &Scene| backend.still_fails(s, broken);
-    let (shrunk, shrink_steps) = shrink(tree, &name, &mut fails);
+    let (shrunk, shrink_steps) = match tree {
+        Some(tree) => shrink(tree, &name, &mut fails),
+        None => (scene.clone(), 0),
+    };
     let minimized = minimize::minimize(&shrunk, &mut fails);
     let (report, output) = backend.run_alone_with_output(&minimized);
     Finding {
@@ -336,34 +351,12 @@ fn shrink(
 
 /// Runs the same minimization on a scene read from a file (no plan to shrink with proptest).
 pub fn minimize_on(backend: &mut Backend, scene: &Scene, first: CaseReport) -> Finding {
-    let started = Instant::now();
-    let Some(broken) = backend.broken(&first) else {
-        return Finding {
-            key: [0; 32],
-            original: scene.clone(),
-            minimized: scene.clone(),
-            broken: Broken::Conformance(first.status),
-            report: first,
-            output: None,
-            shrink_steps: 0,
-            minimize_time: started.elapsed(),
-        };
-    };
-    let minimized = if backend.still_fails(scene, broken) {
-        minimize::minimize(scene, &mut |s| backend.still_fails(s, broken))
-    } else {
-        scene.clone()
-    };
-    let (report, output) = backend.run_alone_with_output(&minimized);
-    Finding {
-        key: [0; 32],
-        original: scene.clone(),
-        minimized,
-        broken,
-        report,
-        output,
-        shrink_steps: 0,
-        minimize_time: started.elapsed(),
+    match backend.broken(&first) {
+        Some(broken) => minimize_case(backend, None, scene.clone(), broken, (first, None), [0; 32]),
+        None => {
+            let broken = Broken::Conformance(first.status);
+            unminimized(scene.clone(), broken, (first, None), [0; 32])
+        }
     }
 }
 

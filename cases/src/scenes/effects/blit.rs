@@ -71,24 +71,8 @@ impl BlitScene {
                 ..StencilFace::default()
             })
         };
-        let mut c = vec![
-            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::DrawBuffers(vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)]),
-            Command::Clear(Clear {
-                depth: Some(1.0),
-                stencil: Some(0),
-                ..Clear::default()
-            }),
-            Command::ClearColorBuffer {
-                draw_buffer: 0,
-                color: self.sky[0],
-            },
-            Command::ClearColorBuffer {
-                draw_buffer: 1,
-                color: self.sky[1],
-            },
-            depth_test(CompareFunc::Less),
-            cull_back(FrontFace::Ccw),
+        let mut c = mrt_pass(self.sky);
+        c.extend([
             id(1),
             Command::Draw(Draw {
                 vertices: to_clip(&rect_z(x0, y0, x1, y1, 0.0), vp),
@@ -97,7 +81,7 @@ impl BlitScene {
                     Source::Constant(self.ground_colors[1]),
                 ]),
             }),
-        ];
+        ]);
         for (i, (b, second)) in self.boxes.iter().enumerate() {
             c.push(id(i as i32 + 2));
             c.push(b.draw_mrt(vp, Source::Constant(*second)));

@@ -178,26 +178,8 @@ impl DofScene {
     /// Reverse mapping, depth written by a varying into an R32F colour attachment (MRT).
     pub fn reverse_r32f_scene(&self) -> Scene {
         let s = self.size;
-        let mut c = vec![
-            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::DrawBuffers(vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)]),
-            Command::Clear(Clear {
-                depth: Some(1.0),
-                stencil: Some(0),
-                ..Clear::default()
-            }),
-            Command::ClearColorBuffer {
-                draw_buffer: 0,
-                color: self.sky,
-            },
-            // The sky is at the far plane, like the cleared depth buffer.
-            Command::ClearColorBuffer {
-                draw_buffer: 1,
-                color: [1.0, 0.0, 0.0, 1.0],
-            },
-            depth_test(CompareFunc::Less),
-            cull_back(FrontFace::Ccw),
-        ];
+        // The sky is at the far plane, like the cleared depth buffer.
+        let mut c = mrt_pass([self.sky, [1.0, 0.0, 0.0, 1.0]]);
         c.extend(self.objects(true));
         c.push(Command::ReadBuffer(ColorBuffer::Attachment(0)));
         c.push(Command::ReadBack(ReadBuffer::Color));

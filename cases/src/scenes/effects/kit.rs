@@ -144,6 +144,31 @@ pub fn copy_texture(texture: u32) -> Command {
     })
 }
 
+/// The opening of a two-target pass into FBO 0: bind it, draw to COLOR_ATTACHMENT0 and 1,
+/// clear depth (to 1) and stencil (to 0), clear each colour buffer to its own value, then the
+/// LESS depth test and back-face culling of counter-clockwise geometry.
+pub fn mrt_pass(colors: [[f32; 4]; 2]) -> Vec<Command> {
+    vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        Command::DrawBuffers(vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)]),
+        Command::Clear(Clear {
+            depth: Some(1.0),
+            stencil: Some(0),
+            ..Clear::default()
+        }),
+        Command::ClearColorBuffer {
+            draw_buffer: 0,
+            color: colors[0],
+        },
+        Command::ClearColorBuffer {
+            draw_buffer: 1,
+            color: colors[1],
+        },
+        depth_test(CompareFunc::Less),
+        cull_back(FrontFace::Ccw),
+    ]
+}
+
 /// Clears colour, depth (to 1) and stencil (to 0).
 pub fn clear_all(color: [f32; 4]) -> Command {
     Command::Clear(Clear {

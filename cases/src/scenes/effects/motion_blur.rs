@@ -66,29 +66,11 @@ impl MotionBlurScene {
         let vp = self.camera.view_projection();
         let [x0, y0, x1, y1] = self.ground;
         let still = Source::Constant([0.0; 4]);
-        let mut c = vec![
-            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::DrawBuffers(vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)]),
-            Command::Clear(Clear {
-                depth: Some(1.0),
-                stencil: Some(0),
-                ..Clear::default()
-            }),
-            Command::ClearColorBuffer {
-                draw_buffer: 0,
-                color: self.sky,
-            },
-            Command::ClearColorBuffer {
-                draw_buffer: 1,
-                color: [0.0; 4],
-            },
-            depth_test(CompareFunc::Less),
-            cull_back(FrontFace::Ccw),
-            Command::Draw(Draw {
-                vertices: to_clip(&rect_z(x0, y0, x1, y1, 0.0), vp),
-                program: Program::Outputs(vec![Source::Constant(self.ground_color), still]),
-            }),
-        ];
+        let mut c = mrt_pass([self.sky, [0.0; 4]]);
+        c.extend([Command::Draw(Draw {
+            vertices: to_clip(&rect_z(x0, y0, x1, y1, 0.0), vp),
+            program: Program::Outputs(vec![Source::Constant(self.ground_color), still]),
+        })]);
         for o in &self.objects {
             let [vx, vy] = o.velocity;
             c.push(o.solid.draw_mrt(vp, Source::Constant([vx, vy, 0.0, 0.0])));
