@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 
 use umbra_backends::worker::{CaseResult, Request, Worker, WorkerOptions};
 use umbra_backends::{Outcome, Stack};
+use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 
 fn exe() -> &'static Path {
@@ -160,20 +161,9 @@ fn large_float_readback_round_trips() {
         width: 4,
         height: 4,
     };
-    s.textures.push(Texture {
-        format: Format::Rgba32f,
-        width: 256,
-        height: 256,
-        levels: 1,
-    });
+    s.textures.push(kit::texture(Format::Rgba32f, 256, 256, 1));
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(
-            AttachmentPoint::Color(0),
-            Attachment::Texture {
-                texture: 0,
-                level: 0,
-            },
-        )],
+        attachments: vec![(AttachmentPoint::Color(0), kit::tex(0, 0))],
     });
     s.commands = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),

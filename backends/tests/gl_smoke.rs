@@ -10,6 +10,7 @@ use std::time::Instant;
 
 use umbra_backends::gl::GlBackend;
 use umbra_backends::{Backend, Outcome, Stack};
+use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 
 const CHILD_ENV: &str = "UMBRA_GL_SMOKE_STACK";
@@ -312,20 +313,9 @@ fn float_fbo(gl: &mut GlBackend) {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(Texture {
-        format: Format::Rgba32f,
-        width: 2,
-        height: 3,
-        levels: 1,
-    });
+    s.textures.push(kit::texture(Format::Rgba32f, 2, 3, 1));
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(
-            AttachmentPoint::Color(0),
-            Attachment::Texture {
-                texture: 0,
-                level: 0,
-            },
-        )],
+        attachments: vec![(AttachmentPoint::Color(0), kit::tex(0, 0))],
     });
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
@@ -395,11 +385,8 @@ fn linear_depth_blit(gl: &mut GlBackend) {
             Command::ReadBack(ReadBuffer::Depth),
         ],
     );
-    s.renderbuffers.push(Renderbuffer {
-        format: Format::Depth24Stencil8,
-        width: 2,
-        height: 2,
-    });
+    s.renderbuffers
+        .push(kit::renderbuffer(Format::Depth24Stencil8, 2, 2));
     s.framebuffers.push(Framebuffer {
         attachments: vec![(AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0))],
     });
@@ -489,12 +476,7 @@ fn texture_level(gl: &mut GlBackend) {
                 Command::ReadBack(ReadBuffer::Color),
             ],
         );
-        s.textures.push(Texture {
-            format: Format::Rgba8,
-            width: 2,
-            height: 2,
-            levels: 2,
-        });
+        s.textures.push(kit::texture(Format::Rgba8, 2, 2, 2));
         s.framebuffers.extend([fbo_of(0, 0), fbo_of(0, 1)]);
         let out = ran(gl, &s);
         assert_eq!(out.diagnostics, vec![]);

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use umbra_backends::{Backend, Outcome, Stack};
 
+use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 use wgpu_support::*;
 
@@ -64,20 +65,9 @@ fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
     c.push(Command::BindDrawFramebuffer(FramebufferRef::Default));
     c.extend(tail);
     let mut s = scene(name, w, h, c);
-    s.textures.push(Texture {
-        format: Format::Rgba8,
-        width: 16,
-        height: 4,
-        levels: 1,
-    });
+    s.textures.push(kit::texture(Format::Rgba8, 16, 4, 1));
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(
-            AttachmentPoint::Color(0),
-            Attachment::Texture {
-                texture: 0,
-                level: 0,
-            },
-        )],
+        attachments: vec![(AttachmentPoint::Color(0), kit::tex(0, 0))],
     });
     s
 }
@@ -298,22 +288,11 @@ fn linear_rgba32f_blit_is_unfused_lerp() {
     ]);
     let mut s = scene("blit-linear-f32", 1, 1, c);
     for w in [n as u32, d as u32] {
-        s.textures.push(Texture {
-            format: Format::Rgba32f,
-            width: w,
-            height: 1,
-            levels: 1,
-        });
+        s.textures.push(kit::texture(Format::Rgba32f, w, 1, 1));
     }
     for t in 0..2 {
         s.framebuffers.push(Framebuffer {
-            attachments: vec![(
-                AttachmentPoint::Color(0),
-                Attachment::Texture {
-                    texture: t,
-                    level: 0,
-                },
-            )],
+            attachments: vec![(AttachmentPoint::Color(0), kit::tex(t, 0))],
         });
     }
     each_stack(|stack, b| {
@@ -408,11 +387,8 @@ fn stencil_blit_copies_bits_or_is_unsupported() {
         Command::ReadBack(ReadBuffer::Stencil),
     ]);
     let mut s = scene("blit-stencil", 8, 1, c);
-    s.renderbuffers.push(Renderbuffer {
-        format: Format::Depth24Stencil8,
-        width: 16,
-        height: 1,
-    });
+    s.renderbuffers
+        .push(kit::renderbuffer(Format::Depth24Stencil8, 16, 1));
     s.framebuffers.push(Framebuffer {
         attachments: vec![(AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0))],
     });

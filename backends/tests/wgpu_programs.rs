@@ -3,6 +3,7 @@
 
 mod wgpu_support;
 
+use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 use wgpu_support::*;
 
@@ -177,13 +178,7 @@ fn effect_scene(name: &str, aux: Format, aux_clear: Clear, program: Program) -> 
     } else {
         AttachmentPoint::Color(0)
     };
-    s.framebuffers.push(fbo(vec![(
-        point,
-        Attachment::Texture {
-            texture: 1,
-            level: 0,
-        },
-    )]));
+    s.framebuffers.push(fbo(vec![(point, kit::tex(1, 0))]));
     s
 }
 
@@ -293,16 +288,10 @@ fn depth_blit_copies_depth() {
             Command::ReadBack(ReadBuffer::Depth),
         ],
     );
-    s.renderbuffers.push(Renderbuffer {
-        format: Format::Depth32f,
-        width: 8,
-        height: 4,
-    });
-    s.renderbuffers.push(Renderbuffer {
-        format: Format::Depth32f,
-        width: 4,
-        height: 2,
-    });
+    s.renderbuffers
+        .push(kit::renderbuffer(Format::Depth32f, 8, 4));
+    s.renderbuffers
+        .push(kit::renderbuffer(Format::Depth32f, 4, 2));
     s.framebuffers.push(fbo(vec![(
         AttachmentPoint::Depth,
         Attachment::Renderbuffer(0),
@@ -362,20 +351,10 @@ fn generate_mipmap_box_filters_and_level_sampling() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(Texture {
-        format: Format::Rgba8,
-        width: 4,
-        height: 4,
-        levels: 3,
-    });
+    s.textures.push(kit::texture(Format::Rgba8, 4, 4, 3));
     s.framebuffers.push(fbo(vec![color_tex(0, 0)]));
-    s.framebuffers.push(fbo(vec![(
-        AttachmentPoint::Color(0),
-        Attachment::Texture {
-            texture: 0,
-            level: 1,
-        },
-    )]));
+    s.framebuffers
+        .push(fbo(vec![(AttachmentPoint::Color(0), kit::tex(0, 1))]));
     each_stack(|stack, b| {
         let out = ran(stack, b, &s);
         let rb = readbacks(&out, ReadBuffer::Color);
@@ -422,13 +401,8 @@ fn depth_texture_samples_as_red() {
         ],
     );
     s.textures.push(tex(Format::Depth32f, 2, 2));
-    s.framebuffers.push(fbo(vec![(
-        AttachmentPoint::Depth,
-        Attachment::Texture {
-            texture: 0,
-            level: 0,
-        },
-    )]));
+    s.framebuffers
+        .push(fbo(vec![(AttachmentPoint::Depth, kit::tex(0, 0))]));
     each_stack(|stack, b| {
         let out = ran(stack, b, &s);
         // Depth 0 on the left column, 1 on the right; a depth texture reads (d, 0, 0, 1).

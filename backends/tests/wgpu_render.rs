@@ -5,6 +5,7 @@
 mod wgpu_support;
 
 use umbra_backends::{Backend, Outcome, Stack};
+use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 use wgpu_support::*;
 
@@ -318,26 +319,12 @@ fn depth_less() {
             Command::ReadBack(ReadBuffer::Depth),
         ],
     );
-    s.textures.push(Texture {
-        format: Format::Rgba8,
-        width: 8,
-        height: 4,
-        levels: 1,
-    });
-    s.renderbuffers.push(Renderbuffer {
-        format: Format::Depth32f,
-        width: 8,
-        height: 4,
-    });
+    s.textures.push(kit::texture(Format::Rgba8, 8, 4, 1));
+    s.renderbuffers
+        .push(kit::renderbuffer(Format::Depth32f, 8, 4));
     s.framebuffers.push(Framebuffer {
         attachments: vec![
-            (
-                AttachmentPoint::Color(0),
-                Attachment::Texture {
-                    texture: 0,
-                    level: 0,
-                },
-            ),
+            (AttachmentPoint::Color(0), kit::tex(0, 0)),
             (AttachmentPoint::Depth, Attachment::Renderbuffer(0)),
         ],
     });
@@ -405,20 +392,9 @@ fn constant_alpha_scene() -> Scene {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(Texture {
-        format: Format::Rgba32f,
-        width: 4,
-        height: 4,
-        levels: 1,
-    });
+    s.textures.push(kit::texture(Format::Rgba32f, 4, 4, 1));
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(
-            AttachmentPoint::Color(0),
-            Attachment::Texture {
-                texture: 0,
-                level: 0,
-            },
-        )],
+        attachments: vec![(AttachmentPoint::Color(0), kit::tex(0, 0))],
     });
     s
 }
@@ -516,11 +492,8 @@ fn incomplete_framebuffer_reports_status_and_error() {
         ],
     );
     // A depth format on a colour attachment point is INCOMPLETE_ATTACHMENT (GL 4.6 §9.4.1).
-    s.renderbuffers.push(Renderbuffer {
-        format: Format::Depth16,
-        width: 4,
-        height: 4,
-    });
+    s.renderbuffers
+        .push(kit::renderbuffer(Format::Depth16, 4, 4));
     s.framebuffers.push(Framebuffer {
         attachments: vec![(AttachmentPoint::Color(0), Attachment::Renderbuffer(0))],
     });
@@ -550,12 +523,7 @@ fn incomplete_framebuffer_reports_status_and_error() {
 #[test]
 fn rgb32f_is_unsupported_with_reason() {
     let mut s = scene("rgb32f", 4, 4, vec![Command::ReadBack(ReadBuffer::Color)]);
-    s.textures.push(Texture {
-        format: Format::Rgb32f,
-        width: 4,
-        height: 4,
-        levels: 1,
-    });
+    s.textures.push(kit::texture(Format::Rgb32f, 4, 4, 1));
     each_stack(|stack, b| match b.run(&s) {
         Outcome::Unsupported(why) => assert!(why.contains("RGB32F"), "{}: {why}", stack.name()),
         Outcome::Ran(_) => panic!("{}: RGB32F ran", stack.name()),
@@ -643,20 +611,9 @@ fn snorm_target_clears_and_draws() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(Texture {
-        format: Format::Rgba8Snorm,
-        width: 4,
-        height: 4,
-        levels: 1,
-    });
+    s.textures.push(kit::texture(Format::Rgba8Snorm, 4, 4, 1));
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(
-            AttachmentPoint::Color(0),
-            Attachment::Texture {
-                texture: 0,
-                level: 0,
-            },
-        )],
+        attachments: vec![(AttachmentPoint::Color(0), kit::tex(0, 0))],
     });
     each_stack(|stack, b| {
         let out = match b.run(&s) {
@@ -728,20 +685,9 @@ fn rgba16f_reads_back_widened() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(Texture {
-        format: Format::Rgba16f,
-        width: 2,
-        height: 2,
-        levels: 1,
-    });
+    s.textures.push(kit::texture(Format::Rgba16f, 2, 2, 1));
     s.framebuffers.push(Framebuffer {
-        attachments: vec![(
-            AttachmentPoint::Color(0),
-            Attachment::Texture {
-                texture: 0,
-                level: 0,
-            },
-        )],
+        attachments: vec![(AttachmentPoint::Color(0), kit::tex(0, 0))],
     });
     each_stack(|stack, b| {
         let out = ran(stack, b, &s);
