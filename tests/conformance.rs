@@ -2,41 +2,18 @@
 //! stack, judged against the spec (conformance) and the stack's driver profile (bit-exact).
 //! With UMBRA_REQUIRE_BACKENDS=1 (CI) a stack that cannot be started fails its test.
 
-use std::path::Path;
-use std::time::Duration;
+mod common;
 
 use umbra::harness::judge::{judge_profile, judge_worker, Status};
 use umbra::harness::{expectations, stacks, suite};
-use umbra_backends::worker::{Worker, WorkerOptions};
 use umbra_backends::Stack;
 use umbra_oracle::{Driver, Model};
-
-fn required() -> bool {
-    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
-}
 
 fn run_stack(stack: Stack) {
     let cases = suite::all(suite::TEST_SIZE).expect("the suite loads");
     let known = expectations::load(stack).expect("the expectations file parses");
-    let options = WorkerOptions {
-        timeout: Duration::from_secs(60),
-        ..WorkerOptions::default()
-    };
-    let mut worker = match Worker::spawn(Path::new(env!("CARGO_BIN_EXE_umbra")), stack, options) {
-        Ok(w) => w,
-        Err(e) => {
-            assert!(
-                !required(),
-                "{} is required but cannot start: {e}",
-                stack.name()
-            );
-            eprintln!(
-                "skipping {}: {e} (install: apt-get install {})",
-                stack.name(),
-                stack.package()
-            );
-            return;
-        }
+    let Some(mut worker) = common::spawn_or_skip(stack, "the conformance run") else {
+        return;
     };
     let mut failures = Vec::new();
     let mut unsupported = Vec::new();

@@ -2,12 +2,12 @@
 //! wherever the oracle says the result is determined under both APIs; where they differ within
 //! the spec's freedom, the test reports which rules allow it.
 
+mod common;
+
 use std::collections::BTreeMap;
-use std::path::Path;
-use std::time::Duration;
 
 use umbra::harness::{expectations, stacks, suite};
-use umbra_backends::worker::{CaseResult, Worker, WorkerOptions};
+use umbra_backends::worker::{CaseResult, Worker};
 use umbra_backends::{Outcome, Stack};
 use umbra_cases::ir::{ChannelType, Observation, RunOutput};
 use umbra_oracle::convert::sample_unorm_depth;
@@ -15,30 +15,8 @@ use umbra_oracle::predict;
 use umbra_oracle::range::Range;
 use umbra_oracle::verdict::texel_values;
 
-fn required() -> bool {
-    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
-}
-
 fn spawn(stack: Stack) -> Option<Worker> {
-    let options = WorkerOptions {
-        timeout: Duration::from_secs(60),
-        ..WorkerOptions::default()
-    };
-    match Worker::spawn(Path::new(env!("CARGO_BIN_EXE_umbra")), stack, options) {
-        Ok(w) => Some(w),
-        Err(e) => {
-            assert!(
-                !required(),
-                "{} is required but cannot start: {e}",
-                stack.name()
-            );
-            eprintln!(
-                "skipping the cross-API test: {e} (install: apt-get install {})",
-                stack.package()
-            );
-            None
-        }
-    }
+    common::spawn_or_skip(stack, "the cross-API test")
 }
 
 fn ran(r: CaseResult) -> Option<RunOutput> {

@@ -8,22 +8,18 @@
 //! reported under `target/umbra-properties/<stack>/` (index.html, images, explain traces).
 //! With UMBRA_REQUIRE_BACKENDS=1 (CI) a stack that cannot be started fails its test.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 use umbra::fuzz::{self, Backend};
 use umbra::harness::judge::Status;
 use umbra::harness::{expectations, stacks, suite};
-use umbra_backends::worker::{Worker, WorkerOptions};
 use umbra_backends::Stack;
 
 /// Generated cases per stack (`UMBRA_PROPERTY_CASES` overrides) and their seed.
 const CASES: usize = fuzz::PROPERTY_CASES;
 const SEED: u64 = fuzz::PROPERTY_SEED;
-
-fn required() -> bool {
-    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
-}
 
 fn cases() -> usize {
     std::env::var("UMBRA_PROPERTY_CASES")
@@ -39,26 +35,9 @@ fn report_dir() -> PathBuf {
 }
 
 fn property(stack: Stack) {
-    let exe = Path::new(env!("CARGO_BIN_EXE_umbra"));
-    let options = WorkerOptions {
-        timeout: Duration::from_secs(60),
-        ..WorkerOptions::default()
-    };
-    let worker = match Worker::spawn(exe, stack, options) {
-        Ok(w) => w,
-        Err(e) => {
-            assert!(
-                !required(),
-                "{} is required but cannot start: {e}",
-                stack.name()
-            );
-            eprintln!(
-                "skipping {}: {e} (install: apt-get install {})",
-                stack.name(),
-                stack.package()
-            );
-            return;
-        }
+    let exe = common::exe();
+    let Some(worker) = common::spawn_or_skip(stack, "the fuzzing properties") else {
+        return;
     };
     let known = expectations::load(stack).expect("the expectations file parses");
     let mut backend = Backend::from_worker(worker, exe).expect("expectations load");

@@ -1,0 +1,43 @@
+//! Helpers the `cargo test` runs share: starting a stack's worker, where a stack that cannot
+//! start is a failure under UMBRA_REQUIRE_BACKENDS=1 (CI) and a reported skip otherwise.
+
+use std::path::Path;
+use std::time::Duration;
+
+use umbra_backends::worker::{Worker, WorkerOptions};
+use umbra_backends::Stack;
+
+/// UMBRA_REQUIRE_BACKENDS=1: a missing stack fails the test.
+pub fn required() -> bool {
+    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
+}
+
+/// The umbra executable the tests start workers from.
+pub fn exe() -> &'static Path {
+    Path::new(env!("CARGO_BIN_EXE_umbra"))
+}
+
+/// A worker for `stack` (60 s per case), or `None` with the reason and the package that
+/// provides it printed; panics instead when the stack is required.
+pub fn spawn_or_skip(stack: Stack, what: &str) -> Option<Worker> {
+    let options = WorkerOptions {
+        timeout: Duration::from_secs(60),
+        ..WorkerOptions::default()
+    };
+    match Worker::spawn(exe(), stack, options) {
+        Ok(w) => Some(w),
+        Err(e) => {
+            assert!(
+                !required(),
+                "{} is required but cannot start: {e}",
+                stack.name()
+            );
+            eprintln!(
+                "skipping {what} on {}: {e} (install: apt-get install {})",
+                stack.name(),
+                stack.package()
+            );
+            None
+        }
+    }
+}
