@@ -247,14 +247,8 @@ fn one(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef, depth: bool) -> Re
         &colors,
         ds_target.as_ref(),
         Some(Call {
-            pipeline: &p.pipeline,
-            bind_group: &bg,
-            vertices: &vb,
-            count: 3,
-            viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
             scissor: area,
-            stencil_reference: 0,
-            blend_constant: None,
+            ..Call::full_target(&p.pipeline, &bg, &vb, w, h)
         }),
     );
     run.submit(enc);

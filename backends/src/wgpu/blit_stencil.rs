@@ -77,14 +77,9 @@ pub fn blit(run: &mut Run, b: &Blit, src: ImageRef, dst: ImageRef) -> Result<(),
                 stencil: Some(wgpu::LoadOp::Load),
             }),
             Some(Call {
-                pipeline: &p.pipeline,
-                bind_group: &bg,
-                vertices: &vb,
-                count: 3,
-                viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
                 scissor: area,
                 stencil_reference: if bit.is_some() { 0xFF } else { 0 },
-                blend_constant: None,
+                ..Call::full_target(&p.pipeline, &bg, &vb, w, h)
             }),
         );
         run.submit(enc);

@@ -110,14 +110,8 @@ fn clear_color(
         })],
         None,
         Some(Call {
-            pipeline: &p.pipeline,
-            bind_group: &bg,
-            vertices: &vb,
-            count: 3,
-            viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
             scissor,
-            stencil_reference: 0,
-            blend_constant: None,
+            ..Call::full_target(&p.pipeline, &bg, &vb, w, h)
         }),
     );
     run.submit(enc);
@@ -202,14 +196,9 @@ fn clear_depth_stencil(
         &[],
         Some(&target),
         Some(Call {
-            pipeline: &p.pipeline,
-            bind_group: &bg,
-            vertices: &vb,
-            count: 3,
-            viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
             scissor,
             stencil_reference: quad_stencil.unwrap_or(0),
-            blend_constant: None,
+            ..Call::full_target(&p.pipeline, &bg, &vb, w, h)
         }),
     );
     run.submit(enc);

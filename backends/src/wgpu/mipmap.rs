@@ -72,16 +72,7 @@ pub fn generate(run: &mut Run, t: u32) -> Step {
                 load: wgpu::LoadOp::Load,
             })],
             None,
-            Some(Call {
-                pipeline: &p.pipeline,
-                bind_group: &bg,
-                vertices: &vb,
-                count: 3,
-                viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
-                scissor: [0, 0, w, h],
-                stencil_reference: 0,
-                blend_constant: None,
-            }),
+            Some(Call::full_target(&p.pipeline, &bg, &vb, w, h)),
         );
         run.submit(enc);
     }

@@ -27,6 +27,29 @@ pub struct Call<'a> {
     pub blend_constant: Option<wgpu::Color>,
 }
 
+impl<'a> Call<'a> {
+    /// One full-screen triangle over a `w` x `h` target: viewport and scissor the whole target,
+    /// stencil reference 0, no blend constant.
+    pub fn full_target(
+        pipeline: &'a wgpu::RenderPipeline,
+        bind_group: &'a wgpu::BindGroup,
+        vertices: &'a wgpu::Buffer,
+        w: u32,
+        h: u32,
+    ) -> Call<'a> {
+        Call {
+            pipeline,
+            bind_group,
+            vertices,
+            count: 3,
+            viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
+            scissor: [0, 0, w, h],
+            stencil_reference: 0,
+            blend_constant: None,
+        }
+    }
+}
+
 /// Records the pass into `encoder`.
 pub fn encode(
     encoder: &mut wgpu::CommandEncoder,

@@ -261,16 +261,7 @@ fn stencil_by_tests(run: &mut Run, image: ImageRef, w: u32, h: u32) -> Result<Ve
                 depth: has_depth.then_some(wgpu::LoadOp::Load),
                 stencil: Some(wgpu::LoadOp::Load),
             }),
-            Some(Call {
-                pipeline: &p.pipeline,
-                bind_group: &bg,
-                vertices: &vb,
-                count: 3,
-                viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
-                scissor: [0, 0, w, h],
-                stencil_reference: 0,
-                blend_constant: None,
-            }),
+            Some(Call::full_target(&p.pipeline, &bg, &vb, w, h)),
         );
     }
     run.submit(enc);
@@ -327,16 +318,7 @@ fn shader_pass(
             load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
         })],
         None,
-        Some(Call {
-            pipeline: &p.pipeline,
-            bind_group: &bg,
-            vertices: &vb,
-            count: 3,
-            viewport: [0.0, 0.0, w as f32, h as f32, 0.0, 1.0],
-            scissor: [0, 0, w, h],
-            stencil_reference: 0,
-            blend_constant: None,
-        }),
+        Some(Call::full_target(&p.pipeline, &bg, &vb, w, h)),
     );
     run.submit(enc);
     copy(run, &target, 0, wgpu::TextureAspect::All, 4, w, h)
