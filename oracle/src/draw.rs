@@ -5,13 +5,15 @@
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
+use smallvec::{smallvec, SmallVec};
+
 use umbra_cases::ir::{CullFace, Draw, FrontFace, Program, Source, StencilFace};
 
 use crate::blend;
 use crate::convert;
 use crate::depth::{self, Outcome};
 use crate::execute::Executor;
-use crate::fragment;
+use crate::fragment::{self, Outputs};
 use crate::framebuffer;
 use crate::interpolate::Interpolator;
 use crate::lint::LintKind;
@@ -94,7 +96,7 @@ fn pair_shared_edges(candidates: &mut [Candidate]) {
         }
         let exactly_once = candidates[a].tie_edges.len() == 1 && candidates[b].tie_edges.len() == 1;
         let depth = fa.depth.hull(fb.depth);
-        let outputs: Vec<Rgba> = fa
+        let outputs: Outputs = fa
             .outputs
             .iter()
             .zip(&fb.outputs)
@@ -125,7 +127,7 @@ struct Fragment {
     depth: Range,
     depth_rules: Rules,
     origin: Origin,
-    outputs: Vec<Rgba>,
+    outputs: Outputs,
     output_rules: Rules,
 }
 
@@ -286,7 +288,7 @@ impl Executor<'_> {
                 }
                 // Drivers read what the image held before the draw; the spec leaves it undefined.
                 if feedback && self.model.is_spec() {
-                    outputs = vec![[Range::ANY; 4]; outputs.len().max(1)];
+                    outputs = smallvec![[Range::ANY; 4]; outputs.len().max(1)];
                     output_rules = output_rules.with(Rule::FeedbackLoop);
                 }
                 for (face, face_rules) in &faces {
@@ -436,11 +438,11 @@ impl Executor<'_> {
             .stencil
             .filter(|_| stencil_state.enabled)
             .map(|id| (id, self.memory.image(id).format.stencil_bits()));
-        let stencil_values: Vec<Option<u32>> = match stencil_target {
+        let stencil_values: SmallVec<[Option<u32>; 2]> = match stencil_target {
             Some((id, bits)) => {
                 stencil_alternatives(plane_texel(self, id, Aspect::Stencil, x, y), bits)
             }
-            None => vec![None],
+            None => smallvec![None],
         };
         let bits = stencil_target.map_or(8, |(_, b)| b);
         let reference = stencil::effective_reference(model.api, f.face.reference, bits);
@@ -456,17 +458,17 @@ impl Executor<'_> {
             }
             None => (Range::exact(0.0), Rules::NONE),
         };
-        let depth_values: Vec<Option<Sample>> = match depth_target {
+        let depth_values: SmallVec<[Option<Sample>; 2]> = match depth_target {
             Some(id) => plane_texel(self, id, Aspect::Depth, x, y)
                 .alternatives
                 .iter()
                 .map(|s| Some(*s))
                 .collect(),
-            None => vec![None],
+            None => smallvec![None],
         };
 
-        let mut new_stencil: Vec<u32> = Vec::new();
-        let mut new_depth: Vec<Sample> = Vec::new();
+        let mut new_stencil: SmallVec<[u32; 2]> = SmallVec::new();
+        let mut new_depth: SmallVec<[Sample; 2]> = SmallVec::new();
         let mut writes_color = false;
         let mut skips_color = false;
         let mut either_rules = Rules::NONE;
@@ -569,7 +571,7 @@ impl Executor<'_> {
         }
         let maybe = f.maybe;
         if let Some((id, _)) = stencil_target {
-            let values = new_stencil
+            let values: SmallVec<[Sample; 2]> = new_stencil
                 .iter()
                 .map(|v| Sample {
                     value: [
@@ -586,7 +588,7 @@ impl Executor<'_> {
                 Aspect::Stencil,
                 x,
                 y,
-                values,
+                &values,
                 maybe.union(either_rules),
                 !maybe.is_empty(),
             );
@@ -598,7 +600,7 @@ impl Executor<'_> {
                 Aspect::Depth,
                 x,
                 y,
-                new_depth,
+                &new_depth,
                 maybe.union(either_rules).union(incoming_rules),
                 keep_old,
             );
@@ -672,7 +674,7 @@ impl Executor<'_> {
             let mask = self.ctx.color_mask[i];
             let state = self.ctx.blend[i];
             let old = plane.texel(x, y).clone();
-            let mut values = Vec::new();
+            let mut values: SmallVec<[Sample; 2]> = SmallVec::new();
             let mut rules = src_rules.union(maybe);
             for alt in &old.alternatives {
                 let (blended, r) = blend::output(
@@ -699,7 +701,7 @@ impl Executor<'_> {
                     show4(values[0].value)
                 ));
             }
-            self.update(id, Aspect::Color, x, y, values, rules, keep_old);
+            self.update(id, Aspect::Color, x, y, &values, rules, keep_old);
         }
     }
 
@@ -711,7 +713,7 @@ impl Executor<'_> {
         aspect: Aspect,
         x: u32,
         y: u32,
-        values: Vec<Sample>,
+        values: &[Sample],
         rules: Rules,
         keep_old: bool,
     ) {
@@ -719,21 +721,24 @@ impl Executor<'_> {
             return;
         };
         let texel = plane.texel_mut(x, y);
-        let mut next = if keep_old {
-            texel.clone()
-        } else {
-            Texel {
-                alternatives: Default::default(),
-                rules: Rules::NONE,
+        if keep_old {
+            for v in values {
+                texel.push(*v);
             }
-        };
+            // What was open before may still be why the new values are several.
+            texel.rules = texel.rules.union(rules);
+            return;
+        }
         let widened =
             values.len() > 1 || values.iter().any(|s| !s.value.iter().all(|r| r.is_exact()));
+        let mut next = Texel {
+            alternatives: Default::default(),
+            rules: Rules::NONE,
+        };
         for v in values {
-            next.push(v);
+            next.push(*v);
         }
-        if keep_old || widened {
-            // What was open before may still be why the new values are several.
+        if widened {
             next.rules = next.rules.union(rules).union(texel.rules);
         }
         *texel = next;
@@ -749,9 +754,9 @@ fn plane_texel<'a>(e: &'a Executor<'_>, id: ImageId, aspect: Aspect, x: u32, y: 
 }
 
 /// The stencil indices a texel may hold (every index of an open range).
-fn stencil_alternatives(t: &Texel, bits: u8) -> Vec<Option<u32>> {
+fn stencil_alternatives(t: &Texel, bits: u8) -> SmallVec<[Option<u32>; 2]> {
     let max = ((1u32 << bits) - 1) as f64;
-    let mut out = Vec::new();
+    let mut out = SmallVec::new();
     for s in &t.alternatives {
         let lo = s.value[0].lo.max(0.0) as u32;
         let hi = s.value[0].hi.min(max) as u32;
@@ -764,7 +769,7 @@ fn stencil_alternatives(t: &Texel, bits: u8) -> Vec<Option<u32>> {
     out
 }
 
-fn push_unique(v: &mut Vec<u32>, x: u32) {
+fn push_unique(v: &mut SmallVec<[u32; 2]>, x: u32) {
     if !v.contains(&x) {
         v.push(x);
     }

@@ -20,7 +20,7 @@ use crate::range::Range;
 use crate::rule::{Rule, Rules};
 use crate::scissor;
 use crate::stencil;
-use crate::store::{Aspect, Origin, Sample, Texel};
+use crate::store::{Aspect, Origin, Plane, Sample, Texel};
 
 /// The oracle's running state for one scene.
 pub(crate) struct Executor<'a> {
@@ -330,10 +330,7 @@ impl Executor<'_> {
         let fb = self.ctx.draw_framebuffer;
         let scene = self.scene;
         let (w, h) = framebuffer::size(scene, &self.memory, fb);
-        let pixels: Vec<(u32, u32)> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .filter(|&(x, y)| scissor::passes(self.ctx.scissor, x as i64, y as i64))
-            .collect();
+        let pixels = scissor::window(self.ctx.scissor, w, h);
         if let Some(color) = clear.color {
             for (k, b) in self.ctx.draw_buffers_of(fb).iter().enumerate() {
                 if only.is_some_and(|o| o != k) {
@@ -352,7 +349,7 @@ impl Executor<'_> {
                 self.fill(
                     id,
                     Aspect::Color,
-                    &pixels,
+                    pixels,
                     |old| [0, 1, 2, 3].map(|c| if mask[c] { value[c] } else { old[c] }),
                     rules,
                 );
@@ -370,7 +367,7 @@ impl Executor<'_> {
                 self.fill(
                     id,
                     Aspect::Depth,
-                    &pixels,
+                    pixels,
                     |_| {
                         [
                             value,
@@ -388,91 +385,90 @@ impl Executor<'_> {
             // GL 4.6 §17.4.3: the clear value is masked to s bits; the front write mask applies.
             let value = s as u32 & ((1u32 << bits) - 1);
             let mask = self.ctx.stencil.front.write_mask;
-            self.fill_stencil(id, &pixels, value, mask, bits);
+            self.fill_stencil(id, pixels, value, mask, bits);
         }
         if let Some((x, y)) = self.trace_pixel {
-            if pixels.contains(&(x, y)) {
+            let [x0, y0, x1, y1] = pixels;
+            if (x0..x1).contains(&x) && (y0..y1).contains(&y) {
                 self.trace(i, format!("cleared at ({x},{y}) with {clear:?}"));
             }
         }
     }
 
+    /// Sets every texel of `aspect` in the rectangle `pixels` to `value` of what it held.
     fn fill(
         &mut self,
         id: ImageId,
         aspect: Aspect,
-        pixels: &[(u32, u32)],
+        pixels: [u32; 4],
         value: impl Fn(crate::range::Rgba) -> crate::range::Rgba,
         rules: Rules,
     ) {
         let Some(plane) = self.memory.image_mut(id).plane_mut(aspect) else {
             return;
         };
-        for &(x, y) in pixels {
-            let t = plane.texel_mut(x, y);
-            let mut next = Texel {
-                alternatives: Default::default(),
-                rules,
-            };
-            for s in &t.alternatives {
-                next.push(Sample {
-                    value: value(s.value),
+        for_each_texel(plane, pixels, |t| match t.alternatives.as_mut_slice() {
+            [one] => {
+                *one = Sample {
+                    value: value(one.value),
                     origin: Origin::default(),
-                });
+                };
+                t.rules = rules;
             }
-            if next.alternatives.len() > 1 {
-                next.rules = next.rules.union(t.rules);
+            several => {
+                let mut next = Texel {
+                    alternatives: Default::default(),
+                    rules,
+                };
+                for s in several.iter() {
+                    next.push(Sample {
+                        value: value(s.value),
+                        origin: Origin::default(),
+                    });
+                }
+                if next.alternatives.len() > 1 {
+                    next.rules = next.rules.union(t.rules);
+                }
+                *t = next;
             }
-            *t = next;
-        }
+        });
     }
 
-    fn fill_stencil(
-        &mut self,
-        id: ImageId,
-        pixels: &[(u32, u32)],
-        value: u32,
-        mask: u32,
-        bits: u8,
-    ) {
+    /// Writes stencil index `value` through `mask` into every texel in the rectangle `pixels`.
+    fn fill_stencil(&mut self, id: ImageId, pixels: [u32; 4], value: u32, mask: u32, bits: u8) {
         let Some(plane) = self.memory.image_mut(id).plane_mut(Aspect::Stencil) else {
             return;
         };
         let full = (1u32 << bits) - 1;
-        for &(x, y) in pixels {
-            let t = plane.texel_mut(x, y);
+        let stencil_sample = |v: u32| Sample {
+            value: [
+                Range::exact(v as f64),
+                Range::exact(0.0),
+                Range::exact(0.0),
+                Range::exact(0.0),
+            ],
+            origin: Origin::default(),
+        };
+        for_each_texel(plane, pixels, |t| {
+            if mask & full == full {
+                *t = Texel::exact(stencil_sample(value).value);
+                return;
+            }
             let mut next = Texel {
                 alternatives: Default::default(),
                 rules: Rules::NONE,
             };
             for s in &t.alternatives {
                 let r = s.value[0];
-                let values: Vec<f64> = if mask & full == full {
-                    vec![value as f64]
-                } else if r.is_exact() {
-                    vec![stencil::write(r.lo as u32, value, mask, bits) as f64]
-                } else {
-                    (r.lo.max(0.0) as u32..=r.hi.min(full as f64) as u32)
-                        .map(|old| stencil::write(old, value, mask, bits) as f64)
-                        .collect()
-                };
-                for v in values {
-                    next.push(Sample {
-                        value: [
-                            Range::exact(v),
-                            Range::exact(0.0),
-                            Range::exact(0.0),
-                            Range::exact(0.0),
-                        ],
-                        origin: Origin::default(),
-                    });
+                for old in r.lo.max(0.0) as u32..=r.hi.min(full as f64) as u32 {
+                    next.push(stencil_sample(stencil::write(old, value, mask, bits)));
                 }
             }
             if next.alternatives.len() > 1 {
                 next.rules = t.rules;
             }
             *t = next;
-        }
+        });
     }
 
     /// glBlitFramebuffer (GL 4.6 §18.3.1): errors first, then each buffer.
@@ -614,5 +610,18 @@ impl Executor<'_> {
             plane,
             optional,
         });
+    }
+}
+
+/// Runs `f` on every texel of `plane` in the rectangle `[x0, x1) x [y0, y1)`.
+fn for_each_texel(plane: &mut Plane, [x0, y0, x1, y1]: [u32; 4], mut f: impl FnMut(&mut Texel)) {
+    let width = plane.width as usize;
+    for row in plane
+        .texels
+        .chunks_exact_mut(width)
+        .take(y1 as usize)
+        .skip(y0 as usize)
+    {
+        row[x0 as usize..x1 as usize].iter_mut().for_each(&mut f);
     }
 }

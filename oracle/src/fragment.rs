@@ -20,6 +20,9 @@ pub fn texture_plane(memory: &Memory, t: u32, level: u32) -> &Plane {
         .expect("validated scenes sample colour or depth textures")
 }
 
+/// A fragment's outputs by location; two inline (the MRT scenes write two).
+pub type Outputs = smallvec::SmallVec<[Rgba; 2]>;
+
 /// The fragment's outputs by location, as reals, and the rules that widened them.
 pub fn shade(
     model: Model,
@@ -29,7 +32,7 @@ pub fn shade(
     interp: &Interpolator,
     x: i64,
     y: i64,
-) -> (Vec<Rgba>, Rules) {
+) -> (Outputs, Rules) {
     let _ = scene;
     let mut rules = Rules::NONE;
     let outputs = match program {
@@ -41,8 +44,8 @@ pub fn shade(
                 v
             })
             .collect(),
-        Program::DepthOfField(d) => vec![depth_of_field(memory, d, x, y)],
-        Program::MotionBlur(m) => vec![motion_blur(memory, m, x, y)],
+        Program::DepthOfField(d) => smallvec::smallvec![depth_of_field(memory, d, x, y)],
+        Program::MotionBlur(m) => smallvec::smallvec![motion_blur(memory, m, x, y)],
     };
     (outputs, rules)
 }
