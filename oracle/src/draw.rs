@@ -254,6 +254,9 @@ impl Executor<'_> {
         let y0 = by0.max(vp.y as i64).max(0);
         let x1 = bx1.min(vp.x as i64 + vp.width as i64).min(width as i64);
         let y1 = by1.min(vp.y as i64 + vp.height as i64).min(height as i64);
+        // About half the bounding box is covered; growing by doubling copies every candidate.
+        let area = ((x1 - x0).max(0) * (y1 - y0).max(0)) as usize;
+        out.reserve(area * faces.len() / 2);
         for y in y0..y1 {
             for x in x0..x1 {
                 let Some(coverage) = setup.coverage(x, y) else {

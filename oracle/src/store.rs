@@ -26,10 +26,25 @@ pub struct Sample {
 pub type Alternatives = smallvec::SmallVec<[Sample; 1]>;
 
 /// A texel: the values it may hold and the rules that allow more than one.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Texel {
     pub alternatives: Alternatives,
     pub rules: Rules,
+}
+
+/// By hand: `SmallVec`'s clone collects through an iterator even for one inline value, and
+/// planes are cloned texel by texel (new storage, every read-back).
+impl Clone for Texel {
+    fn clone(&self) -> Texel {
+        let alternatives = match *self.alternatives.as_slice() {
+            [one] => Alternatives::from_buf([one]),
+            _ => self.alternatives.clone(),
+        };
+        Texel {
+            alternatives,
+            rules: self.rules,
+        }
+    }
 }
 
 impl Texel {
