@@ -110,6 +110,19 @@ pub fn trace(scene: &Scene, model: Model, v: &Verdict) -> Vec<String> {
     lines
 }
 
+/// The spec and profile predictions of a scene, the profile's on a second thread: judging is
+/// most of a case's time (README, Benchmarks), and the worker process idles meanwhile.
+fn predict_both(scene: &Scene, spec: Model, profile: Model) -> (Prediction, Prediction) {
+    std::thread::scope(|s| {
+        let other = s.spawn(|| predict(scene, profile));
+        let spec = predict(scene, spec);
+        let profile = other
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (spec, profile)
+    })
+}
+
 /// Judges what a stack produced for a scene.
 pub fn judge_output(
     scene: &Scene,
@@ -118,10 +131,10 @@ pub fn judge_output(
     known: &Expectations,
 ) -> CaseReport {
     let spec_model = stacks::spec_model(stack);
-    let spec = predict(scene, spec_model);
-    let conformance = judge(&spec, out);
     let profile_model = stacks::profile_model(stack);
-    let profile = judge(&predict(scene, profile_model), out);
+    let (spec, profile) = predict_both(scene, spec_model, profile_model);
+    let conformance = judge(&spec, out);
+    let profile = judge(&profile, out);
     let known = known.is_known(&scene.name);
     let status = match (conformance.passed(), known) {
         (true, None) => Status::Pass,
@@ -193,8 +206,7 @@ pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
         mode: umbra_oracle::Mode::Spec,
         api: model.api,
     };
-    let spec: Prediction = predict(scene, spec_model);
-    let profile = predict(scene, model);
+    let (spec, profile) = predict_both(scene, spec_model, model);
     let unsupported = umbra_oracle::completeness::unsupported_by_driver(model, scene);
     let (status, detail, explain, compared, open) = match profile.as_run_output() {
         _ if !unsupported.is_empty() => (
