@@ -97,17 +97,9 @@ fn nearest_2x_downscale_takes_source_2i_plus_1() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // u = (i + 1/2) * 16/8 = 2i + 1, an integer: floor gives texel 2i + 1 (what every GL
-        // driver measured takes); rows likewise v = 2j + 1.
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, y| vec![16 * (2 * x + 1), 32 * (2 * y + 1), 0, 255],
-        );
-    });
+    // u = (i + 1/2) * 16/8 = 2i + 1, an integer: floor gives texel 2i + 1 (what every GL
+    // driver measured takes); rows likewise v = 2j + 1.
+    expect_color(&s, |x, y| vec![16 * (2 * x + 1), 32 * (2 * y + 1), 0, 255]);
 }
 
 #[test]
@@ -122,17 +114,9 @@ fn reversed_blit_flips() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // x: u = (i + 1/2 - 8) * 16/(-8) = 15 - 2i (15, 13, ..., 1, as measured on GL);
-        // y: v = (j + 1/2 - 4) * 4/(-4) = 3.5 - j, floor 3 - j.
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, y| vec![16 * (15 - 2 * x), 32 * (3 - y), 0, 255],
-        );
-    });
+    // x: u = (i + 1/2 - 8) * 16/(-8) = 15 - 2i (15, 13, ..., 1, as measured on GL);
+    // y: v = (j + 1/2 - 4) * 4/(-4) = 3.5 - j, floor 3 - j.
+    expect_color(&s, |x, y| vec![16 * (15 - 2 * x), 32 * (3 - y), 0, 255]);
 }
 
 #[test]
@@ -153,26 +137,18 @@ fn blit_honours_scissor_and_linear_filters() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // Source row 0, columns 0..4: R = 0, 16, 32, 48, G = 0. 2x upscale: u - 1/2 =
-        // (2i - 1)/4, texel t0 = floor, weight w = frac, neighbours clamped to the read image:
-        // i=0: -1/4 -> t0 = -1 (clamped: 0, 0) -> 0; i=1: 1/4 -> 0 + 16/4 = 4; i=2: 3/4 -> 12;
-        // i=3: 5/4 -> 16 + 4 = 20; i=4: 7/4 -> 28; i=5: 9/4 -> 36. The scissor (x < 6) keeps
-        // i = 6, 7 at the clear colour (0, 0, 255, 255). All exact in binary32 before RNE.
-        let want = [0, 4, 12, 20, 28, 36];
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, _| {
-                if x < 6 {
-                    vec![want[x as usize], 0, 0, 255]
-                } else {
-                    vec![0, 0, 255, 255]
-                }
-            },
-        );
+    // Source row 0, columns 0..4: R = 0, 16, 32, 48, G = 0. 2x upscale: u - 1/2 =
+    // (2i - 1)/4, texel t0 = floor, weight w = frac, neighbours clamped to the read image:
+    // i=0: -1/4 -> t0 = -1 (clamped: 0, 0) -> 0; i=1: 1/4 -> 0 + 16/4 = 4; i=2: 3/4 -> 12;
+    // i=3: 5/4 -> 16 + 4 = 20; i=4: 7/4 -> 28; i=5: 9/4 -> 36. The scissor (x < 6) keeps
+    // i = 6, 7 at the clear colour (0, 0, 255, 255). All exact in binary32 before RNE.
+    let want = [0, 4, 12, 20, 28, 36];
+    expect_color(&s, |x, _| {
+        if x < 6 {
+            vec![want[x as usize], 0, 0, 255]
+        } else {
+            vec![0, 0, 255, 255]
+        }
     });
 }
 

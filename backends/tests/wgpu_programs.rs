@@ -76,20 +76,12 @@ fn render_to_texture_then_sample_keeps_orientation() {
     );
     s.textures.push(tex(Format::Rgba8, 4, 4));
     s.framebuffers.push(fbo(vec![color_tex(0, 0)]));
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // Quadrants of the texture in GL window order: lower-left red, lower-right green,
-        // upper-left blue, upper-right white. Pixel (x, y) samples ((x + 1/2)/4, (y + 1/2)/4),
-        // NEAREST texel (x, y) (GL 4.6 §8.14.2: floor(u * 4)), so the image comes back as drawn.
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, y| {
-                let c = q[(x / 2 + 2 * (y / 2)) as usize];
-                c.iter().map(|v| (*v * 255.0) as u32).collect()
-            },
-        );
+    // Quadrants of the texture in GL window order: lower-left red, lower-right green,
+    // upper-left blue, upper-right white. Pixel (x, y) samples ((x + 1/2)/4, (y + 1/2)/4),
+    // NEAREST texel (x, y) (GL 4.6 §8.14.2: floor(u * 4)), so the image comes back as drawn.
+    expect_color(&s, |x, y| {
+        let c = q[(x / 2 + 2 * (y / 2)) as usize];
+        c.iter().map(|v| (*v * 255.0) as u32).collect()
     });
 }
 
@@ -200,20 +192,12 @@ fn depth_of_field_box_mean() {
             max_radius: 1,
         }),
     );
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // d = 1 everywhere: r = min(1, floor(|1 - 0| * 1)) = 1, a 3x3 box clipped to the
-        // texture. Every row is alike, so R's rounded mean is that of the columns in the box:
-        // x=0: {0, 40} -> 20; x=1: {0, 40, 80} -> 40; x=2: {40, 80, 120} -> 80; x=3: {80, 120}
-        // -> 100 (each division exact). G = B = 0, A = 255.
-        let want = [20, 40, 80, 100];
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, _| vec![want[x as usize], 0, 0, 255],
-        );
-    });
+    // d = 1 everywhere: r = min(1, floor(|1 - 0| * 1)) = 1, a 3x3 box clipped to the
+    // texture. Every row is alike, so R's rounded mean is that of the columns in the box:
+    // x=0: {0, 40} -> 20; x=1: {0, 40, 80} -> 40; x=2: {40, 80, 120} -> 80; x=3: {80, 120}
+    // -> 100 (each division exact). G = B = 0, A = 255.
+    let want = [20, 40, 80, 100];
+    expect_color(&s, |x, _| vec![want[x as usize], 0, 0, 255]);
 }
 
 #[test]
@@ -232,19 +216,11 @@ fn motion_blur_samples_along_velocity() {
             samples: 3,
         }),
     );
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // v = (2, 0), samples 3: offsets floor_div(2 (2k - 2), 4) = -1, 0, 1 for k = 0, 1, 2,
-        // clamped to the texture. x=0: {0, 0, 40} -> (40 + 1) / 3 = 13; x=1: {0, 40, 80} -> 40;
-        // x=2: {40, 80, 120} -> 80; x=3: {80, 120, 120} -> (320 + 1) / 3 = 107.
-        let want = [13, 40, 80, 107];
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, _| vec![want[x as usize], 0, 0, 255],
-        );
-    });
+    // v = (2, 0), samples 3: offsets floor_div(2 (2k - 2), 4) = -1, 0, 1 for k = 0, 1, 2,
+    // clamped to the texture. x=0: {0, 0, 40} -> (40 + 1) / 3 = 13; x=1: {0, 40, 80} -> 40;
+    // x=2: {40, 80, 120} -> 80; x=3: {80, 120, 120} -> (320 + 1) / 3 = 107.
+    let want = [13, 40, 80, 107];
+    expect_color(&s, |x, _| vec![want[x as usize], 0, 0, 255]);
 }
 
 #[test]
@@ -403,14 +379,6 @@ fn depth_texture_samples_as_red() {
     s.textures.push(tex(Format::Depth32f, 2, 2));
     s.framebuffers
         .push(fbo(vec![(AttachmentPoint::Depth, kit::tex(0, 0))]));
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // Depth 0 on the left column, 1 on the right; a depth texture reads (d, 0, 0, 1).
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, _| vec![if x == 0 { 0 } else { 255 }, 0, 0, 255],
-        );
-    });
+    // Depth 0 on the left column, 1 on the right; a depth texture reads (d, 0, 0, 1).
+    expect_color(&s, |x, _| vec![if x == 0 { 0 } else { 255 }, 0, 0, 255]);
 }

@@ -143,24 +143,16 @@ fn flat_quad_in_lower_left_reads_back_lower_left() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    each_stack(|stack, b| {
-        let out = ran(stack, b, &s);
-        // NDC [-1, 0]^2 in an 8x8 viewport is window [0, 4)^2: pixel centres 0.5..3.5, rows
-        // counted from the bottom. The second quad fills the viewport x, y in [4, 8).
-        check_u32(
-            stack,
-            "colour",
-            readbacks(&out, ReadBuffer::Color)[0],
-            |x, y| {
-                if x < 4 && y < 4 {
-                    vec![255, 0, 0, 255]
-                } else if x >= 4 && y >= 4 {
-                    vec![0, 255, 0, 255]
-                } else {
-                    vec![0, 0, 0, 0]
-                }
-            },
-        );
+    // NDC [-1, 0]^2 in an 8x8 viewport is window [0, 4)^2: pixel centres 0.5..3.5, rows
+    // counted from the bottom. The second quad fills the viewport x, y in [4, 8).
+    expect_color(&s, |x, y| {
+        if x < 4 && y < 4 {
+            vec![255, 0, 0, 255]
+        } else if x >= 4 && y >= 4 {
+            vec![0, 255, 0, 255]
+        } else {
+            vec![0, 0, 0, 0]
+        }
     });
 }
 

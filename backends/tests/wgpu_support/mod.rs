@@ -177,3 +177,16 @@ pub fn check_u32(stack: Stack, what: &str, r: &Readback, expect: impl Fn(u32, u3
         }
     }
 }
+
+/// Runs `scene` on every stack and checks its first colour read-back against `expect(x, y)`.
+pub fn expect_color(scene: &Scene, expect: impl Fn(u32, u32) -> Vec<u32>) {
+    each_stack(|stack, b| {
+        let out = ran(stack, b, scene);
+        check_u32(
+            stack,
+            "colour",
+            readbacks(&out, ReadBuffer::Color)[0],
+            &expect,
+        );
+    });
+}
