@@ -5,7 +5,6 @@
 //! Expected values are derived by hand in each check. With UMBRA_REQUIRE_BACKENDS=1 a stack
 //! that cannot be opened fails; otherwise it is reported and its test returns.
 
-use std::process::Command as Process;
 use std::time::Instant;
 
 use umbra_backends::gl::GlBackend;
@@ -13,79 +12,32 @@ use umbra_backends::{Backend, Outcome, Stack};
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 
-const CHILD_ENV: &str = "UMBRA_GL_SMOKE_STACK";
-
-fn in_child(stack: Stack) {
-    let exe = std::env::current_exe().expect("the test binary knows its path");
-    let out = Process::new(exe)
-        .args([
-            "--exact",
-            "stack_child",
-            "--ignored",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .env(CHILD_ENV, stack.name())
-        .envs(stack.env().iter().copied())
-        .env(
-            "MESA_SHADER_CACHE_DIR",
-            umbra_backends::worker::default_shader_cache_dir(),
-        )
-        .output()
-        .expect("the test binary starts");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    eprintln!(
-        "--- {} child stdout ---\n{stdout}\n--- stderr ---\n{stderr}",
-        stack.name()
-    );
-    assert!(
-        out.status.success(),
-        "{}: the child failed ({})",
-        stack.name(),
-        out.status
-    );
-    assert!(
-        stdout.contains("1 passed"),
-        "{}: the child ran no test",
-        stack.name()
-    );
-}
+mod gl_support;
+use gl_support::{in_child, open_in_child};
 
 #[test]
 fn llvmpipe() {
-    in_child(Stack::GlLlvmpipe);
+    in_child("stack_child", Stack::GlLlvmpipe);
 }
 
 #[test]
 fn softpipe() {
-    in_child(Stack::GlSoftpipe);
+    in_child("stack_child", Stack::GlSoftpipe);
 }
 
 #[test]
 fn zink() {
-    in_child(Stack::GlZink);
+    in_child("stack_child", Stack::GlZink);
 }
 
 /// The body of a stack's test, run only in the child process that `in_child` starts.
 #[test]
 #[ignore = "run by the llvmpipe/softpipe/zink tests in a child process with the stack's env"]
 fn stack_child() {
-    let Ok(name) = std::env::var(CHILD_ENV) else {
-        eprintln!("{CHILD_ENV} is not set: this test is started by the per-stack tests");
+    let Some((stack, mut gl)) = open_in_child() else {
         return;
     };
-    let stack = Stack::from_name(&name).expect("the parent passes a stack name");
-    let mut gl = match GlBackend::open(stack) {
-        Ok(b) => b,
-        Err(e) if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") => {
-            panic!("{name}: cannot open (UMBRA_REQUIRE_BACKENDS=1): {e}")
-        }
-        Err(e) => {
-            eprintln!("{name}: backend not available, skipping: {e}");
-            return;
-        }
-    };
+    let name = stack.name();
     let caps = gl.capabilities().clone();
     eprintln!(
         "{name}: {} / {}; GL {}.{}, ARB_clip_control {}, ARB_draw_buffers_blend {}, \

@@ -3,52 +3,23 @@
 //! and the tape holds the case's draws and read-backs. A driver is chosen when libEGL loads, so
 //! the body runs in a child process with llvmpipe's environment, as in gl_smoke.rs.
 
-use std::process::Command as Process;
-
-use umbra_backends::gl::{digest, Call, GlBackend};
+use umbra_backends::gl::{digest, Call};
 use umbra_backends::{Backend, Outcome, Stack};
 use umbra_cases::ir::{Command, Format, ReadBuffer, Texels};
 
-const CHILD_ENV: &str = "UMBRA_GL_TAPE_STACK";
+mod gl_support;
+use gl_support::{in_child, open_in_child};
 
 #[test]
 fn llvmpipe_replay_reads_what_the_case_read() {
-    let stack = Stack::GlLlvmpipe;
-    let exe = std::env::current_exe().expect("the test binary knows its path");
-    let out = Process::new(exe)
-        .args(["--exact", "child", "--ignored", "--nocapture"])
-        .env(CHILD_ENV, stack.name())
-        .envs(stack.env().iter().copied())
-        .env(
-            "MESA_SHADER_CACHE_DIR",
-            umbra_backends::worker::default_shader_cache_dir(),
-        )
-        .output()
-        .expect("the test binary starts");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    eprintln!("--- child stdout ---\n{stdout}\n--- stderr ---\n{stderr}");
-    assert!(out.status.success(), "the child failed ({})", out.status);
-    assert!(stdout.contains("1 passed"), "the child ran no test");
+    in_child("child", Stack::GlLlvmpipe);
 }
 
 #[test]
 #[ignore = "run by llvmpipe_replay_reads_what_the_case_read in a child process"]
 fn child() {
-    let Ok(name) = std::env::var(CHILD_ENV) else {
-        eprintln!("{CHILD_ENV} is not set: this test is started by its parent test");
+    let Some((_, mut gl)) = open_in_child() else {
         return;
-    };
-    let stack = Stack::from_name(&name).expect("the parent passes a stack name");
-    let mut gl = match GlBackend::open(stack) {
-        Ok(b) => b,
-        Err(e) if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") => {
-            panic!("{name}: cannot open (UMBRA_REQUIRE_BACKENDS=1): {e}")
-        }
-        Err(e) => {
-            eprintln!("{name}: backend not available, skipping: {e}");
-            return;
-        }
     };
     let scenes = umbra_cases::strategy::generate(5, 60);
     let mut ran = 0;
