@@ -214,13 +214,9 @@ fn expectations_command(stacks: &[String], write: bool) -> ExitCode {
         eprintln!("umbra expectations: {e}");
         ExitCode::from(2)
     };
-    let stacks = match parse_stacks(stacks) {
-        Ok(s) => s,
+    let (stacks, exe) = match stacks_and_exe(stacks) {
+        Ok(found) => found,
         Err(e) => return fail(e),
-    };
-    let exe = match std::env::current_exe() {
-        Ok(e) => e,
-        Err(e) => return fail(format!("cannot find its own executable: {e}")),
     };
     let mut clean = true;
     for stack in stacks {
@@ -274,6 +270,14 @@ fn parse_stacks(names: &[String]) -> Result<Vec<Stack>, String> {
         .collect()
 }
 
+/// The stacks named (all when none) and this executable, which workers are started from.
+fn stacks_and_exe(names: &[String]) -> Result<(Vec<Stack>, PathBuf), String> {
+    let stacks = parse_stacks(names)?;
+    let exe = std::env::current_exe()
+        .map_err(|e| format!("cannot find its own executable to start workers: {e}"))?;
+    Ok((stacks, exe))
+}
+
 fn conformance_run(
     stacks: Vec<String>,
     out: Option<PathBuf>,
@@ -281,17 +285,10 @@ fn conformance_run(
     fuzz_cases: usize,
     seed: u64,
 ) -> ExitCode {
-    let stacks = match parse_stacks(&stacks) {
-        Ok(s) => s,
+    let (stacks, exe) = match stacks_and_exe(&stacks) {
+        Ok(found) => found,
         Err(e) => {
             eprintln!("umbra: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let exe = match std::env::current_exe() {
-        Ok(e) => e,
-        Err(e) => {
-            eprintln!("umbra: cannot find its own executable to start workers: {e}");
             return ExitCode::from(2);
         }
     };
@@ -412,13 +409,9 @@ fn bench(
         eprintln!("umbra bench: {e}");
         ExitCode::from(2)
     };
-    let stacks = match parse_stacks(&stacks) {
-        Ok(s) => s,
+    let (stacks, exe) = match stacks_and_exe(&stacks) {
+        Ok(found) => found,
         Err(e) => return fail(e),
-    };
-    let exe = match std::env::current_exe() {
-        Ok(e) => e,
-        Err(e) => return fail(format!("cannot find its own executable: {e}")),
     };
     let options = umbra::bench::BenchOptions {
         exe,
@@ -457,13 +450,9 @@ fn bench_fuzz(cases: usize, seed: u64, stacks: Vec<String>) -> ExitCode {
         eprintln!("umbra bench --fuzz: {e}");
         ExitCode::from(2)
     };
-    let stacks = match parse_stacks(&stacks) {
-        Ok(s) => s,
+    let (stacks, exe) = match stacks_and_exe(&stacks) {
+        Ok(found) => found,
         Err(e) => return fail(e),
-    };
-    let exe = match std::env::current_exe() {
-        Ok(e) => e,
-        Err(e) => return fail(format!("cannot find its own executable: {e}")),
     };
     match umbra::bench::fuzz::run(&exe, &stacks, cases, seed) {
         Ok(rows) => {
