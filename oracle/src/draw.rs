@@ -246,7 +246,8 @@ impl Executor<'_> {
         } else {
             Rules::NONE
         };
-        let interp = Interpolator::new(self.model, &window, tri, slack);
+        let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
+        let interp = Interpolator::new(self.model, &window, tri, slack, rows, self.ctx.viewport);
         let z_clip = z_clipping(tri);
         let vp = self.ctx.viewport;
         let [bx0, by0, bx1, by1] = setup.bounds;

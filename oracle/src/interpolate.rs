@@ -1,11 +1,11 @@
 //! Attribute and depth interpolation across a triangle (GL 4.6 §14.6.1, eq. 14.9 for
 //! perspective-correct varyings, eq. 14.10 for window depth).
 
-use umbra_cases::ir::Vertex;
+use umbra_cases::ir::{Rect, Vertex};
 
 use crate::model::{Driver, Model};
 use crate::range::Range;
-use crate::transform::WindowVertex;
+use crate::transform::{self, Rows, WindowVertex};
 
 /// Relative accuracy of floating-point results (GL 4.6 §2.3.4.1: "about 1 part in 10^5").
 pub const FLOAT_ACCURACY: f64 = 1e-5;
@@ -38,6 +38,8 @@ enum Kind {
         /// Planes of varying / w (perspective-correct).
         varyings: Vec<Plane>,
         fused: bool,
+        /// The driver's row order: planes are set up and evaluated in its window coordinates.
+        rows: Rows,
     },
 }
 
@@ -80,12 +82,15 @@ impl Plane {
 }
 
 impl Interpolator {
-    /// Sets up interpolation of `vertices` (their window positions `window`).
+    /// Sets up interpolation of `vertices` (their window positions `window`) drawn through
+    /// `viewport` into a target whose rows the driver numbers `rows`.
     pub fn new(
         model: Model,
         window: &[WindowVertex; 3],
         vertices: [&Vertex; 3],
         position_slack: f64,
+        rows: Rows,
+        viewport: Rect,
     ) -> Interpolator {
         let channels = vertices[0].varyings.len() * 4;
         let channel = |v: &Vertex, c: usize| v.varyings[c / 4][c % 4];
@@ -100,7 +105,13 @@ impl Interpolator {
                 },
             },
             Some(d) => {
-                let p = window.map(|w| [w.x as f32, w.y as f32]);
+                let y = |k: usize| match rows {
+                    Rows::BottomUp => window[k].y as f32,
+                    Rows::TopDown { height } => {
+                        transform::driver_window_y_top_down(model, vertices[k], viewport, height)
+                    }
+                };
+                let p = [0, 1, 2].map(|k| [window[k].x as f32, y(k)]);
                 let inv_w = window.map(|w| w.inv_w as f32);
                 let plane = |a: [f32; 3]| Plane::new(&p, a);
                 Interpolator {
@@ -114,6 +125,7 @@ impl Interpolator {
                             })
                             .collect(),
                         fused: d != Driver::Softpipe,
+                        rows,
                     },
                 }
             }
@@ -134,7 +146,9 @@ impl Interpolator {
                     .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
                     .widen(gradient_slack(gradient, z, *position_slack))
             }
-            Kind::Planes { depth, fused, .. } => Range::exact(depth.at(x, y, *fused) as f64),
+            Kind::Planes {
+                depth, fused, rows, ..
+            } => Range::exact(depth.at(x, driver_row(*rows, y), *fused) as f64),
         }
     }
 
@@ -159,12 +173,22 @@ impl Interpolator {
                 inv_w,
                 varyings,
                 fused,
+                rows,
                 ..
             } => {
+                let y = driver_row(*rows, y);
                 let w = 1.0 / inv_w.at(x, y, *fused);
                 Range::exact((varyings[c].at(x, y, *fused) * w) as f64)
             }
         }
+    }
+}
+
+/// The driver's number of GL row `y`.
+fn driver_row(rows: Rows, y: i64) -> i64 {
+    match rows {
+        Rows::BottomUp => y,
+        Rows::TopDown { height } => height as i64 - 1 - y,
     }
 }
 

@@ -3,7 +3,7 @@
 
 use umbra_cases::ir::{Rect, Vertex};
 
-use crate::model::{Driver, Model};
+use crate::model::{Api, Driver, Model};
 
 /// A vertex after the viewport transformation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,5 +59,40 @@ pub fn to_window(model: Model, v: &Vertex, viewport: Rect, depth_range: [f32; 2]
                 inv_w,
             }
         }
+    }
+}
+
+/// The order in which a driver numbers a target's pixel rows. Drivers set up their attribute
+/// planes in their own window coordinates, so the order decides how the planes round.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rows {
+    /// Row 0 is GL's bottom row.
+    BottomUp,
+    /// Row 0 is GL's top row of a target `height` rows high.
+    TopDown { height: u32 },
+}
+
+/// How a driver numbers the rows of a `height`-row target. Vulkan's framebuffer origin is the
+/// upper left (Vulkan 1.3 §24.1; wgpu keeps it on its GL backend too, flipping clip y), and
+/// Mesa's GL frontend keeps window-system buffers, the pbuffer included, top row first and
+/// inverts the viewport for them (st_atom_viewport.c); FBO images are bottom row first. Measured:
+/// llvmpipe's and zink's depth on the pbuffer matches planes set up top-down, bit for bit.
+pub fn driver_rows(model: Model, default_framebuffer: bool, height: u32) -> Rows {
+    match (model.api, default_framebuffer) {
+        (Api::Vulkan, _) | (Api::Gl, true) => Rows::TopDown { height },
+        (Api::Gl, false) => Rows::BottomUp,
+    }
+}
+
+/// Window y of `v` as a driver computes it when its rows run top-down: the viewport inverted,
+/// `y' = y_d * (-p_y/2) + (height - o_y)` (GL 4.6 §13.8.1 with the origin at the top).
+pub fn driver_window_y_top_down(model: Model, v: &Vertex, viewport: Rect, height: u32) -> f32 {
+    let [_, yc, _, wc] = v.position;
+    let half_h = viewport.height as f32 / 2.0;
+    let translate = height as f32 - (viewport.y as f32 + half_h);
+    let yd = yc * (1.0 / wc);
+    match model.driver() {
+        Some(Driver::Softpipe) => yd * -half_h + translate,
+        _ => yd.mul_add(-half_h, translate),
     }
 }
