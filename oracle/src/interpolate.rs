@@ -111,9 +111,11 @@ impl Interpolator {
                         transform::driver_window_y_top_down(model, vertices[k], viewport, height)
                     }
                 };
-                let p = [0, 1, 2].map(|k| [window[k].x as f32, y(k)]);
+                let p0 = [0, 1, 2].map(|k| [window[k].x as f32, y(k)]);
+                let order = setup_order(d, &p0);
+                let p = order.map(|k| p0[k]);
                 let inv_w = window.map(|w| w.inv_w as f32);
-                let plane = |a: [f32; 3]| Plane::new(&p, a);
+                let plane = |a: [f32; 3]| Plane::new(&p, order.map(|k| a[k]));
                 Interpolator {
                     kind: Kind::Planes {
                         depth: plane(window.map(|w| w.z as f32)),
@@ -181,6 +183,24 @@ impl Interpolator {
                 Range::exact((varyings[c].at(x, y, *fused) * w) as f64)
             }
         }
+    }
+}
+
+/// The order in which a driver's triangle setup takes the vertices, whose first is the origin of
+/// every plane (`a0`). lp_setup_tri.c sets up one winding as given and retries the other with
+/// two vertices swapped: v1, v0, v2 under GL's last-vertex convention (llvmpipe, zink), v0, v2,
+/// v1 under Vulkan's first-vertex one (lavapipe), which leaves the planes bit for bit as they
+/// were. The winding is the sign of the area in the driver's 24.8 fixed-point window
+/// coordinates. softpipe sorts its vertices by y (sp_setup.c), not modelled: as given.
+fn setup_order(driver: Driver, p: &[[f32; 2]; 3]) -> [usize; 3] {
+    let snap = |c: f32| ((c - 0.5) * 256.0).round_ties_even() as i64;
+    let q = p.map(|v| v.map(snap));
+    let area =
+        (q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[2][0] - q[0][0]) * (q[1][1] - q[0][1]);
+    match driver {
+        Driver::Llvmpipe | Driver::Zink if area > 0 => [1, 0, 2],
+        Driver::Lavapipe if area > 0 => [0, 2, 1],
+        _ => [0, 1, 2],
     }
 }
 
