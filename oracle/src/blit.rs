@@ -50,7 +50,8 @@ use crate::model::{Api, Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
 use crate::sampling::{
-    bilinear, bilinear8, bilinear_f32, decode, f32_cell, gallivm_cell, quantum, MIN_SUBTEXEL_BITS,
+    bilinear, bilinear8, bilinear_f32, decode, f32_cell, gallivm_cell, quantum, unknown_block,
+    MIN_SUBTEXEL_BITS,
 };
 use crate::store::{Aspect, Origin, Plane, Sample, Texel};
 
@@ -362,22 +363,28 @@ impl Job<'_> {
                 let plane = self.src;
                 let unorm8 = plane.aspect == Aspect::Color
                     && plane.format.color_type() == Some(ChannelType::Unorm(8));
-                let v = match d {
-                    Driver::Llvmpipe | Driver::Zink if unorm8 => {
-                        let cell = |t: Ratio| gallivm_cell(u_of(t).round_even_scaled(256));
-                        let raw = bilinear8(plane, cell(tx), cell(ty));
-                        decode(plane, raw.map(|v| Range::exact(v as f64)))
-                    }
-                    Driver::Lavapipe => bilinear_f32(
-                        plane,
+                let gallivm8 = matches!(d, Driver::Llvmpipe | Driver::Zink) && unorm8;
+                let cell8 = |t: Ratio| gallivm_cell(u_of(t).round_even_scaled(256));
+                let (cx, cy) = match d {
+                    Driver::Lavapipe => (
                         (tx.floor(), tx.fract() as f32),
                         (ty.floor(), ty.fract() as f32),
                     ),
-                    _ => bilinear_f32(
-                        plane,
-                        f32_cell(u_of(tx).to_f32()),
-                        f32_cell(u_of(ty).to_f32()),
-                    ),
+                    _ => (f32_cell(u_of(tx).to_f32()), f32_cell(u_of(ty).to_f32())),
+                };
+                let origin = if gallivm8 {
+                    (cell8(tx).0, cell8(ty).0)
+                } else {
+                    (cx.0, cy.0)
+                };
+                if let Some((v, rules)) = unknown_block(plane, origin.0, origin.1) {
+                    return (v, rules, false);
+                }
+                let v = if gallivm8 {
+                    let raw = bilinear8(plane, cell8(tx), cell8(ty));
+                    decode(plane, raw.map(|v| Range::exact(v as f64)))
+                } else {
+                    bilinear_f32(plane, cx, cy)
                 };
                 (v, Rules::NONE, false)
             }

@@ -390,10 +390,33 @@ fn profile_linear(driver: Driver, level: &Plane, coord: [f64; 2]) -> (Rgba, Rule
     let py = (coord[1] as f32) * level.height as f32;
     if uses_8bit_path(driver, level) {
         let round = |p: f32| ((p as f64) * 256.0).round_ties_even() as i64;
-        let raw = bilinear8(level, gallivm_cell(round(px)), gallivm_cell(round(py)));
-        let raw = raw.map(|v| Range::exact(v as f64));
+        let (cx, cy) = (gallivm_cell(round(px)), gallivm_cell(round(py)));
+        if let Some(unknown) = unknown_block(level, cx.0, cy.0) {
+            return unknown;
+        }
+        let raw = bilinear8(level, cx, cy).map(|v| Range::exact(v as f64));
         (decode(level, raw), Rules::NONE)
     } else {
-        (bilinear_f32(level, f32_cell(px), f32_cell(py)), Rules::NONE)
+        let (cx, cy) = (f32_cell(px), f32_cell(py));
+        if let Some(unknown) = unknown_block(level, cx.0, cy.0) {
+            return unknown;
+        }
+        (bilinear_f32(level, cx, cy), Rules::NONE)
     }
+}
+
+/// A profile filters known values only: when a texel of the 2x2 block at cell `(i0, j0)`
+/// (clamped to the image) holds more than one value, storage never written (GL 4.6 §8.5) for
+/// one, the filtered value is every value, with the block's rules.
+pub fn unknown_block(plane: &Plane, i0: i64, j0: i64) -> Option<(Rgba, Rules)> {
+    let mut rules = Rules::NONE;
+    let mut known = true;
+    for (i, j) in [(i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1)] {
+        let x = i.clamp(0, plane.width as i64 - 1) as u32;
+        let y = j.clamp(0, plane.height as i64 - 1) as u32;
+        let t = plane.texel(x, y);
+        known &= t.is_exact();
+        rules = rules.union(t.rules);
+    }
+    (!known).then_some(([Range::ANY; 4], rules))
 }

@@ -395,3 +395,30 @@ fn spec_admits_every_profile() {
         }
     }
 }
+
+#[test]
+fn linear_blit_of_storage_never_written_is_open_in_every_profile() {
+    // GL 4.6 §8.5: new storage is undefined; a profile cannot filter unknown values, so every
+    // destination texel is every RGBA8 value (before this, the binary32 filter turned the
+    // unbounded bounds into NaN and the profile expected NaN).
+    let src = Plane {
+        texels: vec![
+            Texel {
+                rules: umbra_oracle::rule::Rules::one(Rule::UndefinedContents),
+                ..Texel::exact([Range::ANY; 4])
+            };
+            4
+        ],
+        ..Plane::filled(Format::R8, Aspect::Color, 2, 2, rgba8(0.0))
+    };
+    let dst = untouched(2, 8);
+    for drv in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe] {
+        let out = run(Model::profile(drv), &src, [0, 0, 2, 2], &dst, [1, 0, 0, 8], Filter::Linear);
+        // The reversed one-column destination [1, 0) writes column 0 only.
+        for t in (0..8).map(|y| out.texel(0, y)) {
+            let v = t.hull()[0];
+            assert!(v.lo <= 0.0 && v.hi >= 255.0, "{drv:?}: {t:?}");
+            assert!(t.rules.contains(Rule::UndefinedContents), "{drv:?}: {t:?}");
+        }
+    }
+}

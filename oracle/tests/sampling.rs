@@ -196,3 +196,23 @@ fn spec_admits_every_profile() {
         }
     }
 }
+
+#[test]
+fn linear_sampling_of_storage_never_written_is_open_in_every_profile() {
+    // GL 4.6 §8.5: a texel never written is undefined; a profile cannot filter it, so LINEAR
+    // next to it is every value (not the NaN that filtering unbounded bounds gives).
+    let mut p = row4();
+    *p.texel_mut(2, 0) = Texel {
+        rules: umbra_oracle::rule::Rules::one(Rule::UndefinedContents),
+        ..Texel::exact([Range::ANY; 4])
+    };
+    for drv in DRIVERS {
+        // u = 0.5 puts the sample on texel 2's centre: both LINEAR cells include it.
+        let (v, rules) = sample(Model::profile(drv), &p, at(0.5), Filter::Linear);
+        assert!(v.iter().all(|r| !r.lo.is_nan() && r.lo == f64::NEG_INFINITY), "{drv:?}: {v:?}");
+        assert!(rules.contains(Rule::UndefinedContents), "{drv:?}");
+        // Away from it the profile stays exact: u = 1/8 reads texels 0 and 1 only.
+        let (v, _) = sample(Model::profile(drv), &p, at(0.125), Filter::Linear);
+        assert!(v.iter().all(|r| r.is_exact()), "{drv:?}: {v:?}");
+    }
+}
