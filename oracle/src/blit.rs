@@ -29,15 +29,17 @@
 //!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches). Other formats
 //!   and softpipe: sampling.rs's binary32 filter on `fl(u)` (softpipe: 96% exact, the rest one
 //!   LSB off: its interpolated coordinate is not modelled).
-//! - Lavapipe (wgpu): wgpu has no blit; the backend must emulate it with a textured quad whose
+//! - The wgpu stacks (lavapipe, and llvmpipe through wgpu's GL backend): wgpu has no blit; the
+//!   backend must emulate it with a textured quad whose
 //!   fragment shader computes, in i32 for the pixel at integer position `i` (per axis),
 //!   `num = (2*i + 1 - 2*d0) * (s1 - s0) + 2*s0*(d1 - d0)`, `den = 2*(d1 - d0)` (negate both
 //!   when `den < 0`). NEAREST: texel `floor(num / den)` (floored division), pixels whose texel
 //!   is outside the source texture discarded, then `textureLoad`. LINEAR: `n = num - den/2`,
 //!   `i0 = floor(n / den)`, `a = f32(n - i0*den) / f32(den)`, texels `i0`, `i0 + 1` clamped to
 //!   the texture (no rectangle clamp) via `textureLoad`, `r = v0 + a * (v1 - v0)` in x then y,
-//!   discard as for NEAREST on `floor(num / den)`; scissor as a scissor rect. The profile
-//!   assumes the lerp is not contracted into an FMA (unverified).
+//!   discard as for NEAREST on `floor(num / den)`; scissor as a scissor rect. Texels read as
+//!   gallivm decodes them (`convert::gallivm_unorm_read`). The profile assumes the lerp is not
+//!   contracted into an FMA (no generated case tells the two apart).
 
 mod axis;
 
@@ -50,8 +52,8 @@ use crate::model::{Api, Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
 use crate::sampling::{
-    bilinear, bilinear8, bilinear_f32, decode, f32_cell, gallivm_cell, quantum, unknown_block,
-    MIN_SUBTEXEL_BITS,
+    bilinear, bilinear8, bilinear_f32, decode, decode_profile, f32_cell, gallivm_cell, quantum,
+    unknown_block, MIN_SUBTEXEL_BITS,
 };
 use crate::store::{Aspect, Origin, Plane, Sample, Texel};
 
@@ -109,6 +111,11 @@ fn bounds(span: (i64, i64), extent: u32, scissor: Option<(i32, u32)>) -> (i64, i
         hi = hi.min(o as i64 + len as i64);
     }
     (lo, hi.max(lo))
+}
+
+/// The wgpu stacks, where umbra's wgpu backend emulates the blit with a fragment shader.
+fn wgpu_emulated(model: Model) -> bool {
+    model.api == Api::Vulkan && model.driver().is_some()
 }
 
 /// The GL Mesa drivers, which share Mesa's blit clipping.
@@ -217,7 +224,7 @@ impl Job<'_> {
         let whole = a.is_whole(src_extent, dst_extent);
         match self.model.driver() {
             None => both,
-            Some(Driver::Lavapipe) => (vec![k], Rules::NONE),
+            Some(_) if wgpu_emulated(self.model) => (vec![k], Rules::NONE),
             Some(Driver::Softpipe) if whole => (vec![k], Rules::NONE),
             Some(Driver::Llvmpipe | Driver::Zink) if whole => (
                 vec![gallivm_whole_axis(i, src_extent, a.d1 as u32)],
@@ -262,7 +269,11 @@ impl Job<'_> {
         if self.src.aspect != Aspect::Color || self.src.format == dst_format {
             return Read::Copy(t.clone());
         }
-        let (v, r) = encode_color(self.model, dst_format, decode(self.src, t.hull()));
+        let read = match self.model.driver() {
+            Some(d) => decode_profile(d, self.src, t.hull()),
+            None => decode(self.src, t.hull()),
+        };
+        let (v, r) = encode_color(self.model, dst_format, read);
         Read::Value(
             Sample {
                 value: v,
@@ -363,10 +374,11 @@ impl Job<'_> {
                 let plane = self.src;
                 let unorm8 = plane.aspect == Aspect::Color
                     && plane.format.color_type() == Some(ChannelType::Unorm(8));
-                let gallivm8 = matches!(d, Driver::Llvmpipe | Driver::Zink) && unorm8;
+                let emulated = wgpu_emulated(self.model);
+                let gallivm8 = matches!(d, Driver::Llvmpipe | Driver::Zink) && unorm8 && !emulated;
                 let cell8 = |t: Ratio| gallivm_cell(u_of(t).round_even_scaled(256));
                 let (cx, cy) = match d {
-                    Driver::Lavapipe => (
+                    _ if emulated => (
                         (tx.floor(), tx.fract() as f32),
                         (ty.floor(), ty.fract() as f32),
                     ),
@@ -384,7 +396,7 @@ impl Job<'_> {
                     let raw = bilinear8(plane, cell8(tx), cell8(ty));
                     decode(plane, raw.map(|v| Range::exact(v as f64)))
                 } else {
-                    bilinear_f32(plane, cx, cy)
+                    bilinear_f32(d, plane, cx, cy)
                 };
                 (v, Rules::NONE, false)
             }

@@ -18,7 +18,7 @@
 
 use umbra_cases::ir::{ChannelType, Filter, Format};
 
-use crate::convert::{decode_color, decode_depth};
+use crate::convert::{decode_color, decode_depth, gallivm_unorm_read};
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
@@ -76,20 +76,25 @@ pub fn read(plane: &Plane, x: i64, y: i64, raw: bool) -> (Rgba, Rules) {
 /// Raw stored values of `plane` as the reals a driver's shader reads.
 pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
     let gallivm = matches!(driver, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
-    if gallivm
-        && plane.aspect == Aspect::Depth
-        && plane.format.depth_type() == Some(umbra_cases::ir::ChannelType::Unorm(24))
-    {
-        let zero = Range::exact(0.0);
-        let one = Range::exact(1.0);
-        return [
-            raw[0].map_monotonic(crate::convert::gallivm_d24_read),
-            zero,
-            zero,
-            one,
-        ];
+    let read = |bits: u8| move |r: Range| r.map_monotonic(|v| gallivm_unorm_read(v, bits));
+    match (
+        plane.aspect,
+        plane.format.color_type(),
+        plane.format.depth_type(),
+    ) {
+        (Aspect::Depth, _, Some(ChannelType::Unorm(24))) if gallivm => {
+            let (zero, one) = (Range::exact(0.0), Range::exact(1.0));
+            [read(24)(raw[0]), zero, zero, one]
+        }
+        (Aspect::Color, Some(ChannelType::Unorm(b)), _) if gallivm => {
+            let mut v = decode(plane, raw);
+            for c in 0..plane.format.color_channels() {
+                v[c] = read(b)(raw[c]);
+            }
+            v
+        }
+        _ => decode(plane, raw),
     }
-    decode(plane, raw)
 }
 
 /// Raw stored values of `plane` as the reals a shader reads.
@@ -132,15 +137,21 @@ fn spec_nearest(level: &Plane, coord: [Range; 2]) -> (Rgba, Rules) {
 }
 
 /// The shader holds a sample as binary32: bounds widen to the enclosing binary32 values, and
-/// a `filtered` value of a float format (or depth) to GL's "about 1 part in 10^5" (GL 4.6
-/// §2.3.4.1), both Rule::FloatPrecision.
+/// a `filtered` value of a float format (or depth), or a normalized value `c / (2^b - 1)` that
+/// binary32 does not hold, to GL's "about 1 part in 10^5" (GL 4.6 §2.3.4.1: the conversion is
+/// a floating-point division; gallivm multiplies by a rounded reciprocal), all
+/// Rule::FloatPrecision.
 fn as_binary32(level: &Plane, v: Rgba, filtered: bool) -> (Rgba, Rules) {
-    let float = filtered && quantum(level).is_none();
+    let normalized = quantum(level).is_some();
+    let float = filtered && !normalized;
     let mut rules = Rules::NONE;
     let out = v.map(|r| {
+        let unrepresentable = |x: f64| x.is_finite() && x as f32 as f64 != x;
         // An exact result (a weight of 0 or 1, or equal taps) is computed exactly in binary32.
-        let e = if float && !r.is_exact() {
-            1e-5 * r.lo.abs().max(r.hi.abs())
+        let e = if (float && !r.is_exact())
+            || (normalized && (unrepresentable(r.lo) || unrepresentable(r.hi)))
+        {
+            crate::interpolate::FLOAT_ACCURACY * r.lo.abs().max(r.hi.abs())
         } else {
             0.0
         };
@@ -366,9 +377,19 @@ pub fn bilinear8(plane: &Plane, (i0, wx): (i64, i64), (j0, wy): (i64, i64)) -> [
     })
 }
 
-/// The binary32 bilinear filter at cells `(i0, ax)`, `(j0, ay)` of decoded texels.
-pub fn bilinear_f32(plane: &Plane, (i0, ax): (i64, f32), (j0, ay): (i64, f32)) -> Rgba {
-    let v = |x, y| fetch(plane, x, y).map(|r| r.lo as f32);
+/// The binary32 bilinear filter at cells `(i0, ax)`, `(j0, ay)` of texels as `driver` decodes
+/// them.
+pub fn bilinear_f32(
+    driver: Driver,
+    plane: &Plane,
+    (i0, ax): (i64, f32),
+    (j0, ay): (i64, f32),
+) -> Rgba {
+    let v = |x, y| {
+        let x = i64::clamp(x, 0, plane.width as i64 - 1) as u32;
+        let y = i64::clamp(y, 0, plane.height as i64 - 1) as u32;
+        decode_profile(driver, plane, plane.texel(x, y).hull()).map(|r| r.lo as f32)
+    };
     let (t00, t10, t01, t11) = (v(i0, j0), v(i0 + 1, j0), v(i0, j0 + 1), v(i0 + 1, j0 + 1));
     let lerp = |a: f32, v0: f32, v1: f32| v0 + a * (v1 - v0);
     std::array::from_fn(|c| {
@@ -401,7 +422,7 @@ fn profile_linear(driver: Driver, level: &Plane, coord: [f64; 2]) -> (Rgba, Rule
         if let Some(unknown) = unknown_block(level, cx.0, cy.0) {
             return unknown;
         }
-        (bilinear_f32(level, cx, cy), Rules::NONE)
+        (bilinear_f32(driver, level, cx, cy), Rules::NONE)
     }
 }
 

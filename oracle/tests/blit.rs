@@ -412,8 +412,20 @@ fn linear_blit_of_storage_never_written_is_open_in_every_profile() {
         ..Plane::filled(Format::R8, Aspect::Color, 2, 2, rgba8(0.0))
     };
     let dst = untouched(2, 8);
-    for drv in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink, Driver::Lavapipe] {
-        let out = run(Model::profile(drv), &src, [0, 0, 2, 2], &dst, [1, 0, 0, 8], Filter::Linear);
+    for drv in [
+        Driver::Llvmpipe,
+        Driver::Softpipe,
+        Driver::Zink,
+        Driver::Lavapipe,
+    ] {
+        let out = run(
+            Model::profile(drv),
+            &src,
+            [0, 0, 2, 2],
+            &dst,
+            [1, 0, 0, 8],
+            Filter::Linear,
+        );
         // The reversed one-column destination [1, 0) writes column 0 only.
         for t in (0..8).map(|y| out.texel(0, y)) {
             let v = t.hull()[0];

@@ -27,15 +27,21 @@ fn at(u: f64) -> [Range; 2] {
     [Range::exact(u), Range::exact(0.5)]
 }
 
-/// Profiles: exactly `want`, or its binary32 rounding (softpipe filters in binary32). Spec: `want`
-/// within at most its binary32 neighbours (the shader holds binary32).
-fn same(m: Model, r: Range, want: f64) -> bool {
+/// For the RGBA8 value `raw`: profiles exactly `raw / 255` or its binary32 rounding (softpipe
+/// filters in binary32) or gallivm's read `fl(raw * fl(1 / 255))`. Spec: `raw / 255` within
+/// GL's floating-point accuracy (1 part in 10^5, and at most its binary32 neighbours when
+/// binary32 holds it).
+fn same(m: Model, r: Range, raw: f64) -> bool {
+    let want = raw / 255.0;
     let f = want as f32 as f64;
     if m.is_spec() {
+        let e = if f == want { 0.0 } else { 2e-5 * want.abs() };
         r.contains(want)
-            && r.hi - r.lo <= 2.0 * (want.abs() * f32::EPSILON as f64).max(f32::MIN_POSITIVE as f64)
+            && r.hi - r.lo
+                <= e + 2.0 * (want.abs() * f32::EPSILON as f64).max(f32::MIN_POSITIVE as f64)
     } else {
-        r.is_exact() && (r.lo == want || r.lo == f)
+        let gallivm = umbra_oracle::convert::gallivm_unorm_read(raw, 8);
+        r.is_exact() && (r.lo == want || r.lo == f || r.lo == gallivm)
     }
 }
 
@@ -53,31 +59,24 @@ fn nearest_centres_and_edges() {
     for m in all_models() {
         for x in 0..4 {
             let (v, _) = sample(m, &p, at((x as f64 + 0.5) / 4.0), Filter::Nearest);
-            assert!(
-                same(m, v[0], 10.0 * x as f64 / 255.0),
-                "{m:?} texel {x}: {v:?}"
-            );
+            assert!(same(m, v[0], 10.0 * x as f64), "{m:?} texel {x}: {v:?}");
         }
         assert!(same(m, sample(m, &p, at(-0.3), Filter::Nearest).0[0], 0.0));
-        assert!(same(
-            m,
-            sample(m, &p, at(1.2), Filter::Nearest).0[0],
-            30.0 / 255.0
-        ));
+        assert!(same(m, sample(m, &p, at(1.2), Filter::Nearest).0[0], 30.0));
     }
 }
 
 #[test]
 fn nearest_boundary() {
     // u = 0.25: u * 4 = 1 exactly, between texels 0 and 1. Spec: either, TexelSelection;
-    // profiles: floor(fl(0.25 * 4)) = 1.
+    // profiles: floor(fl(0.25 * 4)) = 1, read as each driver decodes 10.
     let p = row4();
     let (v, r) = sample(Model::GL_SPEC, &p, at(0.25), Filter::Nearest);
     assert!(v[0].contains(0.0) && v[0].contains(10.0 / 255.0) && v[0].hi < 10.001 / 255.0);
     assert!(r.contains(Rule::TexelSelection));
     for d in DRIVERS {
         let (v, _) = sample(Model::profile(d), &p, at(0.25), Filter::Nearest);
-        assert_eq!(v[0], Range::exact(10.0 / 255.0), "{d:?}");
+        assert!(same(Model::profile(d), v[0], 10.0), "{d:?}: {v:?}");
     }
 }
 
@@ -87,18 +86,14 @@ fn linear_centre_midpoint_and_edges() {
     for m in all_models() {
         // Centre of texel 1: u * 4 - 1/2 = 1, alpha 0: exactly 10 / 255.
         let (v, _) = sample(m, &p, at(1.5 / 4.0), Filter::Linear);
-        assert!(same(m, v[0], 10.0 / 255.0), "{m:?} {v:?}");
+        assert!(same(m, v[0], 10.0), "{m:?} {v:?}");
         // Below the first centre (u = 0.05: 0.2 - 0.5 < 0) taps 0 and clamped -1: both texel 0.
         assert!(
             same(m, sample(m, &p, at(0.05), Filter::Linear).0[0], 0.0),
             "{m:?}"
         );
         assert!(
-            same(
-                m,
-                sample(m, &p, at(0.99), Filter::Linear).0[0],
-                30.0 / 255.0
-            ),
+            same(m, sample(m, &p, at(0.99), Filter::Linear).0[0], 30.0),
             "{m:?}"
         );
     }
@@ -209,7 +204,11 @@ fn linear_sampling_of_storage_never_written_is_open_in_every_profile() {
     for drv in DRIVERS {
         // u = 0.5 puts the sample on texel 2's centre: both LINEAR cells include it.
         let (v, rules) = sample(Model::profile(drv), &p, at(0.5), Filter::Linear);
-        assert!(v.iter().all(|r| !r.lo.is_nan() && r.lo == f64::NEG_INFINITY), "{drv:?}: {v:?}");
+        assert!(
+            v.iter()
+                .all(|r| !r.lo.is_nan() && r.lo == f64::NEG_INFINITY),
+            "{drv:?}: {v:?}"
+        );
         assert!(rules.contains(Rule::UndefinedContents), "{drv:?}");
         // Away from it the profile stays exact: u = 1/8 reads texels 0 and 1 only.
         let (v, _) = sample(Model::profile(drv), &p, at(0.125), Filter::Linear);
