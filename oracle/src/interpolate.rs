@@ -31,16 +31,25 @@ enum Kind {
         position_slack: f64,
     },
     /// Drivers: binary32 plane equations a(x, y) = a0 + dadx * x + dady * y over integer
-    /// pixel coordinates (centres at +0.5 folded into a0), as llvmpipe's lp_state_setup.c.
+    /// pixel coordinates (centres at +0.5 folded into a0), set up and evaluated as `setup`.
     Planes {
         depth: Plane,
         inv_w: Plane,
         /// Planes of varying / w (perspective-correct).
         varyings: Vec<Plane>,
-        fused: bool,
+        setup: Setup,
         /// The driver's row order: planes are set up and evaluated in its window coordinates.
         rows: Rows,
     },
+}
+
+/// How a driver sets its planes up and evaluates them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Setup {
+    /// llvmpipe's lp_state_setup.c and lp_bld_interp.c (also zink's and lavapipe's).
+    Gallivm,
+    /// softpipe's sp_setup.c and tgsi_exec.c.
+    Softpipe,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -53,7 +62,7 @@ struct Plane {
 impl Plane {
     /// lp_state_setup.c: dadx = da01 * dy20/area - da20 * dy01/area, dady = da20 * dx01/area -
     /// da01 * dx20/area, a0 = a_v0 - (dadx * (x0 - 1/2) + dady * (y0 - 1/2)); binary32, unfused.
-    fn new(p: &[[f32; 2]; 3], a: [f32; 3]) -> Plane {
+    fn gallivm(p: &[[f32; 2]; 3], a: [f32; 3]) -> Plane {
         let dx01 = p[0][0] - p[1][0];
         let dy01 = p[0][1] - p[1][1];
         let dx20 = p[2][0] - p[0][0];
@@ -70,13 +79,42 @@ impl Plane {
         Plane { a0, dadx, dady }
     }
 
-    /// llvmpipe evaluates fma(dady, y, fma(dadx, x, a0)); softpipe a0 + dadx * x + dady * y.
-    fn at(&self, x: i64, y: i64, fused: bool) -> f32 {
-        let (x, y) = (x as f32, y as f32);
-        if fused {
-            self.dady.mul_add(y, self.dadx.mul_add(x, self.a0))
-        } else {
-            self.a0 + self.dadx * x + self.dady * y
+    /// sp_setup.c tri_linear_coeff, vertices sorted min, mid, max by y: the major edge min ->
+    /// max and the bottom edge min -> mid, area = maj.dx * bot.dy - bot.dx * maj.dy, dadx =
+    /// (bot.dy * majda - botda * maj.dy) / area, dady = (maj.dx * botda - majda * bot.dx) /
+    /// area (times the rounded reciprocal), a0 = a_min - (dadx * (x_min - 1/2) + dady * (y_min -
+    /// 1/2)); binary32, unfused.
+    fn softpipe(p: &[[f32; 2]; 3], a: [f32; 3]) -> Plane {
+        let (maj_dx, maj_dy) = (p[2][0] - p[0][0], p[2][1] - p[0][1]);
+        let (bot_dx, bot_dy) = (p[1][0] - p[0][0], p[1][1] - p[0][1]);
+        let ooa = 1.0 / (maj_dx * bot_dy - bot_dx * maj_dy);
+        let botda = a[1] - a[0];
+        let majda = a[2] - a[0];
+        let dadx = (bot_dy * majda - botda * maj_dy) * ooa;
+        let dady = (maj_dx * botda - majda * bot_dx) * ooa;
+        let a0 = a[0] - (dadx * (p[0][0] - 0.5) + dady * (p[0][1] - 0.5));
+        Plane { a0, dadx, dady }
+    }
+
+    /// llvmpipe evaluates fma(dady, y, fma(dadx, x, a0)) per pixel. softpipe evaluates
+    /// a0 + dadx * x + dady * y at the 2x2 quad's first pixel (even x and y) and adds dadx
+    /// and dady for the others (tgsi_exec.c eval_linear_coef).
+    fn at(&self, x: i64, y: i64, setup: Setup) -> f32 {
+        match setup {
+            Setup::Gallivm => {
+                let (x, y) = (x as f32, y as f32);
+                self.dady.mul_add(y, self.dadx.mul_add(x, self.a0))
+            }
+            Setup::Softpipe => {
+                let (qx, qy) = (x & !1, y & !1);
+                let v = self.a0 + self.dadx * qx as f32 + self.dady * qy as f32;
+                match (x - qx, y - qy) {
+                    (0, 0) => v,
+                    (1, 0) => v + self.dadx,
+                    (0, _) => v + self.dady,
+                    _ => v + self.dadx + self.dady,
+                }
+            }
         }
     }
 }
@@ -115,7 +153,17 @@ impl Interpolator {
                 let order = setup_order(d, &p0);
                 let p = order.map(|k| p0[k]);
                 let inv_w = window.map(|w| w.inv_w as f32);
-                let plane = |a: [f32; 3]| Plane::new(&p, order.map(|k| a[k]));
+                let setup = match d {
+                    Driver::Softpipe => Setup::Softpipe,
+                    _ => Setup::Gallivm,
+                };
+                let plane = |a: [f32; 3]| {
+                    let a = order.map(|k| a[k]);
+                    match setup {
+                        Setup::Gallivm => Plane::gallivm(&p, a),
+                        Setup::Softpipe => Plane::softpipe(&p, a),
+                    }
+                };
                 Interpolator {
                     kind: Kind::Planes {
                         depth: plane(window.map(|w| w.z as f32)),
@@ -126,7 +174,7 @@ impl Interpolator {
                                 plane(a)
                             })
                             .collect(),
-                        fused: d != Driver::Softpipe,
+                        setup,
                         rows,
                     },
                 }
@@ -149,8 +197,8 @@ impl Interpolator {
                     .widen(gradient_slack(gradient, z, *position_slack))
             }
             Kind::Planes {
-                depth, fused, rows, ..
-            } => Range::exact(depth.at(x, driver_row(*rows, y), *fused) as f64),
+                depth, setup, rows, ..
+            } => Range::exact(depth.at(x, driver_row(*rows, y), *setup) as f64),
         }
     }
 
@@ -174,13 +222,19 @@ impl Interpolator {
             Kind::Planes {
                 inv_w,
                 varyings,
-                fused,
+                setup,
                 rows,
                 ..
             } => {
                 let y = driver_row(*rows, y);
-                let w = 1.0 / inv_w.at(x, y, *fused);
-                Range::exact((varyings[c].at(x, y, *fused) * w) as f64)
+                let a = varyings[c].at(x, y, *setup);
+                let inv_w = inv_w.at(x, y, *setup);
+                // lp_bld_interp.c multiplies by the reciprocal of 1/w; tgsi_exec.c divides.
+                let v = match setup {
+                    Setup::Gallivm => a * (1.0 / inv_w),
+                    Setup::Softpipe => a / inv_w,
+                };
+                Range::exact(v as f64)
             }
         }
     }
@@ -191,8 +245,19 @@ impl Interpolator {
 /// two vertices swapped: v1, v0, v2 under GL's last-vertex convention (llvmpipe, zink), v0, v2,
 /// v1 under Vulkan's first-vertex one (lavapipe), which leaves the planes bit for bit as they
 /// were. The winding is the sign of the area in the driver's 24.8 fixed-point window
-/// coordinates. softpipe sorts its vertices by y (sp_setup.c), not modelled: as given.
+/// coordinates. softpipe sorts its vertices by y (sp_setup.c setup_sort_vertices).
 fn setup_order(driver: Driver, p: &[[f32; 2]; 3]) -> [usize; 3] {
+    if driver == Driver::Softpipe {
+        let [y0, y1, y2] = p.map(|v| v[1]);
+        return match (y0 <= y1, y1 <= y2, y2 <= y0, y0 <= y2, y2 <= y1) {
+            (true, true, ..) => [0, 1, 2],
+            (true, false, true, ..) => [2, 0, 1],
+            (true, false, false, ..) => [0, 2, 1],
+            (false, _, _, true, _) => [1, 0, 2],
+            (false, _, _, false, true) => [2, 1, 0],
+            (false, ..) => [1, 2, 0],
+        };
+    }
     let snap = |c: f32| ((c - 0.5) * 256.0).round_ties_even() as i64;
     let q = p.map(|v| v.map(snap));
     let area =
