@@ -38,7 +38,7 @@
 //!   `i0 = floor(n / den)`, `a = f32(n - i0*den) / f32(den)`, texels `i0`, `i0 + 1` clamped to
 //!   the texture (no rectangle clamp) via `textureLoad`, `r = v0 + a * (v1 - v0)` in x then y,
 //!   discard as for NEAREST on `floor(num / den)`; scissor as a scissor rect. Texels read as
-//!   gallivm decodes them (`convert::gallivm_unorm_read`). The profile assumes the lerp is not
+//!   gallivm decodes them (`convert::unorm_read_reciprocal`). The profile assumes the lerp is not
 //!   contracted into an FMA (no generated case tells the two apart).
 
 mod axis;

@@ -254,14 +254,15 @@ pub fn encode_clear_depth(model: Model, format: Format, z: Range) -> (Range, Rul
 /// binary32 (the reciprocal rounds up, so some values read one ulp high; measured: 6291456
 /// samples as 0.37500006).
 pub fn gallivm_d24_read(raw: f64) -> f64 {
-    gallivm_unorm_read(raw, 24)
+    unorm_read_reciprocal(raw, 24)
 }
 
-/// gallivm's read of a `bits`-bit UNORM value as a float (lp_build_unsigned_norm_to_float, for
-/// widths up to 24): `fl(raw * fl(1 / (2^bits - 1)))` in binary32, which is one ulp off
+/// A `bits`-bit UNORM value read as a float the way Mesa's drivers read texels: gallivm's
+/// lp_build_unsigned_norm_to_float (widths up to 24) and util_format's ubyte_to_float
+/// (softpipe) both compute `fl(raw * fl(1 / (2^bits - 1)))` in binary32, one ulp off
 /// `raw / (2^bits - 1)` for some values (measured: RGBA8 214 and 15 filtered half-way store
 /// 115 on lavapipe, where the quotients give 114.5 and round to 114).
-pub fn gallivm_unorm_read(raw: f64, bits: u8) -> f64 {
+pub fn unorm_read_reciprocal(raw: f64, bits: u8) -> f64 {
     let k = 1.0f32 / unorm_max(bits) as f32;
     ((raw as f32) * k) as f64
 }

@@ -18,7 +18,7 @@
 
 use umbra_cases::ir::{ChannelType, Filter, Format};
 
-use crate::convert::{decode_color, decode_depth, gallivm_unorm_read};
+use crate::convert::{decode_color, decode_depth, unorm_read_reciprocal};
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
@@ -76,7 +76,7 @@ pub fn read(plane: &Plane, x: i64, y: i64, raw: bool) -> (Rgba, Rules) {
 /// Raw stored values of `plane` as the reals a driver's shader reads.
 pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
     let gallivm = matches!(driver, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
-    let read = |bits: u8| move |r: Range| r.map_monotonic(|v| gallivm_unorm_read(v, bits));
+    let read = |bits: u8| move |r: Range| r.map_monotonic(|v| unorm_read_reciprocal(v, bits));
     match (
         plane.aspect,
         plane.format.color_type(),
@@ -86,7 +86,8 @@ pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
             let (zero, one) = (Range::exact(0.0), Range::exact(1.0));
             [read(24)(raw[0]), zero, zero, one]
         }
-        (Aspect::Color, Some(ChannelType::Unorm(b)), _) if gallivm => {
+        // Every profile: gallivm and softpipe's util_format (ubyte_to_float) alike.
+        (Aspect::Color, Some(ChannelType::Unorm(b)), _) => {
             let mut v = decode(plane, raw);
             for c in 0..plane.format.color_channels() {
                 v[c] = read(b)(raw[c]);

@@ -40,7 +40,7 @@ fn same(m: Model, r: Range, raw: f64) -> bool {
             && r.hi - r.lo
                 <= e + 2.0 * (want.abs() * f32::EPSILON as f64).max(f32::MIN_POSITIVE as f64)
     } else {
-        let gallivm = umbra_oracle::convert::gallivm_unorm_read(raw, 8);
+        let gallivm = umbra_oracle::convert::unorm_read_reciprocal(raw, 8);
         r.is_exact() && (r.lo == want || r.lo == f || r.lo == gallivm)
     }
 }
