@@ -697,6 +697,13 @@ impl Executor<'_> {
                     origin: Origin::default(),
                 });
             }
+            if self.tile_cached(id) && values.len() == 1 {
+                let state = self.ctx.blend[i];
+                let held = self.hold_fragment(id, (x, y), &state, mask, src, values[0].value);
+                if let Some(value) = held {
+                    values[0].value = value;
+                }
+            }
             if let Some(notes) = notes.as_deref_mut() {
                 notes.push(format!(
                     "draw buffer {i}: source {}, stored {} -> {}",

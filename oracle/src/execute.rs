@@ -21,6 +21,7 @@ use crate::rule::{Rule, Rules};
 use crate::scissor;
 use crate::stencil;
 use crate::store::{Aspect, Origin, Plane, Sample, Texel};
+use crate::tile_cache::TileCache;
 
 /// The oracle's running state for one scene.
 pub(crate) struct Executor<'a> {
@@ -30,6 +31,8 @@ pub(crate) struct Executor<'a> {
     pub memory: Memory,
     pub prediction: Prediction,
     pub trace_pixel: Option<(u32, u32)>,
+    /// softpipe's colour tile cache (profile only).
+    pub tile_cache: TileCache,
 }
 
 /// Predicts every read-back, diagnostic and lint of `scene` under `model`.
@@ -53,6 +56,7 @@ fn run(scene: &Scene, model: Model, trace_pixel: Option<(u32, u32)>) -> Predicti
             ..Prediction::default()
         },
         trace_pixel,
+        tile_cache: TileCache::default(),
     };
     for (i, c) in scene.commands.iter().enumerate() {
         e.command(i, c);
@@ -213,6 +217,23 @@ impl Executor<'_> {
     }
 
     fn command(&mut self, i: usize, c: &Command) {
+        // sp_tile_cache.c: the cache is written back when the framebuffer's surfaces change,
+        // before a blit or mipmap generation reads images, before a read-back, and when a
+        // clear of one aspect of a depth/stencil image maps it (measured: a stencil-only
+        // clear between a colour clear and a blend makes the blend read the stored colour).
+        let one_aspect = |c: &Clear| c.depth.is_some() != c.stencil.is_some();
+        if matches!(
+            c,
+            Command::BindDrawFramebuffer(_)
+                | Command::BindFramebuffer(_)
+                | Command::DrawBuffers(_)
+                | Command::Blit(_)
+                | Command::GenerateMipmap(_)
+                | Command::ReadBack(_)
+        ) || matches!(c, Command::Clear(clear) if one_aspect(clear))
+        {
+            self.tile_cache.flush();
+        }
         match c {
             Command::BindDrawFramebuffer(fb) => {
                 self.ctx.draw_framebuffer = *fb;
@@ -353,6 +374,9 @@ impl Executor<'_> {
                     |old| [0, 1, 2, 3].map(|c| if mask[c] { value[c] } else { old[c] }),
                     rules,
                 );
+                if self.tile_cached(id) {
+                    self.hold_clear(id, pixels, color, mask);
+                }
             }
         }
         if let (Some(depth), Some(id)) = (clear.depth, framebuffer::depth_image(scene, fb)) {

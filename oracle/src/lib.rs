@@ -28,6 +28,7 @@ pub mod prediction;
 pub mod raster;
 pub mod scissor;
 pub mod stencil;
+pub mod tile_cache;
 pub mod transform;
 
 pub use execute::{explain, predict};

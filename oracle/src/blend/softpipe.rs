@@ -31,20 +31,27 @@ pub fn unorm8(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
+    let mut d = [0.0, 0.0, 0.0, 1.0];
     for c in 0..channels {
-        d[c] = F(dst[c] as f32 * (1.0 / 255.0));
+        d[c] = dst[c] as f32 * (1.0 / 255.0);
     }
-    let o = Operands {
-        s: src.map(|x| F((x as f32).clamp(0.0, 1.0))),
-        d,
-        c: k.map(|x| F(x.clamp(0.0, 1.0))),
-    };
+    let held = unorm8_held(state, src, d, k);
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
-        *out = unorm_rne(channel(state, c, &o).clamp(0.0, 1.0) as f64, 8);
+        *out = unorm_rne(held[c] as f64, 8);
     }
     out
+}
+
+/// UNORM targets as the tile cache holds them (tile_cache.rs): the blended binary32 values,
+/// clamped to [0, 1], from the held destination `dst` (read as is, even outside [0, 1]).
+pub fn unorm8_held(state: &BlendState, src: [f64; 4], dst: [f32; 4], k: [f32; 4]) -> [f32; 4] {
+    let o = Operands {
+        s: src.map(|x| F((x as f32).clamp(0.0, 1.0))),
+        d: dst.map(F),
+        c: k.map(|x| F(x.clamp(0.0, 1.0))),
+    };
+    std::array::from_fn(|c| channel(state, c, &o).clamp(0.0, 1.0))
 }
 
 /// Float targets: nothing clamped; binary16 results truncate.

@@ -1,0 +1,148 @@
+//! softpipe's colour tile cache (sp_tile_cache.c), which its profile models: a UNORM colour
+//! buffer's tiles are held as binary32 values while they are drawn to. A clear fills them with
+//! the clear colour as given (not clamped or converted); a fragment written without blending
+//! is held as the shader wrote it; blending reads and writes the held values. The buffer gets
+//! the converted values when the cache is flushed (a read-back, a blit, a framebuffer or
+//! draw-buffer change, a clear of one aspect of a depth/stencil image), which are the raw
+//! values the oracle stores all along. Reading held
+//! values, not stored ones, is a softpipe bug for values outside [0, 1] (GL 4.6 §17.3.6: blending
+//! reads the framebuffer) and within them a precision the spec allows.
+
+use std::collections::HashMap;
+
+use umbra_cases::ir::{BlendState, ChannelType};
+
+use crate::blend::softpipe;
+use crate::convert::{unorm_read_reciprocal, unorm_rne};
+use crate::execute::Executor;
+use crate::memory::{Image, ImageId};
+use crate::model::Driver;
+use crate::range::{Range, Rgba};
+
+/// The binary32 values held for the texels drawn to since the last flush.
+#[derive(Debug, Clone, Default)]
+pub struct TileCache {
+    held: HashMap<ImageId, HashMap<(u32, u32), [f32; 4]>>,
+}
+
+impl TileCache {
+    /// The value held for texel `(x, y)` of `id`, if the cache holds one.
+    pub fn get(&self, id: ImageId, x: u32, y: u32) -> Option<[f32; 4]> {
+        self.held.get(&id)?.get(&(x, y)).copied()
+    }
+
+    pub fn set(&mut self, id: ImageId, x: u32, y: u32, value: [f32; 4]) {
+        self.held.entry(id).or_default().insert((x, y), value);
+    }
+
+    /// Forgets what texel `(x, y)` of `id` holds (its value is no longer known exactly).
+    pub fn forget(&mut self, id: ImageId, x: u32, y: u32) {
+        if let Some(texels) = self.held.get_mut(&id) {
+            texels.remove(&(x, y));
+        }
+    }
+
+    /// Writes every held value back: from now on each texel reads as stored.
+    pub fn flush(&mut self) {
+        self.held.clear();
+    }
+}
+
+/// The softpipe profile's use of the cache.
+impl Executor<'_> {
+    /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM colour.
+    pub(crate) fn tile_cached(&self, id: ImageId) -> bool {
+        self.model.driver() == Some(Driver::Softpipe) && unorm_bits(self.memory.image(id)).is_some()
+    }
+
+    /// The value softpipe blends with at texel `(x, y)` of `id`: the held one, or the stored
+    /// one as the cache loads it (util_format's ubyte_to_float; missing channels 0, alpha 1).
+    /// `None` when the stored value is not known exactly.
+    pub(crate) fn held(&self, id: ImageId, x: u32, y: u32) -> Option<[f32; 4]> {
+        if let Some(v) = self.tile_cache.get(id, x, y) {
+            return Some(v);
+        }
+        let image = self.memory.image(id);
+        let bits = unorm_bits(image)?;
+        let t = image.color.as_ref()?.texel(x, y);
+        if !t.is_exact() {
+            return None;
+        }
+        let raw = t.alternatives[0].value;
+        let n = image.format.color_channels();
+        Some(std::array::from_fn(|c| match c {
+            _ if c < n => unorm_read_reciprocal(raw[c].lo, bits) as f32,
+            3 => 1.0,
+            _ => 0.0,
+        }))
+    }
+
+    /// A clear of `[x0, x1) x [y0, y1)` with `color` through `mask`: the cache holds the colour
+    /// as given.
+    pub(crate) fn hold_clear(
+        &mut self,
+        id: ImageId,
+        rect: [u32; 4],
+        color: [f32; 4],
+        mask: [bool; 4],
+    ) {
+        let [x0, y0, x1, y1] = rect;
+        for y in y0..y1 {
+            for x in x0..x1 {
+                match self.held(id, x, y) {
+                    Some(old) => {
+                        let v = std::array::from_fn(|c| if mask[c] { color[c] } else { old[c] });
+                        self.tile_cache.set(id, x, y, v);
+                    }
+                    None if mask == [true; 4] => self.tile_cache.set(id, x, y, color),
+                    None => self.tile_cache.forget(id, x, y),
+                }
+            }
+        }
+    }
+
+    /// A fragment of colour `src` written to texel `(x, y)` of `id` through `mask` with blend
+    /// `state`: the value the cache then holds, and the raw value stored from it (`stored`,
+    /// already converted by the caller, with the masked and missing channels it keeps). `None`
+    /// when the value is not known exactly (the caller's prediction stands).
+    pub(crate) fn hold_fragment(
+        &mut self,
+        id: ImageId,
+        (x, y): (u32, u32),
+        state: &BlendState,
+        mask: [bool; 4],
+        src: Rgba,
+        stored: Rgba,
+    ) -> Option<Rgba> {
+        let old = self.held(id, x, y);
+        let (Some(old), true) = (old, src.iter().all(|r| r.is_exact())) else {
+            self.tile_cache.forget(id, x, y);
+            return None;
+        };
+        let image = self.memory.image(id);
+        let bits = unorm_bits(image)?;
+        let n = image.format.color_channels();
+        let src = src.map(|r| r.lo);
+        let new: [f32; 4] = if state.enabled {
+            softpipe::unorm8_held(state, src, old, self.ctx.blend_color)
+        } else {
+            src.map(|v| v as f32)
+        };
+        let held = std::array::from_fn(|c| if mask[c] { new[c] } else { old[c] });
+        self.tile_cache.set(id, x, y, held);
+        Some(std::array::from_fn(|c| {
+            if c < n && mask[c] {
+                Range::exact(unorm_rne(held[c] as f64, bits))
+            } else {
+                stored[c]
+            }
+        }))
+    }
+}
+
+fn unorm_bits(image: &Image) -> Option<u8> {
+    match image.format.color_type()? {
+        ChannelType::Unorm(b) if image.color.is_some() => Some(b),
+        _ => None,
+    }
+}
