@@ -22,23 +22,37 @@ use crate::range::{Range, Rgba};
 /// The binary32 values held for the texels drawn to since the last flush.
 #[derive(Debug, Clone, Default)]
 pub struct TileCache {
-    held: HashMap<ImageId, HashMap<(u32, u32), [f32; 4]>>,
+    /// Per image: its width and a value slot per texel, row-major.
+    held: HashMap<ImageId, (u32, Vec<Option<[f32; 4]>>)>,
 }
 
 impl TileCache {
     /// The value held for texel `(x, y)` of `id`, if the cache holds one.
     pub fn get(&self, id: ImageId, x: u32, y: u32) -> Option<[f32; 4]> {
-        self.held.get(&id)?.get(&(x, y)).copied()
+        let (width, texels) = self.held.get(&id)?;
+        texels[(y * width + x) as usize]
     }
 
-    pub fn set(&mut self, id: ImageId, x: u32, y: u32, value: [f32; 4]) {
-        self.held.entry(id).or_default().insert((x, y), value);
+    /// Holds `value` for texel `(x, y)` of `id`, a `width` x `height` image.
+    pub fn set(
+        &mut self,
+        id: ImageId,
+        (width, height): (u32, u32),
+        x: u32,
+        y: u32,
+        value: [f32; 4],
+    ) {
+        let (w, texels) = self
+            .held
+            .entry(id)
+            .or_insert_with(|| (width, vec![None; (width * height) as usize]));
+        texels[(y * *w + x) as usize] = Some(value);
     }
 
     /// Forgets what texel `(x, y)` of `id` holds (its value is no longer known exactly).
     pub fn forget(&mut self, id: ImageId, x: u32, y: u32) {
-        if let Some(texels) = self.held.get_mut(&id) {
-            texels.remove(&(x, y));
+        if let Some((width, texels)) = self.held.get_mut(&id) {
+            texels[(y * *width + x) as usize] = None;
         }
     }
 
@@ -77,6 +91,11 @@ impl Executor<'_> {
         }))
     }
 
+    fn size(&self, id: ImageId) -> (u32, u32) {
+        let image = self.memory.image(id);
+        (image.width, image.height)
+    }
+
     /// A clear of `[x0, x1) x [y0, y1)` with `color` through `mask`: the cache holds the colour
     /// as given.
     pub(crate) fn hold_clear(
@@ -87,14 +106,15 @@ impl Executor<'_> {
         mask: [bool; 4],
     ) {
         let [x0, y0, x1, y1] = rect;
+        let size = self.size(id);
         for y in y0..y1 {
             for x in x0..x1 {
                 match self.held(id, x, y) {
                     Some(old) => {
                         let v = std::array::from_fn(|c| if mask[c] { color[c] } else { old[c] });
-                        self.tile_cache.set(id, x, y, v);
+                        self.tile_cache.set(id, size, x, y, v);
                     }
-                    None if mask == [true; 4] => self.tile_cache.set(id, x, y, color),
+                    None if mask == [true; 4] => self.tile_cache.set(id, size, x, y, color),
                     None => self.tile_cache.forget(id, x, y),
                 }
             }
@@ -129,7 +149,8 @@ impl Executor<'_> {
             src.map(|v| v as f32)
         };
         let held = std::array::from_fn(|c| if mask[c] { new[c] } else { old[c] });
-        self.tile_cache.set(id, x, y, held);
+        let size = self.size(id);
+        self.tile_cache.set(id, size, x, y, held);
         Some(std::array::from_fn(|c| {
             if c < n && mask[c] {
                 Range::exact(unorm_rne(held[c] as f64, bits))
