@@ -22,15 +22,21 @@ use crate::range::{Range, Rgba};
 /// The binary32 values held for the texels drawn to since the last flush.
 #[derive(Debug, Clone, Default)]
 pub struct TileCache {
-    /// Per image: its width and a value slot per texel, row-major.
-    held: HashMap<ImageId, (u32, Vec<Option<[f32; 4]>>)>,
+    held: HashMap<ImageId, Held>,
+}
+
+/// One image's held values: a slot per texel, row-major.
+#[derive(Debug, Clone)]
+struct Held {
+    width: u32,
+    texels: Vec<Option<[f32; 4]>>,
 }
 
 impl TileCache {
     /// The value held for texel `(x, y)` of `id`, if the cache holds one.
     pub fn get(&self, id: ImageId, x: u32, y: u32) -> Option<[f32; 4]> {
-        let (width, texels) = self.held.get(&id)?;
-        texels[(y * width + x) as usize]
+        let held = self.held.get(&id)?;
+        held.texels[(y * held.width + x) as usize]
     }
 
     /// Holds `value` for texel `(x, y)` of `id`, a `width` x `height` image.
@@ -42,17 +48,17 @@ impl TileCache {
         y: u32,
         value: [f32; 4],
     ) {
-        let (w, texels) = self
-            .held
-            .entry(id)
-            .or_insert_with(|| (width, vec![None; (width * height) as usize]));
-        texels[(y * *w + x) as usize] = Some(value);
+        let held = self.held.entry(id).or_insert_with(|| Held {
+            width,
+            texels: vec![None; (width * height) as usize],
+        });
+        held.texels[(y * held.width + x) as usize] = Some(value);
     }
 
     /// Forgets what texel `(x, y)` of `id` holds (its value is no longer known exactly).
     pub fn forget(&mut self, id: ImageId, x: u32, y: u32) {
-        if let Some((width, texels)) = self.held.get_mut(&id) {
-            texels[(y * *width + x) as usize] = None;
+        if let Some(held) = self.held.get_mut(&id) {
+            held.texels[(y * held.width + x) as usize] = None;
         }
     }
 
