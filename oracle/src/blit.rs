@@ -376,26 +376,25 @@ impl Job<'_> {
                     && plane.format.color_type() == Some(ChannelType::Unorm(8));
                 let emulated = wgpu_emulated(self.model);
                 let gallivm8 = matches!(d, Driver::Llvmpipe | Driver::Zink) && unorm8 && !emulated;
-                let cell8 = |t: Ratio| gallivm_cell(u_of(t).round_even_scaled(256));
-                let (cx, cy) = match d {
-                    _ if emulated => (
-                        (tx.floor(), tx.fract() as f32),
-                        (ty.floor(), ty.fract() as f32),
-                    ),
-                    _ => (f32_cell(u_of(tx).to_f32()), f32_cell(u_of(ty).to_f32())),
-                };
-                let origin = if gallivm8 {
-                    (cell8(tx).0, cell8(ty).0)
-                } else {
-                    (cx.0, cy.0)
-                };
-                if let Some((v, rules)) = unknown_block(plane, origin.0, origin.1) {
-                    return (v, rules, false);
-                }
                 let v = if gallivm8 {
-                    let raw = bilinear8(plane, cell8(tx), cell8(ty));
+                    let cell = |t: Ratio| gallivm_cell(u_of(t).round_even_scaled(256));
+                    let (cx, cy) = (cell(tx), cell(ty));
+                    if let Some((v, rules)) = unknown_block(plane, cx.0, cy.0) {
+                        return (v, rules, false);
+                    }
+                    let raw = bilinear8(plane, cx, cy);
                     decode(plane, raw.map(|v| Range::exact(v as f64)))
                 } else {
+                    let (cx, cy) = if emulated {
+                        let cell = |t: Ratio| (t.floor(), t.fract() as f32);
+                        (cell(tx), cell(ty))
+                    } else {
+                        let cell = |t: Ratio| f32_cell(u_of(t).to_f32());
+                        (cell(tx), cell(ty))
+                    };
+                    if let Some((v, rules)) = unknown_block(plane, cx.0, cy.0) {
+                        return (v, rules, false);
+                    }
                     bilinear_f32(d, plane, cx, cy)
                 };
                 (v, Rules::NONE, false)

@@ -698,7 +698,6 @@ impl Executor<'_> {
                 });
             }
             if self.tile_cached(id) && values.len() == 1 {
-                let state = self.ctx.blend[i];
                 let held = self.hold_fragment(id, (x, y), &state, mask, src, values[0].value);
                 if let Some(value) = held {
                     values[0].value = value;

@@ -21,7 +21,7 @@ use crate::rule::{Rule, Rules};
 use crate::scissor;
 use crate::stencil;
 use crate::store::{Aspect, Origin, Plane, Sample, Texel};
-use crate::tile_cache::TileCache;
+use crate::tile_cache::{self, TileCache};
 
 /// The oracle's running state for one scene.
 pub(crate) struct Executor<'a> {
@@ -217,21 +217,7 @@ impl Executor<'_> {
     }
 
     fn command(&mut self, i: usize, c: &Command) {
-        // sp_tile_cache.c: the cache is written back when the framebuffer's surfaces change,
-        // before a blit or mipmap generation reads images, before a read-back, and when a
-        // clear of one aspect of a depth/stencil image maps it (measured: a stencil-only
-        // clear between a colour clear and a blend makes the blend read the stored colour).
-        let one_aspect = |c: &Clear| c.depth.is_some() != c.stencil.is_some();
-        if matches!(
-            c,
-            Command::BindDrawFramebuffer(_)
-                | Command::BindFramebuffer(_)
-                | Command::DrawBuffers(_)
-                | Command::Blit(_)
-                | Command::GenerateMipmap(_)
-                | Command::ReadBack(_)
-        ) || matches!(c, Command::Clear(clear) if one_aspect(clear))
-        {
+        if tile_cache::writes_back(c) {
             self.tile_cache.flush();
         }
         match c {

@@ -22,7 +22,7 @@ use crate::convert::{decode_color, decode_depth, unorm_read_reciprocal};
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
-use crate::store::{Aspect, Plane};
+use crate::store::{Aspect, Plane, Texel};
 
 /// The least sub-texel precision an implementation may have (Vulkan `subTexelPrecisionBits`).
 pub const MIN_SUBTEXEL_BITS: u32 = 4;
@@ -36,11 +36,7 @@ pub fn sample(model: Model, level: &Plane, coord: [Range; 2], filter: Filter) ->
         (Some(d), Filter::Nearest) => {
             let x = nearest_index(coord[0].lo, level.width);
             let y = nearest_index(coord[1].lo, level.height);
-            let (x, y) = (
-                x.clamp(0, level.width as i64 - 1) as u32,
-                y.clamp(0, level.height as i64 - 1) as u32,
-            );
-            let t = level.texel(x, y);
+            let t = clamped_texel(level, x, y);
             (decode_profile(d, level, t.hull()), t.rules)
         }
         (Some(d), Filter::Linear) => profile_linear(d, level, [coord[0].lo, coord[1].lo]),
@@ -54,17 +50,20 @@ pub fn fetch(level: &Plane, x: i64, y: i64) -> Rgba {
 
 /// [`fetch`] with the rules of the texel read.
 pub fn fetch_rules(level: &Plane, x: i64, y: i64) -> (Rgba, Rules) {
-    let x = x.clamp(0, level.width as i64 - 1) as u32;
-    let y = y.clamp(0, level.height as i64 - 1) as u32;
-    let t = level.texel(x, y);
+    let t = clamped_texel(level, x, y);
     (decode(level, t.hull()), t.rules)
+}
+
+/// Texel `(x, y)` with the coordinates clamped to the plane (CLAMP_TO_EDGE).
+fn clamped_texel(plane: &Plane, x: i64, y: i64) -> &Texel {
+    let x = x.clamp(0, plane.width as i64 - 1) as u32;
+    let y = y.clamp(0, plane.height as i64 - 1) as u32;
+    plane.texel(x, y)
 }
 
 /// Texel `(x, y)` (clamped) as raw values (`raw`) or decoded, with its rules.
 pub fn read(plane: &Plane, x: i64, y: i64, raw: bool) -> (Rgba, Rules) {
-    let x = x.clamp(0, plane.width as i64 - 1) as u32;
-    let y = y.clamp(0, plane.height as i64 - 1) as u32;
-    let t = plane.texel(x, y);
+    let t = clamped_texel(plane, x, y);
     let v = if raw {
         t.hull()
     } else {
@@ -360,9 +359,7 @@ pub fn lerp8(w: i64, a: i64, b: i64) -> i64 {
 
 /// Raw texel values as integers (profile texels are exact).
 fn raw_int(plane: &Plane, x: i64, y: i64) -> [i64; 4] {
-    let x = x.clamp(0, plane.width as i64 - 1) as u32;
-    let y = y.clamp(0, plane.height as i64 - 1) as u32;
-    plane.texel(x, y).hull().map(|r| r.lo as i64)
+    clamped_texel(plane, x, y).hull().map(|r| r.lo as i64)
 }
 
 /// The 8-bit bilinear filter on raw UNORM8 texels at cells `(i0, wx)`, `(j0, wy)`: raw result.
@@ -387,9 +384,7 @@ pub fn bilinear_f32(
     (j0, ay): (i64, f32),
 ) -> Rgba {
     let v = |x, y| {
-        let x = i64::clamp(x, 0, plane.width as i64 - 1) as u32;
-        let y = i64::clamp(y, 0, plane.height as i64 - 1) as u32;
-        decode_profile(driver, plane, plane.texel(x, y).hull()).map(|r| r.lo as f32)
+        decode_profile(driver, plane, clamped_texel(plane, x, y).hull()).map(|r| r.lo as f32)
     };
     let (t00, t10, t01, t11) = (v(i0, j0), v(i0 + 1, j0), v(i0, j0 + 1), v(i0 + 1, j0 + 1));
     let lerp = |a: f32, v0: f32, v1: f32| v0 + a * (v1 - v0);
@@ -434,9 +429,7 @@ pub fn unknown_block(plane: &Plane, i0: i64, j0: i64) -> Option<(Rgba, Rules)> {
     let mut rules = Rules::NONE;
     let mut known = true;
     for (i, j) in [(i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1)] {
-        let x = i.clamp(0, plane.width as i64 - 1) as u32;
-        let y = j.clamp(0, plane.height as i64 - 1) as u32;
-        let t = plane.texel(x, y);
+        let t = clamped_texel(plane, i, j);
         known &= t.is_exact();
         rules = rules.union(t.rules);
     }

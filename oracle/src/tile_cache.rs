@@ -10,7 +10,7 @@
 
 use std::collections::HashMap;
 
-use umbra_cases::ir::{BlendState, ChannelType};
+use umbra_cases::ir::{BlendState, ChannelType, Command};
 
 use crate::blend::softpipe;
 use crate::convert::{unorm_read_reciprocal, unorm_rne};
@@ -65,6 +65,23 @@ impl TileCache {
     /// Writes every held value back: from now on each texel reads as stored.
     pub fn flush(&mut self) {
         self.held.clear();
+    }
+}
+
+/// Whether softpipe writes its cache back before command `c` (sp_tile_cache.c): when the
+/// framebuffer's surfaces change, before a blit or mipmap generation reads images, before a
+/// read-back, and when a clear of one aspect of a depth/stencil image maps it (measured: a
+/// stencil-only clear between a colour clear and a blend makes the blend read the stored colour).
+pub fn writes_back(c: &Command) -> bool {
+    match c {
+        Command::BindDrawFramebuffer(_)
+        | Command::BindFramebuffer(_)
+        | Command::DrawBuffers(_)
+        | Command::Blit(_)
+        | Command::GenerateMipmap(_)
+        | Command::ReadBack(_) => true,
+        Command::Clear(clear) => clear.depth.is_some() != clear.stencil.is_some(),
+        _ => false,
     }
 }
 

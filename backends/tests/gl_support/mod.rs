@@ -5,8 +5,6 @@
 //! With UMBRA_REQUIRE_BACKENDS=1 a stack that cannot be opened fails the child; otherwise it is
 //! reported and the child returns.
 
-#![allow(dead_code)]
-
 use std::process::Command as Process;
 
 use umbra_backends::gl::GlBackend;
