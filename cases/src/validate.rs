@@ -223,9 +223,9 @@ fn check_command(scene: &Scene, path: &str, c: &Command) -> Result<(), Invalid> 
         Command::Stencil(_) | Command::Raster(_) | Command::ReadBack(_) => Ok(()),
         Command::Draw(draw) => check_draw(scene, &format!("{path}.Draw"), draw),
         Command::Blit(b) => {
-            let limit = 2 * MAX_DIMENSION as i32;
+            let limit = 2 * MAX_DIMENSION;
             for (name, r) in [("src", b.src), ("dst", b.dst)] {
-                if r.iter().any(|v| v.abs() > limit) {
+                if r.iter().any(|v| v.unsigned_abs() > limit) {
                     return Err(invalid(
                         format!("{path}.Blit.{name}"),
                         format!("{r:?} is beyond ±{limit}"),
@@ -287,16 +287,7 @@ fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
                         coord,
                         ..
                     } => {
-                        let t = texture_ref(scene, &sp, texture)?;
-                        if !t.format.is_color() && !t.format.has_depth() {
-                            return Err(invalid(
-                                sp,
-                                format!(
-                                    "texture {texture} ({:?}) cannot be sampled as colour or depth",
-                                    t.format
-                                ),
-                            ));
-                        }
+                        let t = program_input(scene, &sp, texture, &SAMPLED)?;
                         if level >= t.levels {
                             return Err(invalid(
                                 format!("{sp}.level"),
@@ -310,8 +301,8 @@ fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
             Ok(())
         }
         Program::DepthOfField(d) => {
-            texture_ref(scene, &format!("{p}.color"), d.color)?;
-            texture_ref(scene, &format!("{p}.depth"), d.depth)?;
+            program_input(scene, &format!("{p}.color"), d.color, &UNORM8_COLOR)?;
+            program_input(scene, &format!("{p}.depth"), d.depth, &WINDOW_DEPTH)?;
             check_finite(&p, &[d.focal_depth, d.radius_per_depth])?;
             if d.radius_per_depth < 0.0 {
                 return Err(invalid(
@@ -331,8 +322,8 @@ fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
             Ok(())
         }
         Program::MotionBlur(m) => {
-            texture_ref(scene, &format!("{p}.color"), m.color)?;
-            texture_ref(scene, &format!("{p}.velocity"), m.velocity)?;
+            program_input(scene, &format!("{p}.color"), m.color, &UNORM8_COLOR)?;
+            program_input(scene, &format!("{p}.velocity"), m.velocity, &VELOCITY)?;
             if !(2..=32).contains(&m.samples) {
                 return Err(invalid(
                     format!("{p}.samples"),
@@ -342,6 +333,63 @@ fn check_draw(scene: &Scene, path: &str, draw: &Draw) -> Result<(), Invalid> {
             Ok(())
         }
     }
+}
+
+/// The formats a program's texture input may have, and what it reads them as.
+struct Input {
+    reads: &'static str,
+    accepts: fn(Format) -> bool,
+}
+
+/// A texture lookup: colour, or the depth component of a depth format.
+const SAMPLED: Input = Input {
+    reads: "a colour or depth texture",
+    accepts: |f| f.is_color() || f.has_depth(),
+};
+
+/// The colour input of `DepthOfField` and `MotionBlur`: `round(255 * c)` is the stored integer.
+const UNORM8_COLOR: Input = Input {
+    reads: "a UNORM8 colour texture",
+    accepts: |f| f.color_type() == Some(ChannelType::Unorm(8)),
+};
+
+/// The depth input of `DepthOfField`: window depth in the red channel.
+const WINDOW_DEPTH: Input = Input {
+    reads: "a depth or R32F texture",
+    accepts: |f| f.has_depth() || f == Format::R32f,
+};
+
+/// The velocity input of `MotionBlur`: pixels per frame in float red and green channels.
+const VELOCITY: Input = Input {
+    reads: "a float colour texture with red and green channels",
+    accepts: |f| f.is_float_color() && f.color_channels() >= 2,
+};
+
+/// Texture `t`, refused unless its format is one `input` accepts.
+fn program_input<'a>(
+    scene: &'a Scene,
+    path: &str,
+    t: u32,
+    input: &Input,
+) -> Result<&'a Texture, Invalid> {
+    let texture = texture_ref(scene, path, t)?;
+    if !(input.accepts)(texture.format) {
+        let accepted: Vec<String> = Format::ALL
+            .into_iter()
+            .filter(|f| (input.accepts)(*f))
+            .map(|f| format!("{f:?}"))
+            .collect();
+        return Err(invalid(
+            path,
+            format!(
+                "texture {t} is {:?}; this input reads {} ({})",
+                texture.format,
+                input.reads,
+                accepted.join(", ")
+            ),
+        ));
+    }
+    Ok(texture)
 }
 
 fn check_varying(path: &str, i: u8, count: usize) -> Result<(), Invalid> {
