@@ -168,7 +168,7 @@ pub fn setup(run: &Run, b: &Blit, src: ImageRef, dst: ImageRef) -> Result<Option
     u.i[0] = [sx0, sx1, dx0, dx1];
     u.i[1] = [sy0, sy1, dy0, dy1];
     u.i[2] = [sw as i32, sh as i32, 0, 0];
-    u.i[7][0] = h as i32;
+    u.set_framebuffer_height(h);
     Ok(Some(Setup { w, h, area, u }))
 }
 

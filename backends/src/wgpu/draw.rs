@@ -44,7 +44,7 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
         .collect();
     check_feedback(&d.program, &images, ds)?;
     let mut built = programs::build(run.scene, &run.gpu.caps, &d.program, &written)?;
-    built.uniforms.i[7][0] = h as i32;
+    built.uniforms.set_framebuffer_height(h);
     let written_by_program: Vec<u8> = written
         .iter()
         .copied()

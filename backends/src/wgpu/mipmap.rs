@@ -56,7 +56,7 @@ pub fn generate(run: &mut Run, t: u32) -> Step {
             PipelineKey::one_target(m.finish(), format, wgpu::ColorWrites::ALL),
         )?;
         let mut u = Uniforms::default();
-        u.i[7][0] = h as i32;
+        u.set_framebuffer_height(h);
         let ub = run.uniform_buffer(&u);
         let bg = run.bind_group(
             &p.layout,

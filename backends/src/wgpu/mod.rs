@@ -4,11 +4,13 @@
 //! Files: `device` (adapter, capabilities), `format` (IR formats), `resources` (images),
 //! `target` (framebuffers and completeness), `state` (GL state and its wgpu form),
 //! `geometry` (y flip, facing), `shader`/`programs` (WGSL), `pipeline` (cache), `pass`
-//! (encoding), `run` (the command loop), `draw`, `clear`, `blit`, `mipmap`, `readback`.
+//! (encoding), `run` (one scene's run, shared by the command modules), `commands` (the
+//! command loop), `draw`, `clear`, `blit`, `mipmap`, `readback`.
 
 mod blit;
 mod blit_stencil;
 mod clear;
+mod commands;
 mod device;
 mod draw;
 mod format;

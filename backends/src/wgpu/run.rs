@@ -1,23 +1,19 @@
-//! Runs one scene: walks the commands, keeps GL's state, and encodes each command as its own
-//! command buffer, finished inside its own validation (and internal) error scope, so that a
-//! wgpu error is reported on the command that caused it (as `Diagnostic::Error(
-//! InvalidOperation)`; WebGPU has no GL error codes). Command buffers are submitted together
-//! when a read-back needs them.
+//! One scene's run: the state every command module works on ([`Run`]), what a command returns
+//! ([`Step`]), and the wgpu objects the modules build through it (uniform and vertex buffers,
+//! bind groups, encoders, submission). Imports no command module; the command loop is
+//! `commands`.
 
 use std::cell::RefCell;
 
-use umbra_cases::ir::{
-    ColorBuffer, Command, Diagnostic, FramebufferRef, FramebufferStatus, GlError, RunOutput, Scene,
-};
+use umbra_cases::ir::{FramebufferRef, FramebufferStatus, GlError, RunOutput, Scene};
 use wgpu::util::DeviceExt;
 
 use super::device::Gpu;
 use super::pipeline::{Cache, VERTEX_BYTES};
 use super::resources::{ImageRef, Resources};
-use super::shader::UNIFORM_SLOTS;
+use super::shader::{uniforms, UNIFORM_SLOTS};
 use super::state::GlState;
 use super::target::{resolve, status, Fb};
-use super::{blit, clear, draw, mipmap, readback};
 
 /// What a command did besides its effect: nothing, a GL error, or a reason the stack cannot
 /// run the scene (`Err`).
@@ -35,6 +31,13 @@ pub enum BindRes {
 pub struct Uniforms {
     pub c: [[f32; 4]; UNIFORM_SLOTS],
     pub i: [[i32; 4]; UNIFORM_SLOTS],
+}
+
+impl Uniforms {
+    /// Sets the height of the framebuffer drawn to, which the prelude's `gl_pixel` reads.
+    pub fn set_framebuffer_height(&mut self, h: u32) {
+        self.i[uniforms::FRAMEBUFFER_HEIGHT][0] = h as i32;
+    }
 }
 
 /// Samplers shared by all scenes.
@@ -77,157 +80,6 @@ pub struct Run<'a> {
 }
 
 impl<'a> Run<'a> {
-    /// Runs every command; `Err` is the reason the scene cannot run on this stack.
-    pub fn all(mut self) -> Result<RunOutput, String> {
-        for (i, c) in self.scene.commands.iter().enumerate() {
-            self.index = i;
-            let internal = self
-                .gpu
-                .device
-                .push_error_scope(wgpu::ErrorFilter::Internal);
-            let scope = self
-                .gpu
-                .device
-                .push_error_scope(wgpu::ErrorFilter::Validation);
-            let step = self.command(c).map_err(|e| format!("commands[{i}]: {e}"))?;
-            if let Some(e) = step {
-                self.out.diagnostics.push((i, Diagnostic::Error(e)));
-            }
-            let errors = [
-                pollster::block_on(scope.pop()),
-                pollster::block_on(internal.pop()),
-            ];
-            if let Some(err) = errors.into_iter().flatten().next() {
-                if std::env::var_os("UMBRA_WGPU_VERBOSE").is_some() {
-                    eprintln!("umbra wgpu: commands[{i}] ({c:?}): {err:?}");
-                }
-                self.out
-                    .diagnostics
-                    .push((i, Diagnostic::Error(GlError::InvalidOperation)));
-            }
-        }
-        self.flush();
-        Ok(self.out)
-    }
-
-    fn command(&mut self, c: &Command) -> Step {
-        match c {
-            Command::BindDrawFramebuffer(f) => {
-                self.st.draw_fb = *f;
-                self.report_status(*f, true, false);
-                Ok(None)
-            }
-            Command::BindReadFramebuffer(f) => {
-                self.st.read_fb = *f;
-                self.report_status(*f, false, true);
-                Ok(None)
-            }
-            Command::BindFramebuffer(f) => {
-                self.st.draw_fb = *f;
-                self.st.read_fb = *f;
-                self.report_status(*f, true, true);
-                Ok(None)
-            }
-            Command::DrawBuffers(bufs) => Ok(self.draw_buffers(bufs)),
-            Command::ReadBuffer(b) => {
-                let f = self.st.read_fb;
-                if !buffer_allowed(f, *b) {
-                    return Ok(Some(GlError::InvalidOperation));
-                }
-                self.st.read_buffer.insert(f, *b);
-                Ok(None)
-            }
-            Command::Viewport(r) => {
-                self.st.viewport = *r;
-                Ok(None)
-            }
-            Command::Scissor(s) => {
-                self.st.scissor = *s;
-                Ok(None)
-            }
-            Command::Clear(cl) => clear::clear(self, cl, None),
-            Command::ClearColorBuffer { draw_buffer, color } => {
-                let cl = umbra_cases::ir::Clear {
-                    color: Some(*color),
-                    depth: None,
-                    stencil: None,
-                };
-                clear::clear(self, &cl, Some(*draw_buffer))
-            }
-            Command::Stencil(s) => {
-                self.st.stencil = *s;
-                Ok(None)
-            }
-            Command::Depth(d) => {
-                let mut d = *d;
-                d.range = d.range.map(|v| v.clamp(0.0, 1.0));
-                self.st.depth = d;
-                Ok(None)
-            }
-            Command::Blend { draw_buffer, state } => {
-                match draw_buffer {
-                    Some(i) => self.st.blend[*i as usize] = *state,
-                    None => self.st.blend = [*state; 8],
-                }
-                Ok(None)
-            }
-            Command::BlendColor(c) => {
-                self.st.blend_color = *c;
-                Ok(None)
-            }
-            Command::ColorMask { draw_buffer, mask } => {
-                match draw_buffer {
-                    Some(i) => self.st.color_mask[*i as usize] = *mask,
-                    None => self.st.color_mask = [*mask; 8],
-                }
-                Ok(None)
-            }
-            Command::Raster(r) => {
-                self.st.raster = *r;
-                Ok(None)
-            }
-            Command::Draw(d) => draw::draw(self, d),
-            Command::Blit(b) => blit::blit(self, b),
-            Command::GenerateMipmap(t) => mipmap::generate(self, *t),
-            Command::ReadBack(b) => readback::readback(self, *b),
-        }
-    }
-
-    fn draw_buffers(&mut self, bufs: &[ColorBuffer]) -> Option<GlError> {
-        let f = self.st.draw_fb;
-        // GL 4.6 §17.4.1: BACK only on the default framebuffer, attachments only on FBOs, and no
-        // attachment twice.
-        let twice = bufs
-            .iter()
-            .enumerate()
-            .any(|(i, b)| *b != ColorBuffer::None && bufs[..i].contains(b));
-        if twice || bufs.iter().any(|b| !buffer_allowed(f, *b)) {
-            return Some(GlError::InvalidOperation);
-        }
-        self.st.draw_buffers.insert(f, bufs.to_vec());
-        None
-    }
-
-    /// Pushes the draw/read status of `f` when it is not complete (GL backends check after
-    /// every bind).
-    fn report_status(&mut self, f: FramebufferRef, draw: bool, read: bool) {
-        let fb = resolve(self.scene, f);
-        let s = status(&self.res, f, &fb);
-        if s == FramebufferStatus::Complete {
-            return;
-        }
-        if draw {
-            self.out
-                .diagnostics
-                .push((self.index, Diagnostic::DrawFramebufferStatus(s)));
-        }
-        if read {
-            self.out
-                .diagnostics
-                .push((self.index, Diagnostic::ReadFramebufferStatus(s)));
-        }
-    }
-
     /// The framebuffer `f` resolved, or the GL error a command on it raises when incomplete.
     pub fn complete_fb(&self, f: FramebufferRef) -> Result<Fb, GlError> {
         let fb = resolve(self.scene, f);
@@ -348,13 +200,4 @@ impl<'a> Run<'a> {
             self.gpu.queue.submit(buffers);
         }
     }
-}
-
-fn buffer_allowed(f: FramebufferRef, b: ColorBuffer) -> bool {
-    matches!(
-        (f, b),
-        (_, ColorBuffer::None)
-            | (FramebufferRef::Default, ColorBuffer::Back)
-            | (FramebufferRef::Fbo(_), ColorBuffer::Attachment(_))
-    )
 }

@@ -40,8 +40,23 @@ pub const UNIFORM_SLOTS: usize = 8;
 /// Size of the uniform block in bytes.
 pub const UNIFORM_BYTES: u64 = (2 * UNIFORM_SLOTS * 16) as u64;
 
+/// Slots of the uniform block's `i` array that mean the same in every module; the prelude
+/// declares each as a WGSL `const` of the same name.
+pub mod uniforms {
+    /// `i[FRAMEBUFFER_HEIGHT].x`: the height of the framebuffer drawn to (`gl_pixel`).
+    pub const FRAMEBUFFER_HEIGHT: usize = super::UNIFORM_SLOTS - 1;
+}
+
+/// The uniform block's declaration, sized by [`UNIFORM_SLOTS`], and the named slots.
+fn uniform_block() -> String {
+    format!(
+        "const FRAMEBUFFER_HEIGHT: u32 = {}u;\n\
+         struct U {{ c: array<vec4<f32>, {UNIFORM_SLOTS}>, i: array<vec4<i32>, {UNIFORM_SLOTS}>, }}\n",
+        uniforms::FRAMEBUFFER_HEIGHT
+    )
+}
+
 const PRELUDE: &str = "\
-struct U { c: array<vec4<f32>, 8>, i: array<vec4<i32>, 8>, }
 @group(0) @binding(0) var<uniform> u: U;
 struct V {
     @builtin(position) pos: vec4<f32>,
@@ -60,9 +75,9 @@ fn floor_div(a: i32, b: i32) -> i32 {
     if (a % b != 0 && a < 0) { return q - 1; }
     return q;
 }
-// The GL window position (x, y up) of a fragment; u.i[7].x is the framebuffer height.
+// The GL window position (x, y up) of a fragment.
 fn gl_pixel(pos: vec4<f32>) -> vec2<i32> {
-    return vec2<i32>(i32(floor(pos.x)), u.i[7].x - 1 - i32(floor(pos.y)));
+    return vec2<i32>(i32(floor(pos.x)), u.i[FRAMEBUFFER_HEIGHT].x - 1 - i32(floor(pos.y)));
 }
 ";
 
@@ -75,7 +90,7 @@ pub struct Builder {
 impl Builder {
     pub fn new() -> Builder {
         Builder {
-            text: PRELUDE.to_string(),
+            text: uniform_block() + PRELUDE,
             binds: Vec::new(),
         }
     }
