@@ -9,6 +9,8 @@ use std::time::{Duration, Instant};
 use umbra::harness::judge::{CaseReport, Status};
 use umbra::harness::{html, junit};
 
+use crate::common;
+
 fn case(scene: &str, group: &str, column: &str, status: Status, detail: &str) -> CaseReport {
     CaseReport {
         scene: scene.into(),
@@ -253,10 +255,7 @@ fn index_html_has_matrix_and_cases_in_chromium() {
         "external URL in the page"
     );
     let Some(browser) = chromium() else {
-        if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") {
-            panic!("chromium is missing (Debian package chromium) and UMBRA_REQUIRE_BACKENDS=1");
-        }
-        eprintln!("skipping the browser check: chromium is missing (Debian package chromium)");
+        common::skip("the browser check: chromium is missing (Debian package chromium)");
         return;
     };
     let dom = dump_dom(&browser, &page, &dir.join("chromium-profile"));

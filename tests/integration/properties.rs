@@ -8,7 +8,7 @@
 //! reported under `target/umbra-properties/<stack>/` (index.html, images, explain traces).
 //! With UMBRA_REQUIRE_BACKENDS=1 (CI) a stack that cannot be started fails its test.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

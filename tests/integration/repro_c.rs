@@ -10,9 +10,7 @@ use umbra::harness::{expectations, suite};
 use umbra_backends::Stack;
 use umbra_cases::ir::Scene;
 
-fn required() -> bool {
-    std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1")
-}
+use crate::common;
 
 /// gcc and the headers and libraries the program includes and links, or why not.
 fn toolchain() -> Result<(), String> {
@@ -28,14 +26,6 @@ fn toolchain() -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-fn skip_or_panic(why: &str) -> bool {
-    if required() {
-        panic!("{why}, and UMBRA_REQUIRE_BACKENDS=1");
-    }
-    eprintln!("skipping: {why}");
-    true
 }
 
 fn temp_dir(tag: &str) -> PathBuf {
@@ -98,7 +88,7 @@ fn run_on(exe: &Path, stack: Stack) -> Option<(i32, String)> {
     );
     let code = out.status.code().unwrap_or(-1);
     if code == 3 {
-        skip_or_panic(&format!("no EGL/GL driver for {}: {text}", stack.name()));
+        common::skip(&format!("no EGL/GL driver for {}: {text}", stack.name()));
         return None;
     }
     let driver = stack.name().trim_start_matches("gl-");
@@ -137,7 +127,7 @@ fn umbra_exit(name: &str) -> Option<i32> {
 #[test]
 fn emitted_c_exits_as_umbra_judges_on_llvmpipe() {
     if let Err(why) = toolchain() {
-        skip_or_panic(&why);
+        common::skip(&why);
         return;
     }
     let dir = temp_dir("run");
@@ -225,7 +215,7 @@ fn unsupported_programs_exit_2_naming_the_command() {
 #[ignore]
 fn every_supported_scene_agrees_with_umbra_on_gl_stacks() {
     if let Err(why) = toolchain() {
-        skip_or_panic(&why);
+        common::skip(&why);
         return;
     }
     let dir = temp_dir("all");

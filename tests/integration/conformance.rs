@@ -2,7 +2,7 @@
 //! stack, judged against the spec (conformance) and the stack's driver profile (bit-exact).
 //! With UMBRA_REQUIRE_BACKENDS=1 (CI) a stack that cannot be started fails its test.
 
-mod common;
+use crate::common;
 
 use umbra::harness::judge::{judge_profile, judge_worker, Status};
 use umbra::harness::{expectations, stacks, suite};

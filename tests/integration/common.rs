@@ -17,6 +17,13 @@ pub fn exe() -> &'static Path {
     Path::new(env!("CARGO_BIN_EXE_umbra"))
 }
 
+/// Reports a test part that cannot run here: a failure when backends are required, a printed
+/// skip otherwise. Returns so that the caller can `return` after it.
+pub fn skip(why: &str) {
+    assert!(!required(), "{why}, and UMBRA_REQUIRE_BACKENDS=1");
+    eprintln!("skipping: {why}");
+}
+
 /// A worker for `stack` (60 s per case), or `None` with the reason and the package that
 /// provides it printed; panics instead when the stack is required.
 pub fn spawn_or_skip(stack: Stack, what: &str) -> Option<Worker> {
@@ -24,6 +31,11 @@ pub fn spawn_or_skip(stack: Stack, what: &str) -> Option<Worker> {
         timeout: Duration::from_secs(60),
         ..WorkerOptions::default()
     };
+    spawn_with_or_skip(stack, options, what)
+}
+
+/// [`spawn_or_skip`] with the caller's worker options.
+pub fn spawn_with_or_skip(stack: Stack, options: WorkerOptions, what: &str) -> Option<Worker> {
     match Worker::spawn(exe(), stack, options) {
         Ok(w) => Some(w),
         Err(e) => {

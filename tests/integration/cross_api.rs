@@ -2,7 +2,7 @@
 //! wherever the oracle says the result is determined under both APIs; where they differ within
 //! the spec's freedom, the test reports which rules allow it.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 

@@ -5,7 +5,6 @@
 //! With UMBRA_REQUIRE_BACKENDS=1 a stack that cannot be opened fails; otherwise it is reported
 //! and the test returns.
 
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 use umbra_backends::worker::{CaseResult, Request, Worker, WorkerOptions};
@@ -13,24 +12,10 @@ use umbra_backends::{Outcome, Stack};
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 
-fn exe() -> &'static Path {
-    Path::new(env!("CARGO_BIN_EXE_umbra"))
-}
+use crate::common;
 
 fn spawn(stack: Stack, options: WorkerOptions) -> Option<Worker> {
-    match Worker::spawn(exe(), stack, options) {
-        Ok(w) => Some(w),
-        Err(e) if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") => {
-            panic!(
-                "{}: cannot start (UMBRA_REQUIRE_BACKENDS=1): {e}",
-                stack.name()
-            )
-        }
-        Err(e) => {
-            eprintln!("{}: backend not available, skipping: {e}", stack.name());
-            None
-        }
-    }
+    common::spawn_with_or_skip(stack, options, "the worker test")
 }
 
 fn hooks(timeout: Duration) -> WorkerOptions {
