@@ -6,8 +6,10 @@ use std::collections::HashSet;
 use glow::HasContext;
 use umbra_cases::ir::{Attachment, AttachmentPoint, BlendState, Command, Format, Program, Scene};
 
+use super::conv::{self, attachment_point};
 use super::formats;
-use super::objects;
+use super::storage::allocate_texture;
+use super::tape::Gl;
 
 /// `glClipControl(origin, depth)`.
 pub type ClipControlFn = unsafe extern "system" fn(u32, u32);
@@ -60,14 +62,14 @@ impl Capabilities {
 
     /// Attaches a small image of every format, as a texture and as a renderbuffer, and records
     /// those whose framebuffer is not complete. Leaves no object and no error behind.
-    pub fn probe_renderable(&mut self, gl: &super::tape::Gl) {
+    pub fn probe_renderable(&mut self, gl: &Gl) {
         for format in Format::ALL {
             for texture in [true, false] {
                 if texture && format == Format::Stencil8 && !self.texture_stencil8 {
                     self.not_renderable.insert((format, texture));
                     continue;
                 }
-                if !objects::probe_complete(gl, self, format, texture) {
+                if !probe_complete(gl, self, format, texture) {
                     self.not_renderable.insert((format, texture));
                 }
             }
@@ -173,4 +175,61 @@ pub fn check_uniform_blend(scene: &Scene) -> Result<(), usize> {
         }
     }
     Ok(())
+}
+
+/// True when a 4x4 `format` image (texture or renderbuffer) alone at its attachment point makes
+/// a complete framebuffer. Deletes what it made and clears the errors it raised.
+fn probe_complete(gl: &Gl, caps: &Capabilities, format: Format, texture: bool) -> bool {
+    let point = if format.is_color() {
+        AttachmentPoint::Color(0)
+    } else if format.has_depth() && format.has_stencil() {
+        AttachmentPoint::DepthStencil
+    } else if format.has_depth() {
+        AttachmentPoint::Depth
+    } else {
+        AttachmentPoint::Stencil
+    };
+    // SAFETY: objects created and deleted here on the current context.
+    unsafe {
+        let Ok(fb) = gl.create_framebuffer() else {
+            return false;
+        };
+        gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fb));
+        if !format.is_color() {
+            gl.draw_buffer(glow::NONE);
+            gl.read_buffer(glow::NONE);
+        }
+        let mut complete = false;
+        if texture {
+            if let Ok(t) = gl.create_texture() {
+                allocate_texture(gl, caps.texture_storage, t, format, 4, 4, 1);
+                gl.framebuffer_texture_2d(
+                    glow::FRAMEBUFFER,
+                    attachment_point(point),
+                    glow::TEXTURE_2D,
+                    Some(t),
+                    0,
+                );
+                complete =
+                    gl.check_framebuffer_status(glow::FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
+                gl.delete_texture(t);
+            }
+        } else if let Ok(r) = gl.create_renderbuffer() {
+            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(r));
+            gl.renderbuffer_storage(glow::RENDERBUFFER, formats::internal(format), 4, 4);
+            gl.bind_renderbuffer(glow::RENDERBUFFER, None);
+            gl.framebuffer_renderbuffer(
+                glow::FRAMEBUFFER,
+                attachment_point(point),
+                glow::RENDERBUFFER,
+                Some(r),
+            );
+            complete = gl.check_framebuffer_status(glow::FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
+            gl.delete_renderbuffer(r);
+        }
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.delete_framebuffer(fb);
+        let errors = conv::drain_errors(gl);
+        complete && errors.is_empty()
+    }
 }

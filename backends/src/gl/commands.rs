@@ -8,7 +8,7 @@ use umbra_cases::ir::{
 };
 
 use super::caps::Capabilities;
-use super::enums;
+use super::conv;
 use super::objects::Objects;
 use super::programs::{self, Shape};
 use super::readback;
@@ -52,7 +52,7 @@ pub fn run(
                 execute(gl, caps, res, objects, other).map_err(|e| format!("commands[{i}]: {e}"))?
             }
         }
-        errors.extend(enums::drain_errors(gl));
+        errors.extend(conv::drain_errors(gl));
         out.diagnostics
             .extend(errors.into_iter().map(|e| (i, Diagnostic::Error(e))));
         let (draw, read) = match command {
@@ -78,7 +78,7 @@ pub fn run(
             }
             // SAFETY: a valid target.
             let raw = unsafe { gl.check_framebuffer_status(target) };
-            let status = enums::framebuffer_status(raw).map_err(|v| {
+            let status = conv::framebuffer_status(raw).map_err(|v| {
                 format!("commands[{i}]: glCheckFramebufferStatus gave 0x{v:X}, which the IR cannot name")
             })?;
             if status != umbra_cases::ir::FramebufferStatus::Complete {
@@ -115,10 +115,10 @@ fn execute(
             }
             Command::BindFramebuffer(f) => gl.bind_framebuffer(glow::FRAMEBUFFER, fbo(objects, *f)),
             Command::DrawBuffers(b) => {
-                let b: Vec<u32> = b.iter().map(|&b| enums::color_buffer(b)).collect();
+                let b: Vec<u32> = b.iter().map(|&b| conv::color_buffer(b)).collect();
                 gl.draw_buffers(&b);
             }
-            Command::ReadBuffer(b) => gl.read_buffer(enums::color_buffer(*b)),
+            Command::ReadBuffer(b) => gl.read_buffer(conv::color_buffer(*b)),
             Command::Viewport(r) => gl.viewport(r.x, r.y, r.width as i32, r.height as i32),
             Command::Scissor(None) => gl.disable(glow::SCISSOR_TEST),
             Command::Scissor(Some(r)) => {
@@ -151,7 +151,7 @@ fn execute(
             }
             Command::Depth(d) => {
                 set_enabled(gl, glow::DEPTH_TEST, d.enabled);
-                gl.depth_func(enums::compare(d.func));
+                gl.depth_func(conv::compare(d.func));
                 gl.depth_mask(d.write);
                 gl.depth_range_f64(d.range[0] as f64, d.range[1] as f64);
             }
@@ -169,7 +169,7 @@ fn execute(
                     None => gl.disable(glow::CULL_FACE),
                     Some(c) => {
                         gl.enable(glow::CULL_FACE);
-                        gl.cull_face(enums::cull_face(c));
+                        gl.cull_face(conv::cull_face(c));
                     }
                 }
                 gl.front_face(match r.front_face {
@@ -191,18 +191,7 @@ fn execute(
                 }
                 let [s0, s1, s2, s3] = b.src;
                 let [d0, d1, d2, d3] = b.dst;
-                gl.blit_framebuffer(
-                    s0,
-                    s1,
-                    s2,
-                    s3,
-                    d0,
-                    d1,
-                    d2,
-                    d3,
-                    mask,
-                    enums::filter(b.filter),
-                );
+                gl.blit_framebuffer(s0, s1, s2, s3, d0, d1, d2, d3, mask, conv::filter(b.filter));
             }
             Command::GenerateMipmap(t) => {
                 gl.active_texture(glow::TEXTURE0);
@@ -226,13 +215,13 @@ unsafe fn set_enabled(gl: &Gl, cap: u32, on: bool) {
 
 unsafe fn stencil_face(gl: &Gl, face: u32, s: &StencilFace) {
     // The reference goes to GL as the GLint it is; GL clamps it to [0, 2^s - 1].
-    gl.stencil_func_separate(face, enums::compare(s.func), s.reference, s.value_mask);
+    gl.stencil_func_separate(face, conv::compare(s.func), s.reference, s.value_mask);
     gl.stencil_mask_separate(face, s.write_mask);
     gl.stencil_op_separate(
         face,
-        enums::stencil_op(s.sfail),
-        enums::stencil_op(s.dpfail),
-        enums::stencil_op(s.dppass),
+        conv::stencil_op(s.sfail),
+        conv::stencil_op(s.dpfail),
+        conv::stencil_op(s.dppass),
     );
 }
 
@@ -240,16 +229,16 @@ unsafe fn stencil_face(gl: &Gl, face: u32, s: &StencilFace) {
 /// factors; `Capabilities::check` has refused scenes in which that would differ at a draw.
 unsafe fn blend(gl: &Gl, caps: &Capabilities, draw_buffer: Option<u8>, s: &BlendState) {
     let (ce, ae) = (
-        enums::blend_equation(s.color.equation),
-        enums::blend_equation(s.alpha.equation),
+        conv::blend_equation(s.color.equation),
+        conv::blend_equation(s.alpha.equation),
     );
     let (cs, cd) = (
-        enums::blend_factor(s.color.src),
-        enums::blend_factor(s.color.dst),
+        conv::blend_factor(s.color.src),
+        conv::blend_factor(s.color.dst),
     );
     let (a_s, ad) = (
-        enums::blend_factor(s.alpha.src),
-        enums::blend_factor(s.alpha.dst),
+        conv::blend_factor(s.alpha.src),
+        conv::blend_factor(s.alpha.dst),
     );
     match draw_buffer {
         Some(i) if caps.draw_buffers_blend => {

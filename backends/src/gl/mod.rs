@@ -7,12 +7,13 @@
 mod caps;
 mod commands;
 mod context;
-mod enums;
+mod conv;
 mod formats;
 mod objects;
 mod programs;
 mod readback;
 mod state;
+mod storage;
 mod tape;
 
 use glow::HasContext;
@@ -83,8 +84,8 @@ impl GlBackend {
                 umbra_cases::ir::Filter::Linear,
             ] {
                 let s = gl.create_sampler()?;
-                gl.sampler_parameter_i32(s, glow::TEXTURE_MIN_FILTER, enums::min_filter(f) as i32);
-                gl.sampler_parameter_i32(s, glow::TEXTURE_MAG_FILTER, enums::filter(f) as i32);
+                gl.sampler_parameter_i32(s, glow::TEXTURE_MIN_FILTER, conv::min_filter(f) as i32);
+                gl.sampler_parameter_i32(s, glow::TEXTURE_MAG_FILTER, conv::filter(f) as i32);
                 gl.sampler_parameter_i32(s, glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE as i32);
                 gl.sampler_parameter_i32(s, glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE as i32);
                 gl.sampler_parameter_i32(s, glow::TEXTURE_COMPARE_MODE, glow::NONE as i32);
@@ -99,7 +100,7 @@ impl GlBackend {
             (info, back, resources)
         };
         caps.probe_renderable(&gl);
-        let errors = enums::drain_errors(&gl);
+        let errors = conv::drain_errors(&gl);
         if !errors.is_empty() {
             return Err(format!(
                 "{}: the backend's setup raised GL errors {errors:?}",
@@ -194,7 +195,7 @@ impl Backend for GlBackend {
         }
         let gl = &self.gl;
         state::reset(gl, dfb.width, dfb.height, self.back);
-        let setup = enums::drain_errors(gl);
+        let setup = conv::drain_errors(gl);
         let objects = match objects::Objects::create(gl, &self.caps, scene) {
             Ok(o) => o,
             Err(e) => {
@@ -204,7 +205,7 @@ impl Backend for GlBackend {
                 ))
             }
         };
-        let created = enums::drain_errors(gl);
+        let created = conv::drain_errors(gl);
         let result = if !setup.is_empty() || !created.is_empty() {
             Err(format!(
                 "the backend's own setup raised GL errors (reset {setup:?}, objects {created:?})"
@@ -214,7 +215,7 @@ impl Backend for GlBackend {
         };
         objects.delete(gl);
         state::reset(gl, dfb.width, dfb.height, self.back);
-        let _ = enums::drain_errors(gl);
+        let _ = conv::drain_errors(gl);
         match result {
             Ok(out) => Outcome::Ran(out),
             Err(e) => Outcome::Unsupported(format!("{}: {e}", self.info.stack.name())),

@@ -2,10 +2,12 @@
 //! commands run and deleted after.
 
 use super::tape::Gl;
-use umbra_cases::ir::{Attachment, AttachmentPoint, Format, Scene};
+use umbra_cases::ir::{Attachment, Scene};
 
 use super::caps::Capabilities;
+use super::conv::attachment_point;
 use super::formats;
+use super::storage::allocate_texture;
 
 /// The GL names of a scene's objects, indexed like the scene's lists.
 #[derive(Default)]
@@ -36,7 +38,15 @@ impl Objects {
             for t in &scene.textures {
                 let name = gl.create_texture()?;
                 o.textures.push(name);
-                allocate_texture(gl, caps, name, t.format, t.width, t.height, t.levels);
+                allocate_texture(
+                    gl,
+                    caps.texture_storage,
+                    name,
+                    t.format,
+                    t.width,
+                    t.height,
+                    t.levels,
+                );
             }
             for r in &scene.renderbuffers {
                 let name = gl.create_renderbuffer()?;
@@ -92,116 +102,5 @@ impl Objects {
                 gl.delete_texture(t);
             }
         }
-    }
-}
-
-/// GL_*_ATTACHMENT of an attachment point.
-pub fn attachment_point(p: AttachmentPoint) -> u32 {
-    match p {
-        AttachmentPoint::Color(i) => glow::COLOR_ATTACHMENT0 + i as u32,
-        AttachmentPoint::Depth => glow::DEPTH_ATTACHMENT,
-        AttachmentPoint::Stencil => glow::STENCIL_ATTACHMENT,
-        AttachmentPoint::DepthStencil => glow::DEPTH_STENCIL_ATTACHMENT,
-    }
-}
-
-/// Allocates `levels` levels of `name` (glTexStorage2D where available, else glTexImage2D per
-/// level) with GL_TEXTURE_MAX_LEVEL = levels - 1; leaves GL_TEXTURE_2D bound to 0.
-///
-/// # Safety
-/// `name` is a texture of the current context.
-unsafe fn allocate_texture(
-    gl: &Gl,
-    caps: &Capabilities,
-    name: glow::Texture,
-    format: Format,
-    width: u32,
-    height: u32,
-    levels: u32,
-) {
-    gl.bind_texture(glow::TEXTURE_2D, Some(name));
-    let internal = formats::internal(format);
-    if caps.texture_storage {
-        gl.tex_storage_2d(
-            glow::TEXTURE_2D,
-            levels as i32,
-            internal,
-            width as i32,
-            height as i32,
-        );
-    } else {
-        let (client_format, client_type) = formats::upload(format);
-        for l in 0..levels {
-            gl.tex_image_2d(
-                glow::TEXTURE_2D,
-                l as i32,
-                internal as i32,
-                (width >> l).max(1) as i32,
-                (height >> l).max(1) as i32,
-                0,
-                client_format,
-                client_type,
-                glow::PixelUnpackData::Slice(None),
-            );
-        }
-    }
-    gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAX_LEVEL, levels as i32 - 1);
-    gl.bind_texture(glow::TEXTURE_2D, None);
-}
-
-/// True when a 4x4 `format` image (texture or renderbuffer) alone at its attachment point makes
-/// a complete framebuffer. Deletes what it made and clears the errors it raised.
-pub fn probe_complete(gl: &Gl, caps: &Capabilities, format: Format, texture: bool) -> bool {
-    let point = if format.is_color() {
-        AttachmentPoint::Color(0)
-    } else if format.has_depth() && format.has_stencil() {
-        AttachmentPoint::DepthStencil
-    } else if format.has_depth() {
-        AttachmentPoint::Depth
-    } else {
-        AttachmentPoint::Stencil
-    };
-    // SAFETY: objects created and deleted here on the current context.
-    unsafe {
-        let Ok(fb) = gl.create_framebuffer() else {
-            return false;
-        };
-        gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fb));
-        if !format.is_color() {
-            gl.draw_buffer(glow::NONE);
-            gl.read_buffer(glow::NONE);
-        }
-        let mut complete = false;
-        if texture {
-            if let Ok(t) = gl.create_texture() {
-                allocate_texture(gl, caps, t, format, 4, 4, 1);
-                gl.framebuffer_texture_2d(
-                    glow::FRAMEBUFFER,
-                    attachment_point(point),
-                    glow::TEXTURE_2D,
-                    Some(t),
-                    0,
-                );
-                complete =
-                    gl.check_framebuffer_status(glow::FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
-                gl.delete_texture(t);
-            }
-        } else if let Ok(r) = gl.create_renderbuffer() {
-            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(r));
-            gl.renderbuffer_storage(glow::RENDERBUFFER, formats::internal(format), 4, 4);
-            gl.bind_renderbuffer(glow::RENDERBUFFER, None);
-            gl.framebuffer_renderbuffer(
-                glow::FRAMEBUFFER,
-                attachment_point(point),
-                glow::RENDERBUFFER,
-                Some(r),
-            );
-            complete = gl.check_framebuffer_status(glow::FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE;
-            gl.delete_renderbuffer(r);
-        }
-        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-        gl.delete_framebuffer(fb);
-        let errors = super::enums::drain_errors(gl);
-        complete && errors.is_empty()
     }
 }

@@ -6,7 +6,7 @@ use umbra_cases::ir::{
     Attachment, AttachmentPoint, Format, GlError, Image, ReadBuffer, Scene, Texels,
 };
 
-use super::enums;
+use super::conv;
 use super::formats::{self, Pixels};
 use super::objects::Objects;
 
@@ -42,7 +42,7 @@ pub fn read(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Re
         unsafe { gl.read_pixels(0, 0, 1, 1, format, glow::FLOAT, &mut scratch) };
         Read {
             image: None,
-            errors: enums::drain_errors(gl),
+            errors: conv::drain_errors(gl),
         }
     };
     let Some(t) = find(gl, scene, objects, buffer) else {
@@ -69,7 +69,7 @@ pub fn read(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Re
             None => {
                 return Read {
                     image: None,
-                    errors: enums::drain_errors(gl),
+                    errors: conv::drain_errors(gl),
                 }
             }
         },
@@ -94,7 +94,7 @@ pub fn read(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Re
             &mut bytes,
         );
     }
-    let errors = enums::drain_errors(gl);
+    let errors = conv::drain_errors(gl);
     let image = errors.is_empty().then(|| {
         let image = Image {
             width: t.width,

@@ -5,13 +5,13 @@
 
 use umbra_cases::ir::{ChannelType, Clear, Program, Source};
 
+use super::conv::write_mask;
 use super::geometry::scissor_rect;
 use super::pass::{self, Call, ColorTarget, DsTarget};
 use super::pipeline::PipelineKey;
 use super::programs;
 use super::resources::ImageRef;
 use super::run::{Run, Step};
-use super::state::write_mask;
 use super::target::{color_buffer, depth_stencil};
 
 /// Clears what `cl` names in the bound draw framebuffer; `only` restricts the colour clear to

@@ -2,13 +2,13 @@
 
 use umbra_cases::ir::{CullFace, Draw, FrontFace, Program};
 
+use super::conv;
 use super::geometry::{faces, gl_rect_to_wgpu, scissor_rect, viewport};
 use super::pass::{self, Call, ColorTarget, DsTarget};
 use super::pipeline::PipelineKey;
 use super::programs;
 use super::resources::{Image, ImageRef};
 use super::run::{Run, Step};
-use super::state;
 use super::target::{color_buffer, depth_stencil};
 
 /// Runs `d` against the bound draw framebuffer with the current state.
@@ -71,7 +71,7 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
                 tex.ir_format
             ));
         }
-        let blend = state::blend(&run.st.blend[l], &mut uses, &mut any_constant);
+        let blend = conv::blend(&run.st.blend[l], &mut uses, &mut any_constant);
         if blend.is_some() {
             let features = run.gpu.adapter.get_texture_format_features(tex.format);
             if !features
@@ -87,14 +87,14 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
         targets.push(Some(wgpu::ColorTargetState {
             format: tex.format,
             blend,
-            write_mask: state::write_mask(run.st.color_mask[l]),
+            write_mask: conv::write_mask(run.st.color_mask[l]),
         }));
         colors.push(Some(ColorTarget {
             view: run.res.view(image, wgpu::TextureAspect::All),
             load: wgpu::LoadOp::Load,
         }));
     }
-    let blend_constant = state::blend_constant(&uses, any_constant, run.st.blend_color)?;
+    let blend_constant = conv::blend_constant(&uses, any_constant, run.st.blend_color)?;
     if colors.iter().all(Option::is_none) && ds.is_none() {
         // The program writes none of the draw buffers that have an image.
         return Ok(None);
@@ -105,12 +105,12 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
         Some(image) => {
             let tex = run.res.tex(image.image);
             let (depth_compare, depth_write) = if fb.depth.is_some() {
-                state::depth(&run.st.depth)
+                conv::depth(&run.st.depth)
             } else {
                 (wgpu::CompareFunction::Always, false)
             };
             let (stencil, reference) = if fb.stencil.is_some() {
-                state::stencil(&run.st.stencil, front, back)?
+                conv::stencil(&run.st.stencil, front, back)?
             } else {
                 (wgpu::StencilState::default(), 0)
             };

@@ -1,19 +1,21 @@
 //! wgpu 30 on Vulkan (lavapipe) and on wgpu's GL backend: each IR command becomes wgpu work
 //! that presents its result as GL would (rows bottom-up, GL facing, GL rectangles).
 //!
-//! Files: `device` (adapter, capabilities), `format` (IR formats), `resources` (images),
-//! `target` (framebuffers and completeness), `state` (GL state and its wgpu form),
-//! `geometry` (y flip, facing), `shader`/`programs` (WGSL), `pipeline` (cache), `pass`
-//! (encoding), `run` (one scene's run, shared by the command modules), `commands` (the
-//! command loop), `draw`, `clear`, `blit`, `mipmap`, `readback`.
+//! Files (named as in the GL backend where they do the same job): `device` (adapter,
+//! capabilities), `formats` (IR formats), `resources` (images), `target` (framebuffers and
+//! completeness), `state` (GL state), `conv` (IR state to wgpu pipeline state), `geometry` (y
+//! flip, facing), `shader`/`programs` (WGSL), `pipeline` (cache), `pass` (encoding), `run` (one
+//! scene's run, shared by the command modules), `commands` (the command loop), `draw`, `clear`,
+//! `blit`, `mipmap`, `readback`.
 
 mod blit;
 mod blit_stencil;
 mod clear;
 mod commands;
+mod conv;
 mod device;
 mod draw;
-mod format;
+mod formats;
 mod geometry;
 mod mipmap;
 mod pass;

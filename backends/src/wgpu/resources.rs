@@ -4,7 +4,7 @@
 use umbra_cases::ir::{Format, Scene};
 
 use super::device::Gpu;
-use super::format::texture_format;
+use super::formats::texture_format;
 
 /// Which image an attachment or a read names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -2,8 +2,8 @@
 
 use super::tape::Gl;
 use umbra_cases::ir::{
-    BlendEquation, BlendFactor, ColorBuffer, CompareFunc, CullFace, Filter, FramebufferStatus,
-    GlError, StencilOp,
+    AttachmentPoint, BlendEquation, BlendFactor, ColorBuffer, CompareFunc, CullFace, Filter,
+    FramebufferStatus, GlError, StencilOp,
 };
 
 pub fn compare(f: CompareFunc) -> u32 {
@@ -131,4 +131,14 @@ pub fn framebuffer_status(status: u32) -> Result<FramebufferStatus, u32> {
         glow::FRAMEBUFFER_UNSUPPORTED => FramebufferStatus::Unsupported,
         other => return Err(other),
     })
+}
+
+/// GL_*_ATTACHMENT of an attachment point.
+pub fn attachment_point(p: AttachmentPoint) -> u32 {
+    match p {
+        AttachmentPoint::Color(i) => glow::COLOR_ATTACHMENT0 + i as u32,
+        AttachmentPoint::Depth => glow::DEPTH_ATTACHMENT,
+        AttachmentPoint::Stencil => glow::STENCIL_ATTACHMENT,
+        AttachmentPoint::DepthStencil => glow::DEPTH_STENCIL_ATTACHMENT,
+    }
 }
