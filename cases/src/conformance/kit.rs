@@ -18,6 +18,11 @@ pub enum Winding {
 
 /// An empty scene of `group` with a `w` x `h` default framebuffer.
 pub fn scene(name: &str, group: &str, w: u32, h: u32) -> Scene {
+    scene_with(name, group, w, h, vec![])
+}
+
+/// A scene of `group` with a `w` x `h` default framebuffer that runs `commands`; no objects yet.
+pub fn scene_with(name: &str, group: &str, w: u32, h: u32, commands: Vec<Command>) -> Scene {
     Scene {
         name: name.into(),
         group: group.into(),
@@ -28,8 +33,13 @@ pub fn scene(name: &str, group: &str, w: u32, h: u32) -> Scene {
         textures: vec![],
         renderbuffers: vec![],
         framebuffers: vec![],
-        commands: vec![],
+        commands,
     }
+}
+
+/// [`scene_with`] named and grouped "test", for tests that only look at what it produces.
+pub fn test_scene(w: u32, h: u32, commands: Vec<Command>) -> Scene {
+    scene_with("test", "test", w, h, commands)
 }
 
 /// Clip-space vertex at window pixel position `(x, y)` of a `w` x `h` viewport, depth `z`.
@@ -61,6 +71,23 @@ pub fn quad_with(
 /// [`quad_with`] without varyings.
 pub fn quad(w: u32, h: u32, rect: [f32; 4], z: f32, winding: Winding) -> Vec<Vertex> {
     quad_with(w, h, rect, z, winding, &[])
+}
+
+/// The counter-clockwise quad covering the whole viewport at depth `z`: clip-space corners at
+/// x, y = -1 and 1, whatever the viewport's size.
+pub fn full_viewport(z: f32) -> Vec<Vertex> {
+    quad(1, 1, [0.0, 0.0, 1.0, 1.0], z, Winding::Ccw)
+}
+
+/// [`full_viewport`] with varying 0 = texture coordinates (s, t) in [0, 1]: at pixel centre `x`
+/// of a `W`-wide target, s = (x + 1/2) / W, the centre of texel x.
+pub fn full_viewport_uv(z: f32) -> Vec<Vertex> {
+    let mut vertices = full_viewport(z);
+    for v in &mut vertices {
+        let [x, y, ..] = v.position;
+        v.varyings = vec![[(x + 1.0) / 2.0, (y + 1.0) / 2.0, 0.0, 0.0]];
+    }
+    vertices
 }
 
 /// A counter-clockwise quad over pixel column `x` of a `w` x `h` viewport, full height.
@@ -124,12 +151,27 @@ pub fn bits(k: usize) -> [f32; 4] {
     [0, 1, 2, 3].map(|b| ((k >> b) & 1) as f32)
 }
 
+/// The program with one constant output, `color`.
+pub fn flat_program(color: [f32; 4]) -> Program {
+    Program::Outputs(vec![Source::Constant(color)])
+}
+
 /// A draw of `vertices` with one constant output.
 pub fn flat(vertices: Vec<Vertex>, color: [f32; 4]) -> Command {
     Command::Draw(Draw {
         vertices,
-        program: Program::Outputs(vec![Source::Constant(color)]),
+        program: flat_program(color),
     })
+}
+
+/// A lookup of level `level` of texture `texture` with `filter` at varying 0.
+pub fn texture_lookup(texture: u32, level: u32, filter: Filter) -> Source {
+    Source::Texture {
+        texture,
+        level,
+        filter,
+        coord: 0,
+    }
 }
 
 /// A draw of `vertices` with the given outputs.
@@ -225,6 +267,11 @@ pub fn tex(texture: u32, level: u32) -> Attachment {
 /// A framebuffer with the given attachments.
 pub fn fbo(attachments: Vec<(AttachmentPoint, Attachment)>) -> Framebuffer {
     Framebuffer { attachments }
+}
+
+/// A framebuffer rendering into level `level` of texture `texture` (at COLOR_ATTACHMENT0).
+pub fn texture_fbo(texture: u32, level: u32) -> Framebuffer {
+    fbo(vec![(AttachmentPoint::Color(0), tex(texture, level))])
 }
 
 /// A renderbuffer of `format`, `w` x `h`.

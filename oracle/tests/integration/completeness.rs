@@ -1,28 +1,20 @@
 //! Framebuffer completeness (GL 4.6 §9.4) and what commands do on an incomplete framebuffer.
 
-mod common_scenes;
-
-use common_scenes::{flat, quad, scene};
+use umbra_cases::conformance::kit::{fbo, flat, full_viewport, renderbuffer, test_scene};
 use umbra_cases::ir::*;
 use umbra_oracle::completeness::status;
 use umbra_oracle::{predict, Driver, Model};
 
 fn with_fbo(renderbuffers: Vec<Format>, attachments: Vec<(AttachmentPoint, u32)>) -> Scene {
-    let mut s = scene(4, 4, vec![]);
+    let mut s = test_scene(4, 4, vec![]);
     s.renderbuffers = renderbuffers
         .into_iter()
-        .map(|format| Renderbuffer {
-            format,
-            width: 4,
-            height: 4,
-        })
+        .map(|format| renderbuffer(format, 4, 4))
         .collect();
-    s.framebuffers = vec![Framebuffer {
-        attachments: attachments
-            .into_iter()
-            .map(|(p, r)| (p, Attachment::Renderbuffer(r)))
-            .collect(),
-    }];
+    s.framebuffers = vec![fbo(attachments
+        .into_iter()
+        .map(|(p, r)| (p, Attachment::Renderbuffer(r)))
+        .collect())];
     s
 }
 
@@ -89,7 +81,7 @@ fn binding_reports_the_status_and_drawing_raises_invalid_framebuffer_operation()
             color: Some([1.0; 4]),
             ..Clear::default()
         }),
-        flat(quad(4, 4, [0.0, 0.0, 4.0, 4.0], 0.5, false), [1.0; 4]),
+        flat(full_viewport(0.5), [1.0; 4]),
         Command::ReadBack(ReadBuffer::Color),
     ];
     let p = predict(&s, Model::GL_SPEC);

@@ -1,9 +1,7 @@
 //! Rasterization (GL 4.6 §14.6.1): shared edges covered exactly once, ties reported, and each
 //! driver's tie rule.
 
-mod common_scenes;
-
-use common_scenes::{flat, quad, scene};
+use umbra_cases::conformance::kit::{flat, quad, test_scene, Winding};
 use umbra_cases::ir::*;
 use umbra_oracle::rule::Rule;
 use umbra_oracle::{predict, Driver, Model};
@@ -15,7 +13,7 @@ fn counted_quad() -> Scene {
         dppass: StencilOp::Incr,
         ..StencilFace::default()
     };
-    scene(
+    test_scene(
         8,
         8,
         vec![
@@ -28,7 +26,10 @@ fn counted_quad() -> Scene {
                 front: incr,
                 back: incr,
             }),
-            flat(quad(8, 8, [2.5, 2.5, 5.5, 5.5], 0.5, false), [1.0; 4]),
+            flat(
+                quad(8, 8, [2.5, 2.5, 5.5, 5.5], 0.5, Winding::Ccw),
+                [1.0; 4],
+            ),
             Command::ReadBack(ReadBuffer::Stencil),
         ],
     )
@@ -122,7 +123,7 @@ fn every_profile_conforms_on_the_tie_quad() {
 #[test]
 fn culling_discards_the_named_face() {
     let s = |cull| {
-        scene(
+        test_scene(
             2,
             1,
             vec![
@@ -134,8 +135,11 @@ fn culling_discards_the_named_face() {
                     cull: Some(cull),
                     front_face: FrontFace::Ccw,
                 }),
-                flat(quad(2, 1, [0.0, 0.0, 1.0, 1.0], 0.5, false), [1.0; 4]),
-                flat(quad(2, 1, [1.0, 0.0, 2.0, 1.0], 0.5, true), [1.0; 4]),
+                flat(
+                    quad(2, 1, [0.0, 0.0, 1.0, 1.0], 0.5, Winding::Ccw),
+                    [1.0; 4],
+                ),
+                flat(quad(2, 1, [1.0, 0.0, 2.0, 1.0], 0.5, Winding::Cw), [1.0; 4]),
                 Command::ReadBack(ReadBuffer::Color),
             ],
         )

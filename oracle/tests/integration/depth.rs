@@ -1,8 +1,6 @@
 //! Depth test, write mask and invariance (GL 4.6 §17.3.4, Appendix A), by hand.
 
-mod common_scenes;
-
-use common_scenes::{flat, quad, scene};
+use umbra_cases::conformance::kit::{clear, depth_test, flat, full_viewport, test_scene};
 use umbra_cases::ir::*;
 use umbra_oracle::rule::Rule;
 use umbra_oracle::{predict, Driver, Model};
@@ -12,22 +10,13 @@ const GREEN: [f32; 4] = [0.0, 1.0, 0.0, 1.0];
 
 /// Clear depth to 0.5 and colour to red, then a green quad at window depth `z` with `func`.
 fn one_test(func: CompareFunc, z: f32, write: bool) -> Scene {
-    scene(
+    test_scene(
         2,
         2,
         vec![
-            Command::Clear(Clear {
-                color: Some(RED),
-                depth: Some(0.5),
-                ..Clear::default()
-            }),
-            Command::Depth(DepthState {
-                enabled: true,
-                func,
-                write,
-                ..DepthState::default()
-            }),
-            flat(quad(2, 2, [0.0, 0.0, 2.0, 2.0], z, false), GREEN),
+            clear(Some(RED), Some(0.5), None),
+            depth_test(func, write),
+            flat(full_viewport(z), GREEN),
             Command::ReadBack(ReadBuffer::Color),
             Command::ReadBack(ReadBuffer::Depth),
         ],
@@ -123,26 +112,15 @@ fn equal_against_a_clear_is_open_in_spec_and_decided_by_each_driver() {
 fn redrawing_the_same_geometry_with_equal_passes_exactly() {
     // GL 4.6 Appendix A (invariance): the same quad drawn twice has the same depth, so the
     // second pass with EQUAL passes everywhere, even though the depth itself is open.
-    let v = quad(2, 2, [0.0, 0.0, 2.0, 2.0], 0.3, false);
-    let s = scene(
+    let v = full_viewport(0.3);
+    let s = test_scene(
         2,
         2,
         vec![
-            Command::Clear(Clear {
-                color: Some(RED),
-                depth: Some(1.0),
-                ..Clear::default()
-            }),
-            Command::Depth(DepthState {
-                enabled: true,
-                ..DepthState::default()
-            }),
+            clear(Some(RED), Some(1.0), None),
+            depth_test(CompareFunc::Less, true),
             flat(v.clone(), RED),
-            Command::Depth(DepthState {
-                enabled: true,
-                func: CompareFunc::Equal,
-                ..DepthState::default()
-            }),
+            depth_test(CompareFunc::Equal, true),
             flat(v, GREEN),
             Command::ReadBack(ReadBuffer::Color),
         ],

@@ -1,8 +1,6 @@
 //! Stencil test and operations (GL 4.6 §17.3.3), checked against values worked out by hand.
 
-mod common_scenes;
-
-use common_scenes::{flat, quad, scene};
+use umbra_cases::conformance::kit::{flat, quad, test_scene, Winding};
 use umbra_cases::ir::*;
 use umbra_oracle::stencil::{apply_op, compare, effective_reference, write};
 use umbra_oracle::{predict, Api, Driver, Model};
@@ -100,7 +98,7 @@ fn face(func: CompareFunc, op: StencilOp, value_mask: u32, write_mask: u32) -> S
 /// A front-facing quad over the left half and a back-facing (clockwise) quad over the right
 /// half of a 4x2 framebuffer whose stencil is 0xA5; each face has its own state.
 fn two_faced(front: StencilFace, back: StencilFace, front_face: FrontFace) -> Scene {
-    scene(
+    test_scene(
         4,
         2,
         vec![
@@ -117,8 +115,11 @@ fn two_faced(front: StencilFace, back: StencilFace, front_face: FrontFace) -> Sc
                 front,
                 back,
             }),
-            flat(quad(4, 2, [0.0, 0.0, 2.0, 2.0], 0.5, false), [1.0; 4]),
-            flat(quad(4, 2, [2.0, 0.0, 4.0, 2.0], 0.5, true), [1.0; 4]),
+            flat(
+                quad(4, 2, [0.0, 0.0, 2.0, 2.0], 0.5, Winding::Ccw),
+                [1.0; 4],
+            ),
+            flat(quad(4, 2, [2.0, 0.0, 4.0, 2.0], 0.5, Winding::Cw), [1.0; 4]),
             Command::ReadBack(ReadBuffer::Stencil),
         ],
     )

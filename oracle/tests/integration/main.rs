@@ -1,0 +1,16 @@
+//! The oracle's tests, one module per part of the model, in one binary; scenes are built with
+//! `umbra_cases::conformance::kit`.
+
+mod blend;
+mod blit;
+mod completeness;
+mod convert;
+mod depth;
+mod effects;
+mod lecture_stencil;
+mod lints_and_explain;
+mod mipmap;
+mod raster;
+mod sampling;
+mod stencil;
+mod tile_cache;
