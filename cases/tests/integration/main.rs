@@ -1,0 +1,5 @@
+//! The cases crate's tests, one module per concern, in one binary.
+
+mod conformance;
+mod load;
+mod strategy;
