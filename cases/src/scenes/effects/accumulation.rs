@@ -108,8 +108,8 @@ impl AccumulationScene {
         let [x0, y0, x1, y1] = self.ground;
         let mut c = vec![
             clear_all(self.sky),
-            no_blend(),
-            depth_test(CompareFunc::Less),
+            blend_off(),
+            depth_test(CompareFunc::Less, true),
             cull_back(FrontFace::Ccw),
             flat(to_clip(&rect_z(x0, y0, x1, y1, 0.0), vp), self.ground_color),
             self.moving_of(k).draw(vp),
@@ -123,10 +123,14 @@ impl AccumulationScene {
         vec![
             no_depth(),
             Command::Raster(RasterState::default()),
-            blend(BlendFactor::ConstantAlpha, BlendFactor::One),
+            blend_all(
+                BlendEquation::Add,
+                BlendFactor::ConstantAlpha,
+                BlendFactor::One,
+            ),
             Command::BlendColor([0.0, 0.0, 0.0, self.weight()]),
             copy_texture(0),
-            no_blend(),
+            blend_off(),
         ]
     }
 
@@ -192,7 +196,7 @@ impl AccumulationScene {
         self.objects(&mut sc);
         sc.framebuffers = vec![Framebuffer {
             attachments: vec![
-                (AttachmentPoint::Color(0), tex(0)),
+                (AttachmentPoint::Color(0), tex(0, 0)),
                 (AttachmentPoint::Color(1), Attachment::Renderbuffer(0)),
                 (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(1)),
             ],
@@ -222,7 +226,7 @@ impl AccumulationScene {
         sc.framebuffers = vec![
             Framebuffer {
                 attachments: vec![
-                    (AttachmentPoint::Color(0), tex(0)),
+                    (AttachmentPoint::Color(0), tex(0, 0)),
                     (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(1)),
                 ],
             },

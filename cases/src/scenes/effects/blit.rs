@@ -64,7 +64,7 @@ impl BlitScene {
         let vp = self.camera.view_projection();
         let [x0, y0, x1, y1] = self.ground;
         let id = |reference: i32| {
-            stencil(StencilFace {
+            stencil_both(StencilFace {
                 func: CompareFunc::Always,
                 reference,
                 dppass: StencilOp::Replace,

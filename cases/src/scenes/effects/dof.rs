@@ -154,7 +154,7 @@ impl DofScene {
         let mut c = vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
             clear_all(self.sky),
-            depth_test(CompareFunc::Less),
+            depth_test(CompareFunc::Less, true),
             cull_back(FrontFace::Ccw),
         ];
         c.extend(self.objects(false));
@@ -168,8 +168,8 @@ impl DofScene {
         ];
         sc.framebuffers = vec![Framebuffer {
             attachments: vec![
-                (AttachmentPoint::Color(0), tex(0)),
-                (AttachmentPoint::DepthStencil, tex(1)),
+                (AttachmentPoint::Color(0), tex(0, 0)),
+                (AttachmentPoint::DepthStencil, tex(1, 0)),
             ],
         }];
         sc
@@ -191,8 +191,8 @@ impl DofScene {
         sc.renderbuffers = vec![renderbuffer(Format::Depth24Stencil8, s, s)];
         sc.framebuffers = vec![Framebuffer {
             attachments: vec![
-                (AttachmentPoint::Color(0), tex(0)),
-                (AttachmentPoint::Color(1), tex(1)),
+                (AttachmentPoint::Color(0), tex(0, 0)),
+                (AttachmentPoint::Color(1), tex(1, 0)),
                 (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)),
             ],
         }];
@@ -223,7 +223,7 @@ impl DofScene {
                 height: n,
             }),
             clear_all(self.sky),
-            depth_test(CompareFunc::Less),
+            depth_test(CompareFunc::Less, true),
             cull_back(FrontFace::Ccw),
         ];
         c.extend(self.objects(false));
@@ -236,7 +236,11 @@ impl DofScene {
                 ..Clear::default()
             }),
             no_depth(),
-            blend(BlendFactor::ConstantAlpha, BlendFactor::One),
+            blend_all(
+                BlendEquation::Add,
+                BlendFactor::ConstantAlpha,
+                BlendFactor::One,
+            ),
         ]);
         for r in 0..=self.max_radius {
             let mut vertices = Vec::new();
@@ -263,7 +267,7 @@ impl DofScene {
             }));
         }
         c.extend([
-            no_blend(),
+            blend_off(),
             Command::ReadBack(ReadBuffer::Color),
             Command::BindDrawFramebuffer(FramebufferRef::Default),
             Command::Viewport(Rect {
@@ -294,7 +298,7 @@ impl DofScene {
         sc.framebuffers = vec![
             Framebuffer {
                 attachments: vec![
-                    (AttachmentPoint::Color(0), tex(0)),
+                    (AttachmentPoint::Color(0), tex(0, 0)),
                     (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)),
                 ],
             },

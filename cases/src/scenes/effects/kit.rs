@@ -1,8 +1,13 @@
-//! Shared pieces of the effect scenes: cameras, coloured boxes, full-screen quads and the few
-//! state commands every effect repeats.
+//! Shared pieces of the effect scenes: cameras, coloured boxes, full-screen passes and the few
+//! state commands every effect repeats. The builders the conformance families have too come from
+//! their kit and are re-exported here.
 
 use glam::{Mat4, Vec3, Vec4};
 
+pub use crate::conformance::kit::{
+    blend_all, blend_off, depth_test, flat, outputs, renderbuffer, stencil_both, tex, texture_fbo,
+};
+use crate::conformance::kit::{clear, full_viewport_uv, scene_with, texture_lookup};
 use crate::ir::*;
 use crate::scenes::geometry::{cuboid, to_clip, Mesh};
 
@@ -99,49 +104,25 @@ impl Solid {
 
     /// The box drawn through `mvp` with two outputs (MRT): its colour and `second`.
     pub fn draw_mrt(&self, mvp: Mat4, second: Source) -> Command {
-        Command::Draw(Draw {
-            vertices: to_clip(&self.mesh(), mvp),
-            program: Program::Outputs(vec![Source::Constant(self.color), second]),
-        })
+        outputs(
+            to_clip(&self.mesh(), mvp),
+            vec![Source::Constant(self.color), second],
+        )
     }
 }
 
-/// A draw of `vertices` in one constant colour.
-pub fn flat(vertices: Vec<Vertex>, color: [f32; 4]) -> Command {
-    Command::Draw(Draw {
-        vertices,
-        program: Program::Outputs(vec![Source::Constant(color)]),
-    })
-}
-
-/// The full-screen quad (w = 1) with varying 0 = texture coordinates (s, t) in [0, 1]: at pixel
-/// centre `x` of a `W`-wide target, s = (x + 1/2) / W, the centre of texel x.
+/// The full-screen quad at depth 0.5 with varying 0 = texture coordinates (s, t) in [0, 1]
+/// (the kit's [`full_viewport_uv`]).
 pub fn full_screen() -> Vec<Vertex> {
-    let v = |x: f32, y: f32| Vertex {
-        position: [x, y, 0.5, 1.0],
-        varyings: vec![[(x + 1.0) / 2.0, (y + 1.0) / 2.0, 0.0, 0.0]],
-    };
-    vec![
-        v(-1.0, -1.0),
-        v(1.0, -1.0),
-        v(1.0, 1.0),
-        v(-1.0, -1.0),
-        v(1.0, 1.0),
-        v(-1.0, 1.0),
-    ]
+    full_viewport_uv(0.5)
 }
 
 /// The full-screen quad sampling `texture` (level 0, NEAREST: each pixel its own texel).
 pub fn copy_texture(texture: u32) -> Command {
-    Command::Draw(Draw {
-        vertices: full_screen(),
-        program: Program::Outputs(vec![Source::Texture {
-            texture,
-            level: 0,
-            filter: Filter::Nearest,
-            coord: 0,
-        }]),
-    })
+    outputs(
+        full_screen(),
+        vec![texture_lookup(texture, 0, Filter::Nearest)],
+    )
 }
 
 /// The opening of a two-target pass into FBO 0: bind it, draw to COLOR_ATTACHMENT0 and 1,
@@ -151,11 +132,7 @@ pub fn mrt_pass(colors: [[f32; 4]; 2]) -> Vec<Command> {
     vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
         Command::DrawBuffers(vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)]),
-        Command::Clear(Clear {
-            depth: Some(1.0),
-            stencil: Some(0),
-            ..Clear::default()
-        }),
+        clear(None, Some(1.0), Some(0)),
         Command::ClearColorBuffer {
             draw_buffer: 0,
             color: colors[0],
@@ -164,27 +141,14 @@ pub fn mrt_pass(colors: [[f32; 4]; 2]) -> Vec<Command> {
             draw_buffer: 1,
             color: colors[1],
         },
-        depth_test(CompareFunc::Less),
+        depth_test(CompareFunc::Less, true),
         cull_back(FrontFace::Ccw),
     ]
 }
 
 /// Clears colour, depth (to 1) and stencil (to 0).
 pub fn clear_all(color: [f32; 4]) -> Command {
-    Command::Clear(Clear {
-        color: Some(color),
-        depth: Some(1.0),
-        stencil: Some(0),
-    })
-}
-
-/// The depth test with `func`, writing depth.
-pub fn depth_test(func: CompareFunc) -> Command {
-    Command::Depth(DepthState {
-        enabled: true,
-        func,
-        ..DepthState::default()
-    })
+    clear(Some(color), Some(1.0), Some(0))
 }
 
 /// The depth test disabled (GL then writes no depth either).
@@ -192,41 +156,8 @@ pub fn no_depth() -> Command {
     Command::Depth(DepthState::default())
 }
 
-/// The stencil test with `face` for both faces.
-pub fn stencil(face: StencilFace) -> Command {
-    Command::Stencil(StencilState {
-        enabled: true,
-        front: face,
-        back: face,
-    })
-}
-
 pub fn no_stencil() -> Command {
     Command::Stencil(StencilState::default())
-}
-
-/// Blending of every draw buffer with `src` and `dst` for colour and alpha, FUNC_ADD.
-pub fn blend(src: BlendFactor, dst: BlendFactor) -> Command {
-    let c = BlendComponent {
-        equation: BlendEquation::Add,
-        src,
-        dst,
-    };
-    Command::Blend {
-        draw_buffer: None,
-        state: BlendState {
-            enabled: true,
-            color: c,
-            alpha: c,
-        },
-    }
-}
-
-pub fn no_blend() -> Command {
-    Command::Blend {
-        draw_buffer: None,
-        state: BlendState::default(),
-    }
 }
 
 /// Back-face culling with the given front face.
@@ -237,45 +168,14 @@ pub fn cull_back(front_face: FrontFace) -> Command {
     })
 }
 
-/// A `size` x `size` scene with no objects yet.
+/// A `size` x `size` scene running `commands`, no objects yet.
 pub fn scene(name: &str, group: &str, size: u32, commands: Vec<Command>) -> Scene {
-    Scene {
-        name: name.into(),
-        group: group.into(),
-        default_framebuffer: DefaultFramebuffer {
-            width: size,
-            height: size,
-        },
-        textures: vec![],
-        renderbuffers: vec![],
-        framebuffers: vec![],
-        commands,
-    }
+    scene_with(name, group, size, size, commands)
 }
 
+/// A single-level texture of `format`, `width` x `height`.
 pub fn texture(format: Format, width: u32, height: u32) -> Texture {
-    Texture {
-        format,
-        width,
-        height,
-        levels: 1,
-    }
-}
-
-pub fn renderbuffer(format: Format, width: u32, height: u32) -> Renderbuffer {
-    Renderbuffer {
-        format,
-        width,
-        height,
-    }
-}
-
-/// Level 0 of texture `t`, as an attachment.
-pub fn tex(t: u32) -> Attachment {
-    Attachment::Texture {
-        texture: t,
-        level: 0,
-    }
+    crate::conformance::kit::texture(format, width, height, 1)
 }
 
 /// The blit of a whole `w` x `h` colour buffer onto the same rectangle.

@@ -106,8 +106,8 @@ impl MotionBlurScene {
         sc.renderbuffers = vec![renderbuffer(Format::Depth24Stencil8, s, s)];
         sc.framebuffers = vec![Framebuffer {
             attachments: vec![
-                (AttachmentPoint::Color(0), tex(0)),
-                (AttachmentPoint::Color(1), tex(1)),
+                (AttachmentPoint::Color(0), tex(0, 0)),
+                (AttachmentPoint::Color(1), tex(1, 0)),
                 (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)),
             ],
         }];

@@ -148,7 +148,7 @@ impl MrtScene {
                 draw_buffer: 3,
                 color: [self.camera.far, 0.0, 0.0, 1.0],
             },
-            depth_test(CompareFunc::Less),
+            depth_test(CompareFunc::Less, true),
             cull_back(FrontFace::Ccw),
         ]);
         for (id, o) in self.objects.iter().enumerate() {
@@ -227,9 +227,7 @@ impl MrtScene {
                     (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(4)),
                 ],
             },
-            Framebuffer {
-                attachments: vec![(AttachmentPoint::Color(0), tex(0))],
-            },
+            texture_fbo(0, 0),
         ];
         sc
     }

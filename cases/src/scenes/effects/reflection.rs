@@ -129,10 +129,14 @@ impl ReflectionScene {
         let mut c = vec![
             no_stencil(),
             Command::Raster(RasterState::default()),
-            depth_test(CompareFunc::Less),
-            blend(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha),
+            depth_test(CompareFunc::Less, true),
+            blend_all(
+                BlendEquation::Add,
+                BlendFactor::SrcAlpha,
+                BlendFactor::OneMinusSrcAlpha,
+            ),
             self.mirror_flat(self.tint),
-            no_blend(),
+            blend_off(),
             cull_back(FrontFace::Ccw),
         ];
         c.extend(self.model(self.view_projection()));
@@ -145,7 +149,7 @@ impl ReflectionScene {
         let mut c = vec![
             clear_all(self.background),
             // 1. The mirror into the stencil buffer only: no colour, no depth.
-            stencil(StencilFace {
+            stencil_both(StencilFace {
                 func: CompareFunc::Always,
                 reference: 1,
                 dppass: StencilOp::Replace,
@@ -166,12 +170,12 @@ impl ReflectionScene {
                 mask: [true; 4],
             },
             // 2. The reflected model where the stencil is 1; the reflection flips winding.
-            stencil(StencilFace {
+            stencil_both(StencilFace {
                 func: CompareFunc::Equal,
                 reference: 1,
                 ..StencilFace::default()
             }),
-            depth_test(CompareFunc::Less),
+            depth_test(CompareFunc::Less, true),
             cull_back(FrontFace::Cw),
         ];
         c.extend(self.model(self.reflected_view_projection()));
@@ -192,7 +196,7 @@ impl ReflectionScene {
         let mut c = vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
             clear_all(self.background),
-            depth_test(CompareFunc::Less),
+            depth_test(CompareFunc::Less, true),
             cull_back(FrontFace::Cw),
         ];
         c.extend(self.model(self.reflected_view_projection()));
@@ -210,7 +214,7 @@ impl ReflectionScene {
         sc.renderbuffers = vec![renderbuffer(Format::Depth24Stencil8, s, s)];
         sc.framebuffers = vec![Framebuffer {
             attachments: vec![
-                (AttachmentPoint::Color(0), tex(0)),
+                (AttachmentPoint::Color(0), tex(0, 0)),
                 (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)),
             ],
         }];

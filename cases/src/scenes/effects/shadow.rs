@@ -101,8 +101,8 @@ impl ShadowScene {
     fn receiver(&self) -> Vec<Command> {
         vec![
             clear_all(self.sky),
-            depth_test(CompareFunc::Less),
-            stencil(StencilFace {
+            depth_test(CompareFunc::Less, true),
+            stencil_both(StencilFace {
                 func: CompareFunc::Always,
                 reference: 1,
                 value_mask: 1,
@@ -129,8 +129,8 @@ impl ShadowScene {
     fn occluder(&self) -> Vec<Command> {
         vec![
             no_stencil(),
-            no_blend(),
-            depth_test(CompareFunc::Less),
+            blend_off(),
+            depth_test(CompareFunc::Less, true),
             cull_back(FrontFace::Ccw),
             self.occluder.draw(self.view_projection()),
         ]
@@ -145,8 +145,8 @@ impl ShadowScene {
     /// As the lecture writes it: depth EQUAL, stencil EQUAL 1, the projected occluder in black.
     pub fn depth_equal_scene(&self) -> Scene {
         let mut c = self.receiver();
-        c.push(depth_test(CompareFunc::Equal));
-        c.push(stencil(StencilFace {
+        c.push(depth_test(CompareFunc::Equal, true));
+        c.push(stencil_both(StencilFace {
             func: CompareFunc::Equal,
             reference: 1,
             value_mask: 1,
@@ -162,14 +162,18 @@ impl ShadowScene {
     pub fn portable_scene(&self) -> Scene {
         let mut c = self.receiver();
         c.push(no_depth());
-        c.push(stencil(StencilFace {
+        c.push(stencil_both(StencilFace {
             func: CompareFunc::Equal,
             reference: 1,
             value_mask: 1,
             dppass: StencilOp::Zero,
             ..StencilFace::default()
         }));
-        c.push(blend(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha));
+        c.push(blend_all(
+            BlendEquation::Add,
+            BlendFactor::SrcAlpha,
+            BlendFactor::OneMinusSrcAlpha,
+        ));
         c.push(self.projected_occluder(self.translucent));
         c.extend(self.occluder());
         self.finish("effect-shadow-portable", c)
@@ -182,7 +186,11 @@ impl ShadowScene {
         let mut c = self.receiver();
         c.push(no_depth());
         c.push(no_stencil());
-        c.push(blend(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha));
+        c.push(blend_all(
+            BlendEquation::Add,
+            BlendFactor::SrcAlpha,
+            BlendFactor::OneMinusSrcAlpha,
+        ));
         c.push(self.projected_occluder(self.translucent));
         c.extend(self.occluder());
         self.finish("effect-shadow-unguarded", c)
