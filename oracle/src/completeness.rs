@@ -18,7 +18,7 @@ fn required_color_renderable(format: Format) -> bool {
 /// Whether a driver renders to a colour format that the spec does not require.
 fn driver_renders(driver: Driver, format: Format) -> bool {
     match format {
-        // ../shared/notes/drivers-and-spec.md: RGB32F attachments are complete on llvmpipe,
+        // docs/drivers.md, "Completeness": RGB32F attachments are complete on llvmpipe,
         // softpipe and zink; wgpu has no RGB32F format.
         Format::Rgb32f => driver != Driver::Lavapipe,
         Format::Rgba8Snorm => true,

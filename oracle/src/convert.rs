@@ -3,7 +3,8 @@
 //! Spec mode: a normalized or fixed-point depth conversion may give either of the two closest
 //! integers (GL 4.6 §2.3.5.2), a binary16 conversion either of the two closest binary16 values;
 //! binary32 stores the shader's binary32 value. Profiles: the driver's exact rounding
-//! (../shared/notes/drivers-and-spec.md, and the measurements named below).
+//! (docs/drivers.md: depth conversion, clears, colour conversion; and the measurements named
+//! below).
 
 pub mod half;
 

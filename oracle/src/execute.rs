@@ -593,7 +593,9 @@ impl Executor<'_> {
             ReadBuffer::Depth => (framebuffer::depth_image(scene, fb), Aspect::Depth),
             ReadBuffer::Stencil => (framebuffer::stencil_image(scene, fb), Aspect::Stencil),
         };
-        // GL 4.6 §18.2.? : reading a buffer that does not exist is INVALID_OPERATION.
+        // GL 4.6 §18.2.3 (Obtaining Pixels from the Framebuffer): reading a depth or stencil
+        // buffer that does not exist, or a colour buffer while the read buffer is NONE or names
+        // an attachment with no image, is INVALID_OPERATION.
         let Some(plane) = id
             .and_then(|id| self.memory.image(id).plane(aspect))
             .cloned()

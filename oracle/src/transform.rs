@@ -29,7 +29,7 @@ pub fn to_window(model: Model, v: &Vertex, viewport: Rect, depth_range: [f32; 2]
     let f = depth_range[1].clamp(0.0, 1.0);
     match model.driver() {
         // llvmpipe, zink and lavapipe share Mesa's draw module: fma(x * (1/w), scale, trans) in
-        // binary32 (../shared/notes/drivers-and-spec.md, "Window x on llvmpipe").
+        // binary32 (docs/drivers.md, "Depth conversion and interpolation").
         Some(Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe) => {
             let inv_w = 1.0 / wc;
             WindowVertex {

@@ -1,5 +1,5 @@
 //! Blending on the gallivm drivers (llvmpipe, zink over lavapipe, lavapipe under wgpu), bit for
-//! bit (../shared/notes/drivers-and-spec.md, "Blending").
+//! bit (docs/drivers.md, "Blending").
 
 use umbra_cases::ir::{BlendEquation, BlendState, ChannelType};
 
