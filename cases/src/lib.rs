@@ -1,6 +1,7 @@
 //! umbra's cases: the scene IR, scene files, and the scenes built from the lecture.
 
 pub mod conformance;
+pub mod gl_state;
 pub mod ir;
 pub mod limits;
 pub mod load;

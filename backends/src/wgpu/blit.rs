@@ -74,11 +74,11 @@ const LINEAR: &str = "
 
 /// Runs the blit `b` from the read to the draw framebuffer.
 pub fn blit(run: &mut Run, b: &Blit) -> Step {
-    let read = match run.complete_fb(run.st.read_fb) {
+    let read = match run.complete_fb(run.st.read_framebuffer) {
         Ok(fb) => fb,
         Err(e) => return Ok(Some(e)),
     };
-    let draw = match run.complete_fb(run.st.draw_fb) {
+    let draw = match run.complete_fb(run.st.draw_framebuffer) {
         Ok(fb) => fb,
         Err(e) => return Ok(Some(e)),
     };
@@ -109,8 +109,8 @@ pub fn blit(run: &mut Run, b: &Blit) -> Step {
         );
     }
     if b.mask.color {
-        if let Some(src) = color_buffer(&read, run.st.read_buffer_of(run.st.read_fb)) {
-            for buf in run.st.draw_buffers_of(run.st.draw_fb) {
+        if let Some(src) = color_buffer(&read, run.st.read_buffer_of(run.st.read_framebuffer)) {
+            for buf in run.st.draw_buffers_of(run.st.draw_framebuffer) {
                 if let Some(dst) = color_buffer(&draw, buf) {
                     one(run, b, src, dst, false)?;
                 }

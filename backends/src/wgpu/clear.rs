@@ -17,12 +17,12 @@ use super::target::{color_buffer, depth_stencil};
 /// Clears what `cl` names in the bound draw framebuffer; `only` restricts the colour clear to
 /// one draw buffer (glClearBufferfv).
 pub fn clear(run: &mut Run, cl: &Clear, only: Option<u8>) -> Step {
-    let fb = match run.complete_fb(run.st.draw_fb) {
+    let fb = match run.complete_fb(run.st.draw_framebuffer) {
         Ok(fb) => fb,
         Err(e) => return Ok(Some(e)),
     };
     if let Some(color) = cl.color {
-        let buffers = run.st.draw_buffers_of(run.st.draw_fb);
+        let buffers = run.st.draw_buffers_of(run.st.draw_framebuffer);
         for (l, b) in buffers.iter().enumerate() {
             if only.is_some_and(|o| o as usize != l) {
                 continue;

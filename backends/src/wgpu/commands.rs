@@ -7,6 +7,7 @@
 use umbra_cases::ir::{
     ColorBuffer, Command, Diagnostic, FramebufferRef, FramebufferStatus, GlError, RunOutput,
 };
+use umbra_cases::limits::MAX_DRAW_BUFFERS;
 
 use super::run::{Run, Step};
 use super::target::{resolve, status};
@@ -49,28 +50,28 @@ impl Run<'_> {
     fn command(&mut self, c: &Command) -> Step {
         match c {
             Command::BindDrawFramebuffer(f) => {
-                self.st.draw_fb = *f;
+                self.st.draw_framebuffer = *f;
                 self.report_status(*f, true, false);
                 Ok(None)
             }
             Command::BindReadFramebuffer(f) => {
-                self.st.read_fb = *f;
+                self.st.read_framebuffer = *f;
                 self.report_status(*f, false, true);
                 Ok(None)
             }
             Command::BindFramebuffer(f) => {
-                self.st.draw_fb = *f;
-                self.st.read_fb = *f;
+                self.st.draw_framebuffer = *f;
+                self.st.read_framebuffer = *f;
                 self.report_status(*f, true, true);
                 Ok(None)
             }
             Command::DrawBuffers(bufs) => Ok(self.draw_buffers(bufs)),
             Command::ReadBuffer(b) => {
-                let f = self.st.read_fb;
+                let f = self.st.read_framebuffer;
                 if !buffer_allowed(f, *b) {
                     return Ok(Some(GlError::InvalidOperation));
                 }
-                self.st.read_buffer.insert(f, *b);
+                self.st.read_buffers.insert(f, *b);
                 Ok(None)
             }
             Command::Viewport(r) => {
@@ -103,7 +104,7 @@ impl Run<'_> {
             Command::Blend { draw_buffer, state } => {
                 match draw_buffer {
                     Some(i) => self.st.blend[*i as usize] = *state,
-                    None => self.st.blend = [*state; 8],
+                    None => self.st.blend = [*state; MAX_DRAW_BUFFERS],
                 }
                 Ok(None)
             }
@@ -114,7 +115,7 @@ impl Run<'_> {
             Command::ColorMask { draw_buffer, mask } => {
                 match draw_buffer {
                     Some(i) => self.st.color_mask[*i as usize] = *mask,
-                    None => self.st.color_mask = [*mask; 8],
+                    None => self.st.color_mask = [*mask; MAX_DRAW_BUFFERS],
                 }
                 Ok(None)
             }
@@ -130,7 +131,7 @@ impl Run<'_> {
     }
 
     fn draw_buffers(&mut self, bufs: &[ColorBuffer]) -> Option<GlError> {
-        let f = self.st.draw_fb;
+        let f = self.st.draw_framebuffer;
         // GL 4.6 §17.4.1: BACK only on the default framebuffer, attachments only on FBOs, and no
         // attachment twice.
         let twice = bufs

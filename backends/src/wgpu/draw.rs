@@ -13,7 +13,7 @@ use super::target::{color_buffer, depth_stencil};
 
 /// Runs `d` against the bound draw framebuffer with the current state.
 pub fn draw(run: &mut Run, d: &Draw) -> Step {
-    let fb = match run.complete_fb(run.st.draw_fb) {
+    let fb = match run.complete_fb(run.st.draw_framebuffer) {
         Ok(fb) => fb,
         Err(e) => return Ok(Some(e)),
     };
@@ -28,7 +28,7 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
     if (!front && !back) || d.vertices.is_empty() {
         return Ok(None);
     }
-    let buffers = run.st.draw_buffers_of(run.st.draw_fb);
+    let buffers = run.st.draw_buffers_of(run.st.draw_framebuffer);
     let images: Vec<Option<ImageRef>> = buffers.iter().map(|b| color_buffer(&fb, *b)).collect();
     let ds = depth_stencil(&fb);
     if images.iter().all(Option::is_none) && ds.is_none() {

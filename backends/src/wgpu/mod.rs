@@ -3,7 +3,7 @@
 //!
 //! Files (named as in the GL backend where they do the same job): `device` (adapter,
 //! capabilities), `formats` (IR formats), `resources` (images), `target` (framebuffers and
-//! completeness), `state` (GL state), `conv` (IR state to wgpu pipeline state), `geometry` (y
+//! completeness), `conv` (IR state to wgpu pipeline state), `geometry` (y
 //! flip, facing), `shader`/`programs` (WGSL), `pipeline` (cache), `pass` (encoding), `run` (one
 //! scene's run, shared by the command modules), `commands` (the command loop), `draw`, `clear`,
 //! `blit`, `mipmap`, `readback`.
@@ -25,11 +25,11 @@ mod readback;
 mod resources;
 mod run;
 mod shader;
-mod state;
 mod target;
 
 use std::time::Duration;
 
+use umbra_cases::gl_state::GlState;
 use umbra_cases::ir::Scene;
 
 use crate::{Backend, BackendInfo, Outcome, Stack};
@@ -85,14 +85,13 @@ impl Backend for WgpuBackend {
             Ok(r) => r,
             Err(e) => return Outcome::Unsupported(e),
         };
-        let d = scene.default_framebuffer;
         let r = run::Run {
             gpu: &self.gpu,
             cache: &mut self.cache,
             samplers: &self.samplers,
             scene,
             res,
-            st: state::GlState::new(d.width, d.height),
+            st: GlState::new(scene),
             out: Default::default(),
             index: 0,
             pending: Default::default(),

@@ -22,12 +22,12 @@ use super::target::color_buffer;
 
 /// Reads `buffer` of the read framebuffer into the run's output.
 pub fn readback(run: &mut Run, buffer: ReadBuffer) -> Step {
-    let fb = match run.complete_fb(run.st.read_fb) {
+    let fb = match run.complete_fb(run.st.read_framebuffer) {
         Ok(fb) => fb,
         Err(e) => return Ok(Some(e)),
     };
     let image = match buffer {
-        ReadBuffer::Color => color_buffer(&fb, run.st.read_buffer_of(run.st.read_fb)),
+        ReadBuffer::Color => color_buffer(&fb, run.st.read_buffer_of(run.st.read_framebuffer)),
         ReadBuffer::Depth => fb.depth,
         ReadBuffer::Stencil => fb.stencil,
     };

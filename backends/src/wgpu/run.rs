@@ -5,6 +5,7 @@
 
 use std::cell::RefCell;
 
+use umbra_cases::gl_state::GlState;
 use umbra_cases::ir::{FramebufferRef, FramebufferStatus, GlError, RunOutput, Scene};
 use wgpu::util::DeviceExt;
 
@@ -12,7 +13,6 @@ use super::device::Gpu;
 use super::pipeline::{Cache, VERTEX_BYTES};
 use super::resources::{ImageRef, Resources};
 use super::shader::{uniforms, UNIFORM_SLOTS};
-use super::state::GlState;
 use super::target::{resolve, status, Fb};
 
 /// What a command did besides its effect: nothing, a GL error, or a reason the stack cannot
