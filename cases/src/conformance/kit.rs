@@ -251,6 +251,19 @@ pub fn blend_off() -> Command {
     }
 }
 
+/// glBlitFramebuffer of the colour buffers from `src` to `dst` (`[x0, y0, x1, y1]` each).
+pub fn color_blit(src: [i32; 4], dst: [i32; 4], filter: Filter) -> Command {
+    Command::Blit(Blit {
+        src,
+        dst,
+        mask: BlitMask {
+            color: true,
+            ..BlitMask::default()
+        },
+        filter,
+    })
+}
+
 /// Read-back commands for the colour buffer selected by `buffer`.
 pub fn read_color(buffer: ColorBuffer) -> [Command; 2] {
     [

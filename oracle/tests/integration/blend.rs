@@ -7,6 +7,7 @@ use umbra_oracle::model::{Driver, Model};
 use umbra_oracle::range::{rgba_exact, Range};
 use umbra_oracle::rule::Rule;
 
+use crate::sweep::{COLOR_FORMATS, DRIVERS};
 use BlendEquation::*;
 use BlendFactor::*;
 
@@ -504,21 +505,8 @@ impl Rng {
 
 #[test]
 fn spec_contains_every_profile_over_a_sweep() {
-    let formats = [
-        Format::Rgba8,
-        Format::R8,
-        Format::Rgba8Snorm,
-        Format::Rgba16f,
-        Format::Rgba32f,
-        Format::Rgb32f,
-        Format::R32f,
-    ];
-    let drivers = [
-        Driver::Llvmpipe,
-        Driver::Softpipe,
-        Driver::Zink,
-        Driver::Lavapipe,
-    ];
+    let formats = COLOR_FORMATS;
+    let drivers = DRIVERS;
     let mut rng = Rng(1);
     for i in 0..20_000 {
         let pick = |r: &mut Rng, n: usize| r.next() as usize % n;

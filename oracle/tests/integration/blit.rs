@@ -1,6 +1,7 @@
 //! glBlitFramebuffer: mapping, ties, clipping, LINEAR clamp, conversion, raw copies, scissor.
 //! Every expectation is derived in its comment from u = s0 + (i + 1/2 - d0) (s1 - s0) / (d1 - d0).
 
+use crate::sweep::DRIVERS;
 use umbra_cases::ir::{Filter, Format, Rect};
 use umbra_oracle::blit::blit;
 use umbra_oracle::model::{Driver, Model};
@@ -359,12 +360,7 @@ fn scissor_bounds_the_destination() {
 fn spec_admits_every_profile() {
     // Sweep of sizes, offsets and flips (source inside the read buffer), both filters: every
     // profile's value is one the spec allows.
-    let models = [
-        Driver::Llvmpipe,
-        Driver::Softpipe,
-        Driver::Zink,
-        Driver::Lavapipe,
-    ];
+    let models = DRIVERS;
     let src = plane(7, 5, |x, y| ((x * 37 + y * 91) % 256) as f64);
     let rects = [[0, 0, 7, 5], [1, 1, 6, 4], [7, 5, 0, 0], [2, 4, 5, 1]];
     let dsts = [
@@ -412,12 +408,7 @@ fn linear_blit_of_storage_never_written_is_open_in_every_profile() {
         ..Plane::filled(Format::R8, Aspect::Color, 2, 2, rgba8(0.0))
     };
     let dst = untouched(2, 8);
-    for drv in [
-        Driver::Llvmpipe,
-        Driver::Softpipe,
-        Driver::Zink,
-        Driver::Lavapipe,
-    ] {
+    for drv in DRIVERS {
         let out = run(
             Model::profile(drv),
             &src,

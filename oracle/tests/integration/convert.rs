@@ -1,18 +1,12 @@
 //! Format conversion: spec mode (GL 4.6 §2.3.5.2, §2.3.4.2, §17.3.8, Table 15.1) and the
 //! driver profiles measured on Mesa 22.3.6 (see convert.rs).
 
+use crate::sweep::{COLOR_FORMATS, DRIVERS};
 use umbra_cases::ir::Format;
 use umbra_oracle::convert::{decode_color, decode_depth, encode_color, encode_depth, half};
 use umbra_oracle::model::{Driver, Model};
 use umbra_oracle::range::{rgba_exact, Range};
 use umbra_oracle::rule::Rule;
-
-const DRIVERS: [Driver; 4] = [
-    Driver::Llvmpipe,
-    Driver::Softpipe,
-    Driver::Zink,
-    Driver::Lavapipe,
-];
 
 fn enc(m: Model, f: Format, v: f32) -> Range {
     encode_color(m, f, rgba_exact([v; 4])).0[0]
@@ -256,15 +250,7 @@ fn spec_contains_every_profile_over_a_sweep() {
         6e-8,
         3e-5,
     ]);
-    let formats = [
-        Format::Rgba8,
-        Format::R8,
-        Format::Rgba8Snorm,
-        Format::Rgba16f,
-        Format::Rgba32f,
-        Format::Rgb32f,
-        Format::R32f,
-    ];
+    let formats = COLOR_FORMATS;
     for f in formats {
         for &x in &xs {
             let spec = encode_color(Model::GL_SPEC, f, rgba_exact([x; 4])).0;
@@ -370,12 +356,7 @@ fn sampled_depth_readbacks_are_judged_through_the_conversion() {
 #[test]
 fn depth_clears_round_in_double_precision_on_the_profiles() {
     use umbra_oracle::convert::encode_clear_depth;
-    for driver in [
-        Driver::Llvmpipe,
-        Driver::Softpipe,
-        Driver::Zink,
-        Driver::Lavapipe,
-    ] {
+    for driver in DRIVERS {
         let m = Model::profile(driver);
         let d24 = encode_clear_depth(
             m,

@@ -8,6 +8,7 @@
 //! outside one edge: farther than any tie, snapping (1/32 px) or interpolation slack reaches,
 //! so the spec fixes its coverage.
 
+use crate::sweep::DRIVERS;
 use umbra_cases::ir::{Format, Scene};
 use umbra_cases::scenes::effects::glam::{Mat4, Vec2, Vec3};
 use umbra_cases::scenes::effects::kit::Solid;
@@ -17,7 +18,7 @@ use umbra_oracle::lint::LintKind;
 use umbra_oracle::prediction::Prediction;
 use umbra_oracle::rule::Rule;
 use umbra_oracle::store::Plane;
-use umbra_oracle::{predict, Driver, Model};
+use umbra_oracle::{predict, Model};
 
 const MARGIN: f32 = 1.0;
 
@@ -132,13 +133,6 @@ fn spec(scene: &Scene) -> Prediction {
     predict(scene, Model::GL_SPEC)
 }
 
-const DRIVERS: [Driver; 4] = [
-    Driver::Llvmpipe,
-    Driver::Softpipe,
-    Driver::Zink,
-    Driver::Lavapipe,
-];
-
 /// Every profile's prediction is a run output the spec prediction admits.
 fn assert_profiles_conform(scene: &Scene) {
     let spec = spec(scene);
@@ -252,13 +246,7 @@ struct ShadowRegions {
 
 fn shadow_regions(s: &shadow::ShadowScene) -> ShadowRegions {
     let vp = s.view_projection();
-    let [x0, y0, x1, y1] = s.ground;
-    let ground = [
-        Vec3::new(x0, y0, 0.0),
-        Vec3::new(x1, y0, 0.0),
-        Vec3::new(x1, y1, 0.0),
-        Vec3::new(x0, y1, 0.0),
-    ];
+    let ground = floor_corners(s.ground);
     ShadowRegions {
         ground: Hull::projected(vp, &ground, s.size),
         shadow: Hull::projected(vp, &s.shadow_corners(), s.size),
@@ -269,7 +257,7 @@ fn shadow_regions(s: &shadow::ShadowScene) -> ShadowRegions {
 type Pixel = (u32, u32);
 
 /// Shadow pixels deep inside the projected occluder, clear of the box itself, and lit ground
-/// pixels deep outside it.
+/// pixels deep outside it; enough of each (more than 50 and 500) for the tests to mean much.
 fn shadow_pixels(s: &shadow::ShadowScene) -> (Vec<Pixel>, Vec<Pixel>) {
     let r = shadow_regions(s);
     let (mut dark, mut lit) = (Vec::new(), Vec::new());
@@ -283,6 +271,12 @@ fn shadow_pixels(s: &shadow::ShadowScene) -> (Vec<Pixel>, Vec<Pixel>) {
             lit.push((x, y));
         }
     }
+    assert!(
+        dark.len() > 50 && lit.len() > 500,
+        "{} {}",
+        dark.len(),
+        lit.len()
+    );
     (dark, lit)
 }
 
@@ -299,12 +293,6 @@ fn the_lecture_shadow_is_open_inside_and_lints_depth_equal() {
     );
     let color = &p.readbacks[0].plane;
     let (dark, lit) = shadow_pixels(&s);
-    assert!(
-        dark.len() > 50 && lit.len() > 500,
-        "{} {}",
-        dark.len(),
-        lit.len()
-    );
     for &(x, y) in &dark {
         // GL 4.6 Appendix A: the projected polygon's depth need not equal the ground's: black
         // or lit white.
@@ -362,12 +350,6 @@ fn the_portable_shadow_darkens_once_and_only_the_stencilled_ground() {
         let color = &p.readbacks[0].plane;
         let stencil = &p.readbacks[1].plane;
         let (dark, lit) = shadow_pixels(&s);
-        assert!(
-            dark.len() > 50 && lit.len() > 500,
-            "{} {}",
-            dark.len(),
-            lit.len()
-        );
         let mut once = 0;
         let mut never_lit = 0;
         for &(x, y) in &dark {
@@ -415,23 +397,32 @@ fn without_the_stencil_guard_the_overlapping_projection_darkens_twice() {
 // ---------------------------------------------------------------------------------------------
 // 3. Planar reflections.
 
-fn mirror_hull(r: &reflection::ReflectionScene) -> Hull {
-    let [x0, y0, x1, y1] = r.mirror;
-    let corners = [
+/// The corners of the rectangle `[x0, y0, x1, y1]` on the floor (z = 0).
+fn floor_corners([x0, y0, x1, y1]: [f32; 4]) -> [Vec3; 4] {
+    [
         Vec3::new(x0, y0, 0.0),
         Vec3::new(x1, y0, 0.0),
         Vec3::new(x1, y1, 0.0),
         Vec3::new(x0, y1, 0.0),
-    ];
+    ]
+}
+
+/// The reflection scenes at 32x32.
+fn reflection_32() -> reflection::ReflectionScene {
+    reflection::ReflectionScene {
+        size: 32,
+        ..Default::default()
+    }
+}
+
+fn mirror_hull(r: &reflection::ReflectionScene) -> Hull {
+    let corners = floor_corners(r.mirror);
     Hull::projected(r.view_projection(), &corners, r.size)
 }
 
 #[test]
 fn the_stencil_is_one_exactly_on_the_mirror() {
-    let r = reflection::ReflectionScene {
-        size: 32,
-        ..Default::default()
-    };
+    let r = reflection_32();
     let p = spec(&r.stencil_scene());
     let stencil = &p.readbacks[1].plane;
     let hull = mirror_hull(&r);
@@ -458,10 +449,7 @@ fn stencil_and_render_to_texture_reflections_agree_on_the_mirror() {
     // Metamorphic: both methods draw the same reflected vertices with the same state, (a)
     // masked by the stencil, (b) into a texture read back at each pixel's own texel (NEAREST
     // at the texel centre). Before the tint they must agree at every texel both determine.
-    let r = reflection::ReflectionScene {
-        size: 32,
-        ..Default::default()
-    };
+    let r = reflection_32();
     let a = spec(&r.stencil_scene());
     let b = spec(&r.texture_scene());
     let hull = mirror_hull(&r);
@@ -500,13 +488,7 @@ fn stencil_and_render_to_texture_reflections_agree_on_the_mirror() {
 /// and deep outside or inside the moving box (clear of the still boxes), else None.
 fn frame_color(s: &accumulation::AccumulationScene, k: u32, x: u32, y: u32) -> Option<[f32; 4]> {
     let vp = s.camera_of(k).view_projection();
-    let [x0, y0, x1, y1] = s.ground;
-    let ground = [
-        Vec3::new(x0, y0, 0.0),
-        Vec3::new(x1, y0, 0.0),
-        Vec3::new(x1, y1, 0.0),
-        Vec3::new(x0, y1, 0.0),
-    ];
+    let ground = floor_corners(s.ground);
     let ground = Hull::projected(vp, &ground, s.size);
     if !ground.inside(x, y) {
         return None;

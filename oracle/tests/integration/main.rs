@@ -13,4 +13,5 @@ mod mipmap;
 mod raster;
 mod sampling;
 mod stencil;
+mod sweep;
 mod tile_cache;

@@ -1,5 +1,6 @@
 //! glGenerateMipmap: spec hull of the parent footprint; llvmpipe's 8-bit LINEAR blit per level.
 
+use crate::sweep::DRIVERS;
 use umbra_cases::ir::Format;
 use umbra_oracle::mipmap::{footprint, generate};
 use umbra_oracle::model::{Driver, Model};
@@ -110,12 +111,7 @@ fn spec_admits_profiles() {
         let f = |x: u32, y: u32| ((x * 53 + y * 101 + 7) % 256) as f64;
         let mut spec = chain(w, h, f);
         generate(Model::GL_SPEC, &mut spec);
-        for d in [
-            Driver::Llvmpipe,
-            Driver::Softpipe,
-            Driver::Zink,
-            Driver::Lavapipe,
-        ] {
+        for d in DRIVERS {
             let mut p = chain(w, h, f);
             generate(Model::profile(d), &mut p);
             for (l, (ls, lp)) in spec.iter().zip(&p).enumerate() {

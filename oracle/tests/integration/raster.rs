@@ -1,6 +1,7 @@
 //! Rasterization (GL 4.6 §14.6.1): shared edges covered exactly once, ties reported, and each
 //! driver's tie rule.
 
+use crate::sweep::DRIVERS;
 use umbra_cases::conformance::kit::{flat, quad, test_scene, Winding};
 use umbra_cases::ir::*;
 use umbra_oracle::rule::Rule;
@@ -106,12 +107,7 @@ fn spec_mode_reports_edge_ties_and_fixes_the_rest() {
 #[test]
 fn every_profile_conforms_on_the_tie_quad() {
     let spec = predict(&counted_quad(), Model::GL_SPEC);
-    for d in [
-        Driver::Llvmpipe,
-        Driver::Softpipe,
-        Driver::Zink,
-        Driver::Lavapipe,
-    ] {
+    for d in DRIVERS {
         let out = predict(&counted_quad(), Model::profile(d))
             .as_run_output()
             .expect("exact");

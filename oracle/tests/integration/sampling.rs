@@ -1,18 +1,12 @@
 //! textureLod NEAREST/LINEAR with CLAMP_TO_EDGE, texelFetch, depth textures.
 
+use crate::sweep::DRIVERS;
 use umbra_cases::ir::{Filter, Format};
 use umbra_oracle::model::{Driver, Model};
 use umbra_oracle::range::Range;
 use umbra_oracle::rule::Rule;
 use umbra_oracle::sampling::{fetch, sample};
 use umbra_oracle::store::{Aspect, Plane, Texel};
-
-const DRIVERS: [Driver; 4] = [
-    Driver::Llvmpipe,
-    Driver::Softpipe,
-    Driver::Zink,
-    Driver::Lavapipe,
-];
 
 /// A 4x1 RGBA8 row with red raw 0, 10, 20, 30.
 fn row4() -> Plane {

@@ -277,15 +277,11 @@ impl DofScene {
                 height: self.size,
             }),
             clear_all(BLACK),
-            Command::Blit(Blit {
-                src: [0, 0, n as i32, n as i32],
-                dst: [0, 0, self.size as i32, self.size as i32],
-                mask: BlitMask {
-                    color: true,
-                    ..BlitMask::default()
-                },
-                filter: Filter::Nearest,
-            }),
+            color_blit(
+                [0, 0, n as i32, n as i32],
+                [0, 0, self.size as i32, self.size as i32],
+                Filter::Nearest,
+            ),
             Command::BindReadFramebuffer(FramebufferRef::Default),
             Command::ReadBack(ReadBuffer::Color),
         ]);

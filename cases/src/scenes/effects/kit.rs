@@ -5,7 +5,8 @@
 use glam::{Mat4, Vec3, Vec4};
 
 pub use crate::conformance::kit::{
-    blend_all, blend_off, depth_test, flat, outputs, renderbuffer, stencil_both, tex, texture_fbo,
+    blend_all, blend_off, color_blit, depth_test, flat, outputs, renderbuffer, stencil_both, tex,
+    texture_fbo,
 };
 use crate::conformance::kit::{clear, full_viewport_uv, scene_with, texture_lookup};
 use crate::ir::*;
@@ -160,6 +161,15 @@ pub fn no_stencil() -> Command {
     Command::Stencil(StencilState::default())
 }
 
+/// Blending "over": FUNC_ADD of SRC_ALPHA and ONE_MINUS_SRC_ALPHA, for colour and alpha.
+pub fn alpha_blend() -> Command {
+    blend_all(
+        BlendEquation::Add,
+        BlendFactor::SrcAlpha,
+        BlendFactor::OneMinusSrcAlpha,
+    )
+}
+
 /// Back-face culling with the given front face.
 pub fn cull_back(front_face: FrontFace) -> Command {
     Command::Raster(RasterState {
@@ -181,15 +191,7 @@ pub fn texture(format: Format, width: u32, height: u32) -> Texture {
 /// The blit of a whole `w` x `h` colour buffer onto the same rectangle.
 pub fn blit_color(w: u32, h: u32) -> Command {
     let r = [0, 0, w as i32, h as i32];
-    Command::Blit(Blit {
-        src: r,
-        dst: r,
-        mask: BlitMask {
-            color: true,
-            ..BlitMask::default()
-        },
-        filter: Filter::Nearest,
-    })
+    color_blit(r, r, Filter::Nearest)
 }
 
 /// Window position of a world point under `mvp` on a `size` x `size` viewport (pixels, y up).

@@ -184,27 +184,15 @@ impl MrtScene {
         let hi = h as i32;
         for (a, [x, y]) in [(0u8, [0, 0]), (1, [hi, 0]), (2, [0, hi])] {
             c.push(Command::ReadBuffer(ColorBuffer::Attachment(a)));
-            c.push(Command::Blit(Blit {
-                src: [0, 0, hi, hi],
-                dst: [x, y, x + hi, y + hi],
-                mask: BlitMask {
-                    color: true,
-                    ..BlitMask::default()
-                },
-                filter: Filter::Nearest,
-            }));
+            c.push(color_blit(
+                [0, 0, hi, hi],
+                [x, y, x + hi, y + hi],
+                Filter::Nearest,
+            ));
         }
         c.extend([
             Command::BindReadFramebuffer(FramebufferRef::Fbo(1)),
-            Command::Blit(Blit {
-                src: [0, 0, 4, 1],
-                dst: [hi, hi, 2 * hi, 2 * hi],
-                mask: BlitMask {
-                    color: true,
-                    ..BlitMask::default()
-                },
-                filter: Filter::Nearest,
-            }),
+            color_blit([0, 0, 4, 1], [hi, hi, 2 * hi, 2 * hi], Filter::Nearest),
             Command::BindReadFramebuffer(FramebufferRef::Default),
             Command::ReadBack(ReadBuffer::Color),
         ]);

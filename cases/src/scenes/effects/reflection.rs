@@ -130,11 +130,7 @@ impl ReflectionScene {
             no_stencil(),
             Command::Raster(RasterState::default()),
             depth_test(CompareFunc::Less, true),
-            blend_all(
-                BlendEquation::Add,
-                BlendFactor::SrcAlpha,
-                BlendFactor::OneMinusSrcAlpha,
-            ),
+            alpha_blend(),
             self.mirror_flat(self.tint),
             blend_off(),
             cull_back(FrontFace::Ccw),

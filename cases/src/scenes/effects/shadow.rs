@@ -169,11 +169,7 @@ impl ShadowScene {
             dppass: StencilOp::Zero,
             ..StencilFace::default()
         }));
-        c.push(blend_all(
-            BlendEquation::Add,
-            BlendFactor::SrcAlpha,
-            BlendFactor::OneMinusSrcAlpha,
-        ));
+        c.push(alpha_blend());
         c.push(self.projected_occluder(self.translucent));
         c.extend(self.occluder());
         self.finish("effect-shadow-portable", c)
@@ -186,11 +182,7 @@ impl ShadowScene {
         let mut c = self.receiver();
         c.push(no_depth());
         c.push(no_stencil());
-        c.push(blend_all(
-            BlendEquation::Add,
-            BlendFactor::SrcAlpha,
-            BlendFactor::OneMinusSrcAlpha,
-        ));
+        c.push(alpha_blend());
         c.push(self.projected_occluder(self.translucent));
         c.extend(self.occluder());
         self.finish("effect-shadow-unguarded", c)
