@@ -105,3 +105,9 @@ pub fn open(stack: Stack) -> Result<Box<dyn Backend>, String> {
 }
 
 pub mod worker;
+
+/// Whether every stack must start: with UMBRA_REQUIRE_BACKENDS=1, as in CI, a stack that cannot
+/// be started is a failure, not a skip.
+pub fn backends_required() -> bool {
+    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
+}

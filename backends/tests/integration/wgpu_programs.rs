@@ -1,11 +1,9 @@
 //! Fragment programs on the wgpu backend: render to texture then sample it, MRT, the integer
 //! depth-of-field and motion-blur programs, and a depth blit, on WgpuVulkan and WgpuGl.
 
-mod wgpu_support;
-
+use crate::wgpu_support::*;
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
-use wgpu_support::*;
 
 fn tex(format: Format, w: u32, h: u32) -> Texture {
     Texture {

@@ -1,18 +1,17 @@
 //! The GL backend's call recording and its bare replay (what `umbra bench` compares the harness
 //! against): replaying a case's tape on the same context reads back exactly what the case read,
 //! and the tape holds the case's draws and read-backs. A driver is chosen when libEGL loads, so
-//! the body runs in a child process with llvmpipe's environment, as in gl_smoke.rs.
+//! the body runs in a child process with llvmpipe's environment, as in `gl_smoke`.
 
 use umbra_backends::gl::{digest, Call};
 use umbra_backends::{Backend, Outcome, Stack};
 use umbra_cases::ir::{Command, Format, ReadBuffer, Texels};
 
-mod gl_support;
-use gl_support::{in_child, open_in_child};
+use crate::gl_support::{in_child, open_in_child};
 
 #[test]
 fn llvmpipe_replay_reads_what_the_case_read() {
-    in_child("child", Stack::GlLlvmpipe);
+    in_child("gl_tape::child", Stack::GlLlvmpipe);
 }
 
 #[test]

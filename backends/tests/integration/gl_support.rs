@@ -13,7 +13,7 @@ use umbra_backends::Stack;
 /// Names, in the child's environment, the stack its parent started it for.
 const CHILD_ENV: &str = "UMBRA_GL_TEST_STACK";
 
-/// Runs the ignored test `child` of this binary in a child process with `stack`'s environment,
+/// Runs the ignored test `child` (its path in this binary, `module::test`) in a child process with `stack`'s environment,
 /// and fails unless it ran and passed.
 pub fn in_child(child: &str, stack: Stack) {
     let exe = std::env::current_exe().expect("the test binary knows its path");
@@ -62,7 +62,7 @@ pub fn open_in_child() -> Option<(Stack, GlBackend)> {
     let stack = Stack::from_name(&name).expect("the parent passes a stack name");
     match GlBackend::open(stack) {
         Ok(b) => Some((stack, b)),
-        Err(e) if std::env::var("UMBRA_REQUIRE_BACKENDS").as_deref() == Ok("1") => {
+        Err(e) if umbra_backends::backends_required() => {
             panic!("{name}: cannot open (UMBRA_REQUIRE_BACKENDS=1): {e}")
         }
         Err(e) => {

@@ -2,12 +2,10 @@
 //! facing with culling, stencil, depth and CONSTANT_ALPHA blending. Every expectation is
 //! derived by hand in a comment from GL's rules (GL 4.6 chapters 14 and 17).
 
-mod wgpu_support;
-
+use crate::wgpu_support::*;
 use umbra_backends::{Backend, Outcome, Stack};
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
-use wgpu_support::*;
 
 const RED: [f32; 4] = [1.0, 0.0, 0.0, 1.0];
 const GREEN: [f32; 4] = [0.0, 1.0, 0.0, 1.0];

@@ -1,6 +1,6 @@
 //! Smoke tests of the GL backend on llvmpipe, softpipe and zink. A driver is chosen by the
 //! environment when libEGL loads, so each stack runs in its own child process: the test for a
-//! stack re-runs this test binary with only `stack_child` selected and the stack's env set.
+//! stack re-runs the test binary with only `gl_smoke::stack_child` selected and the stack's env set.
 //!
 //! Expected values are derived by hand in each check. With UMBRA_REQUIRE_BACKENDS=1 a stack
 //! that cannot be opened fails; otherwise it is reported and its test returns.
@@ -12,22 +12,21 @@ use umbra_backends::{Backend, Outcome, Stack};
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 
-mod gl_support;
-use gl_support::{in_child, open_in_child};
+use crate::gl_support::{in_child, open_in_child};
 
 #[test]
 fn llvmpipe() {
-    in_child("stack_child", Stack::GlLlvmpipe);
+    in_child("gl_smoke::stack_child", Stack::GlLlvmpipe);
 }
 
 #[test]
 fn softpipe() {
-    in_child("stack_child", Stack::GlSoftpipe);
+    in_child("gl_smoke::stack_child", Stack::GlSoftpipe);
 }
 
 #[test]
 fn zink() {
-    in_child("stack_child", Stack::GlZink);
+    in_child("gl_smoke::stack_child", Stack::GlZink);
 }
 
 /// The body of a stack's test, run only in the child process that `in_child` starts.

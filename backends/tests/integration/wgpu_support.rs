@@ -4,8 +4,6 @@
 //! With UMBRA_REQUIRE_BACKENDS=1 a stack that cannot be opened fails the test; otherwise it is
 //! reported (with the package that provides it) and skipped.
 
-#![allow(dead_code)]
-
 use std::sync::Mutex;
 
 use umbra_backends::wgpu::WgpuBackend;
@@ -32,7 +30,7 @@ pub fn each_stack(mut f: impl FnMut(Stack, &mut WgpuBackend)) {
             })
             .collect()
     });
-    let require = std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1");
+    let require = umbra_backends::backends_required();
     for (stack, b) in stacks.iter_mut() {
         match b {
             Ok(b) => f(*stack, b),

@@ -2,15 +2,13 @@
 //! Expectations follow the blit mapping u = x_src0 + (i + 1/2 - x_dst0) * (x_src1 - x_src0) /
 //! (x_dst1 - x_dst0) (GL 4.6 §18.3.1, Vulkan 1.3 §20.5), derived per test.
 
-mod wgpu_support;
-
 use std::time::Instant;
 
 use umbra_backends::{Backend, Outcome, Stack};
 
+use crate::wgpu_support::*;
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
-use wgpu_support::*;
 
 /// A 16x4 RGBA8 source texture in FBO 0 whose texel (x, y) is (16x, 32y, 0, 255), drawn as
 /// column and row strips (k/255 converts back to k exactly), and the default framebuffer
