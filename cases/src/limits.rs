@@ -1,7 +1,10 @@
 //! Size bounds on scenes, enforced while a file is parsed so that an oversized scene is refused
 //! with the position of the offending field instead of being allocated.
 
-use serde::de::{Deserialize, Deserializer, Error};
+use std::fmt;
+use std::marker::PhantomData;
+
+use serde::de::{Deserialize, DeserializeSeed, Deserializer, Error, SeqAccess, Visitor};
 
 /// Largest width or height of any framebuffer, texture or renderbuffer.
 pub const MAX_DIMENSION: u32 = 4096;
@@ -25,16 +28,48 @@ pub fn dimension<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
     Ok(v)
 }
 
-/// A list of at most `N` elements.
+/// A list of at most `N` elements, refused at the first element beyond them (before the rest
+/// of the list is read or allocated).
 pub fn bounded<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(
     d: D,
 ) -> Result<Vec<T>, D::Error> {
-    let v = Vec::<T>::deserialize(d)?;
-    if v.len() > N {
-        return Err(D::Error::custom(format!(
-            "{} elements where at most {N} are allowed",
-            v.len()
-        )));
+    d.deserialize_seq(Bounded::<T, N>(PhantomData))
+}
+
+struct Bounded<T, const N: usize>(PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>, const N: usize> Visitor<'de> for Bounded<T, N> {
+    type Value = Vec<T>;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "a list of at most {N} elements")
     }
-    Ok(v)
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+        let mut v = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(N));
+        while v.len() < N {
+            match seq.next_element()? {
+                Some(x) => v.push(x),
+                None => return Ok(v),
+            }
+        }
+        match seq.next_element_seed(Excess::<N>)? {
+            Some(never) => match never {},
+            None => Ok(v),
+        }
+    }
+}
+
+/// The element after the `N`th: refused before it is read, so the error points at it.
+struct Excess<const N: usize>;
+
+impl<'de, const N: usize> DeserializeSeed<'de> for Excess<N> {
+    type Value = std::convert::Infallible;
+
+    fn deserialize<D: Deserializer<'de>>(self, _: D) -> Result<Self::Value, D::Error> {
+        Err(D::Error::custom(format!(
+            "a list of at most {N} elements; this is element {}",
+            N + 1
+        )))
+    }
 }

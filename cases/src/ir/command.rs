@@ -10,7 +10,7 @@ use super::{
 /// glClear with the clear values given; buffers with `None` are not cleared. Honours the
 /// scissor, colour write masks, depth write mask and stencil front write mask.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct Clear {
     pub color: Option<[f32; 4]>,
     pub depth: Option<f32>,
@@ -19,7 +19,7 @@ pub struct Clear {
 
 /// Which buffers a blit copies (glBlitFramebuffer's mask).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct BlitMask {
     pub color: bool,
     pub depth: bool,
@@ -29,6 +29,7 @@ pub struct BlitMask {
 /// glBlitFramebuffer from the read to the draw framebuffer. Rectangles are `[x0, y0, x1, y1]`;
 /// lower bounds inclusive, upper exclusive; `x0 > x1` or `y0 > y1` flips.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Blit {
     pub src: [i32; 4],
     pub dst: [i32; 4],
@@ -47,6 +48,7 @@ pub enum ReadBuffer {
 
 /// One step of a scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Command {
     /// glBindFramebuffer(GL_DRAW_FRAMEBUFFER, ..).
     BindDrawFramebuffer(FramebufferRef),

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// One vertex: a clip-space position and up to [`MAX_VARYINGS`] vec4 varyings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Vertex {
     /// Clip coordinates (x, y, z, w).
     pub position: [f32; 4],
@@ -27,6 +28,7 @@ pub enum Filter {
 
 /// Where a fragment output's value comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Source {
     /// A constant colour (GLSL: a uniform).
     Constant([f32; 4]),
@@ -49,6 +51,7 @@ pub enum Source {
 /// is the rounded mean `(sum + n/2) / n` of `round(255 * c)` over the `n` texels of `color`
 /// (UNORM8) in the box `p ± r` clipped to the texture, written as `mean / 255.0`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DepthOfField {
     /// UNORM8 colour texture (level 0).
     pub color: u32,
@@ -65,6 +68,7 @@ pub struct DepthOfField {
 /// 2 * (samples - 1))` clamped to the texture; the output is the rounded mean of `round(255 * c)`
 /// of `color` over the samples, written as `mean / 255.0`. `samples` is at least 2.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MotionBlur {
     /// UNORM8 colour texture (level 0).
     pub color: u32,
@@ -87,6 +91,7 @@ pub enum Program {
 
 /// glDrawArrays(GL_TRIANGLES, ...): every three vertices form a triangle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Draw {
     #[serde(
         deserialize_with = "crate::limits::bounded::<_, _, { crate::limits::MAX_VERTICES_PER_DRAW }>"

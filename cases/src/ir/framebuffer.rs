@@ -6,6 +6,7 @@ use super::Format;
 
 /// A 2D texture with a full or partial mip chain; level `l` is `max(1, w >> l)` by `max(1, h >> l)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Texture {
     pub format: Format,
     #[serde(deserialize_with = "crate::limits::dimension")]
@@ -19,6 +20,7 @@ pub struct Texture {
 
 /// A renderbuffer: a single image, no mip levels.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Renderbuffer {
     pub format: Format,
     #[serde(deserialize_with = "crate::limits::dimension")]
@@ -39,6 +41,7 @@ pub enum AttachmentPoint {
 
 /// The image attached at an attachment point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Attachment {
     /// Level `level` of texture `texture` (index into `Scene::textures`).
     Texture { texture: u32, level: u32 },
@@ -48,6 +51,7 @@ pub enum Attachment {
 
 /// A framebuffer object: attachment points and what is attached to them.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Framebuffer {
     #[serde(deserialize_with = "crate::limits::bounded::<_, _, 11>")]
     pub attachments: Vec<(AttachmentPoint, Attachment)>,
@@ -56,6 +60,7 @@ pub struct Framebuffer {
 /// The default framebuffer: an RGBA8 colour buffer with a D24S8 depth/stencil buffer, like an
 /// EGL pbuffer with those sizes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DefaultFramebuffer {
     #[serde(deserialize_with = "crate::limits::dimension")]
     pub width: u32,

@@ -20,6 +20,7 @@ pub enum Texels {
 
 /// A read-back image.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Image {
     pub width: u32,
     pub height: u32,
@@ -30,6 +31,7 @@ pub struct Image {
 
 /// The result of one `ReadBack` command.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Readback {
     /// Index of the `ReadBack` command in the scene.
     pub command: usize,
@@ -87,6 +89,7 @@ pub enum Diagnostic {
 
 /// Everything a run produced.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunOutput {
     pub readbacks: Vec<Readback>,
     /// Diagnostics with the index of the command they follow.

@@ -7,6 +7,7 @@ use super::{Command, DefaultFramebuffer, Framebuffer, Renderbuffer, Texture};
 /// Everything a case is: created objects, then commands in order. Objects are named by their
 /// index in their list.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Scene {
     /// A short identifier, used in reports and file names.
     pub name: String,

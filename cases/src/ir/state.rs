@@ -59,7 +59,7 @@ impl StencilOp {
 
 /// Stencil state of one face: glStencilFuncSeparate, glStencilMaskSeparate, glStencilOpSeparate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct StencilFace {
     pub func: CompareFunc,
     /// The reference as passed to GL (a GLint); GL clamps it, Vulkan truncates it.
@@ -90,7 +90,7 @@ impl Default for StencilFace {
 
 /// The stencil test's enable and both faces' state.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct StencilState {
     pub enabled: bool,
     pub front: StencilFace,
@@ -99,7 +99,7 @@ pub struct StencilState {
 
 /// Depth test, depth write mask and depth range.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct DepthState {
     pub enabled: bool,
     pub func: CompareFunc,
@@ -182,7 +182,7 @@ impl BlendFactor {
 
 /// Equation and factors of the RGB or the alpha part of blending.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct BlendComponent {
     pub equation: BlendEquation,
     pub src: BlendFactor,
@@ -202,7 +202,7 @@ impl Default for BlendComponent {
 /// Blend state of one draw buffer: glEnablei(GL_BLEND), glBlendEquationSeparatei,
 /// glBlendFuncSeparatei.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct BlendState {
     pub enabled: bool,
     pub color: BlendComponent,
@@ -227,7 +227,7 @@ pub enum FrontFace {
 
 /// Face culling and winding.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct RasterState {
     /// `None`: GL_CULL_FACE disabled.
     pub cull: Option<CullFace>,
@@ -236,6 +236,7 @@ pub struct RasterState {
 
 /// A rectangle in window coordinates: lower-left corner and size.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Rect {
     pub x: i32,
     pub y: i32,
