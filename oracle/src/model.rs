@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A named implementation modelled bit for bit (see ../shared/notes/drivers-and-spec.md).
+/// A named implementation modelled bit for bit (the facts and their measurements: docs/drivers.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Driver {
     /// Mesa llvmpipe (GL).
@@ -74,5 +74,41 @@ impl Model {
 
     pub fn is_spec(self) -> bool {
         self.mode == Mode::Spec
+    }
+
+    /// The names [`Model::from_name`] accepts, as the command line spells them.
+    pub const NAMES: [&'static str; 5] = ["spec", "llvmpipe", "softpipe", "zink", "lavapipe"];
+
+    /// GL spec mode (`spec`) or a driver's profile under its API, by name.
+    pub fn from_name(name: &str) -> Option<Model> {
+        let driver = match name {
+            "spec" => return Some(Model::GL_SPEC),
+            "llvmpipe" => Driver::Llvmpipe,
+            "softpipe" => Driver::Softpipe,
+            "zink" => Driver::Zink,
+            "lavapipe" => Driver::Lavapipe,
+            _ => return None,
+        };
+        Some(Model::profile(driver))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_name_is_a_distinct_model() {
+        let models: Vec<Model> = Model::NAMES
+            .iter()
+            .map(|n| Model::from_name(n).unwrap_or_else(|| panic!("{n}")))
+            .collect();
+        assert_eq!(models[0], Model::GL_SPEC);
+        assert_eq!(models[4], Model::profile(Driver::Lavapipe));
+        assert_eq!(models[4].api, Api::Vulkan);
+        for (i, a) in models.iter().enumerate() {
+            assert!(models[i + 1..].iter().all(|b| b != a), "{a:?} twice");
+        }
+        assert_eq!(Model::from_name("gl-llvmpipe"), None);
     }
 }

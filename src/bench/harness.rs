@@ -12,8 +12,9 @@ use umbra_oracle::predict;
 
 use super::progress;
 use crate::harness::expectations::Expectations;
-use crate::harness::judge::{judge_worker, Status};
+use crate::harness::judge::judge_worker;
 use crate::harness::stacks;
+use crate::report::case::Status;
 
 /// Worker-path timings, in seconds (totals over every scene of a pass).
 #[derive(Debug, Clone, Default)]

@@ -242,81 +242,77 @@ impl Report {
 
     /// The figures as JSON: per stack the raw totals (seconds) and the derived rates and ratios.
     pub fn json(&self) -> String {
-        let num = |v: Option<f64>| {
-            v.filter(|v| v.is_finite())
-                .map_or("null".into(), |v| format!("{v}"))
-        };
-        let mut out = format!(
-            "{{\n  \"cases\": {},\n  \"seed\": {},\n  \"rounds\": {},\n  \"lp_num_threads\": {},\n  \"stacks\": [\n",
-            self.cases, self.seed, self.rounds, json_string(&self.lp_threads)
-        );
-        for (i, s) in self.stacks.iter().enumerate() {
-            let d = s.derived(self.cases);
-            let p = s.in_process.as_ref();
-            let h = s.harness.as_ref();
-            let b = p.and_then(|p| p.bare.as_ref());
-            let fields: Vec<(&str, String)> = vec![
-                ("stack", json_string(s.stack.name())),
-                ("ran", p.map_or("null".into(), |p| p.ran.to_string())),
-                (
-                    "unsupported",
-                    p.map_or("null".into(), |p| p.unsupported.to_string()),
-                ),
-                ("worker_cold_cases_per_s", num(d.worker_cold_cps)),
-                ("worker_warm_cases_per_s", num(d.worker_warm_cps)),
-                ("judged_cases_per_s", num(d.judged_cps)),
-                ("backend_ms_per_case", num(d.backend_ms)),
-                ("bare_ms_per_case", num(d.bare_ms)),
-                ("bare_with_queries_ms_per_case", num(d.bare_queries_ms)),
-                ("harness_overhead", num(d.overhead)),
-                ("worker_overhead", num(d.worker_overhead)),
-                ("cold_over_warm", num(d.cold_over_warm)),
-                ("oracle_ms_per_case", num(d.oracle_ms)),
-                ("oracle_over_backend", num(d.oracle_ratio)),
-                ("gl_calls", b.map_or("null".into(), |b| b.calls.to_string())),
-                (
-                    "gl_queries",
-                    b.map_or("null".into(), |b| b.queries.to_string()),
-                ),
-                (
-                    "replay_read_mismatches",
-                    b.map_or("null".into(), |b| b.read_mismatches.to_string()),
-                ),
-                (
-                    "verdict_pass",
-                    h.map_or("null".into(), |h| h.pass.to_string()),
-                ),
-                (
-                    "verdict_fail",
-                    h.map_or("null".into(), |h| h.fail.to_string()),
-                ),
-                ("missing", json_string(&s.missing.join("; "))),
-            ];
-            let body: Vec<String> = fields
-                .iter()
-                .map(|(k, v)| format!("      \"{k}\": {v}"))
-                .collect();
-            let comma = if i + 1 < self.stacks.len() { "," } else { "" };
-            let _ = writeln!(out, "    {{\n{}\n    }}{comma}", body.join(",\n"));
-        }
-        out.push_str("  ]\n}\n");
-        out
+        let num = |v: Option<f64>| v.filter(|v| v.is_finite());
+        let stacks: Vec<serde_json::Value> = self
+            .stacks
+            .iter()
+            .map(|s| {
+                let d = s.derived(self.cases);
+                let p = s.in_process.as_ref();
+                let h = s.harness.as_ref();
+                let b = p.and_then(|p| p.bare.as_ref());
+                serde_json::json!({
+                    "stack": s.stack.name(),
+                    "ran": p.map(|p| p.ran),
+                    "unsupported": p.map(|p| p.unsupported),
+                    "worker_cold_cases_per_s": num(d.worker_cold_cps),
+                    "worker_warm_cases_per_s": num(d.worker_warm_cps),
+                    "judged_cases_per_s": num(d.judged_cps),
+                    "backend_ms_per_case": num(d.backend_ms),
+                    "bare_ms_per_case": num(d.bare_ms),
+                    "bare_with_queries_ms_per_case": num(d.bare_queries_ms),
+                    "harness_overhead": num(d.overhead),
+                    "worker_overhead": num(d.worker_overhead),
+                    "cold_over_warm": num(d.cold_over_warm),
+                    "oracle_ms_per_case": num(d.oracle_ms),
+                    "oracle_over_backend": num(d.oracle_ratio),
+                    "gl_calls": b.map(|b| b.calls),
+                    "gl_queries": b.map(|b| b.queries),
+                    "replay_read_mismatches": b.map(|b| b.read_mismatches),
+                    "verdict_pass": h.map(|h| h.pass),
+                    "verdict_fail": h.map(|h| h.fail),
+                    "missing": s.missing.join("; "),
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "cases": self.cases,
+            "seed": self.seed,
+            "rounds": self.rounds,
+            "lp_num_threads": self.lp_threads,
+            "stacks": stacks,
+        });
+        let mut text = serde_json::to_string_pretty(&doc).expect("a JSON value always serializes");
+        text.push('\n');
+        text
     }
 }
 
-/// `s` as a JSON string literal.
-fn json_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 => {
-                let _ = write!(out, "\\u{:04x}", c as u32);
-            }
-            c => out.push(c),
-        }
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_parses_back_with_nulls_for_what_was_not_measured() {
+        let report = Report {
+            lp_threads: "0".into(),
+            cases: 3,
+            seed: 7,
+            rounds: 1,
+            stacks: vec![StackReport {
+                missing: vec!["worker: \"quoted\"\nand a newline".into()],
+                ..StackReport::default()
+            }],
+        };
+        let v: serde_json::Value = match serde_json::from_str(&report.json()) {
+            Ok(v) => v,
+            Err(e) => panic!("{e}\n{}", report.json()),
+        };
+        assert_eq!(v["cases"], 3);
+        assert_eq!(v["lp_num_threads"], "0");
+        let row = &v["stacks"][0];
+        assert_eq!(row["stack"], "gl-llvmpipe");
+        assert!(row["judged_cases_per_s"].is_null());
+        assert_eq!(row["missing"], "worker: \"quoted\"\nand a newline");
     }
-    out.push('"');
-    out
 }

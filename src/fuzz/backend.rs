@@ -9,7 +9,8 @@ use umbra_cases::ir::{RunOutput, Scene};
 
 use super::fault::Fault;
 use crate::harness::expectations::{self, Expectations};
-use crate::harness::judge::{judge_worker, CaseReport, Status};
+use crate::harness::judge::judge_worker;
+use crate::report::case::{CaseReport, Status};
 
 /// The property a case broke on a backend.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,116 +1,116 @@
-//! The fuzz, replay and minimize subcommands (called by the `umbra` binary).
+//! The fuzz, replay and minimize subcommands.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use clap::Args;
 use umbra_cases::ir::Scene;
 use umbra_oracle::{predict, Model};
 
 use super::{minimize_on, verdict_text, Backend};
-use crate::harness::{report, stacks, suite};
+use crate::cli::{self, Outcome};
+use crate::harness::{stacks, suite};
+use crate::report::dir;
 
-fn fail(cmd: &str, e: impl std::fmt::Display) -> ExitCode {
-    eprintln!("umbra {cmd}: {e}");
-    ExitCode::from(2)
+/// The fuzz command's arguments.
+#[derive(Debug, Args)]
+pub struct FuzzArgs {
+    /// A stack name, or a test-only faulty oracle: fault:incr-wrap,
+    /// fault:invert-ignores-mask, fault:swapped-faces, fault:constant-alpha-as-color,
+    /// fault:linear-blit-as-nearest.
+    #[arg(long)]
+    pub backend: String,
+    /// Number of generated scenes.
+    #[arg(long, default_value_t = super::DEFAULT_CASES)]
+    pub cases: usize,
+    /// Seed of the scene generator.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Report directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Persist findings: a line in cases/regressions/<backend>.txt (replayed first by
+    /// every later fuzz run and by cargo test) and the minimized scene in cases/corpus/.
+    #[arg(long)]
+    pub persist: bool,
+    /// Report failures as found, without shrinking them (a quick triage).
+    #[arg(long)]
+    pub no_minimize: bool,
 }
 
-fn open(cmd: &str, name: &str) -> Result<Backend, ExitCode> {
-    let exe = std::env::current_exe().map_err(|e| {
-        fail(
-            cmd,
-            format!("cannot find its own executable to start workers: {e}"),
-        )
-    })?;
-    Backend::open(name, &exe).map_err(|e| fail(cmd, e))
+/// The replay command's arguments.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    pub file: PathBuf,
+    /// A stack name or fault:<name>.
+    #[arg(long)]
+    pub backend: Option<String>,
 }
 
-fn load(cmd: &str, file: &Path) -> Result<Scene, ExitCode> {
-    umbra_cases::load_file(file).map_err(|e| fail(cmd, e))
+/// The minimize command's arguments.
+#[derive(Debug, Args)]
+pub struct MinimizeArgs {
+    pub file: PathBuf,
+    /// A stack name or fault:<name>.
+    #[arg(long)]
+    pub backend: String,
 }
 
-/// `umbra fuzz`: the backend's regressions, then `cases` generated cases; prints the summary
-/// and writes the report (matrix, index.html, JUnit, a case directory per finding) to `out`.
-/// With `persist`, findings go to the regression file and the corpus; without `minimize` they
-/// are reported as found. Exit status 1 when a
-/// property broke.
-pub fn fuzz_command(
-    backend: &str,
-    cases: usize,
-    seed: u64,
-    out: Option<PathBuf>,
-    persist: bool,
-    minimize: bool,
-) -> ExitCode {
-    let mut b = match open("fuzz", backend) {
-        Ok(b) => b,
-        Err(code) => return code,
-    };
-    let out = out.unwrap_or_else(report::default_dir);
+fn open(name: &str) -> Result<Backend, String> {
+    Backend::open(name, &cli::own_exe()?)
+}
+
+fn load(file: &Path) -> Result<Scene, String> {
+    umbra_cases::load_file(file).map_err(|e| e.to_string())
+}
+
+/// `umbra fuzz`: the backend's regressions, then `--cases` generated cases; prints the summary
+/// and writes the report (matrix, index.html, JUnit, a case directory per finding). With
+/// `--persist`, findings go to the regression file and the corpus; with `--no-minimize` they
+/// are reported as found. Exit status 1 when a property broke.
+pub fn fuzz_command(args: FuzzArgs) -> Outcome {
+    let mut b = open(&args.backend)?;
+    let out = args.out.unwrap_or_else(dir::default_dir);
     let regressions = super::regression_file(b.name());
-    let ids = match super::backend_case_ids(b.name(), cases, seed) {
-        Ok(ids) => ids,
-        Err(e) => return fail("fuzz", e),
-    };
+    let ids = super::backend_case_ids(b.name(), args.cases, args.seed)?;
     let options = super::FuzzOptions {
         progress: true,
-        minimize,
+        minimize: !args.no_minimize,
     };
-    let summary = super::fuzz_ids(&mut b, &ids, seed, options);
+    let summary = super::fuzz_ids(&mut b, &ids, args.seed, options);
     print!("{}", summary.text());
     let spec = match b.stack() {
         Some(stack) => stacks::spec_model(stack),
         None => Model::GL_SPEC,
     };
-    let written = super::write_findings(&out, &summary, spec)
-        .and_then(|()| super::write_report(&out, &summary));
-    if let Err(e) = written {
-        return fail("fuzz", e);
-    }
+    super::write_findings(&out, &summary, spec)
+        .and_then(|()| super::write_report(&out, &summary))?;
     println!("report: {}", out.join("index.html").display());
-    if persist {
-        match super::persist(
+    if args.persist {
+        let files = super::persist(
             &summary.findings,
             b.name(),
             &regressions,
             &suite::corpus_dir(),
-        ) {
-            Ok(files) => {
-                for f in files {
-                    println!("persisted: {}", f.display());
-                }
-            }
-            Err(e) => return fail("fuzz", e),
+        )?;
+        for f in files {
+            println!("persisted: {}", f.display());
         }
     }
-    if summary.findings.is_empty() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::FAILURE
-    }
+    Ok(cli::verdict(summary.findings.is_empty()))
 }
 
 /// `umbra replay`: without a backend the oracle's prediction summary and lints; with one the
 /// verdict and explain trace (exit status 1 on failure).
-pub fn replay(file: &Path, backend: Option<&str>) -> ExitCode {
-    let scene = match load("replay", file) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let Some(name) = backend else {
+pub fn replay_command(args: ReplayArgs) -> Outcome {
+    let scene = load(&args.file)?;
+    let Some(name) = args.backend else {
         print!("{}", prediction_summary(&scene, Model::GL_SPEC));
-        return ExitCode::SUCCESS;
+        return Ok(ExitCode::SUCCESS);
     };
-    let mut b = match open("replay", name) {
-        Ok(b) => b,
-        Err(code) => return code,
-    };
-    let r = b.run(&scene);
+    let r = open(&name)?.run(&scene);
     print!("{}", verdict_text(&r));
-    if r.status.is_bad() {
-        ExitCode::FAILURE
-    } else {
-        ExitCode::SUCCESS
-    }
+    Ok(cli::verdict(!r.status.is_bad()))
 }
 
 /// What the oracle predicts for `scene`: per read-back its size and how many texels are exact,
@@ -144,35 +144,27 @@ pub fn prediction_summary(scene: &Scene, model: Model) -> String {
     t
 }
 
-/// `umbra minimize`: prints the minimized RON of a scene that breaks a property on `backend`
+/// `umbra minimize`: prints the minimized RON of a scene that breaks a property on the backend
 /// (an unexpected conformance failure, or a profile mismatch not in its expectations).
-pub fn minimize_command(file: &Path, backend: &str) -> ExitCode {
-    let scene = match load("minimize", file) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let mut b = match open("minimize", backend) {
-        Ok(b) => b,
-        Err(code) => return code,
-    };
+pub fn minimize_command(args: MinimizeArgs) -> Outcome {
+    let scene = load(&args.file)?;
+    let mut b = open(&args.backend)?;
     let first = b.run(&scene);
     if b.broken(&first).is_none() {
-        return fail(
-            "minimize",
-            format!(
-                "{}: the scene breaks no property on {backend} ({}, profile {}), nothing to minimize",
-                file.display(),
-                first.status,
-                if first.profile_finding.is_some() {
-                    "mismatch listed in the expectations"
-                } else {
-                    "matches"
-                }
-            ),
-        );
+        return Err(format!(
+            "{}: the scene breaks no property on {} ({}, profile {}), nothing to minimize",
+            args.file.display(),
+            args.backend,
+            first.status,
+            if first.profile_finding.is_some() {
+                "mismatch listed in the expectations"
+            } else {
+                "matches"
+            }
+        ));
     }
     let f = minimize_on(&mut b, &scene, first);
     println!("{}", umbra_cases::to_ron(&f.minimized));
     eprint!("{}", verdict_text(&f.report));
-    ExitCode::SUCCESS
+    Ok(ExitCode::SUCCESS)
 }

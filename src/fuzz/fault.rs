@@ -10,7 +10,8 @@ use umbra_cases::ir::{
 use umbra_oracle::{predict, Driver, Model};
 
 use crate::harness::expectations::Expectations;
-use crate::harness::judge::{judge_output, judge_profile, CaseReport, Status};
+use crate::harness::judge::{judge_output, judge_profile};
+use crate::report::case::{CaseReport, Status};
 
 /// One injected driver bug.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

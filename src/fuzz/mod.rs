@@ -15,8 +15,8 @@ use umbra_cases::ir::{Command, RunOutput, Scene};
 use umbra_cases::strategy::plan::Plan;
 use umbra_cases::strategy::{self, regression, ValueTree};
 
-use crate::harness::judge::{CaseReport, Status};
-use crate::harness::report;
+use crate::report::case::{CaseReport, Status};
+use crate::report::dir;
 pub use backend::{Backend, Broken};
 
 /// Generated scenes per run by default: enough for each injected fault to be found (see
@@ -361,7 +361,7 @@ pub fn minimize_on(backend: &mut Backend, scene: &Scene, first: CaseReport) -> F
 }
 
 /// Writes the cases of a fuzz run into the report directory `out` (column: the backend): every
-/// case that did not pass cleanly (`report::write_case`), and for every finding the minimized
+/// case that did not pass cleanly (`dir::write_case`), and for every finding the minimized
 /// scene, its verdict and explain trace, expected / actual / difference images, and the
 /// original scene next to it.
 pub fn write_findings(
@@ -371,14 +371,14 @@ pub fn write_findings(
 ) -> Result<(), String> {
     let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", out.display());
     for (scene, r) in summary.scenes.iter().zip(&summary.reports) {
-        report::write_case(out, scene, r).map_err(io)?;
+        dir::write_case(out, scene, r).map_err(io)?;
     }
     for f in &summary.findings {
-        report::write_case(out, &f.minimized, &f.report).map_err(io)?;
-        report::write_case_images(out, &f.minimized, &f.report, spec, f.output.as_ref())
+        dir::write_case(out, &f.minimized, &f.report).map_err(io)?;
+        dir::write_case_images(out, &f.minimized, &f.report, spec, f.output.as_ref())
             .map_err(io)?;
-        report::write_atomic(
-            &report::case_dir(out, &f.report).join("original.ron"),
+        dir::write_atomic(
+            &dir::case_dir(out, &f.report).join("original.ron"),
             umbra_cases::to_ron(&f.original).as_bytes(),
         )
         .map_err(io)?;
@@ -423,17 +423,17 @@ pub fn persist(
         text.push('\n');
     }
     if text != old {
-        report::write_atomic(regressions, text.as_bytes())
+        dir::write_atomic(regressions, text.as_bytes())
             .map_err(|e| format!("{}: {e}", regressions.display()))?;
         written.push(regressions.to_path_buf());
     }
     for f in findings.iter().filter(|f| f.broken != Broken::Profile) {
-        let stem = report::file_name(&format!("fuzz-{backend}-{}", f.original.name));
+        let stem = dir::file_name(&format!("fuzz-{backend}-{}", f.original.name));
         let mut scene = f.minimized.clone();
         scene.name = format!("corpus-{stem}");
         scene.group = "corpus".into();
         let path = corpus.join(format!("{stem}.ron"));
-        report::write_atomic(&path, umbra_cases::to_ron(&scene).as_bytes())
+        dir::write_atomic(&path, umbra_cases::to_ron(&scene).as_bytes())
             .map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path);
     }
@@ -442,7 +442,7 @@ pub fn persist(
 
 /// Writes the summary, index.html and junit.xml of a fuzz run (group `generated`, one column).
 pub fn write_report(out: &Path, summary: &FuzzSummary) -> Result<(), String> {
-    use crate::harness::{html, junit, matrix};
+    use crate::report::{html, junit, matrix};
     let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", out.display());
     let columns = vec![summary.backend.clone()];
     let table = matrix::render(&summary.reports, &columns);
@@ -452,7 +452,7 @@ pub fn write_report(out: &Path, summary: &FuzzSummary) -> Result<(), String> {
         summary.cases,
         summary.findings.len()
     )];
-    report::write_summary(out, &table, &summary.reports, &notes).map_err(io)?;
+    dir::write_summary(out, &table, &summary.reports, &notes).map_err(io)?;
     html::write_index(out, &summary.reports, &columns, &notes).map_err(io)?;
     junit::write_junit(out, &summary.reports, &columns).map_err(io)
 }
@@ -462,7 +462,7 @@ pub fn regression_file(backend: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("cases")
         .join("regressions")
-        .join(format!("{}.txt", report::file_name(backend)))
+        .join(format!("{}.txt", dir::file_name(backend)))
 }
 
 /// The verdict text of a report: status, detail, profile finding and explain trace.

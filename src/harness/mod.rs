@@ -1,13 +1,7 @@
-//! The conformance run: suite -> (oracle | workers) -> verdicts -> matrix and report.
+//! What every command judges with: the suite's cases, the stacks' expectations, which oracle
+//! models judge a stack, and the verdict of one case.
 
 pub mod expectations;
-pub mod html;
-pub mod images;
 pub mod judge;
-pub mod junit;
-pub mod matrix;
-pub mod refresh;
-pub mod report;
-pub mod run;
 pub mod stacks;
 pub mod suite;

@@ -2,6 +2,7 @@
 //! driver without umbra, checking each read-back against the oracle's spec-mode allowed sets.
 
 pub mod c;
+pub mod cli;
 mod names;
 mod prelude;
 

@@ -4,8 +4,9 @@
 
 use crate::common;
 
-use umbra::harness::judge::{judge_profile, judge_worker, Status};
+use umbra::harness::judge::{judge_profile, judge_worker};
 use umbra::harness::{expectations, stacks, suite};
+use umbra::report::case::Status;
 use umbra_backends::Stack;
 use umbra_oracle::{Driver, Model};
 

@@ -104,7 +104,7 @@ fn finds_and_minimizes_on(fault: Fault, seed: u64) {
     // expected / actual / difference images.
     let index = std::fs::read_to_string(out.join("index.html")).unwrap_or_default();
     assert!(index.contains(&m.name), "{} not in index.html", m.name);
-    let dir = umbra::harness::report::case_dir(&out, &f.report);
+    let dir = umbra::report::dir::case_dir(&out, &f.report);
     match umbra_cases::load_file(&dir.join("scene.ron")) {
         Ok(s) => assert_eq!(&s, m, "{}", dir.display()),
         Err(e) => panic!("{e}"),
@@ -230,8 +230,7 @@ fn replay_and_minimize_commands() {
         .find(|s| Fault::IncrWrap.run(s).status.is_bad())
         .unwrap_or_else(|| panic!("no INCR failure in {DEFAULT_CASES} cases"));
     let file = dir.join("failing.ron");
-    if let Err(e) =
-        umbra::harness::report::write_atomic(&file, umbra_cases::to_ron(&scene).as_bytes())
+    if let Err(e) = umbra::report::dir::write_atomic(&file, umbra_cases::to_ron(&scene).as_bytes())
     {
         panic!("{}: {e}", file.display());
     }

@@ -13,8 +13,8 @@ use crate::common;
 use std::path::{Path, PathBuf};
 
 use umbra::fuzz::{self, Backend};
-use umbra::harness::judge::Status;
 use umbra::harness::{expectations, stacks, suite};
+use umbra::report::case::Status;
 use umbra_backends::Stack;
 
 /// Generated cases per stack (`UMBRA_PROPERTY_CASES` overrides) and their seed.

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use umbra::harness::judge::{CaseReport, Status};
-use umbra::harness::{html, junit};
+use umbra::report::case::{CaseReport, Status};
+use umbra::report::{html, junit};
 
 use crate::common;
 

@@ -5,16 +5,19 @@
 //! with fresh evidence; the known failures are left to people: an unexpected conformance
 //! failure is either a driver bug to minimize and document, or an oracle bug to fix.
 
+pub mod cli;
+
 use std::path::Path;
 use std::time::Duration;
 
 use umbra_backends::worker::{Worker, WorkerOptions};
 use umbra_backends::Stack;
 
-use super::expectations::{self, Expectations, KnownProfileFinding};
-use super::judge::{judge_worker, CaseReport, Status};
-use super::suite;
 use crate::fuzz::{self, Backend, FuzzOptions};
+use crate::harness::expectations::{self, Expectations, KnownProfileFinding};
+use crate::harness::judge::judge_worker;
+use crate::harness::suite;
+use crate::report::case::{CaseReport, Status};
 
 /// What a refresh found.
 #[derive(Debug, Clone, Default)]
@@ -93,7 +96,7 @@ pub fn write(stack: Stack, findings: Vec<KnownProfileFinding>) -> Result<(), Str
         known_profile_findings: findings,
     };
     let text = render(&old, &updated).map_err(|e| format!("{}: {e}", path.display()))?;
-    super::report::write_atomic(&path, text.as_bytes())
+    crate::report::dir::write_atomic(&path, text.as_bytes())
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 

@@ -7,24 +7,9 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::judge::{CaseReport, Status};
-use super::report::write_atomic;
-
-/// Escapes text for HTML element content and attribute values.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
+use super::case::{CaseReport, Status};
+use super::dir::write_atomic;
+use super::escape::markup as escape;
 
 fn class(s: Status) -> &'static str {
     match s {
@@ -164,8 +149,8 @@ fn case_cell(h: &mut String, dir: &Path, r: &CaseReport) {
     }
     let rel = format!(
         "cases/{}/{}",
-        super::report::file_name(&r.column),
-        super::report::file_name(&r.scene)
+        super::dir::file_name(&r.column),
+        super::dir::file_name(&r.scene)
     );
     for img in images(&dir.join(&rel)) {
         let link = format!("{rel}/{img}");

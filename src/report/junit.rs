@@ -5,28 +5,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::judge::{CaseReport, Status};
-use super::report::write_atomic;
-
-/// Escapes text for XML content and attribute values; drops characters XML 1.0 forbids.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            '\t' | '\n' | '\r' => out.push(c),
-            c if (c as u32) < 0x20 || c == '\u{FFFE}' || c == '\u{FFFF}' => {
-                let _ = write!(out, "\\u{{{:x}}}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out
-}
+use super::case::{CaseReport, Status};
+use super::dir::write_atomic;
+use super::escape::markup as escape;
 
 /// Renders the document.
 pub fn render(reports: &[CaseReport], columns: &[String]) -> String {

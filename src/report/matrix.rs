@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::judge::{CaseReport, Status};
+use super::case::{CaseReport, Status};
 
 /// Renders the matrix as text: one row per group, one column per stack (or profile), each cell
 /// the non-zero status counts, e.g. "12 pass 1 FAIL".

@@ -1,5 +1,7 @@
 //! The main job: every case on the oracle's profiles and on every stack found.
 
+pub mod cli;
+
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -8,8 +10,11 @@ use umbra_backends::Outcome;
 use umbra_backends::Stack;
 use umbra_oracle::{predict, Driver, Model};
 
-use super::judge::{judge_profile, judge_worker, CaseReport, Status};
-use super::{expectations, html, junit, matrix, report, stacks, suite};
+use crate::harness::judge::{judge_profile, judge_worker};
+use crate::harness::{expectations, stacks, suite};
+use crate::report::case::{CaseReport, Status};
+use crate::report::dir;
+use crate::report::{html, junit, matrix};
 
 /// Generated cases per stack in a run by default (seed 1: the first of the cases the property
 /// tests run, so that both share the stacks' expectations).
@@ -96,8 +101,7 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
         notes.extend(summary.lints.iter().map(|l| format!("lint: {l}")));
         let io =
             |e: std::io::Error| format!("{}: cannot write the report: {e}", options.out.display());
-        report::write_summary(&options.out, &summary.matrix, &summary.reports, &notes)
-            .map_err(io)?;
+        dir::write_summary(&options.out, &summary.matrix, &summary.reports, &notes).map_err(io)?;
         html::write_index(&options.out, &summary.reports, &summary.columns, &notes).map_err(io)?;
         junit::write_junit(&options.out, &summary.reports, &summary.columns).map_err(io)
     };
@@ -130,13 +134,13 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
             let io = |e: std::io::Error| {
                 format!("{}: cannot write the report: {e}", options.out.display())
             };
-            report::write_case(&options.out, &case.scene, &r).map_err(io)?;
+            dir::write_case(&options.out, &case.scene, &r).map_err(io)?;
             // Effects are for people to look at; failures for people to debug.
             if case.scene.group.starts_with("effect-")
                 || r.status.is_bad()
                 || r.profile_finding.is_some()
             {
-                report::write_case_images(
+                dir::write_case_images(
                     &options.out,
                     &case.scene,
                     &r,

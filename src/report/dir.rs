@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use umbra_cases::ir::Scene;
 
-use super::judge::{CaseReport, Status};
+use super::case::{CaseReport, Status};
 
 /// Writes `contents` to `path` atomically.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {

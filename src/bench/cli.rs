@@ -1,0 +1,71 @@
+//! `umbra bench`: the harness benchmark, or with `--fuzz` the fuzz throughput benchmark.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use umbra_backends::Stack;
+
+use crate::cli::{self, Outcome};
+use crate::report::dir::write_atomic;
+
+/// The benchmark's arguments.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Number of generated 64x64 scenes.
+    #[arg(long, default_value_t = 1000)]
+    pub cases: usize,
+    /// Seed of the scene generator.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Stacks to measure, comma-separated (default: all; those that cannot open say why).
+    #[arg(long, value_delimiter = ',')]
+    pub stacks: Vec<String>,
+    /// Warm rounds per measurement; the best is kept.
+    #[arg(long, default_value_t = 3)]
+    pub rounds: usize,
+    /// Measure fuzz throughput (new-state and warm cases per second, time to minimize)
+    /// per stack and fault backend instead, over --cases generated cases.
+    #[arg(long)]
+    pub fuzz: bool,
+    /// Also write the figures as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Internal: measure this stack in this process (the benchmark's child).
+    #[arg(long, hide = true)]
+    pub in_process: Option<String>,
+    /// Internal: where the child writes its measurement.
+    #[arg(long, hide = true)]
+    pub child_out: Option<PathBuf>,
+}
+
+/// Runs the benchmark asked for and prints its table (and writes `--json`).
+pub fn bench_command(args: BenchArgs) -> Outcome {
+    let exe = cli::own_exe()?;
+    let stacks = cli::stacks(&args.stacks)?;
+    if args.fuzz {
+        let rows = super::fuzz::run(&exe, &stacks, args.cases, args.seed)?;
+        println!("{}", super::fuzz::table(&rows));
+        return Ok(ExitCode::SUCCESS);
+    }
+    let options = super::BenchOptions {
+        exe,
+        stacks,
+        cases: args.cases,
+        seed: args.seed,
+        rounds: args.rounds.max(1),
+    };
+    if let Some(name) = args.in_process {
+        let stack = Stack::from_name(&name).ok_or_else(|| format!("unknown stack '{name}'"))?;
+        let out = args.child_out.ok_or("--in-process needs --child-out")?;
+        super::child(&options, stack, &out).map_err(|e| format!("{name}: {e}"))?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let report = super::run(&options)?;
+    println!("{}", report.table());
+    if let Some(path) = args.json {
+        write_atomic(&path, report.json().as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,67 @@
+//! `umbra explain`: every fragment that reaches one pixel of a scene, in words, and what each
+//! read-back allows there and why.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use umbra_oracle::Model;
+
+use crate::cli::Outcome;
+
+/// The explain command's arguments.
+#[derive(Debug, Args)]
+pub struct ExplainArgs {
+    pub file: PathBuf,
+    /// The pixel, "x,y".
+    #[arg(long)]
+    pub pixel: String,
+    /// spec, or a driver profile: llvmpipe, softpipe, zink, lavapipe.
+    #[arg(long, default_value = "spec")]
+    pub model: String,
+}
+
+/// Prints the trace of the pixel under the model, the allowed values of every read-back there
+/// and the scene's lints.
+pub fn explain_command(args: ExplainArgs) -> Outcome {
+    let scene = umbra_cases::load_file(&args.file).map_err(|e| e.to_string())?;
+    let pixel = &args.pixel;
+    let (x, y) = pixel
+        .split_once(',')
+        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
+        .ok_or_else(|| format!("--pixel '{pixel}' is not 'x,y'"))?;
+    let model = Model::from_name(&args.model).ok_or_else(|| {
+        format!(
+            "--model '{}' is not one of {}",
+            args.model,
+            Model::NAMES.join(", ")
+        )
+    })?;
+    let p = umbra_oracle::explain(&scene, model, x, y);
+    for e in &p.trace {
+        println!("command {}: {}", e.command, e.text);
+    }
+    for r in &p.readbacks {
+        if x < r.plane.width && y < r.plane.height {
+            let t = r.plane.texel(x, y);
+            let values: Vec<String> = t
+                .alternatives
+                .iter()
+                .map(|s| umbra_oracle::draw::show4(s.value))
+                .collect();
+            println!(
+                "read-back at command {} ({:?}): {}",
+                r.command,
+                r.buffer,
+                values.join(" or ")
+            );
+            for rule in t.rules.iter() {
+                println!("  open because {}", rule.describe());
+            }
+        }
+    }
+    for l in &p.lints {
+        println!("lint: {l}");
+    }
+    Ok(ExitCode::SUCCESS)
+}

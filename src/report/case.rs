@@ -1,0 +1,69 @@
+//! What a report holds of one case on one column: its status and the reasons.
+
+use std::fmt;
+
+/// The conformance status of a case on a stack.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Status {
+    Pass,
+    Fail,
+    ExpectedFail,
+    UnexpectedPass,
+    Unsupported,
+    Crash,
+    Timeout,
+}
+
+impl Status {
+    pub const ALL: [Status; 7] = [
+        Status::Pass,
+        Status::Fail,
+        Status::ExpectedFail,
+        Status::UnexpectedPass,
+        Status::Unsupported,
+        Status::Crash,
+        Status::Timeout,
+    ];
+
+    /// Fails the run: an unexpected failure, a crash or a timeout.
+    pub fn is_bad(self) -> bool {
+        matches!(self, Status::Fail | Status::Crash | Status::Timeout)
+    }
+
+    pub fn short(self) -> &'static str {
+        match self {
+            Status::Pass => "pass",
+            Status::Fail => "FAIL",
+            Status::ExpectedFail => "xfail",
+            Status::UnexpectedPass => "XPASS",
+            Status::Unsupported => "unsup",
+            Status::Crash => "CRASH",
+            Status::Timeout => "TIMEOUT",
+        }
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.short())
+    }
+}
+
+/// Everything known about one case on one stack.
+#[derive(Debug, Clone)]
+pub struct CaseReport {
+    pub scene: String,
+    pub group: String,
+    /// The stack, or the driver profile name for the oracle's self-check.
+    pub column: String,
+    pub status: Status,
+    /// Why, in words (the first mismatch, the unsupported reason, the crash).
+    pub detail: String,
+    /// The bit-exact comparison with the driver profile failed: a profile or driver finding.
+    pub profile_finding: Option<String>,
+    /// Trace of the first differing pixel.
+    pub explain: Vec<String>,
+    /// Texels compared, and how many the spec left open.
+    pub compared: usize,
+    pub open: usize,
+}

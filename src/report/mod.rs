@@ -1,0 +1,11 @@
+//! The report: what was found per case, and the files written from it (the report directory,
+//! summary.txt, index.html, junit.xml, images). Both the conformance run and the fuzzer write
+//! through it.
+
+pub mod case;
+pub mod dir;
+pub mod escape;
+pub mod html;
+pub mod images;
+pub mod junit;
+pub mod matrix;

@@ -1,0 +1,81 @@
+//! `umbra run` (the default command): the conformance run on the stacks found, the matrix
+//! printed and the report written.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::Parser;
+
+use super::{run, RunOptions, DEFAULT_FUZZ_CASES};
+use crate::cli::{self, Outcome};
+use crate::harness::suite;
+use crate::report::dir;
+
+/// The conformance run's arguments.
+#[derive(Debug, Parser)]
+pub struct RunArgs {
+    /// Stacks to run, comma-separated (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub stacks: Vec<String>,
+    /// Report directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Seconds a worker may take for one case.
+    #[arg(long, default_value_t = 20)]
+    pub timeout: u64,
+    /// Generated cases per stack after the suite (after the stack's regression file).
+    #[arg(long, default_value_t = DEFAULT_FUZZ_CASES)]
+    pub fuzz_cases: usize,
+    /// Seed of the generated cases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl RunArgs {
+    /// The arguments of a plain `umbra` (no subcommand): every default.
+    pub fn defaults() -> RunArgs {
+        RunArgs::parse_from(["run"])
+    }
+}
+
+/// Runs the suite and the generated cases, prints the matrix, the lints and every bad result,
+/// and writes the report; exit status 1 on an unexpected failure, crash or timeout.
+pub fn run_command(args: RunArgs) -> Outcome {
+    let options = RunOptions {
+        exe: cli::own_exe()?,
+        stacks: cli::stacks(&args.stacks)?,
+        out: args.out.unwrap_or_else(dir::default_dir),
+        timeout: Duration::from_secs(args.timeout),
+        effect_size: suite::PRESENTABLE_SIZE,
+        fuzz_cases: args.fuzz_cases,
+        seed: args.seed,
+    };
+    let summary = run(&options)?;
+    println!("{}", summary.matrix);
+    for (stack, why) in &summary.missing {
+        println!("stack {} not available: {why}", stack.name());
+    }
+    for lint in &summary.lints {
+        println!("lint: {lint}");
+    }
+    let bad = summary.bad();
+    for r in &bad {
+        println!(
+            "{} {} on {}: {}",
+            r.status,
+            r.scene,
+            r.column,
+            r.detail.lines().next().unwrap_or("")
+        );
+    }
+    let findings = summary
+        .reports
+        .iter()
+        .filter(|r| r.profile_finding.is_some())
+        .count();
+    if findings > 0 {
+        println!("{findings} profile findings (bit-exact mismatches with the driver profile); see the report");
+    }
+    println!("report: {}", options.out.join("summary.txt").display());
+    Ok(cli::verdict(bad.is_empty()))
+}
