@@ -65,18 +65,6 @@ fn stack_child() {
     timing(&mut gl, caps.clip_control);
 }
 
-fn scene(width: u32, height: u32, commands: Vec<Command>) -> Scene {
-    Scene {
-        name: "smoke".into(),
-        group: "smoke".into(),
-        default_framebuffer: DefaultFramebuffer { width, height },
-        textures: vec![],
-        renderbuffers: vec![],
-        framebuffers: vec![],
-        commands,
-    }
-}
-
 fn ran(gl: &mut GlBackend, s: &Scene) -> RunOutput {
     match gl.run(s) {
         Outcome::Ran(out) => out,
@@ -84,22 +72,16 @@ fn ran(gl: &mut GlBackend, s: &Scene) -> RunOutput {
     }
 }
 
-fn clear(color: Option<[f32; 4]>, depth: Option<f32>, stencil: Option<i32>) -> Command {
-    Command::Clear(Clear {
-        color,
-        depth,
-        stencil,
-    })
-}
-
 /// glClearColor(1, 0, 0, 1) on the RGBA8 default framebuffer: each channel is
 /// RNE(c * 255), so every texel reads (255, 0, 0, 255); no diagnostics.
 fn clear_color(gl: &mut GlBackend) {
-    let s = scene(
+    let s = kit::scene_with(
+        "smoke",
+        "smoke",
         4,
         3,
         vec![
-            clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
+            kit::clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -124,11 +106,13 @@ fn clear_color(gl: &mut GlBackend) {
 /// 8388608 = 0x800000 on all three drivers. softpipe's clear rounds even though its rasterizer
 /// truncates (see `drawn_depth`): measured here, the clear path packs with rounding.
 fn clear_depth(gl: &mut GlBackend) {
-    let s = scene(
+    let s = kit::scene_with(
+        "smoke",
+        "smoke",
         2,
         2,
         vec![
-            clear(None, Some(0.5), None),
+            kit::clear(None, Some(0.5), None),
             Command::ReadBack(ReadBuffer::Depth),
         ],
     );
@@ -142,18 +126,20 @@ fn clear_depth(gl: &mut GlBackend) {
 /// glClearStencil(0x15A) masks the value to the 8 stencil bits: 0x5A; the scissor limits the
 /// clear to x in [1, 3), y in [0, 1) of a 3x2 buffer first cleared to 7.
 fn clear_stencil(gl: &mut GlBackend) {
-    let s = scene(
+    let s = kit::scene_with(
+        "smoke",
+        "smoke",
         3,
         2,
         vec![
-            clear(None, None, Some(7)),
+            kit::clear(None, None, Some(7)),
             Command::Scissor(Some(Rect {
                 x: 1,
                 y: 0,
                 width: 2,
                 height: 1,
             })),
-            clear(None, None, Some(0x15A)),
+            kit::clear(None, None, Some(0x15A)),
             Command::ReadBack(ReadBuffer::Stencil),
         ],
     );
@@ -195,11 +181,13 @@ fn drawn_depth(gl: &mut GlBackend, stack: Stack, clip_control: bool) {
     if !clip_control {
         return;
     }
-    let s = scene(
+    let s = kit::scene_with(
+        "smoke",
+        "smoke",
         2,
         2,
         vec![
-            clear(None, Some(1.0), None),
+            kit::clear(None, Some(1.0), None),
             Command::Depth(DepthState {
                 enabled: true,
                 func: CompareFunc::Always,
@@ -226,11 +214,13 @@ fn drawn_depth(gl: &mut GlBackend, stack: Stack, clip_control: bool) {
 /// constant (0, 1, 0.5, 1) converts to RNE(0.5 * 255 = 127.5) = 128 for blue. Without
 /// ARB_clip_control the scene must be refused, naming the extension.
 fn flat_quad(gl: &mut GlBackend, clip_control: bool) {
-    let s = scene(
+    let s = kit::scene_with(
+        "smoke",
+        "smoke",
         8,
         8,
         vec![
-            clear(Some([0.0, 0.0, 0.0, 0.0]), None, None),
+            kit::clear(Some([0.0, 0.0, 0.0, 0.0]), None, None),
             quad(Program::Outputs(vec![Source::Constant([
                 0.0, 1.0, 0.5, 1.0,
             ])])),
@@ -255,12 +245,14 @@ fn flat_quad(gl: &mut GlBackend, clip_control: bool) {
 /// An RGBA32F texture FBO cleared to (0.25, -2.5, 1e10, 3): float colour buffers store clear
 /// values unclamped and exactly (each is a binary32 value), read back as GL_FLOAT.
 fn float_fbo(gl: &mut GlBackend) {
-    let mut s = scene(
+    let mut s = kit::scene_with(
+        "smoke",
+        "smoke",
         4,
         4,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            clear(Some([0.25, -2.5, 1e10, 3.0]), None, None),
+            kit::clear(Some([0.25, -2.5, 1e10, 3.0]), None, None),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -285,12 +277,14 @@ fn float_fbo(gl: &mut GlBackend) {
 /// (GL 4.6 §9.4.2) for both targets that BindFramebuffer binds; a clear on it is then
 /// INVALID_FRAMEBUFFER_OPERATION (§9.4.4).
 fn incomplete_fbo(gl: &mut GlBackend) {
-    let mut s = scene(
+    let mut s = kit::scene_with(
+        "smoke",
+        "smoke",
         2,
         2,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            clear(Some([1.0; 4]), None, None),
+            kit::clear(Some([1.0; 4]), None, None),
         ],
     );
     s.framebuffers.push(Framebuffer::default());
@@ -314,14 +308,16 @@ fn incomplete_fbo(gl: &mut GlBackend) {
 /// glBlitFramebuffer with the depth bit and GL_LINEAR is INVALID_OPERATION (GL 4.6 §18.3.1),
 /// and nothing is copied: a later read still sees the cleared 0.
 fn linear_depth_blit(gl: &mut GlBackend) {
-    let mut s = scene(
+    let mut s = kit::scene_with(
+        "smoke",
+        "smoke",
         2,
         2,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            clear(None, Some(1.0), None),
+            kit::clear(None, Some(1.0), None),
             Command::BindDrawFramebuffer(FramebufferRef::Default),
-            clear(None, Some(0.0), None),
+            kit::clear(None, Some(0.0), None),
             Command::Blit(Blit {
                 src: [0, 0, 2, 2],
                 dst: [0, 0, 2, 2],
@@ -352,14 +348,14 @@ fn linear_depth_blit(gl: &mut GlBackend) {
 /// Warm per-case time of a small scene (64x64: clear, a quad when the stack can draw, one
 /// read-back), reported, not asserted.
 fn timing(gl: &mut GlBackend, clip_control: bool) {
-    let mut commands = vec![clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), Some(0))];
+    let mut commands = vec![kit::clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), Some(0))];
     if clip_control {
         commands.push(quad(Program::Outputs(vec![Source::Constant([
             0.5, 0.25, 1.0, 1.0,
         ])])));
     }
     commands.push(Command::ReadBack(ReadBuffer::Color));
-    let s = scene(64, 64, commands);
+    let s = kit::scene_with("smoke", "smoke", 64, 64, commands);
     for _ in 0..5 {
         ran(gl, &s);
     }
@@ -380,15 +376,6 @@ fn timing(gl: &mut GlBackend, clip_control: bool) {
     );
 }
 
-fn fbo_of(texture: u32, level: u32) -> Framebuffer {
-    Framebuffer {
-        attachments: vec![(
-            AttachmentPoint::Color(0),
-            Attachment::Texture { texture, level },
-        )],
-    }
-}
-
 fn with_varying(c: Command, varying: [f32; 4]) -> Command {
     match c {
         Command::Draw(mut d) => {
@@ -406,14 +393,16 @@ fn with_varying(c: Command, varying: [f32; 4]) -> Command {
 /// (0, 255, 0, 255). A non-mipmapped minification filter would read level 0 (red).
 fn texture_level(gl: &mut GlBackend) {
     for filter in [Filter::Nearest, Filter::Linear] {
-        let mut s = scene(
+        let mut s = kit::scene_with(
+            "smoke",
+            "smoke",
             2,
             2,
             vec![
                 Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-                clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
+                kit::clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
                 Command::BindFramebuffer(FramebufferRef::Fbo(1)),
-                clear(Some([0.0, 1.0, 0.0, 1.0]), None, None),
+                kit::clear(Some([0.0, 1.0, 0.0, 1.0]), None, None),
                 Command::BindFramebuffer(FramebufferRef::Default),
                 with_varying(
                     quad(Program::Outputs(vec![Source::Texture {
@@ -428,7 +417,8 @@ fn texture_level(gl: &mut GlBackend) {
             ],
         );
         s.textures.push(kit::texture(Format::Rgba8, 2, 2, 2));
-        s.framebuffers.extend([fbo_of(0, 0), fbo_of(0, 1)]);
+        s.framebuffers
+            .extend([kit::texture_fbo(0, 0), kit::texture_fbo(0, 1)]);
         let out = ran(gl, &s);
         assert_eq!(out.diagnostics, vec![]);
         assert_eq!(
@@ -471,20 +461,22 @@ fn post_effects(gl: &mut GlBackend) {
             height: 1,
         }))
     };
-    let mut s = scene(
+    let mut s = kit::scene_with(
+        "smoke",
+        "smoke",
         2,
         1,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
             one_texel(0),
-            clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
+            kit::clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
             one_texel(1),
-            clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+            kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
             Command::Scissor(None),
             Command::BindFramebuffer(FramebufferRef::Fbo(1)),
-            clear(Some([1.0, 0.0, 0.0, 0.0]), None, None),
+            kit::clear(Some([1.0, 0.0, 0.0, 0.0]), None, None),
             Command::BindFramebuffer(FramebufferRef::Fbo(2)),
-            clear(Some([1.0, 0.0, 0.0, 0.0]), None, None),
+            kit::clear(Some([1.0, 0.0, 0.0, 0.0]), None, None),
             Command::BindFramebuffer(FramebufferRef::Default),
             quad(dof),
             Command::ReadBack(ReadBuffer::Color),
@@ -500,8 +492,11 @@ fn post_effects(gl: &mut GlBackend) {
             levels: 1,
         });
     }
-    s.framebuffers
-        .extend([fbo_of(0, 0), fbo_of(1, 0), fbo_of(2, 0)]);
+    s.framebuffers.extend([
+        kit::texture_fbo(0, 0),
+        kit::texture_fbo(1, 0),
+        kit::texture_fbo(2, 0),
+    ]);
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
     assert_eq!(

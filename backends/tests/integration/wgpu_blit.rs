@@ -15,7 +15,7 @@ use umbra_cases::ir::*;
 /// `w` x `h`, cleared to (0, 0, 255, 255).
 fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
     let mut c = vec![
-        clear_color([0.0, 0.0, 1.0, 1.0]),
+        kit::clear(Some([0.0, 0.0, 1.0, 1.0]), None, None),
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
         // The viewport stays the default framebuffer's size until set (GL 4.6 §13.8.1).
         Command::Viewport(Rect {
@@ -24,7 +24,7 @@ fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
             width: 16,
             height: 4,
         }),
-        clear_color([0.0, 0.0, 0.0, 1.0]),
+        kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
         Command::ColorMask {
             draw_buffer: None,
             mask: [true, false, false, false],
@@ -38,7 +38,7 @@ fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
             x0 + 0.125,
             1.0,
             0.0,
-            flat([16.0 * x as f32 / 255.0, 0.0, 0.0, 1.0]),
+            kit::flat_program([16.0 * x as f32 / 255.0, 0.0, 0.0, 1.0]),
         ));
     }
     c.push(Command::ColorMask {
@@ -53,7 +53,7 @@ fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
             1.0,
             y0 + 0.5,
             0.0,
-            flat([0.0, 32.0 * y as f32 / 255.0, 0.0, 1.0]),
+            kit::flat_program([0.0, 32.0 * y as f32 / 255.0, 0.0, 1.0]),
         ));
     }
     c.push(Command::ColorMask {
@@ -62,25 +62,12 @@ fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
     });
     c.push(Command::BindDrawFramebuffer(FramebufferRef::Default));
     c.extend(tail);
-    let mut s = scene(name, w, h, c);
+    let mut s = kit::scene_with(name, GROUP, w, h, c);
     s.textures.push(kit::texture(Format::Rgba8, 16, 4, 1));
     s.framebuffers.push(Framebuffer {
         attachments: vec![(AttachmentPoint::Color(0), kit::tex(0, 0))],
     });
     s
-}
-
-fn blit(src: [i32; 4], dst: [i32; 4], filter: Filter) -> Command {
-    Command::Blit(Blit {
-        src,
-        dst,
-        mask: BlitMask {
-            color: true,
-            depth: false,
-            stencil: false,
-        },
-        filter,
-    })
 }
 
 #[test]
@@ -90,7 +77,7 @@ fn nearest_2x_downscale_takes_source_2i_plus_1() {
         8,
         2,
         vec![
-            blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest),
+            kit::color_blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest),
             Command::BindReadFramebuffer(FramebufferRef::Default),
             Command::ReadBack(ReadBuffer::Color),
         ],
@@ -107,7 +94,7 @@ fn reversed_blit_flips() {
         8,
         4,
         vec![
-            blit([0, 0, 16, 4], [8, 4, 0, 0], Filter::Nearest),
+            kit::color_blit([0, 0, 16, 4], [8, 4, 0, 0], Filter::Nearest),
             Command::BindReadFramebuffer(FramebufferRef::Default),
             Command::ReadBack(ReadBuffer::Color),
         ],
@@ -130,7 +117,7 @@ fn blit_honours_scissor_and_linear_filters() {
                 width: 6,
                 height: 1,
             })),
-            blit([0, 0, 4, 1], [0, 0, 8, 1], Filter::Linear),
+            kit::color_blit([0, 0, 4, 1], [0, 0, 8, 1], Filter::Linear),
             Command::BindReadFramebuffer(FramebufferRef::Default),
             Command::ReadBack(ReadBuffer::Color),
         ],
@@ -163,7 +150,7 @@ fn pipelines_are_cached_across_scenes() {
         8,
         2,
         vec![
-            blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest),
+            kit::color_blit([0, 0, 16, 4], [0, 0, 8, 2], Filter::Nearest),
             Command::Blend {
                 draw_buffer: None,
                 state: BlendState {
@@ -172,7 +159,14 @@ fn pipelines_are_cached_across_scenes() {
                     alpha: rare,
                 },
             },
-            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat([0.5, 0.5, 0.5, 0.5])),
+            quad(
+                -1.0,
+                -1.0,
+                1.0,
+                1.0,
+                0.0,
+                kit::flat_program([0.5, 0.5, 0.5, 0.5]),
+            ),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -251,16 +245,16 @@ fn linear_rgba32f_blit_is_unfused_lerp() {
             x0 + 2.0 / n as f32,
             1.0,
             0.0,
-            flat([*v, 0.0, 0.0, 1.0]),
+            kit::flat_program([*v, 0.0, 0.0, 1.0]),
         ));
     }
     c.extend([
         Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
-        blit([0, 0, n as i32, 1], [0, 0, d as i32, 1], Filter::Linear),
+        kit::color_blit([0, 0, n as i32, 1], [0, 0, d as i32, 1], Filter::Linear),
         Command::BindReadFramebuffer(FramebufferRef::Fbo(1)),
         Command::ReadBack(ReadBuffer::Color),
     ]);
-    let mut s = scene("blit-linear-f32", 1, 1, c);
+    let mut s = kit::scene_with("blit-linear-f32", GROUP, 1, 1, c);
     for w in [n as u32, d as u32] {
         s.textures.push(kit::texture(Format::Rgba32f, w, 1, 1));
     }
@@ -326,7 +320,14 @@ fn stencil_blit_copies_bits_or_is_unsupported() {
             front: face(17 * x),
             back: face(17 * x),
         }));
-        c.push(quad(x0, -1.0, x0 + 0.125, 1.0, 0.0, flat([0.0; 4])));
+        c.push(quad(
+            x0,
+            -1.0,
+            x0 + 0.125,
+            1.0,
+            0.0,
+            kit::flat_program([0.0; 4]),
+        ));
     }
     c.extend([
         // A stencil write mask that the blit must ignore.
@@ -360,7 +361,7 @@ fn stencil_blit_copies_bits_or_is_unsupported() {
         Command::BindReadFramebuffer(FramebufferRef::Default),
         Command::ReadBack(ReadBuffer::Stencil),
     ]);
-    let mut s = scene("blit-stencil", 8, 1, c);
+    let mut s = kit::scene_with("blit-stencil", GROUP, 8, 1, c);
     s.renderbuffers
         .push(kit::renderbuffer(Format::Depth24Stencil8, 16, 1));
     s.framebuffers.push(Framebuffer {

@@ -5,19 +5,6 @@ use crate::wgpu_support::*;
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 
-fn tex(format: Format, w: u32, h: u32) -> Texture {
-    Texture {
-        format,
-        width: w,
-        height: h,
-        levels: 1,
-    }
-}
-
-fn fbo(attachments: Vec<(AttachmentPoint, Attachment)>) -> Framebuffer {
-    Framebuffer { attachments }
-}
-
 fn color_tex(point: u8, texture: u32) -> (AttachmentPoint, Attachment) {
     (
         AttachmentPoint::Color(point),
@@ -52,16 +39,17 @@ fn render_to_texture_then_sample_keeps_orientation() {
         [0.0, 0.0, 1.0, 1.0],
         [1.0, 1.0, 1.0, 1.0],
     ];
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "rtt",
+        GROUP,
         4,
         4,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            quad(-1.0, -1.0, 0.0, 0.0, 0.0, flat(q[0])),
-            quad(0.0, -1.0, 1.0, 0.0, 0.0, flat(q[1])),
-            quad(-1.0, 0.0, 0.0, 1.0, 0.0, flat(q[2])),
-            quad(0.0, 0.0, 1.0, 1.0, 0.0, flat(q[3])),
+            quad(-1.0, -1.0, 0.0, 0.0, 0.0, kit::flat_program(q[0])),
+            quad(0.0, -1.0, 1.0, 0.0, 0.0, kit::flat_program(q[1])),
+            quad(-1.0, 0.0, 0.0, 1.0, 0.0, kit::flat_program(q[2])),
+            quad(0.0, 0.0, 1.0, 1.0, 0.0, kit::flat_program(q[3])),
             Command::BindFramebuffer(FramebufferRef::Default),
             textured_quad(Program::Outputs(vec![Source::Texture {
                 texture: 0,
@@ -72,8 +60,8 @@ fn render_to_texture_then_sample_keeps_orientation() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(tex(Format::Rgba8, 4, 4));
-    s.framebuffers.push(fbo(vec![color_tex(0, 0)]));
+    s.textures.push(kit::texture(Format::Rgba8, 4, 4, 1));
+    s.framebuffers.push(kit::fbo(vec![color_tex(0, 0)]));
     // Quadrants of the texture in GL window order: lower-left red, lower-right green,
     // upper-left blue, upper-right white. Pixel (x, y) samples ((x + 1/2)/4, (y + 1/2)/4),
     // NEAREST texel (x, y) (GL 4.6 §8.14.2: floor(u * 4)), so the image comes back as drawn.
@@ -85,8 +73,9 @@ fn render_to_texture_then_sample_keeps_orientation() {
 
 #[test]
 fn mrt_writes_each_output_to_its_draw_buffer() {
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "mrt",
+        GROUP,
         2,
         2,
         vec![
@@ -116,10 +105,10 @@ fn mrt_writes_each_output_to_its_draw_buffer() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(tex(Format::Rgba8, 2, 2));
-    s.textures.push(tex(Format::Rgba8, 2, 2));
+    s.textures.push(kit::texture(Format::Rgba8, 2, 2, 1));
+    s.textures.push(kit::texture(Format::Rgba8, 2, 2, 1));
     s.framebuffers
-        .push(fbo(vec![color_tex(0, 0), color_tex(1, 1)]));
+        .push(kit::fbo(vec![color_tex(0, 0), color_tex(1, 1)]));
     each_stack(|stack, b| {
         let out = ran(stack, b, &s);
         let rb = readbacks(&out, ReadBuffer::Color);
@@ -141,7 +130,7 @@ fn mrt_writes_each_output_to_its_draw_buffer() {
 fn effect_scene(name: &str, aux: Format, aux_clear: Clear, program: Program) -> Scene {
     let mut c = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-        clear_color([0.0, 0.0, 0.0, 1.0]),
+        kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
     ];
     for x in 0..4 {
         let x0 = -1.0 + x as f32 / 2.0;
@@ -151,7 +140,7 @@ fn effect_scene(name: &str, aux: Format, aux_clear: Clear, program: Program) -> 
             x0 + 0.5,
             1.0,
             0.0,
-            flat([40.0 * x as f32 / 255.0, 0.0, 0.0, 1.0]),
+            kit::flat_program([40.0 * x as f32 / 255.0, 0.0, 0.0, 1.0]),
         ));
     }
     c.push(Command::BindFramebuffer(FramebufferRef::Fbo(1)));
@@ -159,16 +148,16 @@ fn effect_scene(name: &str, aux: Format, aux_clear: Clear, program: Program) -> 
     c.push(Command::BindFramebuffer(FramebufferRef::Default));
     c.push(quad(-1.0, -1.0, 1.0, 1.0, 0.0, program));
     c.push(Command::ReadBack(ReadBuffer::Color));
-    let mut s = scene(name, 4, 4, c);
-    s.textures.push(tex(Format::Rgba8, 4, 4));
-    s.textures.push(tex(aux, 4, 4));
-    s.framebuffers.push(fbo(vec![color_tex(0, 0)]));
+    let mut s = kit::scene_with(name, GROUP, 4, 4, c);
+    s.textures.push(kit::texture(Format::Rgba8, 4, 4, 1));
+    s.textures.push(kit::texture(aux, 4, 4, 1));
+    s.framebuffers.push(kit::fbo(vec![color_tex(0, 0)]));
     let point = if aux.has_depth() {
         AttachmentPoint::Depth
     } else {
         AttachmentPoint::Color(0)
     };
-    s.framebuffers.push(fbo(vec![(point, kit::tex(1, 0))]));
+    s.framebuffers.push(kit::fbo(vec![(point, kit::tex(1, 0))]));
     s
 }
 
@@ -223,8 +212,9 @@ fn motion_blur_samples_along_velocity() {
 
 #[test]
 fn depth_blit_copies_depth() {
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "depth-blit",
+        GROUP,
         4,
         2,
         vec![
@@ -245,8 +235,8 @@ fn depth_blit_copies_depth() {
                 depth: Some(1.0),
                 stencil: None,
             }),
-            quad(-1.0, -1.0, 0.0, 1.0, 0.25, flat([0.0; 4])),
-            quad(0.0, -1.0, 1.0, 1.0, 0.5, flat([0.0; 4])),
+            quad(-1.0, -1.0, 0.0, 1.0, 0.25, kit::flat_program([0.0; 4])),
+            quad(0.0, -1.0, 1.0, 1.0, 0.5, kit::flat_program([0.0; 4])),
             Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
             Command::Blit(Blit {
                 src: [0, 0, 8, 4],
@@ -266,11 +256,11 @@ fn depth_blit_copies_depth() {
         .push(kit::renderbuffer(Format::Depth32f, 8, 4));
     s.renderbuffers
         .push(kit::renderbuffer(Format::Depth32f, 4, 2));
-    s.framebuffers.push(fbo(vec![(
+    s.framebuffers.push(kit::fbo(vec![(
         AttachmentPoint::Depth,
         Attachment::Renderbuffer(0),
     )]));
-    s.framebuffers.push(fbo(vec![(
+    s.framebuffers.push(kit::fbo(vec![(
         AttachmentPoint::Depth,
         Attachment::Renderbuffer(1),
     )]));
@@ -296,8 +286,9 @@ fn depth_blit_copies_depth() {
 
 #[test]
 fn generate_mipmap_box_filters_and_level_sampling() {
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "mipmap",
+        GROUP,
         1,
         1,
         vec![
@@ -308,10 +299,10 @@ fn generate_mipmap_box_filters_and_level_sampling() {
                 width: 4,
                 height: 4,
             }),
-            clear_color([0.0, 0.0, 0.0, 1.0]),
+            kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
             // The lower-left 2x2 texels white: level 1 texel (0, 0) averages four 1s, the others
             // four 0s; level 2 averages (1, 0, 0, 0) -> 0.25 -> RNE(63.75) = 64.
-            quad(-1.0, -1.0, 0.0, 0.0, 0.0, flat([1.0; 4])),
+            quad(-1.0, -1.0, 0.0, 0.0, 0.0, kit::flat_program([1.0; 4])),
             Command::GenerateMipmap(0),
             Command::BindFramebuffer(FramebufferRef::Fbo(1)),
             Command::ReadBack(ReadBuffer::Color),
@@ -326,9 +317,9 @@ fn generate_mipmap_box_filters_and_level_sampling() {
         ],
     );
     s.textures.push(kit::texture(Format::Rgba8, 4, 4, 3));
-    s.framebuffers.push(fbo(vec![color_tex(0, 0)]));
+    s.framebuffers.push(kit::fbo(vec![color_tex(0, 0)]));
     s.framebuffers
-        .push(fbo(vec![(AttachmentPoint::Color(0), kit::tex(0, 1))]));
+        .push(kit::fbo(vec![(AttachmentPoint::Color(0), kit::tex(0, 1))]));
     each_stack(|stack, b| {
         let out = ran(stack, b, &s);
         let rb = readbacks(&out, ReadBuffer::Color);
@@ -347,8 +338,9 @@ fn generate_mipmap_box_filters_and_level_sampling() {
 
 #[test]
 fn depth_texture_samples_as_red() {
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "sample-depth",
+        GROUP,
         2,
         2,
         vec![
@@ -363,7 +355,7 @@ fn depth_texture_samples_as_red() {
                 depth: Some(1.0),
                 stencil: None,
             }),
-            quad(-1.0, -1.0, 0.0, 1.0, 0.0, flat([0.0; 4])),
+            quad(-1.0, -1.0, 0.0, 1.0, 0.0, kit::flat_program([0.0; 4])),
             Command::BindFramebuffer(FramebufferRef::Default),
             textured_quad(Program::Outputs(vec![Source::Texture {
                 texture: 0,
@@ -374,9 +366,9 @@ fn depth_texture_samples_as_red() {
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
-    s.textures.push(tex(Format::Depth32f, 2, 2));
+    s.textures.push(kit::texture(Format::Depth32f, 2, 2, 1));
     s.framebuffers
-        .push(fbo(vec![(AttachmentPoint::Depth, kit::tex(0, 0))]));
+        .push(kit::fbo(vec![(AttachmentPoint::Depth, kit::tex(0, 0))]));
     // Depth 0 on the left column, 1 on the right; a depth texture reads (d, 0, 0, 1).
     expect_color(&s, |x, _| vec![if x == 0 { 0 } else { 255 }, 0, 0, 255]);
 }

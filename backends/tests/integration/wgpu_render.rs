@@ -13,25 +13,26 @@ const BLUE: [f32; 4] = [0.0, 0.0, 1.0, 1.0];
 
 #[test]
 fn clears_honour_scissor_and_masks() {
-    let s = scene(
+    let s = kit::scene_with(
         "clears",
+        GROUP,
         8,
         8,
         vec![
-            clear_color(BLUE),
+            kit::clear(Some(BLUE), None, None),
             Command::Scissor(Some(Rect {
                 x: 0,
                 y: 0,
                 width: 4,
                 height: 4,
             })),
-            clear_color(RED),
+            kit::clear(Some(RED), None, None),
             Command::Scissor(None),
             Command::ColorMask {
                 draw_buffer: None,
                 mask: [false, true, false, false],
             },
-            clear_color([1.0; 4]),
+            kit::clear(Some([1.0; 4]), None, None),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -62,8 +63,9 @@ fn clears_honour_scissor_and_masks() {
 
 #[test]
 fn depth_and_stencil_clears() {
-    let s = scene(
+    let s = kit::scene_with(
         "ds-clears",
+        GROUP,
         4,
         4,
         vec![
@@ -124,20 +126,21 @@ fn depth_and_stencil_clears() {
 
 #[test]
 fn flat_quad_in_lower_left_reads_back_lower_left() {
-    let s = scene(
+    let s = kit::scene_with(
         "y-flip",
+        GROUP,
         8,
         8,
         vec![
-            clear_color([0.0; 4]),
-            quad(-1.0, -1.0, 0.0, 0.0, 0.0, flat(RED)),
+            kit::clear(Some([0.0; 4]), None, None),
+            quad(-1.0, -1.0, 0.0, 0.0, 0.0, kit::flat_program(RED)),
             Command::Viewport(Rect {
                 x: 4,
                 y: 4,
                 width: 4,
                 height: 4,
             }),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(GREEN)),
+            quad(-1.0, -1.0, 1.0, 1.0, 0.0, kit::flat_program(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -158,19 +161,19 @@ fn flat_quad_in_lower_left_reads_back_lower_left() {
 fn facing_follows_gl_winding() {
     let draws = |front_face| {
         vec![
-            clear_color([0.0; 4]),
+            kit::clear(Some([0.0; 4]), None, None),
             Command::Raster(RasterState {
                 cull: Some(CullFace::Back),
                 front_face,
             }),
-            rect(-1.0, -1.0, 0.0, 1.0, 0.0, true, flat(RED)),
-            rect(0.0, -1.0, 1.0, 1.0, 0.0, false, flat(GREEN)),
+            rect(-1.0, -1.0, 0.0, 1.0, 0.0, true, kit::flat_program(RED)),
+            rect(0.0, -1.0, 1.0, 1.0, 0.0, false, kit::flat_program(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
         ]
     };
     let mut commands = draws(FrontFace::Ccw);
     commands.extend(draws(FrontFace::Cw));
-    let s = scene("facing", 8, 4, commands);
+    let s = kit::scene_with("facing", GROUP, 8, 4, commands);
     each_stack(|stack, b| {
         let out = ran(stack, b, &s);
         let rb = readbacks(&out, ReadBuffer::Color);
@@ -209,8 +212,9 @@ fn stencil(func: CompareFunc, reference: i32, dppass: StencilOp) -> Command {
 
 #[test]
 fn stencil_replace_incr_and_truncated_reference() {
-    let s = scene(
+    let s = kit::scene_with(
         "stencil",
+        GROUP,
         8,
         8,
         vec![
@@ -220,11 +224,11 @@ fn stencil_replace_incr_and_truncated_reference() {
                 stencil: Some(0),
             }),
             stencil(CompareFunc::Always, 5, StencilOp::Replace),
-            quad(-1.0, -1.0, 0.0, 1.0, 0.0, flat(RED)),
+            quad(-1.0, -1.0, 0.0, 1.0, 0.0, kit::flat_program(RED)),
             stencil(CompareFunc::Equal, 5, StencilOp::Incr),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(GREEN)),
+            quad(-1.0, -1.0, 1.0, 1.0, 0.0, kit::flat_program(GREEN)),
             stencil(CompareFunc::Always, 300, StencilOp::Replace),
-            quad(-1.0, 0.0, 1.0, 1.0, 0.0, flat(BLUE)),
+            quad(-1.0, 0.0, 1.0, 1.0, 0.0, kit::flat_program(BLUE)),
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Color),
             // INCR saturates: 254 + 1 + 1 = 255 (INCR_WRAP would give 0).
@@ -234,8 +238,8 @@ fn stencil_replace_incr_and_truncated_reference() {
                 stencil: Some(254),
             }),
             stencil(CompareFunc::Always, 0, StencilOp::Incr),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(RED)),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(RED)),
+            quad(-1.0, -1.0, 1.0, 1.0, 0.0, kit::flat_program(RED)),
+            quad(-1.0, -1.0, 1.0, 1.0, 0.0, kit::flat_program(RED)),
             Command::ReadBack(ReadBuffer::Stencil),
         ],
     );
@@ -277,8 +281,9 @@ fn stencil_replace_incr_and_truncated_reference() {
 
 #[test]
 fn depth_less() {
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "depth-less",
+        GROUP,
         8,
         4,
         vec![
@@ -292,8 +297,8 @@ fn depth_less() {
                 func: CompareFunc::Less,
                 ..Default::default()
             }),
-            quad(-1.0, -1.0, 0.0, 1.0, 0.25, flat(RED)),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.75, flat(GREEN)),
+            quad(-1.0, -1.0, 0.0, 1.0, 0.25, kit::flat_program(RED)),
+            quad(-1.0, -1.0, 1.0, 1.0, 0.75, kit::flat_program(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
             Command::ReadBack(ReadBuffer::Depth),
             // The same in an FBO with a DEPTH_COMPONENT32F renderbuffer (read back exactly).
@@ -303,8 +308,8 @@ fn depth_less() {
                 depth: Some(1.0),
                 stencil: None,
             }),
-            quad(-1.0, -1.0, 0.0, 1.0, 0.3, flat(RED)),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.75, flat(GREEN)),
+            quad(-1.0, -1.0, 0.0, 1.0, 0.3, kit::flat_program(RED)),
+            quad(-1.0, -1.0, 1.0, 1.0, 0.75, kit::flat_program(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
             Command::ReadBack(ReadBuffer::Depth),
         ],
@@ -362,13 +367,14 @@ fn constant_alpha_scene() -> Scene {
         src: BlendFactor::ConstantAlpha,
         dst: BlendFactor::One,
     };
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "constant-alpha-rgba32f",
+        GROUP,
         4,
         4,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            clear_color([0.5, 0.25, 2.0, 1.0]),
+            kit::clear(Some([0.5, 0.25, 2.0, 1.0]), None, None),
             Command::Blend {
                 draw_buffer: None,
                 state: BlendState {
@@ -378,7 +384,14 @@ fn constant_alpha_scene() -> Scene {
                 },
             },
             Command::BlendColor([0.9, 0.1, 0.7, 0.5]),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat([1.0, 2.0, 4.0, 8.0])),
+            quad(
+                -1.0,
+                -1.0,
+                1.0,
+                1.0,
+                0.0,
+                kit::flat_program([1.0, 2.0, 4.0, 8.0]),
+            ),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -432,8 +445,9 @@ fn constant_color_with_constant_alpha_needs_one_constant() {
         dst: BlendFactor::OneMinusConstantAlpha,
     };
     let mk = |c: [f32; 4]| {
-        scene(
+        kit::scene_with(
             "constant-mix",
+            GROUP,
             4,
             4,
             vec![
@@ -446,7 +460,7 @@ fn constant_color_with_constant_alpha_needs_one_constant() {
                     },
                 },
                 Command::BlendColor(c),
-                quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat(RED)),
+                quad(-1.0, -1.0, 1.0, 1.0, 0.0, kit::flat_program(RED)),
                 Command::ReadBack(ReadBuffer::Color),
             ],
         )
@@ -471,13 +485,14 @@ fn constant_color_with_constant_alpha_needs_one_constant() {
 
 #[test]
 fn incomplete_framebuffer_reports_status_and_error() {
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "incomplete",
+        GROUP,
         4,
         4,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            clear_color(RED),
+            kit::clear(Some(RED), None, None),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -512,7 +527,13 @@ fn incomplete_framebuffer_reports_status_and_error() {
 
 #[test]
 fn rgb32f_is_unsupported_with_reason() {
-    let mut s = scene("rgb32f", 4, 4, vec![Command::ReadBack(ReadBuffer::Color)]);
+    let mut s = kit::scene_with(
+        "rgb32f",
+        GROUP,
+        4,
+        4,
+        vec![Command::ReadBack(ReadBuffer::Color)],
+    );
     s.textures.push(kit::texture(Format::Rgb32f, 4, 4, 1));
     each_stack(|stack, b| match b.run(&s) {
         Outcome::Unsupported(why) => assert!(why.contains("RGB32F"), "{}: {why}", stack.name()),
@@ -538,9 +559,25 @@ fn two_sided_stencil_needs_one_reference_when_both_faces_draw() {
     };
     let mk = |both: bool| {
         // One draw: the left half counter-clockwise, and with `both` the right half clockwise.
-        let mut vertices = tris(rect(-1.0, -1.0, 0.0, 1.0, 0.0, true, flat(RED)));
+        let mut vertices = tris(rect(
+            -1.0,
+            -1.0,
+            0.0,
+            1.0,
+            0.0,
+            true,
+            kit::flat_program(RED),
+        ));
         if both {
-            vertices.extend(tris(rect(0.0, -1.0, 1.0, 1.0, 0.0, false, flat(RED))));
+            vertices.extend(tris(rect(
+                0.0,
+                -1.0,
+                1.0,
+                1.0,
+                0.0,
+                false,
+                kit::flat_program(RED),
+            )));
         }
         let c = vec![
             Command::Clear(Clear {
@@ -555,11 +592,11 @@ fn two_sided_stencil_needs_one_reference_when_both_faces_draw() {
             }),
             Command::Draw(Draw {
                 vertices,
-                program: flat(RED),
+                program: kit::flat_program(RED),
             }),
             Command::ReadBack(ReadBuffer::Stencil),
         ];
-        scene("two-sided", 4, 2, c)
+        kit::scene_with("two-sided", GROUP, 4, 2, c)
     };
     each_stack(|stack, b| {
         // Only counter-clockwise (front) triangles: the front reference 1 serves; left half 1.
@@ -583,13 +620,14 @@ fn two_sided_stencil_needs_one_reference_when_both_faces_draw() {
 #[test]
 fn snorm_target_clears_and_draws() {
     let c = [-1.0, -0.25, 0.75, 1.0];
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "snorm",
+        GROUP,
         4,
         4,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            clear_color(c),
+            kit::clear(Some(c), None, None),
             Command::ReadBack(ReadBuffer::Color),
             Command::Scissor(Some(Rect {
                 x: 0,
@@ -597,7 +635,14 @@ fn snorm_target_clears_and_draws() {
                 width: 2,
                 height: 4,
             })),
-            quad(-1.0, -1.0, 1.0, 1.0, 0.0, flat([0.25, 2.0, -2.0, 0.0])),
+            quad(
+                -1.0,
+                -1.0,
+                1.0,
+                1.0,
+                0.0,
+                kit::flat_program([0.25, 2.0, -2.0, 0.0]),
+            ),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );
@@ -658,8 +703,9 @@ fn snorm_target_clears_and_draws() {
 
 #[test]
 fn rgba16f_reads_back_widened() {
-    let mut s = scene(
+    let mut s = kit::scene_with(
         "rgba16f",
+        GROUP,
         2,
         2,
         vec![
@@ -670,8 +716,15 @@ fn rgba16f_reads_back_widened() {
                 width: 2,
                 height: 2,
             }),
-            clear_color([0.25, -2.5, 65504.0, 1.0]),
-            quad(-1.0, -1.0, 1.0, 0.0, 0.0, flat([-0.125, 3.0, 1000.5, 0.0])),
+            kit::clear(Some([0.25, -2.5, 65504.0, 1.0]), None, None),
+            quad(
+                -1.0,
+                -1.0,
+                1.0,
+                0.0,
+                0.0,
+                kit::flat_program([-0.125, 3.0, 1000.5, 0.0]),
+            ),
             Command::ReadBack(ReadBuffer::Color),
         ],
     );

@@ -10,6 +10,9 @@ use umbra_backends::wgpu::WgpuBackend;
 use umbra_backends::{Backend, Outcome, Stack};
 use umbra_cases::ir::*;
 
+/// The group of every wgpu test scene.
+pub const GROUP: &str = "wgpu-test";
+
 type Opened = Vec<(Stack, Result<WgpuBackend, String>)>;
 
 static STACKS: Mutex<Option<Opened>> = Mutex::new(None);
@@ -56,26 +59,6 @@ pub fn ran(stack: Stack, b: &mut WgpuBackend, scene: &Scene) -> RunOutput {
     }
 }
 
-/// A scene with a `w` x `h` default framebuffer and no objects.
-pub fn scene(name: &str, w: u32, h: u32, commands: Vec<Command>) -> Scene {
-    Scene {
-        name: name.into(),
-        group: "wgpu-test".into(),
-        default_framebuffer: DefaultFramebuffer {
-            width: w,
-            height: h,
-        },
-        textures: vec![],
-        renderbuffers: vec![],
-        framebuffers: vec![],
-        commands,
-    }
-}
-
-pub fn flat(c: [f32; 4]) -> Program {
-    Program::Outputs(vec![Source::Constant(c)])
-}
-
 fn v(x: f32, y: f32, z: f32) -> Vertex {
     Vertex {
         position: [x, y, z, 1.0],
@@ -107,14 +90,6 @@ pub fn rect(x0: f32, y0: f32, x1: f32, y1: f32, z: f32, ccw: bool, program: Prog
 /// A counter-clockwise rectangle.
 pub fn quad(x0: f32, y0: f32, x1: f32, y1: f32, z: f32, program: Program) -> Command {
     rect(x0, y0, x1, y1, z, true, program)
-}
-
-pub fn clear_color(c: [f32; 4]) -> Command {
-    Command::Clear(Clear {
-        color: Some(c),
-        depth: None,
-        stencil: None,
-    })
 }
 
 /// The read-backs of buffer `buffer`, in order.
