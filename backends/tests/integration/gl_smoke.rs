@@ -156,20 +156,10 @@ fn quad(program: Program) -> Command {
     quad_at(0.0, program)
 }
 
+/// A draw covering the whole viewport at clip depth `z`.
 fn quad_at(z: f32, program: Program) -> Command {
-    let v = |x: f32, y: f32| Vertex {
-        position: [x, y, z, 1.0],
-        varyings: vec![],
-    };
     Command::Draw(Draw {
-        vertices: vec![
-            v(-1.0, -1.0),
-            v(1.0, -1.0),
-            v(1.0, 1.0),
-            v(-1.0, -1.0),
-            v(1.0, 1.0),
-            v(-1.0, 1.0),
-        ],
+        vertices: kit::full_viewport(z),
         program,
     })
 }

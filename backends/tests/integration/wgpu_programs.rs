@@ -14,19 +14,8 @@ fn color_tex(point: u8, texture: u32) -> (AttachmentPoint, Attachment) {
 
 /// A full-viewport quad whose varying 0 runs from (0, 0) at the lower left to (1, 1).
 fn textured_quad(program: Program) -> Command {
-    let v = |x: f32, y: f32| Vertex {
-        position: [x, y, 0.0, 1.0],
-        varyings: vec![[(x + 1.0) / 2.0, (y + 1.0) / 2.0, 0.0, 0.0]],
-    };
     Command::Draw(Draw {
-        vertices: vec![
-            v(-1.0, -1.0),
-            v(1.0, -1.0),
-            v(1.0, 1.0),
-            v(-1.0, -1.0),
-            v(1.0, 1.0),
-            v(-1.0, 1.0),
-        ],
+        vertices: kit::full_viewport_uv(0.0),
         program,
     })
 }
