@@ -1,7 +1,7 @@
 //! Helpers the `cargo test` runs share: starting a stack's worker, where a stack that cannot
 //! start is a failure under UMBRA_REQUIRE_BACKENDS=1 (CI) and a reported skip otherwise.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use umbra_backends::worker::{Worker, WorkerOptions};
@@ -9,7 +9,15 @@ use umbra_backends::Stack;
 
 /// UMBRA_REQUIRE_BACKENDS=1: a missing stack fails the test.
 pub fn required() -> bool {
-    std::env::var("UMBRA_REQUIRE_BACKENDS").is_ok_and(|v| v == "1")
+    umbra_backends::backends_required()
+}
+
+/// An empty scratch directory for one test, named by `tag` and this process.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("umbra-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("a temporary directory");
+    d
 }
 
 /// The umbra executable the tests start workers from.

@@ -82,13 +82,6 @@ fn reports() -> (Vec<CaseReport>, Vec<String>) {
     (r, columns)
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("umbra-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("a temporary directory");
-    d
-}
-
 /// An element's name and attributes.
 type Element = (String, Vec<(String, String)>);
 
@@ -170,7 +163,7 @@ fn parse_xml(s: &str) -> Result<Vec<Element>, String> {
 #[test]
 fn junit_xml_is_well_formed_and_counts_match() {
     let (reports, columns) = reports();
-    let dir = temp_dir("junit");
+    let dir = common::temp_dir("junit");
     junit::write_junit(&dir, &reports, &columns).expect("junit.xml written");
     let text = std::fs::read_to_string(dir.join("junit.xml")).expect("junit.xml readable");
     let elements =
@@ -239,7 +232,7 @@ fn dump_dom(browser: &Path, page: &Path, profile: &Path) -> String {
 #[test]
 fn index_html_has_matrix_and_cases_in_chromium() {
     let (reports, columns) = reports();
-    let dir = temp_dir("html");
+    let dir = common::temp_dir("html");
     // A case image where report.rs puts it, so the page must link it.
     let case_dir = dir.join("cases").join("gl-llvmpipe").join("stencil-b");
     std::fs::create_dir_all(&case_dir).expect("case dir");

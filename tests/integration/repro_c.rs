@@ -28,13 +28,6 @@ fn toolchain() -> Result<(), String> {
     Ok(())
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("umbra-repro-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("a temporary directory");
-    d
-}
-
 fn repro(file: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra"))
         .args(["repro", "--emit", "c"])
@@ -130,7 +123,7 @@ fn emitted_c_exits_as_umbra_judges_on_llvmpipe() {
         common::skip(&why);
         return;
     }
-    let dir = temp_dir("run");
+    let dir = common::temp_dir("repro-run");
     // The lecture's stencil receiver passes on llvmpipe; the SNORM corpus case is a known
     // llvmpipe failure (Mesa clamps negative fragment colours to 0 for SNORM buffers).
     for (name, want) in [
@@ -181,7 +174,7 @@ fn snorm_allowed_sets_follow_the_spec() {
 
 #[test]
 fn unsupported_programs_exit_2_naming_the_command() {
-    let dir = temp_dir("unsupported");
+    let dir = common::temp_dir("repro-unsupported");
     let s = suite::all(suite::TEST_SIZE)
         .expect("the suite loads")
         .into_iter()
@@ -218,7 +211,7 @@ fn every_supported_scene_agrees_with_umbra_on_gl_stacks() {
         common::skip(&why);
         return;
     }
-    let dir = temp_dir("all");
+    let dir = common::temp_dir("repro-all");
     let stacks = [Stack::GlLlvmpipe, Stack::GlSoftpipe, Stack::GlZink];
     let (mut agree, mut unsupported, mut state_dependent) = (0, 0, 0);
     let mut disagree = Vec::new();

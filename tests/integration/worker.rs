@@ -29,24 +29,16 @@ fn hooks(timeout: Duration) -> WorkerOptions {
 /// A 3x2 default framebuffer cleared to (1, 0, 0, 1): RGBA8 stores RNE(c * 255), so every
 /// texel reads (255, 0, 0, 255).
 fn red_scene() -> Scene {
-    Scene {
-        name: "red".into(),
-        group: "smoke".into(),
-        default_framebuffer: DefaultFramebuffer {
-            width: 3,
-            height: 2,
-        },
-        textures: vec![],
-        renderbuffers: vec![],
-        framebuffers: vec![],
-        commands: vec![
-            Command::Clear(Clear {
-                color: Some([1.0, 0.0, 0.0, 1.0]),
-                ..Clear::default()
-            }),
+    kit::scene_with(
+        "red",
+        "smoke",
+        3,
+        2,
+        vec![
+            kit::clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
             Command::ReadBack(ReadBuffer::Color),
         ],
-    }
+    )
 }
 
 fn assert_red(result: CaseResult) {
