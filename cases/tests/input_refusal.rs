@@ -7,7 +7,6 @@ use std::io::Read;
 use umbra_cases::ir::*;
 use umbra_cases::limits::MAX_COMMANDS;
 use umbra_cases::load::{load_reader, MAX_FILE_BYTES};
-use umbra_cases::scenes::effects::kit;
 use umbra_cases::validate::validate;
 use umbra_cases::{load_file, parse, LoadError};
 
@@ -285,25 +284,67 @@ fn programs() -> Vec<(Program, Vec<Format>, &'static str)> {
 }
 
 fn program_scene(probe: Format, program: Program) -> Scene {
-    let mut s = kit::scene(
-        "program-formats",
-        "programs",
-        4,
-        vec![
-            kit::clear_all([0.0, 0.0, 0.0, 1.0]),
-            Command::Draw(Draw {
-                vertices: kit::full_screen(),
-                program,
-            }),
-        ],
-    );
-    s.textures = vec![
-        kit::texture(probe, 4, 4),
-        kit::texture(Format::Rgba8, 4, 4),
-        kit::texture(Format::Depth32f, 4, 4),
-        kit::texture(Format::Rgba32f, 4, 4),
-    ];
-    s
+    let textures = [probe, Format::Rgba8, Format::Depth32f, Format::Rgba32f].map(texture);
+    let draw = Command::Draw(Draw {
+        vertices: full_screen(),
+        program,
+    });
+    scene(
+        textures.to_vec(),
+        vec![clear_all(), draw, Command::ReadBack(ReadBuffer::Color)],
+    )
+}
+
+/// A 4x4 single-level texture.
+fn texture(format: Format) -> Texture {
+    Texture {
+        format,
+        width: 4,
+        height: 4,
+        levels: 1,
+    }
+}
+
+/// Two triangles covering the viewport, varying 0 the texture coordinates.
+fn full_screen() -> Vec<Vertex> {
+    [
+        (-1.0, -1.0),
+        (1.0, -1.0),
+        (1.0, 1.0),
+        (-1.0, -1.0),
+        (1.0, 1.0),
+        (-1.0, 1.0),
+    ]
+    .map(|(x, y): (f32, f32)| Vertex {
+        position: [x, y, 0.5, 1.0],
+        varyings: vec![[(x + 1.0) / 2.0, (y + 1.0) / 2.0, 0.0, 0.0]],
+    })
+    .to_vec()
+}
+
+/// A 4x4 scene running `commands` with `textures`.
+fn scene(textures: Vec<Texture>, commands: Vec<Command>) -> Scene {
+    Scene {
+        name: "formats".into(),
+        group: "formats".into(),
+        default_framebuffer: DefaultFramebuffer {
+            width: 4,
+            height: 4,
+        },
+        textures,
+        renderbuffers: vec![],
+        framebuffers: vec![],
+        commands,
+    }
+}
+
+/// Clears every buffer of the bound draw framebuffer.
+fn clear_all() -> Command {
+    Command::Clear(Clear {
+        color: Some([0.25, 0.5, 0.75, 1.0]),
+        depth: Some(0.5),
+        stencil: Some(7),
+    })
 }
 
 #[test]
