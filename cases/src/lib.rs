@@ -9,4 +9,4 @@ pub mod scenes;
 pub mod strategy;
 pub mod validate;
 
-pub use load::{load_file, parse, to_ron, LoadError};
+pub use load::{load_file, load_reader, parse, to_ron, LoadError};

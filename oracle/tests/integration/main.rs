@@ -10,6 +10,7 @@ mod effects;
 mod lecture_stencil;
 mod lints_and_explain;
 mod mipmap;
+mod program_formats;
 mod raster;
 mod sampling;
 mod stencil;
