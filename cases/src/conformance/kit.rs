@@ -397,3 +397,72 @@ impl Target {
         }
     }
 }
+
+/// The texture [`program_probe_scene`] probes: texture 0, of the format under test.
+pub const PROBE: u32 = 0;
+/// Inputs of [`program_probe_scene`] that every program accepts in their slots: RGBA8 colour,
+/// D32F depth and RGBA32F velocity (textures 1 to 3).
+pub const PROBE_COLOR_INPUT: u32 = 1;
+pub const PROBE_DEPTH_INPUT: u32 = 2;
+pub const PROBE_VELOCITY_INPUT: u32 = 3;
+
+/// Every texture slot a program reads, as (the slot's field below `program`, a program reading
+/// [`PROBE`] there and valid inputs in its other slots).
+pub fn probe_programs() -> Vec<(&'static str, Program)> {
+    let lookup = |filter| {
+        Program::Outputs(vec![Source::Texture {
+            texture: PROBE,
+            level: 0,
+            filter,
+            coord: 0,
+        }])
+    };
+    let dof = |color, depth| {
+        Program::DepthOfField(DepthOfField {
+            color,
+            depth,
+            focal_depth: 0.5,
+            radius_per_depth: 4.0,
+            max_radius: 2,
+        })
+    };
+    let blur = |color, velocity| {
+        Program::MotionBlur(MotionBlur {
+            color,
+            velocity,
+            samples: 3,
+        })
+    };
+    vec![
+        ("Outputs[0]", lookup(Filter::Nearest)),
+        ("Outputs[0]", lookup(Filter::Linear)),
+        ("color", dof(PROBE, PROBE_DEPTH_INPUT)),
+        ("depth", dof(PROBE_COLOR_INPUT, PROBE)),
+        ("color", blur(PROBE, PROBE_VELOCITY_INPUT)),
+        ("velocity", blur(PROBE_COLOR_INPUT, PROBE)),
+    ]
+}
+
+/// A 4x4 scene with 4x4 one-level textures (`probe`, RGBA8, D32F, RGBA32F): every buffer
+/// cleared, `program` drawn over the viewport (command 1), the colour read back.
+pub fn program_probe_scene(probe: Format, program: Program) -> Scene {
+    let draw = Command::Draw(Draw {
+        vertices: full_viewport_uv(0.5),
+        program,
+    });
+    let mut s = scene_with(
+        "formats",
+        "formats",
+        4,
+        4,
+        vec![
+            clear(Some([0.25, 0.5, 0.75, 1.0]), Some(0.5), Some(7)),
+            draw,
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    s.textures = [probe, Format::Rgba8, Format::Depth32f, Format::Rgba32f]
+        .map(|f| texture(f, 4, 4, 1))
+        .to_vec();
+    s
+}

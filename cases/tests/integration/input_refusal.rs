@@ -4,6 +4,7 @@
 
 use std::io::Read;
 
+use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 use umbra_cases::limits::MAX_COMMANDS;
 use umbra_cases::load::{load_reader, MAX_FILE_BYTES};
@@ -242,116 +243,26 @@ fn too_many_varyings_are_refused_at_the_first_one_beyond_the_limit() {
     refused_at(&text, excess, MAX_VARYINGS);
 }
 
-/// Texture 0 is the probe; 1..=3 are inputs every program accepts in their slots.
-const PROBE: u32 = 0;
-
-/// A program reading the probe in one slot, the formats its definition allows there, and the
-/// slot's field path.
-fn programs() -> Vec<(Program, Vec<Format>, &'static str)> {
+/// The formats a program's definition allows in the slot named `field`.
+fn allowed(program: &Program, field: &str) -> Vec<Format> {
     use Format::*;
-    let lookup = Program::Outputs(vec![Source::Texture {
-        texture: PROBE,
-        level: 0,
-        filter: Filter::Nearest,
-        coord: 0,
-    }]);
-    let dof = |color, depth| {
-        Program::DepthOfField(DepthOfField {
-            color,
-            depth,
-            focal_depth: 0.5,
-            radius_per_depth: 4.0,
-            max_radius: 2,
-        })
-    };
-    let blur = |color, velocity| {
-        Program::MotionBlur(MotionBlur {
-            color,
-            velocity,
-            samples: 3,
-        })
-    };
-    let sampled = Format::ALL.into_iter().filter(|f| *f != Stencil8).collect();
-    let unorm8 = vec![Rgba8, R8];
-    let depth = vec![R32f, Depth16, Depth24Stencil8, Depth32f, Depth32fStencil8];
-    vec![
-        (lookup, sampled, "Outputs[0]"),
-        (dof(PROBE, 2), unorm8.clone(), "color"),
-        (dof(1, PROBE), depth, "depth"),
-        (blur(PROBE, 3), unorm8, "color"),
-        (blur(1, PROBE), vec![Rgba16f, Rgba32f, Rgb32f], "velocity"),
-    ]
-}
-
-fn program_scene(probe: Format, program: Program) -> Scene {
-    let textures = [probe, Format::Rgba8, Format::Depth32f, Format::Rgba32f].map(texture);
-    let draw = Command::Draw(Draw {
-        vertices: full_screen(),
-        program,
-    });
-    scene(
-        textures.to_vec(),
-        vec![clear_all(), draw, Command::ReadBack(ReadBuffer::Color)],
-    )
-}
-
-/// A 4x4 single-level texture.
-fn texture(format: Format) -> Texture {
-    Texture {
-        format,
-        width: 4,
-        height: 4,
-        levels: 1,
+    match (program, field) {
+        (Program::Outputs(_), _) => Format::ALL.into_iter().filter(|f| *f != Stencil8).collect(),
+        (_, "color") => vec![Rgba8, R8],
+        (Program::DepthOfField(_), "depth") => {
+            vec![R32f, Depth16, Depth24Stencil8, Depth32f, Depth32fStencil8]
+        }
+        (Program::MotionBlur(_), "velocity") => vec![Rgba16f, Rgba32f, Rgb32f],
+        other => panic!("no rule for {other:?}"),
     }
-}
-
-/// Two triangles covering the viewport, varying 0 the texture coordinates.
-fn full_screen() -> Vec<Vertex> {
-    [
-        (-1.0, -1.0),
-        (1.0, -1.0),
-        (1.0, 1.0),
-        (-1.0, -1.0),
-        (1.0, 1.0),
-        (-1.0, 1.0),
-    ]
-    .map(|(x, y): (f32, f32)| Vertex {
-        position: [x, y, 0.5, 1.0],
-        varyings: vec![[(x + 1.0) / 2.0, (y + 1.0) / 2.0, 0.0, 0.0]],
-    })
-    .to_vec()
-}
-
-/// A 4x4 scene running `commands` with `textures`.
-fn scene(textures: Vec<Texture>, commands: Vec<Command>) -> Scene {
-    Scene {
-        name: "formats".into(),
-        group: "formats".into(),
-        default_framebuffer: DefaultFramebuffer {
-            width: 4,
-            height: 4,
-        },
-        textures,
-        renderbuffers: vec![],
-        framebuffers: vec![],
-        commands,
-    }
-}
-
-/// Clears every buffer of the bound draw framebuffer.
-fn clear_all() -> Command {
-    Command::Clear(Clear {
-        color: Some([0.25, 0.5, 0.75, 1.0]),
-        depth: Some(0.5),
-        stencil: Some(7),
-    })
 }
 
 #[test]
 fn program_inputs_of_formats_the_program_cannot_read_are_refused() {
-    for (program, allowed, field) in programs() {
+    for (field, program) in kit::probe_programs() {
+        let allowed = allowed(&program, field);
         for format in Format::ALL {
-            let result = validate(&program_scene(format, program.clone()));
+            let result = validate(&kit::program_probe_scene(format, program.clone()));
             if allowed.contains(&format) {
                 assert_eq!(result, Ok(()), "{program:?} on {format:?}");
                 continue;
