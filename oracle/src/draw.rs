@@ -367,13 +367,13 @@ impl Executor<'_> {
                 .into_iter()
                 .flatten()
             {
-                for texel in &mut plane.texels {
+                plane.for_each_mut(|texel| {
                     texel.push(Sample {
                         value: [Range::ANY; 4],
                         origin: Origin::default(),
                     });
                     texel.rules = texel.rules.with(Rule::Unmodelled);
-                }
+                });
             }
         }
     }

@@ -187,17 +187,16 @@ impl Executor<'_> {
                 .into_iter()
                 .flatten()
             {
-                for y in 0..plane.height {
-                    for x in 0..plane.width {
-                        if x >= w || y >= h {
-                            let t = plane.texel_mut(x, y);
-                            t.push(Sample {
-                                value: [Range::ANY; 4],
-                                origin: Origin::default(),
-                            });
-                            t.rules = t.rules.with(Rule::UndefinedContents);
-                        }
-                    }
+                let (pw, ph) = (plane.width, plane.height);
+                // Right of the intersection, then above it.
+                for rect in [[w, 0, pw, ph], [0, h, w.min(pw), ph]] {
+                    plane.for_each_in(rect, |t| {
+                        t.push(Sample {
+                            value: [Range::ANY; 4],
+                            origin: Origin::default(),
+                        });
+                        t.rules = t.rules.with(Rule::UndefinedContents);
+                    });
                 }
             }
         }
@@ -417,7 +416,7 @@ impl Executor<'_> {
         let Some(plane) = self.memory.image_mut(id).plane_mut(aspect) else {
             return;
         };
-        for_each_texel(plane, pixels, |t| match t.alternatives.as_mut_slice() {
+        plane.for_each_in(pixels, |t| match t.alternatives.as_mut_slice() {
             [one] => {
                 *one = Sample {
                     value: value(one.value),
@@ -459,7 +458,7 @@ impl Executor<'_> {
             ],
             origin: Origin::default(),
         };
-        for_each_texel(plane, pixels, |t| {
+        plane.for_each_in(pixels, |t| {
             if mask & full == full {
                 *t = Texel::exact(stencil_sample(value).value);
                 return;
@@ -599,6 +598,7 @@ impl Executor<'_> {
         let Some(plane) = id
             .and_then(|id| self.memory.image(id).plane(aspect))
             .cloned()
+            .map(Plane::into_dense)
         else {
             self.error(i, GlError::InvalidOperation);
             return;
@@ -622,18 +622,5 @@ impl Executor<'_> {
             plane,
             optional,
         });
-    }
-}
-
-/// Runs `f` on every texel of `plane` in the rectangle `[x0, x1) x [y0, y1)`.
-fn for_each_texel(plane: &mut Plane, [x0, y0, x1, y1]: [u32; 4], mut f: impl FnMut(&mut Texel)) {
-    let width = plane.width as usize;
-    for row in plane
-        .texels
-        .chunks_exact_mut(width)
-        .take(y1 as usize)
-        .skip(y0 as usize)
-    {
-        row[x0 as usize..x1 as usize].iter_mut().for_each(&mut f);
     }
 }

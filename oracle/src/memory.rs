@@ -36,23 +36,18 @@ impl ImageId {
     }
 }
 
-/// Storage never written: every value allowed (GL 4.6 §8.5, §9.2.4).
+/// Storage never written: every value allowed (GL 4.6 §8.5, §9.2.4). Uniform: it holds one
+/// texel until something writes part of it.
 fn undefined_plane(format: Format, aspect: Aspect, width: u32, height: u32) -> Plane {
     let texel = Texel {
         rules: Rules::one(Rule::UndefinedContents),
         ..Texel::exact([Range::ANY; 4])
     };
-    Plane {
-        format,
-        aspect,
-        width,
-        height,
-        texels: vec![texel; (width * height) as usize],
-    }
+    Plane::uniform(format, aspect, width, height, texel)
 }
 
 impl Image {
-    /// New storage with undefined contents.
+    /// New storage with undefined contents (uniform planes: nothing per pixel yet).
     pub fn new(format: Format, width: u32, height: u32) -> Image {
         let plane = |has: bool, aspect| has.then(|| undefined_plane(format, aspect, width, height));
         Image {

@@ -84,8 +84,8 @@ impl Prediction {
 pub fn exact_texels(plane: &Plane) -> Option<umbra_cases::ir::Texels> {
     use umbra_cases::ir::{ChannelType, Texels};
     let channels = plane.channels();
-    let mut values = Vec::with_capacity(plane.texels.len() * channels);
-    for t in &plane.texels {
+    let mut values = Vec::with_capacity(plane.pixels() * channels);
+    for t in plane.iter() {
         if !t.is_exact() {
             return None;
         }

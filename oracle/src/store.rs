@@ -108,27 +108,67 @@ pub enum Aspect {
 }
 
 /// One aspect of one image.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// A plane is dense (one texel per pixel) or uniform: a single texel stands for every pixel,
+/// which is how new storage and a whole-plane clear stay O(1). Read texels through
+/// [`Plane::texel`] or [`Plane::iter`]; [`Plane::texel_mut`] makes a uniform plane dense first.
+#[derive(Debug, Clone)]
 pub struct Plane {
     pub format: Format,
     pub aspect: Aspect,
     pub width: u32,
     pub height: u32,
-    /// Row-major, bottom row first.
+    /// Row-major, bottom row first; a single texel while the plane is uniform.
     pub texels: Vec<Texel>,
 }
 
 impl Plane {
     /// A plane whose texels are all `value` (GL leaves new storage undefined; scenes clear first,
-    /// and the lint reports reads of storage never written).
+    /// and the lint reports reads of storage never written). Dense.
     pub fn filled(format: Format, aspect: Aspect, width: u32, height: u32, value: Rgba) -> Plane {
+        let mut plane = Plane::uniform(format, aspect, width, height, Texel::exact(value));
+        plane.make_dense();
+        plane
+    }
+
+    /// A plane whose every texel is `texel`, held once.
+    pub fn uniform(format: Format, aspect: Aspect, width: u32, height: u32, texel: Texel) -> Plane {
         Plane {
             format,
             aspect,
             width,
             height,
-            texels: vec![Texel::exact(value); (width * height) as usize],
+            texels: vec![texel],
         }
+    }
+
+    /// Pixels of the plane.
+    pub fn pixels(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+
+    /// True while one texel stands for every pixel.
+    pub fn is_uniform(&self) -> bool {
+        self.texels.len() < self.pixels()
+    }
+
+    /// Texels held: one per pixel, or one for a uniform plane.
+    pub fn held(&self) -> usize {
+        self.texels.len()
+    }
+
+    /// Holds one texel per pixel from now on.
+    pub fn make_dense(&mut self) {
+        if self.is_uniform() {
+            let t = self.texels[0].clone();
+            self.texels = vec![t; self.pixels()];
+        }
+    }
+
+    /// This plane with one texel per pixel.
+    pub fn into_dense(mut self) -> Plane {
+        self.make_dense();
+        self
     }
 
     pub fn index(&self, x: u32, y: u32) -> usize {
@@ -136,12 +176,54 @@ impl Plane {
     }
 
     pub fn texel(&self, x: u32, y: u32) -> &Texel {
+        if self.is_uniform() {
+            return &self.texels[0];
+        }
         &self.texels[self.index(x, y)]
     }
 
     pub fn texel_mut(&mut self, x: u32, y: u32) -> &mut Texel {
+        self.make_dense();
         let i = self.index(x, y);
         &mut self.texels[i]
+    }
+
+    /// Every texel, row-major from the bottom row (a uniform plane's one texel per pixel).
+    pub fn iter(&self) -> impl Iterator<Item = &Texel> + '_ {
+        let repeat = if self.is_uniform() { self.pixels() } else { 1 };
+        self.texels
+            .iter()
+            .flat_map(move |t| std::iter::repeat(t).take(repeat))
+    }
+
+    /// Runs `f` on every texel in the rectangle `[x0, x1) x [y0, y1)`. `f` must not depend on
+    /// where the texel is: a rectangle that covers a uniform plane changes its one texel.
+    pub fn for_each_in(&mut self, [x0, y0, x1, y1]: [u32; 4], mut f: impl FnMut(&mut Texel)) {
+        let whole = x0 == 0 && y0 == 0 && x1 >= self.width && y1 >= self.height;
+        if whole && self.is_uniform() {
+            f(&mut self.texels[0]);
+            return;
+        }
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        self.make_dense();
+        let width = self.width as usize;
+        for row in self
+            .texels
+            .chunks_exact_mut(width)
+            .take(y1 as usize)
+            .skip(y0 as usize)
+        {
+            row[x0 as usize..(x1 as usize).min(width)]
+                .iter_mut()
+                .for_each(&mut f);
+        }
+    }
+
+    /// Runs `f` on every texel; see [`Plane::for_each_in`].
+    pub fn for_each_mut(&mut self, f: impl FnMut(&mut Texel)) {
+        self.for_each_in([0, 0, self.width, self.height], f);
     }
 
     /// Channels that a verdict compares for this plane.
@@ -150,6 +232,15 @@ impl Plane {
             Aspect::Color => self.format.color_channels(),
             Aspect::Depth | Aspect::Stencil => 1,
         }
+    }
+}
+
+/// Planes are equal when they hold the same texel at every pixel, uniform or not.
+impl PartialEq for Plane {
+    fn eq(&self, other: &Plane) -> bool {
+        (self.format, self.aspect, self.width, self.height)
+            == (other.format, other.aspect, other.width, other.height)
+            && self.iter().eq(other.iter())
     }
 }
 
