@@ -6,6 +6,8 @@ use std::process::ExitCode;
 
 use umbra_backends::Stack;
 
+use crate::harness::stack_defs;
+
 /// A handler's result: its exit status, or why it could not do its work.
 pub type Outcome = Result<ExitCode, String>;
 
@@ -32,18 +34,30 @@ pub fn own_exe() -> Result<PathBuf, String> {
         .map_err(|e| format!("cannot find its own executable to start workers: {e}"))
 }
 
-/// The stacks named on the command line (all when none), or which name is unknown.
+/// The stacks named on the command line (the built-ins when none), or which name is unknown.
 pub fn stacks(names: &[String]) -> Result<Vec<Stack>, String> {
-    if names.is_empty() {
-        return Ok(Stack::ALL.to_vec());
+    stack_defs::select(names, &[], &[] as &[PathBuf])
+}
+
+/// The stacks a command selects with `--stacks`, `--stack` and `--stack-file`.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct StackArgs {
+    /// Stacks to run, comma-separated: built-in names, the kinds gl, vulkan and wgpu-gl, or
+    /// KIND:KEY=VALUE,... (default: the built-ins, or every stack of --stack-file)
+    #[arg(long, value_delimiter = ',')]
+    pub stacks: Vec<String>,
+    /// A stack defined here: NAME=KIND,KEY=VALUE,... (keys adapter, device, driver,
+    /// expectations, package, or environment variables such as LD_LIBRARY_PATH); repeatable
+    #[arg(long = "stack")]
+    pub definitions: Vec<String>,
+    /// A RON file of stack definitions, one entry per stack; repeatable
+    #[arg(long = "stack-file")]
+    pub files: Vec<PathBuf>,
+}
+
+impl StackArgs {
+    /// The stacks these arguments select.
+    pub fn resolve(&self) -> Result<Vec<Stack>, String> {
+        stack_defs::select(&self.stacks, &self.definitions, &self.files)
     }
-    names
-        .iter()
-        .map(|n| {
-            Stack::from_name(n).ok_or_else(|| {
-                let all: Vec<_> = Stack::ALL.iter().map(|s| s.name()).collect();
-                format!("unknown stack '{n}' (stacks: {})", all.join(", "))
-            })
-        })
-        .collect()
 }

@@ -3,14 +3,14 @@
 use std::process::ExitCode;
 
 use clap::Args;
-use umbra_backends::Stack;
 
 use crate::cli::Outcome;
+use crate::harness::stack_defs;
 
 /// The worker's arguments.
 #[derive(Debug, Args)]
 pub struct WorkerArgs {
-    /// Stack name (gl-llvmpipe, gl-softpipe, gl-zink, wgpu-vulkan, wgpu-gl).
+    /// Stack: a name, KIND:KEY=VALUE,..., or its RON definition (as the harness passes it).
     #[arg(long)]
     pub stack: String,
     /// Honour the test-only requests that abort or hang the worker.
@@ -20,9 +20,8 @@ pub struct WorkerArgs {
 
 /// Serves until stdin closes; the exit status is the worker's.
 pub fn worker_command(args: WorkerArgs) -> Outcome {
-    let stack =
-        Stack::from_name(&args.stack).ok_or_else(|| format!("unknown stack '{}'", args.stack))?;
+    let stack = stack_defs::from_arg(&args.stack)?;
     Ok(ExitCode::from(
-        umbra_backends::worker::serve(stack, args.test_hooks) as u8,
+        umbra_backends::worker::serve(&stack, args.test_hooks) as u8,
     ))
 }

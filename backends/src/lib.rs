@@ -4,67 +4,9 @@
 use serde::{Deserialize, Serialize};
 use umbra_cases::ir::{RunOutput, Scene};
 
-/// A driver stack: an API, a driver, and how the driver is selected.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub enum Stack {
-    /// OpenGL on Mesa llvmpipe (EGL surfaceless, the default gallium driver).
-    GlLlvmpipe,
-    /// OpenGL on Mesa softpipe (GALLIUM_DRIVER=softpipe).
-    GlSoftpipe,
-    /// OpenGL on Mesa zink over lavapipe (LIBGL_ALWAYS_SOFTWARE=1 GALLIUM_DRIVER=zink).
-    GlZink,
-    /// wgpu on Vulkan (lavapipe).
-    WgpuVulkan,
-    /// wgpu on its GL backend (EGL).
-    WgpuGl,
-}
+pub mod stack;
 
-impl Stack {
-    pub const ALL: [Stack; 5] = [
-        Stack::GlLlvmpipe,
-        Stack::GlSoftpipe,
-        Stack::GlZink,
-        Stack::WgpuVulkan,
-        Stack::WgpuGl,
-    ];
-
-    /// Short name used on the command line and in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Stack::GlLlvmpipe => "gl-llvmpipe",
-            Stack::GlSoftpipe => "gl-softpipe",
-            Stack::GlZink => "gl-zink",
-            Stack::WgpuVulkan => "wgpu-vulkan",
-            Stack::WgpuGl => "wgpu-gl",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Stack> {
-        Stack::ALL.into_iter().find(|s| s.name() == name)
-    }
-
-    /// Environment variables that select the driver; they must be set before the process
-    /// loads EGL or the Vulkan loader.
-    pub fn env(self) -> &'static [(&'static str, &'static str)] {
-        match self {
-            Stack::GlLlvmpipe => &[("GALLIUM_DRIVER", "llvmpipe")],
-            Stack::GlSoftpipe => &[("GALLIUM_DRIVER", "softpipe")],
-            Stack::GlZink => &[("LIBGL_ALWAYS_SOFTWARE", "1"), ("GALLIUM_DRIVER", "zink")],
-            Stack::WgpuVulkan => &[],
-            Stack::WgpuGl => &[("GALLIUM_DRIVER", "llvmpipe")],
-        }
-    }
-
-    /// The Debian package that provides the stack, for "missing backend" messages.
-    pub fn package(self) -> &'static str {
-        match self {
-            Stack::GlLlvmpipe | Stack::GlSoftpipe => "libegl-mesa0 libgl1-mesa-dri",
-            Stack::GlZink => "libegl-mesa0 libgl1-mesa-dri mesa-vulkan-drivers libvulkan1",
-            Stack::WgpuVulkan => "mesa-vulkan-drivers libvulkan1",
-            Stack::WgpuGl => "libegl-mesa0 libgl1-mesa-dri",
-        }
-    }
-}
+pub use stack::{identify, Kind, Stack};
 
 /// What a backend says about itself once it is up.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -72,8 +14,16 @@ pub struct BackendInfo {
     pub stack: Stack,
     /// GL_RENDERER / adapter name.
     pub renderer: String,
-    /// GL_VERSION / driver info.
+    /// GL_VENDOR / adapter vendor (PCI id).
+    pub vendor: String,
+    /// GL_VERSION / the adapter's driver info.
     pub version: String,
+    /// The Vulkan driver's name (VkPhysicalDeviceDriverProperties), empty on GL.
+    pub driver: String,
+    /// The API and how it was reached (EGL platform or device, wgpu backend and device type).
+    pub api: String,
+    /// How the backend reads back what the API cannot copy.
+    pub notes: String,
 }
 
 /// The result of running one scene.
@@ -97,11 +47,14 @@ pub mod wgpu;
 
 /// Opens the backend of `stack` in this process. The process environment must already select
 /// the driver (see [`Stack::env`]); one process holds one stack.
-pub fn open(stack: Stack) -> Result<Box<dyn Backend>, String> {
-    match stack {
-        Stack::GlLlvmpipe | Stack::GlSoftpipe | Stack::GlZink => gl::open(stack),
-        Stack::WgpuVulkan | Stack::WgpuGl => wgpu::open(stack),
-    }
+/// Fails when the driver is not the one the stack requires ([`Stack::check`]).
+pub fn open(stack: &Stack) -> Result<Box<dyn Backend>, String> {
+    let backend = match stack.kind {
+        Kind::Gl => gl::open(stack)?,
+        Kind::Vulkan | Kind::WgpuGl => wgpu::open(stack)?,
+    };
+    stack.check(backend.info())?;
+    Ok(backend)
 }
 
 pub mod worker;

@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use umbra_backends::Stack;
 
 use crate::cli::{self, Outcome};
+use crate::harness::stack_defs;
 use crate::report::dir::write_atomic;
 
 /// The benchmark's arguments.
@@ -56,9 +56,9 @@ pub fn bench_command(args: BenchArgs) -> Outcome {
         rounds: args.rounds.max(1),
     };
     if let Some(name) = args.in_process {
-        let stack = Stack::from_name(&name).ok_or_else(|| format!("unknown stack '{name}'"))?;
+        let stack = stack_defs::from_arg(&name)?;
         let out = args.child_out.ok_or("--in-process needs --child-out")?;
-        super::child(&options, stack, &out).map_err(|e| format!("{name}: {e}"))?;
+        super::child(&options, &stack, &out).map_err(|e| format!("{}: {e}", stack.name()))?;
         return Ok(ExitCode::SUCCESS);
     }
     let report = super::run(&options)?;

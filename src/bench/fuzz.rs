@@ -13,6 +13,7 @@ use umbra_backends::Stack;
 
 use crate::fuzz::fault::Fault;
 use crate::fuzz::{case_ids, minimize_generated, Backend};
+use crate::harness::stack_defs;
 
 /// Failures minimized per backend (minimizing costs seconds each).
 pub const MINIMIZED: usize = 3;
@@ -36,7 +37,7 @@ fn open(exe: &Path, name: &str) -> Result<Backend, String> {
     if let Some(f) = Fault::from_name(name) {
         return Ok(Backend::Fault(f));
     }
-    let stack = Stack::from_name(name).ok_or_else(|| format!("unknown stack {name}"))?;
+    let stack = stack_defs::from_arg(name)?;
     let worker = Worker::spawn(exe, stack, WorkerOptions::default())?;
     Ok(Backend::from_worker(worker, exe)?.without_expectations())
 }

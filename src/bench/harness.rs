@@ -13,7 +13,7 @@ use umbra_oracle::predict;
 use super::progress;
 use crate::harness::expectations::Expectations;
 use crate::harness::judge::judge_worker;
-use crate::harness::stacks;
+use crate::harness::stacks::{self, Judging};
 use crate::report::case::Status;
 
 /// Worker-path timings, in seconds (totals over every scene of a pass).
@@ -48,6 +48,7 @@ pub fn worker(
     };
     let start = Instant::now();
     let mut w = Worker::spawn(exe, stack, options)?;
+    let judging = Judging::of(w.info());
     let mut t = HarnessTimes {
         spawn_s: start.elapsed().as_secs_f64(),
         warm_s: f64::INFINITY,
@@ -78,7 +79,7 @@ pub fn worker(
     let start = Instant::now();
     let mut reports = Vec::with_capacity(scenes.len());
     for (s, r) in scenes.iter().zip(results) {
-        reports.push(judge_worker(s, stack, r, &known));
+        reports.push(judge_worker(s, &judging, r, &known));
         bar.inc(1);
     }
     t.judge_s = start.elapsed().as_secs_f64();
@@ -105,7 +106,7 @@ pub fn worker(
 
 /// The oracle's time over `scenes`: spec mode under the stack's API plus the stack's profile,
 /// as a judgement needs; best of `rounds`.
-pub fn oracle(stack: Stack, scenes: &[Scene], rounds: usize) -> f64 {
+pub fn oracle(stack: &Stack, scenes: &[Scene], rounds: usize) -> f64 {
     let (spec, profile) = (stacks::spec_model(stack), stacks::profile_model(stack));
     let mut best = f64::INFINITY;
     let bar = progress::bar(rounds, "oracle rounds");
@@ -113,7 +114,9 @@ pub fn oracle(stack: Stack, scenes: &[Scene], rounds: usize) -> f64 {
         let start = Instant::now();
         for s in scenes {
             std::hint::black_box(predict(s, spec));
-            std::hint::black_box(predict(s, profile));
+            if let Some(profile) = profile {
+                std::hint::black_box(predict(s, profile));
+            }
         }
         best = best.min(start.elapsed().as_secs_f64());
         bar.inc(1);

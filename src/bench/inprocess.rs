@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 use umbra_backends::gl::{digest, GlBackend, Tape};
-use umbra_backends::{Backend, Outcome, Stack};
+use umbra_backends::{Backend, Kind, Outcome, Stack};
 use umbra_cases::ir::Scene;
 
 use super::progress;
@@ -45,8 +45,8 @@ pub struct Bare {
 }
 
 /// Runs the in-process measurement of `stack` over `scenes` and writes it as RON to `out`.
-pub fn child(stack: Stack, scenes: &[Scene], rounds: usize, out: &Path) -> Result<(), String> {
-    let result = if matches!(stack, Stack::GlLlvmpipe | Stack::GlSoftpipe | Stack::GlZink) {
+pub fn child(stack: &Stack, scenes: &[Scene], rounds: usize, out: &Path) -> Result<(), String> {
+    let result = if stack.kind == Kind::Gl {
         gl(stack, scenes, rounds)?
     } else {
         any(stack, scenes, rounds)?
@@ -96,7 +96,7 @@ fn warm_round(backend: &mut dyn Backend, scenes: &[Scene], ran: &[usize]) -> f64
     .1
 }
 
-fn gl(stack: Stack, scenes: &[Scene], rounds: usize) -> Result<InProcess, String> {
+fn gl(stack: &Stack, scenes: &[Scene], rounds: usize) -> Result<InProcess, String> {
     let (backend, open_s) = time(|| GlBackend::open(stack));
     let mut backend = backend?;
     let mut result = InProcess {
@@ -176,7 +176,7 @@ fn gl(stack: Stack, scenes: &[Scene], rounds: usize) -> Result<InProcess, String
     Ok(result)
 }
 
-fn any(stack: Stack, scenes: &[Scene], rounds: usize) -> Result<InProcess, String> {
+fn any(stack: &Stack, scenes: &[Scene], rounds: usize) -> Result<InProcess, String> {
     let (backend, open_s) = time(|| umbra_backends::open(stack));
     let mut backend = backend?;
     let mut result = InProcess {

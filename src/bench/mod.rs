@@ -52,17 +52,17 @@ fn fresh_cache(name: &str) -> Result<PathBuf, String> {
 }
 
 /// Runs the in-process measurement of `stack` in a child process with the stack's environment.
-fn in_child(options: &BenchOptions, stack: Stack) -> Result<InProcess, String> {
+fn in_child(options: &BenchOptions, stack: &Stack) -> Result<InProcess, String> {
     let cache = fresh_cache(&format!("{}-inprocess", stack.name()))?;
     let out = cache.with_extension("ron");
     let status = Command::new(&options.exe)
-        .args(["bench", "--in-process", stack.name()])
+        .args(["bench", "--in-process", &stack.to_ron()])
         .args(["--cases", &options.cases.to_string()])
         .args(["--seed", &options.seed.to_string()])
         .args(["--rounds", &options.rounds.to_string()])
         .arg("--child-out")
         .arg(&out)
-        .envs(stack.env().iter().copied())
+        .envs(&stack.env)
         .env("MESA_SHADER_CACHE_DIR", &cache)
         .status()
         .map_err(|e| format!("cannot start {}: {e}", options.exe.display()))?;
@@ -93,10 +93,10 @@ pub fn run(options: &BenchOptions) -> Result<Report, String> {
         rounds: options.rounds,
         stacks: vec![],
     };
-    for &stack in &options.stacks {
+    for stack in &options.stacks {
         eprintln!("umbra bench: {}", stack.name());
         let mut row = StackReport {
-            stack,
+            stack: stack.clone(),
             ..StackReport::default()
         };
         match in_child(options, stack) {
@@ -104,7 +104,7 @@ pub fn run(options: &BenchOptions) -> Result<Report, String> {
             Err(e) => row.missing.push(format!("in process: {e}")),
         }
         let cache = fresh_cache(&format!("{}-worker", stack.name()))?;
-        match harness::worker(&options.exe, stack, &scenes, options.rounds, &cache) {
+        match harness::worker(&options.exe, stack.clone(), &scenes, options.rounds, &cache) {
             Ok(h) => row.harness = Some(h),
             Err(e) => row.missing.push(format!("worker: {e}")),
         }
@@ -117,7 +117,7 @@ pub fn run(options: &BenchOptions) -> Result<Report, String> {
 }
 
 /// The child side of [`in_child`]: `umbra bench --in-process STACK --child-out FILE`.
-pub fn child(options: &BenchOptions, stack: Stack, out: &Path) -> Result<(), String> {
+pub fn child(options: &BenchOptions, stack: &Stack, out: &Path) -> Result<(), String> {
     let scenes = scenes(options.seed, options.cases);
     inprocess::child(stack, &scenes, options.rounds, out)
 }

@@ -27,7 +27,7 @@ pub struct StackReport {
 impl Default for StackReport {
     fn default() -> Self {
         StackReport {
-            stack: Stack::GlLlvmpipe,
+            stack: Stack::gl_llvmpipe(),
             in_process: None,
             harness: None,
             oracle_s: None,
@@ -196,7 +196,7 @@ impl Report {
                     b.map_or(0, |b| b.reads),
                 );
             }
-            if let (Stack::GlLlvmpipe, Some(r)) = (s.stack, d.oracle_ratio) {
+            if let (true, Some(r)) = (s.stack == Stack::gl_llvmpipe(), d.oracle_ratio) {
                 let verdict = if r <= MAX_ORACLE_RATIO {
                     "met"
                 } else {

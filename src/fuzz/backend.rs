@@ -10,6 +10,8 @@ use umbra_cases::ir::{RunOutput, Scene};
 use super::fault::Fault;
 use crate::harness::expectations::{self, Expectations};
 use crate::harness::judge::judge_worker;
+use crate::harness::stack_defs;
+use crate::harness::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
 
 /// The property a case broke on a backend.
@@ -37,6 +39,7 @@ pub enum Backend {
     Stack {
         worker: Box<Worker>,
         known: Expectations,
+        judging: Judging,
         exe: PathBuf,
     },
     Fault(Fault),
@@ -47,35 +50,28 @@ impl Backend {
     pub fn from_worker(worker: Worker, exe: &Path) -> Result<Backend, String> {
         Ok(Backend::Stack {
             known: expectations::load(worker.stack())?,
+            judging: Judging::of(worker.info()),
             worker: Box::new(worker),
             exe: exe.to_path_buf(),
         })
     }
 
-    /// Opens `name`: a stack name (its worker started from `exe`) or `fault:<fault>`.
+    /// Opens `name`: a stack (a name or a `KIND:KEY=VALUE,...` definition, its worker started
+    /// from `exe`) or `fault:<fault>`.
     pub fn open(name: &str, exe: &Path) -> Result<Backend, String> {
         if let Some(f) = Fault::from_name(name) {
             return Ok(Backend::Fault(f));
         }
-        let Some(stack) = Stack::from_name(name) else {
-            let mut all: Vec<&str> = Stack::ALL.iter().map(|s| s.name()).collect();
-            all.extend(Fault::ALL.iter().map(|f| f.name()));
-            return Err(format!(
-                "unknown backend '{name}' (backends: {})",
-                all.join(", ")
-            ));
-        };
-        let known = expectations::load(stack)?;
+        let stack = stack_defs::named(name, &[]).map_err(|e| {
+            let faults: Vec<&str> = Fault::ALL.iter().map(|f| f.name()).collect();
+            format!("{e} (or a fault backend: {})", faults.join(", "))
+        })?;
         let worker = Worker::spawn(exe, stack, WorkerOptions::default())
             .map_err(|e| format!("{name}: {e}"))?;
-        Ok(Backend::Stack {
-            worker: Box::new(worker),
-            known,
-            exe: exe.to_path_buf(),
-        })
+        Backend::from_worker(worker, exe)
     }
 
-    pub fn name(&self) -> &'static str {
+    pub fn name(&self) -> &str {
         match self {
             Backend::Stack { worker, .. } => worker.stack().name(),
             Backend::Fault(f) => f.name(),
@@ -125,8 +121,14 @@ impl Backend {
 
     /// [`Backend::run_alone`], with what the backend produced.
     pub fn run_alone_with_output(&mut self, scene: &Scene) -> (CaseReport, Option<RunOutput>) {
-        if let Backend::Stack { worker, exe, .. } = self {
-            let stack = worker.stack();
+        if let Backend::Stack {
+            worker,
+            exe,
+            judging,
+            ..
+        } = self
+        {
+            let stack = worker.stack().clone();
             match Worker::spawn(exe, stack, WorkerOptions::default()) {
                 Ok(fresh) => **worker = fresh,
                 Err(e) => {
@@ -134,7 +136,7 @@ impl Backend {
                         status: format!("a fresh worker did not start: {e}"),
                         stderr: String::new(),
                     };
-                    let r = judge_worker(scene, stack, result, &Expectations::default());
+                    let r = judge_worker(scene, judging, result, &Expectations::default());
                     return (r, None);
                 }
             }
@@ -151,14 +153,18 @@ impl Backend {
     /// unsupported case).
     pub fn run_with_output(&mut self, scene: &Scene) -> (CaseReport, Option<RunOutput>) {
         match self {
-            Backend::Stack { worker, known, .. } => {
-                let stack = worker.stack();
+            Backend::Stack {
+                worker,
+                known,
+                judging,
+                ..
+            } => {
                 let result = worker.run(scene);
                 let output = match &result {
                     CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),
                     _ => None,
                 };
-                (judge_worker(scene, stack, result, known), output)
+                (judge_worker(scene, judging, result, known), output)
             }
             Backend::Fault(f) => f.run_with_output(scene),
         }
@@ -174,7 +180,7 @@ impl Backend {
     }
 
     /// The stack, for a stack backend.
-    pub fn stack(&self) -> Option<Stack> {
+    pub fn stack(&self) -> Option<&Stack> {
         match self {
             Backend::Stack { worker, .. } => Some(worker.stack()),
             Backend::Fault(_) => None,

@@ -11,6 +11,7 @@ use umbra_oracle::{predict, Driver, Model};
 
 use crate::harness::expectations::Expectations;
 use crate::harness::judge::{judge_output, judge_profile};
+use crate::harness::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
 
 /// One injected driver bug.
@@ -144,7 +145,10 @@ impl Fault {
             out
         });
         let mut report = match &output {
-            Some(out) => judge_output(scene, Stack::GlLlvmpipe, out, &Expectations::default()),
+            Some(out) => {
+                let judging = Judging::expected(&Stack::gl_llvmpipe());
+                judge_output(scene, &judging, out, &Expectations::default())
+            }
             None => CaseReport {
                 scene: scene.name.clone(),
                 group: scene.group.clone(),

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use umbra_backends::Stack;
+use umbra_backends::{BackendInfo, Stack};
 
 /// A known failure of one stack.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -29,9 +29,21 @@ pub struct KnownProfileFinding {
     pub evidence: String,
 }
 
+/// The driver an expectations file was made on, as its backend reported it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MadeOn {
+    /// GL_RENDERER / adapter name.
+    pub renderer: String,
+    /// GL_VERSION / the adapter's driver info.
+    pub version: String,
+}
+
 /// The expectations of one stack.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Expectations {
+    /// The driver the file was made on; a run on another one says so.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub made_on: Option<MadeOn>,
     #[serde(default)]
     pub known_failures: Vec<KnownFailure>,
     #[serde(default)]
@@ -46,18 +58,45 @@ impl Expectations {
     pub fn is_known_profile_finding(&self, scene: &str) -> bool {
         self.known_profile_findings.iter().any(|k| k.scene == scene)
     }
+
+    /// A note when the file was made on another driver than the one `info` reports.
+    pub fn other_driver(&self, stack: &Stack, info: &BackendInfo) -> Option<String> {
+        let made = self.made_on.as_ref()?;
+        (made.renderer != info.renderer || made.version != info.version).then(|| {
+            format!(
+                "{}: expectations {} were made on {} ({}), this run is on {} ({})",
+                stack.name(),
+                path(stack).display(),
+                made.renderer,
+                made.version,
+                info.renderer,
+                info.version
+            )
+        })
+    }
 }
 
-pub fn path(stack: Stack) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("expectations")
-        .join(format!("{}.ron", stack.name()))
+/// The stack's expectations file: its own, or `expectations/<stack>.ron`.
+pub fn path(stack: &Stack) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    match &stack.expectations {
+        Some(p) => root.join(p),
+        None => root
+            .join("expectations")
+            .join(format!("{}.ron", stack.name())),
+    }
 }
 
-/// Loads `expectations/<stack>.ron`; a missing file means no known failures.
-pub fn load(stack: Stack) -> Result<Expectations, String> {
+/// Loads the stack's expectations; a missing file means no known failures, unless the stack
+/// names its file.
+pub fn load(stack: &Stack) -> Result<Expectations, String> {
     let p = path(stack);
     match std::fs::read_to_string(&p) {
+        Err(e) if stack.expectations.is_some() => Err(format!(
+            "{}: its expectations file {}: {e}",
+            stack.name(),
+            p.display()
+        )),
         Err(_) => Ok(Expectations::default()),
         Ok(text) => ron::from_str(&text).map_err(|e| {
             format!(

@@ -1,13 +1,13 @@
 //! Verdicts for one case on one stack: conformance (spec mode) and the driver profile.
 
 use umbra_backends::worker::CaseResult as WorkerResult;
-use umbra_backends::{Outcome, Stack};
+use umbra_backends::Outcome;
 use umbra_cases::ir::{RunOutput, Scene};
 use umbra_oracle::verdict::{judge, PixelMismatch, Verdict};
 use umbra_oracle::{explain, predict, Model, Prediction};
 
 use super::expectations::Expectations;
-use super::stacks;
+use super::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
 
 fn describe(v: &Verdict) -> String {
@@ -46,8 +46,21 @@ pub fn trace(scene: &Scene, model: Model, v: &Verdict) -> Vec<String> {
 /// The spec and profile predictions of a scene, the profile's on a second thread: judging is
 /// most of a case's time (README, Benchmarks), and the worker process idles meanwhile.
 fn predict_both(scene: &Scene, spec: Model, profile: Model) -> (Prediction, Prediction) {
+    let (spec, profile) = predict_with(scene, spec, Some(profile));
+    (
+        spec,
+        profile.unwrap_or_else(|| unreachable!("a profile was given")),
+    )
+}
+
+/// [`predict_both`] where the stack may have no profile.
+fn predict_with(
+    scene: &Scene,
+    spec: Model,
+    profile: Option<Model>,
+) -> (Prediction, Option<Prediction>) {
     std::thread::scope(|s| {
-        let other = s.spawn(|| predict(scene, profile));
+        let other = s.spawn(|| profile.map(|m| predict(scene, m)));
         let spec = predict(scene, spec);
         let profile = other
             .join()
@@ -56,18 +69,18 @@ fn predict_both(scene: &Scene, spec: Model, profile: Model) -> (Prediction, Pred
     })
 }
 
-/// Judges what a stack produced for a scene.
+/// Judges what a stack produced for a scene: by the spec, and bit for bit by its driver's
+/// profile when it has one.
 pub fn judge_output(
     scene: &Scene,
-    stack: Stack,
+    judging: &Judging,
     out: &RunOutput,
     known: &Expectations,
 ) -> CaseReport {
-    let spec_model = stacks::spec_model(stack);
-    let profile_model = stacks::profile_model(stack);
-    let (spec, profile) = predict_both(scene, spec_model, profile_model);
+    let spec_model = judging.spec;
+    let (spec, profile) = predict_with(scene, spec_model, judging.profile);
     let conformance = judge(&spec, out);
-    let profile = judge(&profile, out);
+    let profile = profile.map(|p| judge(&p, out));
     let known = known.is_known(&scene.name);
     let status = match (conformance.passed(), known) {
         (true, None) => Status::Pass,
@@ -81,18 +94,18 @@ pub fn judge_output(
         (true, Some(k)) => format!("listed as failing ({}) but passed", k.rule),
         (true, None) => String::new(),
     };
-    let explain = if conformance.passed() {
-        trace(scene, profile_model, &profile)
-    } else {
-        trace(scene, spec_model, &conformance)
+    let explain = match (&profile, judging.profile) {
+        _ if !conformance.passed() => trace(scene, spec_model, &conformance),
+        (Some(p), Some(model)) => trace(scene, model, p),
+        _ => vec![],
     };
     CaseReport {
         scene: scene.name.clone(),
         group: scene.group.clone(),
-        column: stack.name().into(),
+        column: judging.column.clone(),
         status,
         detail,
-        profile_finding: (!profile.passed()).then(|| describe(&profile)),
+        profile_finding: profile.filter(|p| !p.passed()).map(|p| describe(&p)),
         explain,
         compared: conformance.compared,
         open: conformance.open,
@@ -102,14 +115,14 @@ pub fn judge_output(
 /// Turns a worker's answer into a report.
 pub fn judge_worker(
     scene: &Scene,
-    stack: Stack,
+    judging: &Judging,
     result: WorkerResult,
     known: &Expectations,
 ) -> CaseReport {
     let report = |status, detail: String| CaseReport {
         scene: scene.name.clone(),
         group: scene.group.clone(),
-        column: stack.name().into(),
+        column: judging.column.clone(),
         status,
         detail,
         profile_finding: None,
@@ -118,7 +131,7 @@ pub fn judge_worker(
         open: 0,
     };
     match result {
-        WorkerResult::Outcome(Outcome::Ran(out)) => judge_output(scene, stack, &out, known),
+        WorkerResult::Outcome(Outcome::Ran(out)) => judge_output(scene, judging, &out, known),
         WorkerResult::Outcome(Outcome::Unsupported(why)) => report(Status::Unsupported, why),
         WorkerResult::Refused(why) => {
             report(Status::Crash, format!("the worker refused the case: {why}"))

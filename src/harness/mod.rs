@@ -3,5 +3,6 @@
 
 pub mod expectations;
 pub mod judge;
+pub mod stack_defs;
 pub mod stacks;
 pub mod suite;

@@ -23,7 +23,7 @@ pub fn expectations_command(args: ExpectationsArgs) -> Outcome {
     let exe = cli::own_exe()?;
     let mut clean = true;
     for stack in cli::stacks(&args.stacks)? {
-        let r = refresh(&exe, stack)?;
+        let r = refresh(&exe, &stack)?;
         println!(
             "{}: {} profile findings ({} new, {} gone), {} conformance results need a person",
             stack.name(),
@@ -43,7 +43,7 @@ pub fn expectations_command(args: ExpectationsArgs) -> Outcome {
         }
         clean &= r.new.is_empty() && r.gone.is_empty() && r.unexpected.is_empty();
         if args.write {
-            write(stack, r.findings)?;
+            write(&stack, r.findings)?;
         }
     }
     Ok(cli::verdict(clean))

@@ -16,6 +16,7 @@ use umbra_backends::Stack;
 use crate::fuzz::{self, Backend, FuzzOptions};
 use crate::harness::expectations::{self, Expectations, KnownProfileFinding};
 use crate::harness::judge::judge_worker;
+use crate::harness::stacks::Judging;
 use crate::harness::suite;
 use crate::report::case::{CaseReport, Status};
 
@@ -32,23 +33,24 @@ pub struct Refresh {
     pub unexpected: Vec<String>,
 }
 
-fn spawn(exe: &Path, stack: Stack) -> Result<Worker, String> {
+fn spawn(exe: &Path, stack: &Stack) -> Result<Worker, String> {
     let options = WorkerOptions {
         timeout: Duration::from_secs(60),
         ..WorkerOptions::default()
     };
-    Worker::spawn(exe, stack, options).map_err(|e| format!("{}: {e}", stack.name()))
+    Worker::spawn(exe, stack.clone(), options).map_err(|e| format!("{}: {e}", stack.name()))
 }
 
 /// Runs the suite and the property cases of `stack` and compares them with its expectations.
-pub fn refresh(exe: &Path, stack: Stack) -> Result<Refresh, String> {
+pub fn refresh(exe: &Path, stack: &Stack) -> Result<Refresh, String> {
     let known = expectations::load(stack)?;
     let mut reports: Vec<CaseReport> = Vec::new();
     let mut worker = spawn(exe, stack)?;
+    let judging = Judging::of(worker.info());
     for case in suite::all(suite::TEST_SIZE)? {
         reports.push(judge_worker(
             &case.scene,
-            stack,
+            &judging,
             worker.run(&case.scene),
             &known,
         ));
@@ -88,10 +90,11 @@ pub fn refresh(exe: &Path, stack: Stack) -> Result<Refresh, String> {
 
 /// Rewrites `expectations/<stack>.ron` with `findings` as its known profile findings, keeping
 /// its known failures and the comment lines that open the file.
-pub fn write(stack: Stack, findings: Vec<KnownProfileFinding>) -> Result<(), String> {
+pub fn write(stack: &Stack, findings: Vec<KnownProfileFinding>) -> Result<(), String> {
     let path = expectations::path(stack);
     let old = std::fs::read_to_string(&path).unwrap_or_default();
     let updated = Expectations {
+        made_on: expectations::load(stack)?.made_on,
         known_failures: expectations::load(stack)?.known_failures,
         known_profile_findings: findings,
     };
@@ -120,6 +123,7 @@ mod tests {
     #[test]
     fn render_keeps_the_header_and_reads_back() {
         let e = Expectations {
+            made_on: None,
             known_failures: vec![KnownFailure {
                 scene: "a".into(),
                 rule: "GL 4.6 §17.3.6: it's clamped".into(),

@@ -75,10 +75,10 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
     for (driver, name) in PROFILES {
         summary.columns.push(name.to_string());
         // A profile models its driver's known bugs too: they are expected failures here.
-        let known = Stack::ALL
+        let known = Stack::builtins()
             .into_iter()
-            .filter(|s| stacks::profile_model(*s).driver() == Some(driver))
-            .map(expectations::load)
+            .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
+            .map(|s| expectations::load(&s))
             .collect::<Result<Vec<_>, _>>()?;
         for case in &cases {
             let mut r = judge_profile(&case.scene, Model::profile(driver), name);
@@ -107,22 +107,23 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
     };
     // A valid report from the start: an interrupted run leaves what it had measured.
     write(&mut summary)?;
-    for &stack in &options.stacks {
+    for stack in &options.stacks {
         let known = expectations::load(stack)?;
         let worker_options = WorkerOptions {
             timeout: options.timeout,
             ..WorkerOptions::default()
         };
-        let mut worker = match Worker::spawn(&options.exe, stack, worker_options) {
+        let mut worker = match Worker::spawn(&options.exe, stack.clone(), worker_options) {
             Ok(w) => w,
             Err(why) => {
                 summary.missing.push((
-                    stack,
+                    stack.clone(),
                     format!("{why} (Debian packages: {})", stack.package()),
                 ));
                 continue;
             }
         };
+        let judging = stacks::Judging::of(worker.info());
         summary.columns.push(stack.name().to_string());
         for case in &cases {
             let result = worker.run(&case.scene);
@@ -130,7 +131,7 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
                 CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),
                 _ => None,
             };
-            let r = judge_worker(&case.scene, stack, result, &known);
+            let r = judge_worker(&case.scene, &judging, result, &known);
             let io = |e: std::io::Error| {
                 format!("{}: cannot write the report: {e}", options.out.display())
             };

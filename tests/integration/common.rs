@@ -44,7 +44,7 @@ pub fn spawn_or_skip(stack: Stack, what: &str) -> Option<Worker> {
 
 /// [`spawn_or_skip`] with the caller's worker options.
 pub fn spawn_with_or_skip(stack: Stack, options: WorkerOptions, what: &str) -> Option<Worker> {
-    match Worker::spawn(exe(), stack, options) {
+    match Worker::spawn(exe(), stack.clone(), options) {
         Ok(w) => Some(w),
         Err(e) => {
             assert!(

@@ -12,14 +12,15 @@ use umbra_oracle::{Driver, Model};
 
 fn run_stack(stack: Stack) {
     let cases = suite::all(suite::TEST_SIZE).expect("the suite loads");
-    let known = expectations::load(stack).expect("the expectations file parses");
-    let Some(mut worker) = common::spawn_or_skip(stack, "the conformance run") else {
+    let known = expectations::load(&stack).expect("the expectations file parses");
+    let Some(mut worker) = common::spawn_or_skip(stack.clone(), "the conformance run") else {
         return;
     };
+    let judging = stacks::Judging::of(worker.info());
     let mut failures = Vec::new();
     let mut unsupported = Vec::new();
     for case in &cases {
-        let r = judge_worker(&case.scene, stack, worker.run(&case.scene), &known);
+        let r = judge_worker(&case.scene, &judging, worker.run(&case.scene), &known);
         match r.status {
             Status::Pass | Status::ExpectedFail => {}
             Status::Unsupported => unsupported.push(format!("{}: {}", r.scene, r.detail)),
@@ -40,7 +41,7 @@ fn run_stack(stack: Stack) {
             (None, true) if r.status != Status::Unsupported => failures.push(format!(
                 "{}: the profile now matches; remove it from known_profile_findings in {}",
                 r.scene,
-                expectations::path(stack).display()
+                expectations::path(&stack).display()
             )),
             _ => {}
         }
@@ -60,27 +61,33 @@ fn run_stack(stack: Stack) {
 
 #[test]
 fn gl_llvmpipe() {
-    run_stack(Stack::GlLlvmpipe);
+    run_stack(Stack::gl_llvmpipe());
 }
 
 #[test]
 fn gl_softpipe() {
-    run_stack(Stack::GlSoftpipe);
+    run_stack(Stack::gl_softpipe());
 }
 
 #[test]
 fn gl_zink() {
-    run_stack(Stack::GlZink);
+    run_stack(Stack::gl_zink());
 }
 
 #[test]
 fn wgpu_vulkan() {
-    run_stack(Stack::WgpuVulkan);
+    run_stack(Stack::wgpu_vulkan());
 }
 
 #[test]
 fn wgpu_gl() {
-    run_stack(Stack::WgpuGl);
+    run_stack(Stack::wgpu_gl());
+}
+
+/// SwiftShader (chromium's Vulkan ICD): judged by the spec alone, it has no profile.
+#[test]
+fn wgpu_swiftshader() {
+    run_stack(Stack::wgpu_swiftshader());
 }
 
 /// The oracle's own consistency: every driver profile predicts values the spec allows.
@@ -96,10 +103,10 @@ fn every_profile_conforms_to_the_spec() {
     ] {
         // A profile models its driver, bugs included: a known failure of a stack judged by this
         // profile is a known non-conformance of the profile too.
-        let known: Vec<expectations::Expectations> = Stack::ALL
+        let known: Vec<expectations::Expectations> = Stack::builtins()
             .into_iter()
-            .filter(|s| stacks::profile_model(*s).driver() == Some(driver))
-            .map(|s| expectations::load(s).expect("the expectations file parses"))
+            .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
+            .map(|s| expectations::load(&s).expect("the expectations file parses"))
             .collect();
         for case in &cases {
             let r = judge_profile(&case.scene, Model::profile(driver), &format!("{driver:?}"));

@@ -28,14 +28,15 @@ fn ran(r: CaseResult) -> Option<RunOutput> {
 
 #[test]
 fn gl_and_vulkan_agree_where_the_spec_decides() {
-    let (Some(mut gl), Some(mut vk)) = (spawn(Stack::GlLlvmpipe), spawn(Stack::WgpuVulkan)) else {
+    let (Some(mut gl), Some(mut vk)) = (spawn(Stack::gl_llvmpipe()), spawn(Stack::wgpu_vulkan()))
+    else {
         return;
     };
     let mut disagreements = Vec::new();
     let mut freedom: BTreeMap<String, usize> = BTreeMap::new();
     let mut compared = 0usize;
-    let known = [Stack::GlLlvmpipe, Stack::WgpuVulkan]
-        .map(|s| expectations::load(s).expect("the expectations file parses"));
+    let known = [Stack::gl_llvmpipe(), Stack::wgpu_vulkan()]
+        .map(|s| expectations::load(&s).expect("the expectations file parses"));
     for case in suite::all(suite::TEST_SIZE).expect("the suite loads") {
         let scene = &case.scene;
         // A known driver bug on either side is a known disagreement (with its own evidence).
@@ -45,8 +46,8 @@ fn gl_and_vulkan_agree_where_the_spec_decides() {
         let (Some(a), Some(b)) = (ran(gl.run(scene)), ran(vk.run(scene))) else {
             continue;
         };
-        let gl_spec = predict(scene, stacks::spec_model(Stack::GlLlvmpipe));
-        let vk_spec = predict(scene, stacks::spec_model(Stack::WgpuVulkan));
+        let gl_spec = predict(scene, stacks::spec_model(&Stack::gl_llvmpipe()));
+        let vk_spec = predict(scene, stacks::spec_model(&Stack::wgpu_vulkan()));
         for (e_gl, e_vk) in gl_spec.readbacks.iter().zip(&vk_spec.readbacks) {
             let (Some(ra), Some(rb)) = (
                 a.readbacks.iter().find(|r| r.command == e_gl.command),

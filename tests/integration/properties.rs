@@ -36,10 +36,10 @@ fn report_dir() -> PathBuf {
 
 fn property(stack: Stack) {
     let exe = common::exe();
-    let Some(worker) = common::spawn_or_skip(stack, "the fuzzing properties") else {
+    let Some(worker) = common::spawn_or_skip(stack.clone(), "the fuzzing properties") else {
         return;
     };
-    let known = expectations::load(stack).expect("the expectations file parses");
+    let known = expectations::load(&stack).expect("the expectations file parses");
     let mut backend = Backend::from_worker(worker, exe).expect("expectations load");
     let file = fuzz::regression_file(stack.name());
     let ids = fuzz::backend_case_ids(stack.name(), cases(), SEED).unwrap_or_else(|e| panic!("{e}"));
@@ -66,14 +66,14 @@ fn property(stack: Stack) {
             stale.push(format!(
                 "{}: the profile now matches; remove it from known_profile_findings in {}",
                 r.scene,
-                expectations::path(stack).display()
+                expectations::path(&stack).display()
             ));
         }
     }
     let mut text = String::new();
     if !summary.findings.is_empty() {
         let out = report_dir().join(stack.name());
-        fuzz::write_findings(&out, &summary, stacks::spec_model(stack)).expect("report written");
+        fuzz::write_findings(&out, &summary, stacks::spec_model(&stack)).expect("report written");
         fuzz::write_report(&out, &summary).expect("report written");
         let written = fuzz::persist(&summary.findings, stack.name(), &file, &suite::corpus_dir())
             .expect("findings persisted");
@@ -87,7 +87,7 @@ fn property(stack: Stack) {
                 .map(|p| p.display().to_string())
                 .collect::<Vec<_>>()
                 .join(", "),
-            expectations::path(stack).display()
+            expectations::path(&stack).display()
         ));
         for f in &summary.findings {
             if let Some(p) = &f.report.profile_finding {
@@ -110,25 +110,30 @@ fn property(stack: Stack) {
 
 #[test]
 fn gl_llvmpipe() {
-    property(Stack::GlLlvmpipe);
+    property(Stack::gl_llvmpipe());
 }
 
 #[test]
 fn gl_softpipe() {
-    property(Stack::GlSoftpipe);
+    property(Stack::gl_softpipe());
 }
 
 #[test]
 fn gl_zink() {
-    property(Stack::GlZink);
+    property(Stack::gl_zink());
 }
 
 #[test]
 fn wgpu_vulkan() {
-    property(Stack::WgpuVulkan);
+    property(Stack::wgpu_vulkan());
 }
 
 #[test]
 fn wgpu_gl() {
-    property(Stack::WgpuGl);
+    property(Stack::wgpu_gl());
+}
+
+#[test]
+fn wgpu_swiftshader() {
+    property(Stack::wgpu_swiftshader());
 }

@@ -68,9 +68,9 @@ fn build(dir: &Path, scene: &Scene) -> PathBuf {
 
 /// Runs a built program on a GL stack: its exit status and output; `None` when no driver
 /// opened.
-fn run_on(exe: &Path, stack: Stack) -> Option<(i32, String)> {
+fn run_on(exe: &Path, stack: &Stack) -> Option<(i32, String)> {
     let out = Command::new(exe)
-        .envs(stack.env().iter().copied())
+        .envs(&stack.env)
         .env("LP_NUM_THREADS", "0")
         .output()
         .expect("the program runs");
@@ -90,7 +90,7 @@ fn run_on(exe: &Path, stack: Stack) -> Option<(i32, String)> {
 }
 
 fn run_llvmpipe(exe: &Path) -> Option<(i32, String)> {
-    run_on(exe, Stack::GlLlvmpipe)
+    run_on(exe, &Stack::gl_llvmpipe())
 }
 
 fn scene(name: &str) -> Scene {
@@ -105,7 +105,7 @@ fn scene(name: &str) -> Scene {
 /// What umbra says about a scene on a stack: listed in its expectations file = fails (1).
 /// `None` for a failure listed as needing the cases before it in the same worker ("passes
 /// alone"): a standalone program cannot reproduce it.
-fn umbra_exit_on(name: &str, stack: Stack) -> Option<i32> {
+fn umbra_exit_on(name: &str, stack: &Stack) -> Option<i32> {
     let known = expectations::load(stack).expect("expectations load");
     match known.is_known(name) {
         Some(k) if k.rule.contains("passes alone") => None,
@@ -114,7 +114,7 @@ fn umbra_exit_on(name: &str, stack: Stack) -> Option<i32> {
 }
 
 fn umbra_exit(name: &str) -> Option<i32> {
-    umbra_exit_on(name, Stack::GlLlvmpipe)
+    umbra_exit_on(name, &Stack::gl_llvmpipe())
 }
 
 #[test]
@@ -212,7 +212,7 @@ fn every_supported_scene_agrees_with_umbra_on_gl_stacks() {
         return;
     }
     let dir = common::temp_dir("repro-all");
-    let stacks = [Stack::GlLlvmpipe, Stack::GlSoftpipe, Stack::GlZink];
+    let stacks = [Stack::gl_llvmpipe(), Stack::gl_softpipe(), Stack::gl_zink()];
     let (mut agree, mut unsupported, mut state_dependent) = (0, 0, 0);
     let mut disagree = Vec::new();
     for case in suite::all(suite::TEST_SIZE).expect("the suite loads") {
@@ -222,7 +222,7 @@ fn every_supported_scene_agrees_with_umbra_on_gl_stacks() {
             continue;
         }
         let exe = build(&dir, &s);
-        for stack in stacks {
+        for stack in &stacks {
             let Some((code, text)) = run_on(&exe, stack) else {
                 return;
             };

@@ -55,8 +55,8 @@ fn assert_red(result: CaseResult) {
 
 #[test]
 fn each_gl_stack_runs_in_its_worker() {
-    for stack in [Stack::GlLlvmpipe, Stack::GlSoftpipe, Stack::GlZink] {
-        let Some(mut w) = spawn(stack, WorkerOptions::default()) else {
+    for stack in [Stack::gl_llvmpipe(), Stack::gl_softpipe(), Stack::gl_zink()] {
+        let Some(mut w) = spawn(stack.clone(), WorkerOptions::default()) else {
             continue;
         };
         assert_eq!(w.info().stack, stack);
@@ -69,7 +69,7 @@ fn each_gl_stack_runs_in_its_worker() {
 #[test]
 fn hang_is_a_timeout_and_the_next_case_runs() {
     let timeout = Duration::from_millis(1500);
-    let Some(mut w) = spawn(Stack::GlLlvmpipe, hooks(timeout)) else {
+    let Some(mut w) = spawn(Stack::gl_llvmpipe(), hooks(timeout)) else {
         return;
     };
     let t = Instant::now();
@@ -86,7 +86,7 @@ fn hang_is_a_timeout_and_the_next_case_runs() {
 
 #[test]
 fn abort_is_a_crash_and_the_next_case_runs() {
-    let Some(mut w) = spawn(Stack::GlLlvmpipe, hooks(Duration::from_secs(20))) else {
+    let Some(mut w) = spawn(Stack::gl_llvmpipe(), hooks(Duration::from_secs(20))) else {
         return;
     };
     assert_red(w.run(&red_scene()));
@@ -103,7 +103,7 @@ fn abort_is_a_crash_and_the_next_case_runs() {
 
 #[test]
 fn hooks_are_refused_without_the_flag() {
-    let Some(mut w) = spawn(Stack::GlLlvmpipe, WorkerOptions::default()) else {
+    let Some(mut w) = spawn(Stack::gl_llvmpipe(), WorkerOptions::default()) else {
         return;
     };
     assert!(matches!(w.request(&Request::Abort), CaseResult::Refused(_)));
@@ -113,7 +113,7 @@ fn hooks_are_refused_without_the_flag() {
 
 #[test]
 fn an_invalid_scene_is_refused_with_its_path() {
-    let Some(mut w) = spawn(Stack::GlLlvmpipe, WorkerOptions::default()) else {
+    let Some(mut w) = spawn(Stack::gl_llvmpipe(), WorkerOptions::default()) else {
         return;
     };
     let mut s = red_scene();
@@ -130,7 +130,7 @@ fn an_invalid_scene_is_refused_with_its_path() {
 /// values are binary32 values stored unclamped in a float buffer). Reports the round-trip time.
 #[test]
 fn large_float_readback_round_trips() {
-    let Some(mut w) = spawn(Stack::GlLlvmpipe, WorkerOptions::default()) else {
+    let Some(mut w) = spawn(Stack::gl_llvmpipe(), WorkerOptions::default()) else {
         return;
     };
     let mut s = red_scene();

@@ -6,12 +6,13 @@ use std::ffi::c_void;
 
 use khronos_egl as egl;
 
+use super::device;
 use crate::Stack;
 
 /// EGL_PLATFORM_SURFACELESS_MESA (EGL_MESA_platform_surfaceless).
 const PLATFORM_SURFACELESS_MESA: egl::Enum = 0x31DD;
 
-type Egl = egl::DynamicInstance<egl::EGL1_5>;
+pub type Egl = egl::DynamicInstance<egl::EGL1_5>;
 
 /// A current OpenGL context on a surfaceless EGL display.
 pub struct Context {
@@ -20,12 +21,15 @@ pub struct Context {
     config: egl::Config,
     context: egl::Context,
     pbuffers: HashMap<(u32, u32), egl::Surface>,
+    /// The platform and device the display is on.
+    display_kind: String,
 }
 
 impl Context {
-    /// Loads libEGL.so.1, opens the surfaceless display and creates an OpenGL 3.3 (or later)
-    /// core context with an RGBA8 / D24 / S8 pbuffer config. Errors name the stack's package.
-    pub fn open(stack: Stack) -> Result<Context, String> {
+    /// Loads libEGL.so.1, opens the surfaceless display (or the stack's EGL device) and
+    /// creates an OpenGL 3.3 (or later) core context with an RGBA8 / D24 / S8 pbuffer config.
+    /// Errors name the stack's package.
+    pub fn open(stack: &Stack) -> Result<Context, String> {
         let fail = |what: String| {
             format!(
                 "{}: {what} (the stack is provided by the Debian packages: {})",
@@ -36,15 +40,26 @@ impl Context {
         // SAFETY: libEGL.so.1 is the system's EGL implementation.
         let egl = unsafe { Egl::load_required_from_filename("libEGL.so.1") }
             .map_err(|e| fail(format!("cannot load libEGL.so.1 with EGL 1.5: {e}")))?;
-        // SAFETY: the surfaceless platform takes no native display.
-        let display = unsafe {
-            egl.get_platform_display(
+        let (platform, native, display_kind) = match &stack.device {
+            None => (
                 PLATFORM_SURFACELESS_MESA,
                 egl::DEFAULT_DISPLAY,
-                &[egl::ATTRIB_NONE],
-            )
-        }
-        .map_err(|e| fail(format!("eglGetPlatformDisplay(SURFACELESS_MESA): {e}")))?;
+                "surfaceless".to_string(),
+            ),
+            Some(wanted) => {
+                let d = device::choose(device::enumerate(&egl).map_err(fail)?, wanted)
+                    .map_err(|e| format!("{}: {e}", stack.name()))?;
+                (
+                    device::PLATFORM_DEVICE,
+                    d.handle,
+                    format!("device {}", d.description),
+                )
+            }
+        };
+        // SAFETY: the surfaceless platform takes no native display; the device platform takes
+        // a device EGL enumerated.
+        let display = unsafe { egl.get_platform_display(platform, native, &[egl::ATTRIB_NONE]) }
+            .map_err(|e| fail(format!("eglGetPlatformDisplay({display_kind}): {e}")))?;
         egl.initialize(display)
             .map_err(|e| fail(format!("eglInitialize: {e}")))?;
         let config = choose_config(&egl, display).map_err(fail)?;
@@ -68,6 +83,7 @@ impl Context {
             config,
             context,
             pbuffers: HashMap::new(),
+            display_kind,
         };
         ctx.make_current(1, 1).map_err(fail)?;
         Ok(ctx)
@@ -101,6 +117,11 @@ impl Context {
                 Some(self.context),
             )
             .map_err(|e| format!("eglMakeCurrent({width}x{height} pbuffer): {e}"))
+    }
+
+    /// The EGL platform and device of the display, for reports.
+    pub fn display_kind(&self) -> &str {
+        &self.display_kind
     }
 
     /// The address of a GL entry point, null when the implementation has none.

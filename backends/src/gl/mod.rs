@@ -8,6 +8,7 @@ mod caps;
 mod commands;
 mod context;
 mod conv;
+mod device;
 mod formats;
 mod objects;
 mod programs;
@@ -41,13 +42,13 @@ pub struct GlBackend {
 }
 
 /// Opens a GL context on `stack` (the driver was selected by the process environment).
-pub fn open(stack: Stack) -> Result<Box<dyn Backend>, String> {
+pub fn open(stack: &Stack) -> Result<Box<dyn Backend>, String> {
     Ok(Box::new(GlBackend::open(stack)?))
 }
 
 impl GlBackend {
     /// Opens the context and reads its capabilities; the setup raises no GL error (checked).
-    pub fn open(stack: Stack) -> Result<GlBackend, String> {
+    pub fn open(stack: &Stack) -> Result<GlBackend, String> {
         let context = context::Context::open(stack)?;
         // SAFETY: the context is current; the loader returns its entry points.
         let gl = tape::Gl::new(unsafe {
@@ -57,9 +58,13 @@ impl GlBackend {
         // SAFETY: setup calls on the current context.
         let (info, back, resources) = unsafe {
             let info = BackendInfo {
-                stack,
+                stack: stack.clone(),
                 renderer: gl.get_parameter_string(glow::RENDERER),
+                vendor: gl.get_parameter_string(glow::VENDOR),
                 version: gl.get_parameter_string(glow::VERSION),
+                driver: String::new(),
+                api: format!("OpenGL core through EGL ({})", context.display_kind()),
+                notes: String::new(),
             };
             let back = gl.get_parameter_i32(glow::DRAW_BUFFER) as u32;
             if caps.clip_control {

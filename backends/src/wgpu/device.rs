@@ -1,6 +1,6 @@
 //! Adapter and device: which wgpu backend a stack opens, and what that adapter can do.
 
-use crate::{BackendInfo, Stack};
+use crate::{BackendInfo, Kind, Stack};
 
 /// The opened device and what the adapter reported about itself.
 pub struct Gpu {
@@ -29,28 +29,33 @@ pub struct Caps {
     pub stencil_loads: bool,
 }
 
-/// Opens the adapter of `stack` (Vulkan or GL only, never a fallback to another API).
-pub fn open(stack: Stack) -> Result<Gpu, String> {
-    let backends = match stack {
-        Stack::WgpuVulkan => wgpu::Backends::VULKAN,
-        Stack::WgpuGl => wgpu::Backends::GL,
-        other => return Err(format!("{} is not a wgpu stack", other.name())),
+/// Opens the adapter of `stack` (Vulkan or GL only, never a fallback to another API): the one
+/// whose name contains the stack's `adapter`, or wgpu's default.
+pub fn open(stack: &Stack) -> Result<Gpu, String> {
+    let backends = match stack.kind {
+        Kind::Vulkan => wgpu::Backends::VULKAN,
+        Kind::WgpuGl => wgpu::Backends::GL,
+        Kind::Gl => return Err(format!("{} is not a wgpu stack", stack.name())),
     };
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = backends;
     desc.flags = wgpu::InstanceFlags::VALIDATION;
     let instance = wgpu::Instance::new(desc);
-    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-        power_preference: wgpu::PowerPreference::None,
-        ..Default::default()
-    }))
-    .map_err(|e| {
-        format!(
-            "{}: no wgpu adapter on {backends:?} ({e}); install {}",
-            stack.name(),
-            stack.package()
-        )
-    })?;
+    let adapter = match &stack.adapter {
+        Some(wanted) => choose(&instance, backends, wanted)
+            .map_err(|e| format!("{}: {e}; install {}", stack.name(), stack.package()))?,
+        None => pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::None,
+            ..Default::default()
+        }))
+        .map_err(|e| {
+            format!(
+                "{}: no wgpu adapter on {backends:?} ({e}); install {}",
+                stack.name(),
+                stack.package()
+            )
+        })?,
+    };
     let ainfo = adapter.get_info();
     // TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES: the device may use what the adapter reports per
     // format (e.g. rendering to RGBA8_SNORM), not only WebGPU's guaranteed format features.
@@ -79,12 +84,17 @@ pub fn open(stack: Stack) -> Result<Gpu, String> {
         stencil_loads: ainfo.backend != wgpu::Backend::Gl,
     };
     let info = BackendInfo {
-        stack,
-        renderer: format!("{} ({:?})", ainfo.name, ainfo.backend),
-        version: format!(
-            "wgpu 30.0.2; {} {}; depth read-back: {}",
-            ainfo.driver,
-            ainfo.driver_info,
+        stack: stack.clone(),
+        renderer: ainfo.name.clone(),
+        vendor: format!("0x{:04x}", ainfo.vendor),
+        version: ainfo.driver_info.clone(),
+        driver: ainfo.driver.clone(),
+        api: format!(
+            "wgpu 30.0.2 on {:?} ({:?} device 0x{:04x})",
+            ainfo.backend, ainfo.device_type, ainfo.device
+        ),
+        notes: format!(
+            "depth read-back: {}",
             if caps.depth_copies {
                 "D16/D32F copied, D24 by a shader pass (bits through R32Uint)"
             } else {
@@ -100,4 +110,34 @@ pub fn open(stack: Stack) -> Result<Gpu, String> {
         info,
         caps,
     })
+}
+
+/// The adapter whose name contains `wanted` (case-insensitive), or the list of those found.
+fn choose(
+    instance: &wgpu::Instance,
+    backends: wgpu::Backends,
+    wanted: &str,
+) -> Result<wgpu::Adapter, String> {
+    let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+    let names: Vec<String> = adapters
+        .iter()
+        .map(|a| {
+            let i = a.get_info();
+            format!("'{}' (driver {})", i.name, i.driver)
+        })
+        .collect();
+    let needle = wanted.to_lowercase();
+    adapters
+        .into_iter()
+        .find(|a| a.get_info().name.to_lowercase().contains(&needle))
+        .ok_or_else(|| {
+            format!(
+                "no wgpu adapter on {backends:?} whose name contains '{wanted}'; adapters found: {}",
+                if names.is_empty() {
+                    "none".into()
+                } else {
+                    names.join(", ")
+                }
+            )
+        })
 }

@@ -44,13 +44,13 @@ pub struct WgpuBackend {
 }
 
 /// Opens a wgpu device on `stack`.
-pub fn open(stack: Stack) -> Result<Box<dyn Backend>, String> {
+pub fn open(stack: &Stack) -> Result<Box<dyn Backend>, String> {
     Ok(Box::new(WgpuBackend::open(stack)?))
 }
 
 impl WgpuBackend {
-    /// Opens a wgpu device on `stack` (WgpuVulkan or WgpuGl).
-    pub fn open(stack: Stack) -> Result<WgpuBackend, String> {
+    /// Opens a wgpu device on `stack` (of kind Vulkan or WgpuGl).
+    pub fn open(stack: &Stack) -> Result<WgpuBackend, String> {
         let gpu = device::open(stack)?;
         let samplers = run::Samplers::new(&gpu.device);
         gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {

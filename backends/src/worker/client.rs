@@ -84,7 +84,7 @@ impl Worker {
     /// Fails when the process cannot start or its backend cannot be opened (the message
     /// names the stack's package).
     pub fn spawn(exe: &Path, stack: Stack, options: WorkerOptions) -> Result<Worker, String> {
-        let (process, info) = start(exe, stack, &options)?;
+        let (process, info) = start(exe, &stack, &options)?;
         Ok(Worker {
             exe: exe.to_path_buf(),
             stack,
@@ -98,8 +98,8 @@ impl Worker {
         &self.info
     }
 
-    pub fn stack(&self) -> Stack {
-        self.stack
+    pub fn stack(&self) -> &Stack {
+        &self.stack
     }
 
     /// Runs one scene.
@@ -111,7 +111,7 @@ impl Worker {
     pub fn request(&mut self, request: &Request) -> CaseResult {
         let process = match self.process.take() {
             Some(p) => p,
-            None => match start(&self.exe, self.stack, &self.options) {
+            None => match start(&self.exe, &self.stack, &self.options) {
                 Ok((p, _)) => p,
                 Err(e) => {
                     return CaseResult::Crash {
@@ -159,17 +159,17 @@ impl Drop for Worker {
 
 fn start(
     exe: &Path,
-    stack: Stack,
+    stack: &Stack,
     options: &WorkerOptions,
 ) -> Result<(Process, BackendInfo), String> {
     let _ = std::fs::create_dir_all(&options.shader_cache_dir);
     let mut command = Command::new(exe);
-    command.args(["worker", "--stack", stack.name()]);
+    command.args(["worker", "--stack", &stack.to_ron()]);
     if options.test_hooks {
         command.arg("--test-hooks");
     }
     command
-        .envs(stack.env().iter().copied())
+        .envs(&stack.env)
         .env("MESA_SHADER_CACHE_DIR", &options.shader_cache_dir)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -260,7 +260,7 @@ fn start(
     }
 }
 
-fn startup_failure(stack: Stack, process: Process, what: String) -> String {
+fn startup_failure(stack: &Stack, process: Process, what: String) -> String {
     let stderr = process.kill();
     format!(
         "{}: the worker failed at start-up: {what}; stderr: {stderr}",

@@ -1,5 +1,5 @@
-//! The worker side: `umbra worker --stack NAME` opens the stack's backend once and answers
-//! requests from stdin on stdout until stdin closes.
+//! The worker side: `umbra worker --stack NAME|DEFINITION` opens the stack's backend once and
+//! answers requests from stdin on stdout until stdin closes.
 
 use std::fs::File;
 use std::io::{BufReader, BufWriter};
@@ -10,7 +10,7 @@ use crate::Stack;
 
 /// Serves requests until stdin ends; returns the process exit status. Anything the driver
 /// prints on stdout is sent to stderr so that stdout carries frames only.
-pub fn serve(stack: Stack, test_hooks: bool) -> i32 {
+pub fn serve(stack: &Stack, test_hooks: bool) -> i32 {
     let output = match private_stdout() {
         Ok(f) => f,
         Err(e) => {

@@ -16,17 +16,17 @@ use crate::gl_support::{in_child, open_in_child};
 
 #[test]
 fn llvmpipe() {
-    in_child("gl_smoke::stack_child", Stack::GlLlvmpipe);
+    in_child("gl_smoke::stack_child", Stack::gl_llvmpipe());
 }
 
 #[test]
 fn softpipe() {
-    in_child("gl_smoke::stack_child", Stack::GlSoftpipe);
+    in_child("gl_smoke::stack_child", Stack::gl_softpipe());
 }
 
 #[test]
 fn zink() {
-    in_child("gl_smoke::stack_child", Stack::GlZink);
+    in_child("gl_smoke::stack_child", Stack::gl_zink());
 }
 
 /// The body of a stack's test, run only in the child process that `in_child` starts.
@@ -51,7 +51,7 @@ fn stack_child() {
         caps.not_renderable
     );
     clear_color(&mut gl);
-    drawn_depth(&mut gl, stack, caps.clip_control);
+    drawn_depth(&mut gl, &stack, caps.clip_control);
     clear_depth(&mut gl);
     clear_stencil(&mut gl);
     flat_quad(&mut gl, caps.clip_control);
@@ -167,7 +167,7 @@ fn quad_at(z: f32, program: Program) -> Command {
 /// A quad at clip z = 0.5 (w = 1) with GL_ZERO_TO_ONE gives window z = 0.5 everywhere (a
 /// constant plane). Stored in D24: 0.5 * (2^24 - 1) = 8388607.5; llvmpipe and zink round to
 /// nearest even (0x800000), softpipe's rasterizer truncates (0x7FFFFF), per the notes.
-fn drawn_depth(gl: &mut GlBackend, stack: Stack, clip_control: bool) {
+fn drawn_depth(gl: &mut GlBackend, stack: &Stack, clip_control: bool) {
     if !clip_control {
         return;
     }
@@ -189,7 +189,7 @@ fn drawn_depth(gl: &mut GlBackend, stack: Stack, clip_control: bool) {
     );
     let out = ran(gl, &s);
     assert_eq!(out.diagnostics, vec![]);
-    let expected = if stack == Stack::GlSoftpipe {
+    let expected = if *stack == Stack::gl_softpipe() {
         0x7F_FFFF
     } else {
         0x80_0000

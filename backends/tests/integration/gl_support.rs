@@ -26,7 +26,7 @@ pub fn in_child(child: &str, stack: Stack) {
             "--test-threads=1",
         ])
         .env(CHILD_ENV, stack.name())
-        .envs(stack.env().iter().copied())
+        .envs(&stack.env)
         .env(
             "MESA_SHADER_CACHE_DIR",
             umbra_backends::worker::default_shader_cache_dir(),
@@ -60,7 +60,7 @@ pub fn open_in_child() -> Option<(Stack, GlBackend)> {
         return None;
     };
     let stack = Stack::from_name(&name).expect("the parent passes a stack name");
-    match GlBackend::open(stack) {
+    match GlBackend::open(&stack) {
         Ok(b) => Some((stack, b)),
         Err(e) if umbra_backends::backends_required() => {
             panic!("{name}: cannot open (UMBRA_REQUIRE_BACKENDS=1): {e}")

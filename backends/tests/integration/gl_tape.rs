@@ -11,7 +11,7 @@ use crate::gl_support::{in_child, open_in_child};
 
 #[test]
 fn llvmpipe_replay_reads_what_the_case_read() {
-    in_child("gl_tape::child", Stack::GlLlvmpipe);
+    in_child("gl_tape::child", Stack::gl_llvmpipe());
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use umbra_backends::{Backend, Outcome, Stack};
+use umbra_backends::{Backend, Kind, Outcome};
 
 use crate::wgpu_support::*;
 use umbra_cases::conformance::kit;
@@ -370,7 +370,7 @@ fn stencil_blit_copies_bits_or_is_unsupported() {
     each_stack(|stack, b| {
         let out = match b.run(&s) {
             Outcome::Ran(out) => out,
-            Outcome::Unsupported(why) if stack == Stack::WgpuGl => {
+            Outcome::Unsupported(why) if stack.kind == Kind::WgpuGl => {
                 assert!(why.contains("stencil blit"), "{why}");
                 return;
             }

@@ -3,7 +3,7 @@
 //! derived by hand in a comment from GL's rules (GL 4.6 chapters 14 and 17).
 
 use crate::wgpu_support::*;
-use umbra_backends::{Backend, Outcome, Stack};
+use umbra_backends::{Backend, Kind, Outcome};
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::*;
 
@@ -409,7 +409,7 @@ fn constant_alpha_blending_on_rgba32f_is_exact() {
         let out = match b.run(&s) {
             Outcome::Ran(out) => out,
             // wgpu's GL backend: Rgba32Float is not renderable and FLOAT32_BLENDABLE is absent.
-            Outcome::Unsupported(why) if stack == Stack::WgpuGl => {
+            Outcome::Unsupported(why) if stack.kind == Kind::WgpuGl => {
                 assert!(
                     why.contains("Rgba32f"),
                     "{}: reason names the format: {why}",
@@ -672,7 +672,7 @@ fn snorm_target_clears_and_draws() {
         // 31.75 -> 32, 2 -> 127, -2 -> -127, 0 -> 0. Measured exception: lavapipe stores
         // clamp(RNE(fl(x * 127)), -128, 127) for a fragment output (no clamp to -1 first), so
         // -2 stores -128 there (-1.003 gives -127, -1.004 gives -128).
-        let neg2 = if stack == Stack::WgpuVulkan {
+        let neg2 = if stack.kind == Kind::Vulkan {
             -128
         } else {
             -127

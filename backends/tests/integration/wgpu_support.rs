@@ -18,25 +18,26 @@ type Opened = Vec<(Stack, Result<WgpuBackend, String>)>;
 static STACKS: Mutex<Option<Opened>> = Mutex::new(None);
 
 /// Runs `f` on every wgpu stack that opens.
-pub fn each_stack(mut f: impl FnMut(Stack, &mut WgpuBackend)) {
+pub fn each_stack(mut f: impl FnMut(&Stack, &mut WgpuBackend)) {
     let mut guard = STACKS.lock().unwrap_or_else(|e| e.into_inner());
     let stacks = guard.get_or_insert_with(|| {
-        [Stack::WgpuVulkan, Stack::WgpuGl]
+        [Stack::wgpu_vulkan(), Stack::wgpu_gl()]
             .into_iter()
             .map(|s| {
-                for (k, v) in s.env() {
+                for (k, v) in &s.env {
                     if std::env::var_os(k).is_none() {
                         std::env::set_var(k, v);
                     }
                 }
-                (s, WgpuBackend::open(s))
+                let opened = WgpuBackend::open(&s);
+                (s, opened)
             })
             .collect()
     });
     let require = umbra_backends::backends_required();
     for (stack, b) in stacks.iter_mut() {
         match b {
-            Ok(b) => f(*stack, b),
+            Ok(b) => f(stack, b),
             Err(e) if require => panic!(
                 "{}: cannot open ({e}); install {}",
                 stack.name(),
@@ -52,7 +53,7 @@ pub fn each_stack(mut f: impl FnMut(Stack, &mut WgpuBackend)) {
 }
 
 /// Runs `scene` and returns its output, failing the test if the stack refused it.
-pub fn ran(stack: Stack, b: &mut WgpuBackend, scene: &Scene) -> RunOutput {
+pub fn ran(stack: &Stack, b: &mut WgpuBackend, scene: &Scene) -> RunOutput {
     match b.run(scene) {
         Outcome::Ran(out) => out,
         Outcome::Unsupported(why) => panic!("{}: {}: unsupported: {why}", stack.name(), scene.name),
@@ -114,7 +115,7 @@ pub fn texel_u32(r: &Readback, x: u32, y: u32) -> Vec<u32> {
 /// A D24 read-back checked against raw stored values: wgpu reads depth24plus through a shader
 /// (`Observation::Sampled`), so each texel must be the binary32 value lavapipe's sampler returns
 /// for the raw value, `fl(raw * fl(1 / (2^24 - 1)))` (measured; the reciprocal rounds up).
-pub fn check_d24(stack: Stack, what: &str, r: &Readback, expect: impl Fn(u32, u32) -> u32) {
+pub fn check_d24(stack: &Stack, what: &str, r: &Readback, expect: impl Fn(u32, u32) -> u32) {
     assert_eq!(r.observed, Observation::Sampled, "{}: {what}", stack.name());
     for y in 0..r.image.height {
         for x in 0..r.image.width {
@@ -141,7 +142,7 @@ pub fn texel_f32(r: &Readback, x: u32, y: u32) -> Vec<f32> {
 }
 
 /// Checks every texel of `r` against `expect(x, y)`, naming the first mismatch.
-pub fn check_u32(stack: Stack, what: &str, r: &Readback, expect: impl Fn(u32, u32) -> Vec<u32>) {
+pub fn check_u32(stack: &Stack, what: &str, r: &Readback, expect: impl Fn(u32, u32) -> Vec<u32>) {
     for y in 0..r.image.height {
         for x in 0..r.image.width {
             let got = texel_u32(r, x, y);
