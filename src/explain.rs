@@ -37,7 +37,22 @@ pub fn explain_command(args: ExplainArgs) -> Outcome {
             Model::NAMES.join(", ")
         )
     })?;
+    let fb = scene.default_framebuffer;
     let p = umbra_oracle::explain(&scene, model, x, y);
+    let inside = |w: u32, h: u32| x < w && y < h;
+    if !inside(fb.width, fb.height)
+        && !p
+            .readbacks
+            .iter()
+            .any(|r| inside(r.plane.width, r.plane.height))
+    {
+        return Err(format!(
+            "{}: pixel {x},{y} is outside the {}x{} framebuffer and every read-back",
+            args.file.display(),
+            fb.width,
+            fb.height
+        ));
+    }
     for e in &p.trace {
         println!("command {}: {}", e.command, e.text);
     }

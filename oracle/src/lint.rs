@@ -26,6 +26,20 @@ pub enum LintKind {
     Unmodelled { what: String },
 }
 
+impl LintKind {
+    /// The kind's short name, the same for every lint of the kind.
+    pub fn name(&self) -> &'static str {
+        match self {
+            LintKind::FeedbackLoop { .. } => "feedback loop",
+            LintKind::IncompleteFramebuffer { .. } => "framebuffer may be incomplete",
+            LintKind::DepthEqualNotInvariant { .. } => "depth EQUAL not invariant",
+            LintKind::StencilReferenceOutOfRange { .. } => "stencil reference out of range",
+            LintKind::ReadsUndefined { .. } => "reads undefined storage",
+            LintKind::Unmodelled { .. } => "not modelled",
+        }
+    }
+}
+
 impl fmt::Display for Lint {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "command {}: ", self.command)?;

@@ -2,18 +2,20 @@
 //!
 //! 8-bit colour (RGBA8, R8, RGBA8_SNORM) and stencil are written as PNG (stencil scaled to the
 //! largest index present); float colour and depth as OpenEXR (depth and one-channel colour as a
-//! one-channel "Y" image, D16/D24 normalized to [0, 1]). "Expected" shows each texel's value
-//! where the spec determines it and a magenta/black checker (NaN in one-channel EXR) where it
-//! leaves the texel open; "difference" (always PNG) shows texels outside the allowed set in red
-//! and those inside as dimmed grey. Rows are flipped to top-down. Files are written to a
-//! temporary name and renamed.
+//! one-channel "Y" image, D16/D24 normalized to [0, 1]). "Expected" shows one allowed value per
+//! texel: the spec's value where it determines one, else a value inside the allowed set (a
+//! magenta/black checker, NaN in one-channel EXR, only where anything is allowed); "open"
+//! (PNG) marks with the checker the texels the spec leaves open. Colour PNGs are opaque, their
+//! alpha written beside them as a grey "-alpha" image. "Difference" (always PNG) shows texels
+//! outside the allowed set in red and those inside as dimmed grey. Rows are flipped to
+//! top-down. Files are written to a temporary name and renamed.
 
 use std::io;
 use std::path::{Path, PathBuf};
 
 use umbra_cases::ir::{ChannelType, Readback};
 use umbra_oracle::prediction::ExpectedReadback;
-use umbra_oracle::store::{Aspect, Plane};
+use umbra_oracle::store::{Aspect, Plane, Texel};
 use umbra_oracle::verdict::texel_values;
 
 /// How a read-back's values become pixels.
@@ -62,27 +64,35 @@ pub fn write_images(
     let kind = kind_of(plane, actual_values.as_deref());
     std::fs::create_dir_all(dir)?;
     let mut written = Vec::new();
+    // Expected shows one allowed value per texel (the exact one, or a value inside the first
+    // alternative where the spec leaves the texel open); "open" marks the open texels.
     let expected_values: Vec<Option<Vec<f64>>> = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let t = plane.texel(x, y);
-            t.is_exact().then(|| {
-                t.alternatives[0].value[..channels]
-                    .iter()
-                    .map(|r| r.lo)
-                    .collect()
-            })
-        })
+        .map(|(x, y)| chosen_value(plane.texel(x, y), channels))
         .collect();
-    written.push(write_one(
+    let exact: Vec<bool> = plane.texels.iter().map(|t| t.is_exact()).collect();
+    written.extend(write_color_and_alpha(
         dir,
         &format!("{stem}-expected"),
         kind,
         plane,
         |i| expected_values[i].clone(),
     )?);
+    let mut open = vec![0u8; (w * h * 4) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            let o = row_major(w, h, x, y);
+            let px = if exact[(y * w + x) as usize] {
+                [0, 0, 0, 255]
+            } else {
+                checker(x, y)
+            };
+            open[o * 4..o * 4 + 4].copy_from_slice(&px);
+        }
+    }
+    written.push(write_png(dir, &format!("{stem}-open"), w, h, open)?);
     if let Some(values) = &actual_values {
-        written.push(write_one(
+        written.extend(write_color_and_alpha(
             dir,
             &format!("{stem}-actual"),
             kind,
@@ -98,7 +108,7 @@ pub fn write_images(
             let i = (y * w + x) as usize;
             let got = match &actual_values {
                 Some(v) => Some(v[i * channels..(i + 1) * channels].to_vec()),
-                None => expected_values[i].clone(),
+                None => expected_values[i].clone().filter(|_| exact[i]),
             };
             let out = row_major(w, h, x, y);
             let px = match got {
@@ -113,6 +123,52 @@ pub fn write_images(
         }
     }
     written.push(write_png(dir, &format!("{stem}-difference"), w, h, rgba)?);
+    Ok(written)
+}
+
+/// One value the texel allows: the exact value, or per channel the middle of the first
+/// alternative's range (its finite end when the other is unbounded); `None` when a channel is
+/// unbounded both ways (anything is allowed).
+fn chosen_value(t: &Texel, channels: usize) -> Option<Vec<f64>> {
+    t.alternatives[0].value[..channels]
+        .iter()
+        .map(|r| match (r.lo.is_finite(), r.hi.is_finite()) {
+            (true, true) => Some(r.lo + (r.hi - r.lo) / 2.0),
+            (true, false) => Some(r.lo),
+            (false, true) => Some(r.hi),
+            (false, false) => None,
+        })
+        .collect()
+}
+
+/// A plane's image, opaque, and for a PNG with an alpha channel its alpha as a second grey
+/// image (`<name>-alpha`), so that a washed-out colour is never alpha in disguise.
+fn write_color_and_alpha(
+    dir: &Path,
+    name: &str,
+    kind: Kind,
+    plane: &Plane,
+    value: impl Fn(usize) -> Option<Vec<f64>>,
+) -> io::Result<Vec<PathBuf>> {
+    let mut written = vec![write_one(dir, name, kind, plane, &value)?];
+    if matches!(kind, Kind::Png { .. }) && plane.aspect == Aspect::Color && plane.channels() == 4 {
+        let (w, h) = (plane.width, plane.height);
+        let mut rgba = vec![0u8; (w * h * 4) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                let px = match value((y * w + x) as usize) {
+                    Some(v) => {
+                        let a = (to_unit(kind, &v)[3] * 255.0).round() as u8;
+                        [a, a, a, 255]
+                    }
+                    None => checker(x, y),
+                };
+                let o = row_major(w, h, x, y);
+                rgba[o * 4..o * 4 + 4].copy_from_slice(&px);
+            }
+        }
+        written.push(write_png(dir, &format!("{name}-alpha"), w, h, rgba)?);
+    }
     Ok(written)
 }
 
@@ -197,7 +253,7 @@ fn write_one(
     name: &str,
     kind: Kind,
     plane: &Plane,
-    value: impl Fn(usize) -> Option<Vec<f64>>,
+    value: &impl Fn(usize) -> Option<Vec<f64>>,
 ) -> io::Result<PathBuf> {
     let (w, h) = (plane.width, plane.height);
     let channels = plane.channels();
@@ -213,8 +269,7 @@ fn write_one(
                             let u = to_unit(kind, &v);
                             let b = |c: f64| (c * 255.0).round() as u8;
                             if channels >= 3 {
-                                let a = if channels == 4 { b(u[3]) } else { 255 };
-                                [b(u[0]), b(u[1]), b(u[2]), a]
+                                [b(u[0]), b(u[1]), b(u[2]), 255]
                             } else {
                                 [b(u[0]), b(u[0]), b(u[0]), 255]
                             }
@@ -356,7 +411,7 @@ mod tests {
             observed: Observation::Stored,
         };
         let paths = write_images(&dir, "t", &expected(), Some(&actual)).expect("written");
-        assert_eq!(paths.len(), 3, "{paths:?}");
+        assert_eq!(paths.len(), 6, "{paths:?}");
         assert!(paths.iter().all(|p| p.exists()));
         assert!(!dir.join("t-expected.tmp.png").exists());
         let read = |n: &str| image::open(dir.join(n)).expect("a PNG").to_rgba8();
@@ -365,8 +420,20 @@ mod tests {
         assert_eq!(e.get_pixel(0, 1).0, [255, 0, 0, 255]);
         assert_eq!(e.get_pixel(1, 1).0, [0, 255, 0, 255]);
         assert_eq!(e.get_pixel(0, 0).0, [0, 0, 255, 255]);
-        // Window (1, 1), open: the checker's magenta ((1 + 1) even).
-        assert_eq!(e.get_pixel(1, 0).0, [255, 0, 255, 255]);
+        // Window (1, 1), open in [0, 255]: the middle, 127.5, shown as 128 (opaque).
+        assert_eq!(e.get_pixel(1, 0).0, [128, 128, 128, 255]);
+        assert_eq!(
+            read("t-expected-alpha.png").get_pixel(1, 0).0,
+            [128, 128, 128, 255]
+        );
+        assert_eq!(
+            read("t-expected-alpha.png").get_pixel(0, 1).0,
+            [255, 255, 255, 255]
+        );
+        // The open texel is marked by the checker's magenta ((1 + 1) even); the exact ones not.
+        let open = read("t-open.png");
+        assert_eq!(open.get_pixel(1, 0).0, [255, 0, 255, 255]);
+        assert_eq!(open.get_pixel(0, 1).0, [0, 0, 0, 255]);
         let a = read("t-actual.png");
         assert_eq!(a.get_pixel(0, 1).0, [0, 0, 0, 255]);
         assert_eq!(a.get_pixel(1, 0).0, [10, 20, 30, 255]);
@@ -383,6 +450,34 @@ mod tests {
                 "dimmed grey: {p:?}"
             );
         }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn translucent_actual_colour_is_shown_opaque_with_its_alpha_beside_it() {
+        let dir = std::env::temp_dir().join(format!("umbra-images-a-{}", std::process::id()));
+        let actual = Readback {
+            command: 0,
+            buffer: ReadBuffer::Color,
+            format: Format::Rgba8,
+            image: Image {
+                width: 2,
+                height: 2,
+                channels: 4,
+                texels: Texels::Unorm(vec![
+                    200, 100, 50, 0, 0, 255, 0, 64, 0, 0, 255, 255, 1, 2, 3, 4,
+                ]),
+            },
+            observed: Observation::Stored,
+        };
+        write_images(&dir, "t", &expected(), Some(&actual)).expect("written");
+        let read = |n: &str| image::open(dir.join(n)).expect("a PNG").to_rgba8();
+        assert_eq!(read("t-actual.png").get_pixel(0, 1).0, [200, 100, 50, 255]);
+        assert_eq!(read("t-actual-alpha.png").get_pixel(0, 1).0, [0, 0, 0, 255]);
+        assert_eq!(
+            read("t-actual-alpha.png").get_pixel(1, 1).0,
+            [64, 64, 64, 255]
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 

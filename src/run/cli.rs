@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use clap::Parser;
 
-use super::{run, RunOptions, DEFAULT_FUZZ_CASES};
+use super::{console, run, RunOptions, DEFAULT_FUZZ_CASES};
 use crate::cli::{self, Outcome};
 use crate::harness::suite;
 use crate::report::dir;
@@ -55,8 +55,11 @@ pub fn run_command(args: RunArgs) -> Outcome {
     for (stack, why) in &summary.missing {
         println!("stack {} not available: {why}", stack.name());
     }
-    for lint in &summary.lints {
-        println!("lint: {lint}");
+    for line in console::lint_lines(&summary.lints) {
+        println!("{line}");
+    }
+    for line in console::column_lines(&summary.reports, &summary.columns) {
+        println!("{line}");
     }
     let bad = summary.bad();
     for r in &bad {
@@ -68,14 +71,10 @@ pub fn run_command(args: RunArgs) -> Outcome {
             r.detail.lines().next().unwrap_or("")
         );
     }
-    let findings = summary
-        .reports
-        .iter()
-        .filter(|r| r.profile_finding.is_some())
-        .count();
-    if findings > 0 {
-        println!("{findings} profile findings (bit-exact mismatches with the driver profile); see the report");
-    }
     println!("report: {}", options.out.join("summary.txt").display());
+    println!(
+        "{}",
+        console::verdict_line(&summary.reports, summary.missing.len())
+    );
     Ok(cli::verdict(bad.is_empty()))
 }

@@ -1,20 +1,24 @@
 //! The main job: every case on the oracle's profiles and on every stack found.
 
 pub mod cli;
+pub mod console;
 
 use std::path::PathBuf;
 use std::time::Duration;
 
-use umbra_backends::worker::{CaseResult, Worker, WorkerOptions};
+use umbra_backends::worker::{CaseResult, Interrupt, Worker, WorkerOptions};
 use umbra_backends::Outcome;
 use umbra_backends::Stack;
+use umbra_oracle::lint::Lint;
 use umbra_oracle::{predict, Driver, Model};
 
 use crate::harness::judge::{judge_profile, judge_worker};
 use crate::harness::{expectations, stacks, suite};
 use crate::report::case::{CaseReport, Status};
+use crate::report::completion::Completion;
 use crate::report::dir;
-use crate::report::{html, junit, matrix};
+use crate::report::output::{self, Rewrites};
+use crate::report::{interrupt, matrix};
 
 /// Generated cases per stack in a run by default (seed 1: the first of the cases the property
 /// tests run, so that both share the stacks' expectations).
@@ -43,9 +47,11 @@ pub struct RunSummary {
     pub columns: Vec<String>,
     /// Stacks that could not be started, and why (with the package that provides them).
     pub missing: Vec<(Stack, String)>,
-    /// Lints of the suite's scenes, "scene: lint".
-    pub lints: Vec<String>,
+    /// Lints of the suite's scenes, with the scene's name.
+    pub lints: Vec<(String, Lint)>,
     pub matrix: String,
+    /// What the harness noticed on the way (workers that died between cases).
+    pub notes: Vec<String>,
 }
 
 impl RunSummary {
@@ -62,13 +68,37 @@ const PROFILES: [(Driver, &str); 4] = [
     (Driver::Lavapipe, "oracle:lavapipe"),
 ];
 
-/// Runs the suite. Reports are written as each stack finishes.
+/// Runs the suite. The report directory is locked first (a second run on it is refused at
+/// once, an unwritable one before any work) and the case folders of an earlier run removed.
+/// The report is rewritten as cases finish, marked in progress, and at the end marked finished,
+/// stopped on an error, or interrupted: on SIGINT or SIGTERM the process exits 130 or 143 once
+/// the report with every finished case is written.
 pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
-    let cases = suite::all(options.effect_size)?;
+    let _lock = output::prepare(&options.out)?;
+    let flag = Interrupt::process();
     let mut summary = RunSummary::default();
+    let result = run_into(options, &flag, &mut summary);
+    let completion = match &result {
+        Ok(c) => c.clone(),
+        Err(e) => Completion::Failed(e.clone()),
+    };
+    let written = write_report(options, &mut summary, &completion);
+    result?;
+    written?;
+    interrupt::exit_if_interrupted(&flag, &options.out);
+    Ok(summary)
+}
+
+/// The run's cases into `summary`, until they are done (`Finished`) or the run is interrupted.
+fn run_into(
+    options: &RunOptions,
+    interrupt: &Interrupt,
+    summary: &mut RunSummary,
+) -> Result<Completion, String> {
+    let cases = suite::all(options.effect_size)?;
     for case in &cases {
         for lint in predict(&case.scene, Model::GL_SPEC).lints {
-            summary.lints.push(format!("{}: {lint}", case.scene.name));
+            summary.lints.push((case.scene.name.clone(), lint));
         }
     }
     // The oracle's self-check: every driver profile must predict values the spec allows.
@@ -80,7 +110,10 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
             .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
             .map(|s| expectations::load(&s))
             .collect::<Result<Vec<_>, _>>()?;
-        for case in &cases {
+        for (done, case) in cases.iter().enumerate() {
+            if let Some(signal) = interrupt.signal() {
+                return Ok(interrupted(signal, name, done, cases.len()));
+            }
             let mut r = judge_profile(&case.scene, Model::profile(driver), name);
             if r.status == Status::Fail {
                 if let Some(k) = known.iter().find_map(|k| k.is_known(&r.scene)) {
@@ -91,22 +124,10 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
             summary.reports.push(r);
         }
     }
-    let write = |summary: &mut RunSummary| -> Result<(), String> {
-        summary.matrix = matrix::render(&summary.reports, &summary.columns);
-        let mut notes: Vec<String> = summary
-            .missing
-            .iter()
-            .map(|(s, why)| format!("stack {} not available: {why}", s.name()))
-            .collect();
-        notes.extend(summary.lints.iter().map(|l| format!("lint: {l}")));
-        let io =
-            |e: std::io::Error| format!("{}: cannot write the report: {e}", options.out.display());
-        dir::write_summary(&options.out, &summary.matrix, &summary.reports, &notes).map_err(io)?;
-        html::write_index(&options.out, &summary.reports, &summary.columns, &notes).map_err(io)?;
-        junit::write_junit(&options.out, &summary.reports, &summary.columns).map_err(io)
-    };
+    let write = |summary: &mut RunSummary| write_report(options, summary, &Completion::InProgress);
     // A valid report from the start: an interrupted run leaves what it had measured.
-    write(&mut summary)?;
+    write(summary)?;
+    let mut rewrites = Rewrites::new();
     for stack in &options.stacks {
         let known = expectations::load(stack)?;
         let worker_options = WorkerOptions {
@@ -125,8 +146,17 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
         };
         let judging = stacks::Judging::of(worker.info());
         summary.columns.push(stack.name().to_string());
-        for case in &cases {
-            let result = worker.run(&case.scene);
+        for (done, case) in cases.iter().enumerate() {
+            let result = match worker.try_run(&case.scene) {
+                Ok(result) => result,
+                Err(i) => return Ok(interrupted(i.signal, stack.name(), done, cases.len())),
+            };
+            summary.notes.extend(
+                worker
+                    .take_deaths_between_cases()
+                    .into_iter()
+                    .map(|d| format!("{}: {d} (before {})", stack.name(), case.scene.name)),
+            );
             let actual = match &result {
                 CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),
                 _ => None,
@@ -151,8 +181,14 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
                 .map_err(io)?;
             }
             summary.reports.push(r);
+            if let Some(signal) = interrupt.signal() {
+                return Ok(interrupted(signal, stack.name(), done + 1, cases.len()));
+            }
+            if rewrites.due() {
+                write(summary)?;
+            }
         }
-        write(&mut summary)?;
+        write(summary)?;
         let mut backend = crate::fuzz::Backend::from_worker(worker, &options.exe)?;
         let ids = crate::fuzz::backend_case_ids(stack.name(), options.fuzz_cases, options.seed)?;
         let fuzzed = crate::fuzz::fuzz_ids(
@@ -165,9 +201,49 @@ pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
             },
         );
         crate::fuzz::write_findings(&options.out, &fuzzed, stacks::spec_model(stack))?;
+        let fuzz_done = fuzzed.reports.len();
         summary.reports.extend(fuzzed.reports);
-        write(&mut summary)?;
+        if let Some(signal) = interrupt.signal() {
+            let column = format!("{} (generated cases)", stack.name());
+            return Ok(interrupted(signal, &column, fuzz_done, ids.len()));
+        }
+        write(summary)?;
     }
-    write(&mut summary)?;
-    Ok(summary)
+    Ok(Completion::Finished)
+}
+
+/// Writes the report's top files from `summary`, marked as `completion` says.
+fn write_report(
+    options: &RunOptions,
+    summary: &mut RunSummary,
+    completion: &Completion,
+) -> Result<(), String> {
+    summary.matrix = matrix::render(&summary.reports, &summary.columns);
+    let mut notes: Vec<String> = summary
+        .missing
+        .iter()
+        .map(|(s, why)| format!("stack {} not available: {why}", s.name()))
+        .collect();
+    notes.extend(
+        summary
+            .lints
+            .iter()
+            .map(|(scene, l)| format!("lint: {scene}: {l}")),
+    );
+    notes.extend(summary.notes.iter().cloned());
+    let contents = output::Contents {
+        matrix: &summary.matrix,
+        reports: &summary.reports,
+        columns: &summary.columns,
+        notes: &notes,
+    };
+    output::write_top_files(&options.out, contents, completion)
+}
+
+/// Where an interrupt stopped the run: column `column` after `done` of its `total` cases.
+fn interrupted(signal: i32, column: &str, done: usize, total: usize) -> Completion {
+    Completion::Interrupted {
+        signal,
+        during: format!("during {column} after {done} of its {total} cases"),
+    }
 }

@@ -1,11 +1,14 @@
 //! The root crate's integration tests, one binary (every test links wgpu and the harness; one
 //! link instead of seven). Each module is one concern.
 
+mod cli;
 mod common;
 mod conformance;
 mod cross_api;
 mod fuzz;
 mod properties;
 mod report_html;
+mod report_integrity;
 mod repro_c;
+mod stacks;
 mod worker;
