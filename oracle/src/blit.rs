@@ -93,6 +93,9 @@ pub fn blit(
     };
     let mut rules = Rules::NONE;
     for y in ys.0..ys.1 {
+        if crate::limits::out_of_time() {
+            break;
+        }
         for x in xs.0..xs.1 {
             let old = dst.texel(x as u32, y as u32).clone();
             let t = job.pixel(x, y, &old, dst.format);

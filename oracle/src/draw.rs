@@ -35,6 +35,12 @@ struct Targets {
     default_framebuffer: bool,
 }
 
+/// Fragments between two checks of the prediction's deadline.
+const FRAGMENTS_PER_TIME_CHECK: usize = 4096;
+
+/// Bytes of one rasterized fragment while a draw holds them all (footprint.rs).
+pub(crate) const CANDIDATE_BYTES: usize = std::mem::size_of::<Candidate>();
+
 /// A fragment found by rasterization, before the per-fragment operations.
 struct Candidate {
     triangle: usize,
@@ -179,7 +185,10 @@ impl Executor<'_> {
         }
         pair_shared_edges(&mut candidates);
         let mut equal_not_invariant = 0;
-        for c in candidates.iter().filter(|c| !c.merged) {
+        for (k, c) in candidates.iter().filter(|c| !c.merged).enumerate() {
+            if k % FRAGMENTS_PER_TIME_CHECK == 0 && crate::limits::out_of_time() {
+                return;
+            }
             if self.fragment_ops(index, c.triangle, &targets, &c.fragment) {
                 equal_not_invariant += 1;
             }
@@ -259,6 +268,9 @@ impl Executor<'_> {
         let area = ((x1 - x0).max(0) * (y1 - y0).max(0)) as usize;
         out.reserve(area * faces.len() / 2);
         for y in y0..y1 {
+            if crate::limits::out_of_time() {
+                return;
+            }
             for x in x0..x1 {
                 let Some(coverage) = setup.coverage(x, y) else {
                     continue;

@@ -11,6 +11,7 @@ use crate::completeness;
 use crate::context::Context;
 use crate::convert;
 use crate::framebuffer;
+use crate::limits::{self, DeadlineScope, Limits, Refusal};
 use crate::lint::{Lint, LintKind};
 use crate::memory::{ImageId, Memory};
 use crate::mipmap;
@@ -35,17 +36,57 @@ pub(crate) struct Executor<'a> {
     pub tile_cache: TileCache,
 }
 
-/// Predicts every read-back, diagnostic and lint of `scene` under `model`.
+/// Predicts every read-back, diagnostic and lint of `scene` under `model`, unbounded.
 pub fn predict(scene: &Scene, model: Model) -> Prediction {
-    run(scene, model, None)
+    run(scene, model, None).0
 }
 
 /// Like [`predict`], and also traces every event at pixel `(x, y)` of any image.
 pub fn explain(scene: &Scene, model: Model, x: u32, y: u32) -> Prediction {
-    run(scene, model, Some((x, y)))
+    run(scene, model, Some((x, y))).0
 }
 
-fn run(scene: &Scene, model: Model, trace_pixel: Option<(u32, u32)>) -> Prediction {
+/// [`predict`] within `limits`: a scene over the memory limit is refused before it runs, and a
+/// prediction that runs out of time stops.
+pub fn predict_within(scene: &Scene, model: Model, limits: Limits) -> Result<Prediction, Refusal> {
+    run_within(scene, model, None, limits)
+}
+
+/// [`explain`] within `limits` (see [`predict_within`]).
+pub fn explain_within(
+    scene: &Scene,
+    model: Model,
+    x: u32,
+    y: u32,
+    limits: Limits,
+) -> Result<Prediction, Refusal> {
+    run_within(scene, model, Some((x, y)), limits)
+}
+
+fn run_within(
+    scene: &Scene,
+    model: Model,
+    trace_pixel: Option<(u32, u32)>,
+    limits: Limits,
+) -> Result<Prediction, Refusal> {
+    limits::check_memory(scene, limits)?;
+    let _deadline = DeadlineScope::enter(limits.timeout);
+    match run(scene, model, trace_pixel) {
+        (_, Some(command)) => Err(Refusal::TimedOut {
+            limit: limits.timeout.unwrap_or_default(),
+            command,
+        }),
+        (p, None) => Ok(p),
+    }
+}
+
+/// Runs the commands in order: the prediction, and the command at which this thread's deadline
+/// passed (the prediction is then incomplete).
+fn run(
+    scene: &Scene,
+    model: Model,
+    trace_pixel: Option<(u32, u32)>,
+) -> (Prediction, Option<usize>) {
     let mut e = Executor {
         scene,
         model,
@@ -58,10 +99,21 @@ fn run(scene: &Scene, model: Model, trace_pixel: Option<(u32, u32)>) -> Predicti
         trace_pixel,
         tile_cache: TileCache::default(),
     };
+    e.prediction.peak_texels = e.memory.texels_held();
     for (i, c) in scene.commands.iter().enumerate() {
         e.command(i, c);
+        let held = e.memory.texels_held()
+            + e.prediction
+                .readbacks
+                .iter()
+                .map(|r| r.plane.held())
+                .sum::<usize>();
+        e.prediction.peak_texels = e.prediction.peak_texels.max(held);
+        if limits::out_of_time() {
+            return (e.prediction, Some(i));
+        }
     }
-    e.prediction
+    (e.prediction, None)
 }
 
 /// How a framebuffer's possible statuses bear on a command that needs it complete.

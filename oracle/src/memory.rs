@@ -118,6 +118,18 @@ impl Memory {
         }
     }
 
+    /// Texels held by every plane of every image.
+    pub fn texels_held(&self) -> usize {
+        [&self.default_color, &self.default_depth_stencil]
+            .into_iter()
+            .chain(self.textures.iter().flatten())
+            .chain(&self.renderbuffers)
+            .flat_map(|i| [&i.color, &i.depth, &i.stencil])
+            .flatten()
+            .map(Plane::held)
+            .sum()
+    }
+
     /// The image `id`; ids come from validated scenes.
     pub fn image(&self, id: ImageId) -> &Image {
         match id {

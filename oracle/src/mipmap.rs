@@ -54,6 +54,9 @@ pub fn footprint(i: u32, parent: u32, child: u32) -> (u32, u32) {
 fn spec_level(parent: &Plane, child: &mut Plane) -> Rules {
     let mut rules = Rules::NONE;
     for y in 0..child.height {
+        if crate::limits::out_of_time() {
+            break;
+        }
         for x in 0..child.width {
             let fx = footprint(x, parent.width, child.width);
             let fy = footprint(y, parent.height, child.height);

@@ -67,6 +67,9 @@ pub struct Prediction {
     pub lints: Vec<Lint>,
     /// Events at the traced pixel, when one was asked for.
     pub trace: Vec<TraceEvent>,
+    /// Most texels the oracle held at once, after any command: its image planes' and the
+    /// read-backs' (what `footprint::worst_case` bounds, at one alternative per texel).
+    pub peak_texels: usize,
 }
 
 impl Prediction {

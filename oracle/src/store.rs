@@ -193,7 +193,7 @@ impl Plane {
         let repeat = if self.is_uniform() { self.pixels() } else { 1 };
         self.texels
             .iter()
-            .flat_map(move |t| std::iter::repeat(t).take(repeat))
+            .flat_map(move |t| std::iter::repeat_n(t, repeat))
     }
 
     /// Runs `f` on every texel in the rectangle `[x0, x1) x [y0, y1)`. `f` must not depend on

@@ -8,6 +8,7 @@ mod convert;
 mod depth;
 mod effects;
 mod lecture_stencil;
+mod limits;
 mod lints_and_explain;
 mod mipmap;
 mod program_formats;
