@@ -6,7 +6,7 @@ use umbra_cases::ir::{RunOutput, Scene};
 
 pub mod stack;
 
-pub use stack::{identify, Kind, Stack};
+pub use stack::{identify, Kind, Stack, SWIFTSHADER_ICD};
 
 /// What a backend says about itself once it is up.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

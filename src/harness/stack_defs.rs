@@ -19,7 +19,7 @@ pub fn named(spec: &str, user: &[Stack]) -> Result<Stack, String> {
     }
     match spec.split_once(':') {
         Some((kind, options)) => {
-            let mut stack = Stack::new(spec, kind_named(kind, spec)?);
+            let mut stack = Stack::new(&report_name(spec), kind_named(kind, spec)?);
             apply_all(&mut stack, options, spec)?;
             checked(stack, spec)
         }
@@ -183,6 +183,19 @@ fn apply(stack: &mut Stack, key: &str, value: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Whether a stack name may hold `c`: names become report directories.
+fn is_name_char(c: char) -> bool {
+    !(c.is_whitespace() || c.is_control() || matches!(c, '/' | '\\'))
+}
+
+/// The name of a stack defined inline in `--stacks`: the definition, with what a directory name
+/// cannot hold replaced by '_'.
+fn report_name(spec: &str) -> String {
+    spec.chars()
+        .map(|c| if is_name_char(c) { c } else { '_' })
+        .collect()
+}
+
 /// An environment variable's name as drivers read them: capitals, digits and underscores.
 fn is_env_name(k: &str) -> bool {
     k.starts_with(|c: char| c.is_ascii_uppercase() || c == '_')
@@ -196,11 +209,7 @@ fn checked(stack: Stack, what: &str) -> Result<Stack, String> {
     if stack.name.is_empty() {
         return refuse("the stack has no name".into());
     }
-    if let Some(c) = stack
-        .name
-        .chars()
-        .find(|c| c.is_whitespace() || c.is_control() || matches!(c, '/' | '\\' | ','))
-    {
+    if let Some(c) = stack.name.chars().find(|&c| !is_name_char(c)) {
         return refuse(format!(
             "the name '{}' contains {c:?} (names become report directories)",
             stack.name
