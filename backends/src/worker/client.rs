@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 
 use umbra_cases::ir::Scene;
 
+use super::interrupt::{is_stop_signal, Interrupt, Interrupted};
 use super::protocol::{read_frame, write_frame, Request, Response};
 use crate::{BackendInfo, Outcome, Stack};
 
@@ -27,6 +28,9 @@ pub struct WorkerOptions {
     pub shader_cache_dir: PathBuf,
     /// Bytes of the worker's stderr kept for crash reports.
     pub stderr_tail_bytes: usize,
+    /// The harness's interrupt flag (the process's by default): set, it ends the wait for an
+    /// answer and the case is `Interrupted`.
+    pub interrupt: Interrupt,
 }
 
 impl Default for WorkerOptions {
@@ -36,6 +40,7 @@ impl Default for WorkerOptions {
             test_hooks: false,
             shader_cache_dir: default_shader_cache_dir(),
             stderr_tail_bytes: 8192,
+            interrupt: Interrupt::default(),
         }
     }
 }
@@ -69,6 +74,8 @@ pub struct Worker {
     options: WorkerOptions,
     process: Option<Process>,
     info: BackendInfo,
+    /// Deaths while idle not yet taken by the caller.
+    between_cases: Vec<String>,
 }
 
 struct Process {
@@ -91,6 +98,7 @@ impl Worker {
             options,
             process: Some(process),
             info,
+            between_cases: Vec::new(),
         })
     }
 
@@ -107,44 +115,208 @@ impl Worker {
         self.request(&Request::Run(Box::new(scene.clone())))
     }
 
-    /// Sends any request (the test hooks included) and waits for its answer.
+    /// Runs one scene, or says that the harness was interrupted before it finished.
+    pub fn try_run(&mut self, scene: &Scene) -> Result<CaseResult, Interrupted> {
+        self.try_request(&Request::Run(Box::new(scene.clone())))
+    }
+
+    /// Sends any request (the test hooks included) and waits for its answer; an interrupt is
+    /// reported as a crash naming the signal (callers that stop on interrupts use
+    /// [`Worker::try_request`]).
     pub fn request(&mut self, request: &Request) -> CaseResult {
-        let process = match self.process.take() {
-            Some(p) => p,
-            None => match start(&self.exe, &self.stack, &self.options) {
-                Ok((p, _)) => p,
+        self.try_request(request)
+            .unwrap_or_else(|i| CaseResult::Crash {
+                status: format!("interrupted by {} before the case finished", i.name()),
+                stderr: String::new(),
+            })
+    }
+
+    /// Sends any request and waits for its answer. A worker that died while idle (before it
+    /// received the request) costs the request nothing: it is noted (see
+    /// [`Worker::take_deaths_between_cases`]) and a fresh worker gets the request. A worker
+    /// ended by SIGINT or SIGTERM while the harness was interrupted, or an interrupt while
+    /// waiting, is `Err(Interrupted)`, not a crash.
+    pub fn try_request(&mut self, request: &Request) -> Result<CaseResult, Interrupted> {
+        for attempt in 0..2 {
+            if let Some(signal) = self.options.interrupt.signal() {
+                return Err(Interrupted { signal });
+            }
+            let process = match self.live_process() {
+                Ok(p) => p,
                 Err(e) => {
-                    return CaseResult::Crash {
+                    return Ok(CaseResult::Crash {
                         status: format!("a fresh worker did not start: {e}"),
                         stderr: String::new(),
-                    }
+                    })
                 }
-            },
-        };
-        let mut process = process;
-        if let Err(e) = write_frame(&mut process.stdin, request) {
-            return process.crashed(format!("the request could not be sent: {e}"));
+            };
+            match self.exchange(process, request) {
+                Exchange::Answered(p, result) => {
+                    self.process = Some(p);
+                    return Ok(result);
+                }
+                Exchange::Ended(result) => return result,
+                Exchange::NotReceived(p, what) if attempt == 0 => {
+                    let end = p.ended(what);
+                    self.between_cases
+                        .push(format!("worker died between cases: {}", end.summary()));
+                }
+                Exchange::NotReceived(p, what) => {
+                    return self.charge(p.ended(format!("{what} (a fresh worker, twice in a row)")))
+                }
+            }
         }
-        match process.responses.recv_timeout(self.options.timeout) {
-            Ok(Ok(response)) => {
-                self.process = Some(process);
-                match response {
-                    Response::Outcome(o) => CaseResult::Outcome(*o),
-                    Response::Refused(why) | Response::OpenFailed(why) => CaseResult::Refused(why),
-                    Response::Info(_) => {
-                        CaseResult::Refused("the worker answered Info to another request".into())
-                    }
+        unreachable!("the loop returns on its second attempt")
+    }
+
+    /// Workers that died while idle since the last call, each as "worker died between cases:
+    /// how; stderr" (the case after each ran in a fresh worker).
+    pub fn take_deaths_between_cases(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.between_cases)
+    }
+
+    /// The process id of the running worker, if one is running.
+    pub fn pid(&self) -> Option<u32> {
+        self.process.as_ref().map(|p| p.child.id())
+    }
+
+    /// The running worker, or a fresh one when there is none or it died while idle.
+    fn live_process(&mut self) -> Result<Process, String> {
+        if let Some(mut p) = self.process.take() {
+            match p.child.try_wait() {
+                Ok(None) => return Ok(p),
+                _ => {
+                    let end = p.ended("it exited while idle".into());
+                    self.between_cases
+                        .push(format!("worker died between cases: {}", end.summary()));
                 }
             }
-            Ok(Err(e)) => process.crashed(format!("no answer: {e}")),
-            Err(RecvTimeoutError::Disconnected) => process.crashed("no answer".into()),
-            Err(RecvTimeoutError::Timeout) => {
-                let stderr = process.kill();
-                CaseResult::Timeout {
-                    after: self.options.timeout,
-                    stderr,
+        }
+        start(&self.exe, &self.stack, &self.options).map(|(p, _)| p)
+    }
+
+    /// Sends `request` and waits for the receipt, then the answer, within the timeout.
+    fn exchange(&self, mut process: Process, request: &Request) -> Exchange {
+        let deadline = Instant::now() + self.options.timeout;
+        if let Err(e) = write_frame(&mut process.stdin, request) {
+            return Exchange::NotReceived(process, format!("the request could not be sent: {e}"));
+        }
+        let mut received = false;
+        loop {
+            match self.wait_frame(&process, deadline) {
+                Wait::Frame(response) if !received && matches!(*response, Response::Received) => {
+                    received = true
+                }
+                Wait::Frame(response) if received => {
+                    return Exchange::Answered(process, answer(*response))
+                }
+                Wait::Frame(other) => {
+                    let what = format!("protocol error: {other:?} out of turn");
+                    return Exchange::Ended(self.charge(process.ended(what)));
+                }
+                Wait::Closed(what) if !received => return Exchange::NotReceived(process, what),
+                Wait::Closed(what) => return Exchange::Ended(self.charge(process.ended(what))),
+                Wait::TimedOut => {
+                    let stderr = process.kill();
+                    return Exchange::Ended(Ok(CaseResult::Timeout {
+                        after: self.options.timeout,
+                        stderr,
+                    }));
+                }
+                Wait::Interrupted(signal) => {
+                    process.kill();
+                    return Exchange::Ended(Err(Interrupted { signal }));
                 }
             }
+        }
+    }
+
+    /// The next frame before `deadline`, watching the interrupt flag.
+    fn wait_frame(&self, process: &Process, deadline: Instant) -> Wait {
+        loop {
+            if let Some(signal) = self.options.interrupt.signal() {
+                return Wait::Interrupted(signal);
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Wait::TimedOut;
+            }
+            match process.responses.recv_timeout(left.min(INTERRUPT_POLL)) {
+                Ok(Ok(response)) => return Wait::Frame(Box::new(response)),
+                Ok(Err(e)) => return Wait::Closed(format!("no answer: {e}")),
+                Err(RecvTimeoutError::Disconnected) => return Wait::Closed("no answer".into()),
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+        }
+    }
+
+    /// A worker that ended after receiving the request: a crash of the case, unless a stop
+    /// signal ended it while the harness was interrupted.
+    fn charge(&self, end: Ended) -> Result<CaseResult, Interrupted> {
+        if end.signal.is_some_and(is_stop_signal) {
+            if let Some(signal) = self.options.interrupt.wait(STOP_SIGNAL_GRACE) {
+                return Err(Interrupted { signal });
+            }
+        }
+        Ok(CaseResult::Crash {
+            status: end.status,
+            stderr: end.stderr,
+        })
+    }
+}
+
+/// How often a wait looks at the interrupt flag.
+const INTERRUPT_POLL: Duration = Duration::from_millis(50);
+
+/// How long a worker ended by SIGINT or SIGTERM waits for the harness's own flag.
+const STOP_SIGNAL_GRACE: Duration = Duration::from_millis(500);
+
+/// What became of one request.
+enum Exchange {
+    Answered(Process, CaseResult),
+    /// The worker ended (or was killed) after receiving the request.
+    Ended(Result<CaseResult, Interrupted>),
+    /// The worker ended before receiving the request: the request did not run.
+    NotReceived(Process, String),
+}
+
+/// What a wait for a frame came to.
+enum Wait {
+    Frame(Box<Response>),
+    Closed(String),
+    TimedOut,
+    Interrupted(i32),
+}
+
+/// A worker's answer to a request it received.
+fn answer(response: Response) -> CaseResult {
+    match response {
+        Response::Outcome(o) => CaseResult::Outcome(*o),
+        Response::Refused(why) | Response::OpenFailed(why) => CaseResult::Refused(why),
+        Response::Info(_) => {
+            CaseResult::Refused("the worker answered Info to another request".into())
+        }
+        Response::Received => {
+            CaseResult::Refused("the worker acknowledged the request twice".into())
+        }
+    }
+}
+
+/// How a worker process ended.
+struct Ended {
+    /// What happened, and the exit status or signal.
+    status: String,
+    /// The signal that ended it, if one did.
+    signal: Option<i32>,
+    stderr: String,
+}
+
+impl Ended {
+    /// One line: the status, then the last stderr line.
+    fn summary(&self) -> String {
+        match self.stderr.trim_end().lines().last() {
+            Some(line) => format!("{}; stderr: {line}", self.status),
+            None => self.status.clone(),
         }
     }
 }
@@ -236,8 +408,15 @@ fn start(
             format!("cannot send Info: {e}"),
         ));
     }
-    match process.responses.recv_timeout(options.timeout) {
-        Ok(Ok(Response::Info(info))) => Ok((process, info)),
+    let deadline = Instant::now() + options.timeout;
+    let mut answer = process.responses.recv_timeout(options.timeout);
+    if let Ok(Ok(Response::Received)) = answer {
+        answer = process
+            .responses
+            .recv_timeout(deadline.saturating_duration_since(Instant::now()));
+    }
+    match answer {
+        Ok(Ok(Response::Info(info))) => Ok((process, *info)),
         Ok(Ok(Response::OpenFailed(e))) => {
             process.close();
             Err(e)
@@ -270,8 +449,8 @@ fn startup_failure(stack: &Stack, process: Process, what: String) -> String {
 
 impl Process {
     /// The worker stopped answering: waits briefly for it to exit (killing it otherwise) and
-    /// reports how it ended with its stderr.
-    fn crashed(mut self, what: String) -> CaseResult {
+    /// says how it ended, with its stderr.
+    fn ended(mut self, what: String) -> Ended {
         let deadline = Instant::now() + Duration::from_secs(2);
         let status = loop {
             match self.child.try_wait() {
@@ -282,6 +461,7 @@ impl Process {
                 _ => break None,
             }
         };
+        let signal = status.and_then(|s| s.signal());
         let status = match status {
             Some(s) => describe(s),
             None => {
@@ -294,8 +474,9 @@ impl Process {
                 format!("{what}; still running, killed ({s})")
             }
         };
-        CaseResult::Crash {
+        Ended {
             status: format!("{what}: {status}"),
+            signal,
             stderr: self.stderr_tail(),
         }
     }

@@ -1,5 +1,6 @@
 //! The worker protocol: length-prefixed frames (u32 little-endian byte count, then a bincode 1
-//! body) carrying a `Request` to the worker and a `Response` back, one response per request.
+//! body) carrying a `Request` to the worker and a `Response` back: `Received`, then one answer
+//! per request.
 
 use std::io::{Read, Write};
 
@@ -25,10 +26,12 @@ pub enum Request {
     Hang,
 }
 
-/// A worker's answer.
+/// A worker's answer. Every request is first acknowledged with `Received` (sent before the
+/// request is handled), so that a worker that dies before it is charged to no case.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub enum Response {
-    Info(BackendInfo),
+    Received,
+    Info(Box<BackendInfo>),
     Outcome(Box<Outcome>),
     /// The backend could not be opened in this worker; why (names the stack's package).
     OpenFailed(String),

@@ -30,6 +30,13 @@ pub fn serve(stack: &Stack, test_hooks: bool) -> i32 {
                 return 3;
             }
         };
+        if let Err(e) = write_frame(&mut output, &Response::Received) {
+            eprintln!(
+                "umbra worker ({}): cannot acknowledge a request: {e}",
+                stack.name()
+            );
+            return 3;
+        }
         let response = match (request, &mut backend) {
             (Request::Abort | Request::Hang, _) if !test_hooks => Response::Refused(
                 "test hooks are disabled (start the worker with --test-hooks)".into(),
@@ -51,7 +58,7 @@ pub fn serve(stack: &Stack, test_hooks: bool) -> i32 {
                 }
             }
             (_, Err(e)) => Response::OpenFailed(e.clone()),
-            (Request::Info, Ok(b)) => Response::Info(b.info().clone()),
+            (Request::Info, Ok(b)) => Response::Info(Box::new(b.info().clone())),
             (Request::Run(scene), Ok(b)) => match umbra_cases::validate::validate(&scene) {
                 Err(e) => Response::Refused(format!(
                     "invalid scene '{}': {}: {}",
