@@ -16,8 +16,10 @@ use umbra_cases::strategy::plan::Plan;
 use umbra_cases::strategy::{self, regression, ValueTree};
 
 use crate::report::case::{CaseReport, Status};
+use crate::report::completion::Completion;
 use crate::report::dir;
 pub use backend::{Backend, Broken};
+use umbra_backends::worker::Interrupt;
 
 /// Generated scenes per run by default: enough for each injected fault to be found (see
 /// tests/fuzz.rs).
@@ -186,10 +188,19 @@ pub fn fuzz_ids(
     let mut reports = Vec::new();
     let mut scenes = Vec::new();
     let mut findings = Vec::new();
+    let interrupt = Interrupt::process();
     for id in ids {
+        if interrupt.signal().is_some() {
+            break;
+        }
         let mut tree = strategy::plan_tree(&id.key);
         let scene = strategy::named(&tree.current(), &id.name);
         let (r, output) = backend.run_with_output(&scene);
+        // A result that came back after an interrupt may be the interrupt's: the case did
+        // not finish.
+        if interrupt.signal().is_some() {
+            break;
+        }
         if let Some(c) = counts.iter_mut().find(|(s, _)| *s == r.status) {
             c.1 += 1;
         }
@@ -208,6 +219,9 @@ pub fn fuzz_ids(
                 } else {
                     unminimized(scene, broken, (r, output), id.key)
                 };
+                if interrupt.signal().is_some() {
+                    break;
+                }
                 reports.push(f.report.clone());
                 scenes.push(f.minimized.clone());
                 findings.push(f);
@@ -440,10 +454,23 @@ pub fn persist(
     Ok(written)
 }
 
-/// Writes the summary, index.html and junit.xml of a fuzz run (group `generated`, one column).
+/// Writes the summary, index.html and junit.xml of a fuzz run (group `generated`, one column),
+/// marked interrupted when SIGINT or SIGTERM stopped it.
 pub fn write_report(out: &Path, summary: &FuzzSummary) -> Result<(), String> {
-    use crate::report::{html, junit, matrix};
-    let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", out.display());
+    use crate::report::matrix;
+    use crate::report::output::{write_top_files, Contents};
+    let completion = match Interrupt::process().signal() {
+        Some(signal) => Completion::Interrupted {
+            signal,
+            during: format!(
+                "during {} after {} of {} cases",
+                summary.backend,
+                summary.reports.len(),
+                summary.cases
+            ),
+        },
+        None => Completion::Finished,
+    };
     let columns = vec![summary.backend.clone()];
     let table = matrix::render(&summary.reports, &columns);
     let notes = vec![format!(
@@ -452,9 +479,13 @@ pub fn write_report(out: &Path, summary: &FuzzSummary) -> Result<(), String> {
         summary.cases,
         summary.findings.len()
     )];
-    dir::write_summary(out, &table, &summary.reports, &notes).map_err(io)?;
-    html::write_index(out, &summary.reports, &columns, &notes).map_err(io)?;
-    junit::write_junit(out, &summary.reports, &columns).map_err(io)
+    let contents = Contents {
+        matrix: &table,
+        reports: &summary.reports,
+        columns: &columns,
+        notes: &notes,
+    };
+    write_top_files(out, contents, &completion)
 }
 
 /// The regression file of a backend in the workspace: `cases/regressions/<backend>.txt`.

@@ -1,24 +1,48 @@
 //! The report directory (target/umbra-report by default): the matrix, one line per case, and
 //! for every case that did not pass its scene, its detail and the explain trace. Files are
-//! written to a temporary name and renamed, so an interrupted run leaves complete files.
+//! written to a temporary name of their own (hidden, with the pid) and renamed, so an
+//! interrupted run leaves complete files and no file of the user's is overwritten.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use umbra_cases::ir::Scene;
 
 use super::case::{CaseReport, Status};
 
-/// Writes `contents` to `path` atomically.
+/// Writes `contents` to `path` atomically; an error names the file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let named =
+        |e: std::io::Error| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()));
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir).map_err(named)?;
     }
-    let tmp = path.with_extension("tmp");
-    let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(contents)?;
-    f.sync_all()?;
-    std::fs::rename(&tmp, path)
+    let tmp = temp_path(path);
+    let written = std::fs::File::create_new(&tmp)
+        .and_then(|mut f| {
+            f.write_all(contents)?;
+            f.sync_all()
+        })
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.map_err(named)
+}
+
+/// A temporary name next to `path` that no other write uses: `.<name>.<pid>.<n>.tmp`.
+fn temp_path(path: &Path) -> PathBuf {
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(
+        ".{name}.{}.{}.tmp",
+        std::process::id(),
+        NEXT.fetch_add(1, Ordering::Relaxed)
+    ))
 }
 
 /// The default report directory.
@@ -93,14 +117,29 @@ pub fn write_case_images(
     Ok(())
 }
 
-/// Writes the summary: matrix, lints and one line per case.
+/// Writes the summary of a finished run: matrix, lints and one line per case.
 pub fn write_summary(
     dir: &Path,
     matrix: &str,
     reports: &[CaseReport],
     notes: &[String],
 ) -> std::io::Result<()> {
+    write_summary_marked(dir, None, matrix, reports, notes)
+}
+
+/// Writes the summary, with the incomplete-run `marker` under its title when there is one.
+pub fn write_summary_marked(
+    dir: &Path,
+    marker: Option<&str>,
+    matrix: &str,
+    reports: &[CaseReport],
+    notes: &[String],
+) -> std::io::Result<()> {
     let mut text = String::from("umbra conformance report\n\n");
+    if let Some(m) = marker {
+        text.push_str(m);
+        text.push_str("\n\n");
+    }
     text.push_str(matrix);
     text.push('\n');
     for n in notes {
@@ -129,4 +168,79 @@ pub fn write_summary(
         ));
     }
     write_atomic(&dir.join("summary.txt"), text.as_bytes())
+}
+
+/// Removes the case folders an earlier run left in `dir/cases` (files umbra writes there:
+/// scenes, verdicts, images, temporary files). A folder that holds anything else is kept and
+/// returned, to be listed as stale.
+pub fn remove_stale_cases(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let cases = dir.join("cases");
+    if !cases.is_dir() {
+        return Ok(vec![]);
+    }
+    let mut kept = Vec::new();
+    for column in std::fs::read_dir(&cases)? {
+        let column = column?.path();
+        if !column.is_dir() {
+            kept.push(column);
+            continue;
+        }
+        for case in std::fs::read_dir(&column)? {
+            let case = case?.path();
+            if !remove_case_files(&case)? {
+                kept.push(case);
+            }
+        }
+        let _ = std::fs::remove_dir(&column);
+    }
+    let _ = std::fs::remove_dir(&cases);
+    Ok(kept)
+}
+
+/// Removes the files umbra writes in one case folder, then the folder; false when something
+/// else is in it (then it stays).
+fn remove_case_files(case: &Path) -> std::io::Result<bool> {
+    if !case.is_dir() {
+        return Ok(false);
+    }
+    let mut foreign = false;
+    for entry in std::fs::read_dir(case)? {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if entry.file_type()?.is_file() && is_case_file(&name) {
+            std::fs::remove_file(entry.path())?;
+        } else {
+            foreign = true;
+        }
+    }
+    if !foreign {
+        std::fs::remove_dir(case)?;
+    }
+    Ok(!foreign)
+}
+
+/// A file name umbra writes in a case folder.
+fn is_case_file(name: &str) -> bool {
+    matches!(name, "scene.ron" | "verdict.txt" | "original.ron")
+        || [".png", ".exr", ".tmp"].iter().any(|e| name.ends_with(e))
+}
+
+/// The case folders in `dir/cases` (`cases/<column>/<scene>`).
+pub fn case_dirs(dir: &Path) -> Vec<PathBuf> {
+    let subdirs = |d: &Path| -> Vec<PathBuf> {
+        std::fs::read_dir(d)
+            .map(|entries| {
+                entries
+                    .filter_map(|e| Some(e.ok()?.path()))
+                    .filter(|p| p.is_dir())
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let mut all: Vec<PathBuf> = subdirs(&dir.join("cases"))
+        .iter()
+        .flat_map(|c| subdirs(c))
+        .collect();
+    all.sort();
+    all
 }

@@ -43,21 +43,45 @@ fn worst(counts: &BTreeMap<Status, usize>) -> Status {
 const STYLE: &str = "body{font-family:sans-serif;margin:1em}table{border-collapse:collapse}\
 td,th{border:1px solid #999;padding:3px 6px;vertical-align:top;text-align:left}\
 .pass{background:#c8f0c8}.fail,.crash,.timeout{background:#f4a0a0}.xfail{background:#f0e0a0}\
-.xpass{background:#a0c8f4}.unsup{background:#ddd}pre{white-space:pre-wrap;margin:2px;font-size:85%}\
+.xpass{background:#a0c8f4}.unsup{background:#ddd}\
+.incomplete{background:#f4a0a0;border:2px solid #900;padding:6px;font-weight:bold}pre{white-space:pre-wrap;margin:2px;font-size:85%}\
 img{image-rendering:pixelated;width:96px;border:1px solid #666;cursor:zoom-in}\
 img.big{width:auto;height:auto;max-width:95vw;min-width:512px;cursor:zoom-out}";
 
 const SCRIPT: &str = "document.addEventListener('click',function(e){\
 if(e.target.tagName==='IMG'){e.preventDefault();e.target.classList.toggle('big');}});";
 
-/// Renders the page; `dir` is the report directory, searched for the case images.
+/// Renders the page of a finished run; `dir` is the report directory, searched for the case
+/// images.
 pub fn render(dir: &Path, reports: &[CaseReport], columns: &[String], notes: &[String]) -> String {
+    render_marked(dir, None, reports, columns, notes)
+}
+
+/// Renders the page, with the incomplete-run `marker` (and "INCOMPLETE" in the title) when
+/// there is one.
+pub fn render_marked(
+    dir: &Path,
+    marker: Option<&str>,
+    reports: &[CaseReport],
+    columns: &[String],
+    notes: &[String],
+) -> String {
     let mut h = String::from("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">");
+    let title = match marker {
+        Some(_) => "umbra conformance report (INCOMPLETE)",
+        None => "umbra conformance report",
+    };
     let _ = write!(
         h,
-        "<title>umbra conformance report</title><style>{STYLE}</style></head><body>\
-         <h1>umbra conformance report</h1>"
+        "<title>{title}</title><style>{STYLE}</style></head><body><h1>{title}</h1>"
     );
+    if let Some(m) = marker {
+        let _ = writeln!(
+            h,
+            "<p class=\"incomplete\" id=\"incomplete\">{}</p>",
+            escape(m)
+        );
+    }
     let mut groups: Vec<&str> = reports.iter().map(|r| r.group.as_str()).collect();
     groups.sort_unstable();
     groups.dedup();
@@ -206,15 +230,26 @@ fn images(case_dir: &Path) -> Vec<String> {
     names
 }
 
-/// Writes `dir/index.html` atomically.
+/// Writes `dir/index.html` of a finished run atomically.
 pub fn write_index(
     dir: &Path,
     reports: &[CaseReport],
     columns: &[String],
     notes: &[String],
 ) -> std::io::Result<()> {
+    write_index_marked(dir, None, reports, columns, notes)
+}
+
+/// Writes `dir/index.html` atomically, with the incomplete-run `marker` when there is one.
+pub fn write_index_marked(
+    dir: &Path,
+    marker: Option<&str>,
+    reports: &[CaseReport],
+    columns: &[String],
+    notes: &[String],
+) -> std::io::Result<()> {
     write_atomic(
         &dir.join("index.html"),
-        render(dir, reports, columns, notes).as_bytes(),
+        render_marked(dir, marker, reports, columns, notes).as_bytes(),
     )
 }

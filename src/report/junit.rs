@@ -1,6 +1,8 @@
 //! junit.xml of the report directory: one testsuite per column, one testcase per scene.
 //! FAIL, CRASH and TIMEOUT are failures (with the detail), unsupported cases are skipped, and
-//! expected failures count as passed with a system-out note. Written atomically.
+//! expected failures count as passed with a system-out note. A run that did not finish adds a
+//! testsuite `umbra.run` whose one testcase is an error carrying the incomplete-run marker, so
+//! that CI never reads an interrupted run as green. Written atomically.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -9,15 +11,31 @@ use super::case::{CaseReport, Status};
 use super::dir::write_atomic;
 use super::escape::markup as escape;
 
-/// Renders the document.
+/// Renders the document of a finished run.
 pub fn render(reports: &[CaseReport], columns: &[String]) -> String {
+    render_marked(None, reports, columns)
+}
+
+/// Renders the document, with the `umbra.run` error testsuite when `marker` says the run did
+/// not finish.
+pub fn render_marked(marker: Option<&str>, reports: &[CaseReport], columns: &[String]) -> String {
     let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let bad = reports.iter().filter(|r| r.status.is_bad()).count();
+    let errors = usize::from(marker.is_some());
     let _ = writeln!(
         x,
-        "<testsuites name=\"umbra\" tests=\"{}\" failures=\"{bad}\">",
-        reports.len()
+        "<testsuites name=\"umbra\" tests=\"{}\" failures=\"{bad}\" errors=\"{errors}\">",
+        reports.len() + errors
     );
+    if let Some(m) = marker {
+        let _ = writeln!(
+            x,
+            "  <testsuite name=\"umbra.run\" tests=\"1\" failures=\"0\" errors=\"1\" skipped=\"0\">\n    \
+             <testcase classname=\"umbra.run\" name=\"run finished\"><error type=\"INCOMPLETE\" \
+             message=\"{0}\">{0}</error></testcase>\n  </testsuite>",
+            escape(m)
+        );
+    }
     for c in columns {
         let cases: Vec<&CaseReport> = reports.iter().filter(|r| &r.column == c).collect();
         let failures = cases.iter().filter(|r| r.status.is_bad()).count();
@@ -68,7 +86,20 @@ pub fn render(reports: &[CaseReport], columns: &[String]) -> String {
     x
 }
 
-/// Writes `dir/junit.xml` atomically.
+/// Writes `dir/junit.xml` of a finished run atomically.
 pub fn write_junit(dir: &Path, reports: &[CaseReport], columns: &[String]) -> std::io::Result<()> {
-    write_atomic(&dir.join("junit.xml"), render(reports, columns).as_bytes())
+    write_junit_marked(dir, None, reports, columns)
+}
+
+/// Writes `dir/junit.xml` atomically, marked incomplete when `marker` is given.
+pub fn write_junit_marked(
+    dir: &Path,
+    marker: Option<&str>,
+    reports: &[CaseReport],
+    columns: &[String],
+) -> std::io::Result<()> {
+    write_atomic(
+        &dir.join("junit.xml"),
+        render_marked(marker, reports, columns).as_bytes(),
+    )
 }

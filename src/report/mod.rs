@@ -3,9 +3,13 @@
 //! through it.
 
 pub mod case;
+pub mod completion;
 pub mod dir;
 pub mod escape;
 pub mod html;
 pub mod images;
+pub mod interrupt;
 pub mod junit;
+pub mod lock;
 pub mod matrix;
+pub mod output;
