@@ -19,6 +19,8 @@ pub struct ExplainArgs {
     /// spec, or a driver profile: llvmpipe, softpipe, zink, lavapipe.
     #[arg(long, default_value = "spec")]
     pub model: String,
+    #[command(flatten)]
+    pub oracle: crate::harness::judge::OracleArgs,
 }
 
 /// Prints the trace of the pixel under the model, the allowed values of every read-back there
@@ -38,7 +40,10 @@ pub fn explain_command(args: ExplainArgs) -> Outcome {
         )
     })?;
     let fb = scene.default_framebuffer;
-    let p = umbra_oracle::explain(&scene, model, x, y);
+    args.oracle.apply();
+    let limits = crate::harness::judge::oracle_limits();
+    let p = umbra_oracle::explain_within(&scene, model, x, y, limits)
+        .map_err(|r| format!("{}: {r}", args.file.display()))?;
     let inside = |w: u32, h: u32| x < w && y < h;
     if !inside(fb.width, fb.height)
         && !p

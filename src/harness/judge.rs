@@ -1,14 +1,111 @@
 //! Verdicts for one case on one stack: conformance (spec mode) and the driver profile.
 
+use std::sync::RwLock;
+use std::time::Duration;
 use umbra_backends::worker::CaseResult as WorkerResult;
 use umbra_backends::Outcome;
 use umbra_cases::ir::{RunOutput, Scene};
 use umbra_oracle::verdict::{judge, PixelMismatch, Verdict};
-use umbra_oracle::{explain, predict, Model, Prediction};
+
+use umbra_oracle::{explain_within, predict_within, Limits, Model, Prediction, Refusal};
 
 use super::expectations::Expectations;
 use super::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
+
+/// Default `--max-scene-memory`, per prediction: a 24 GiB machine keeps 8 GiB for the system,
+/// the worker processes and the software stacks' own copies of the images; the 16 GiB left
+/// serve two jobs with two predictions in flight each (spec and profile, [`predict_both`]):
+/// 16 GiB / (2 x 2) = 4 GiB. [`max_scene_memory_for_jobs`] gives the share for other counts.
+pub const DEFAULT_MAX_SCENE_MEMORY: u64 = 4 << 30;
+
+/// Default `--oracle-timeout`: the slowest scene of the suite predicts in well under a second.
+pub const DEFAULT_ORACLE_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// The per-prediction share of 16 GiB (24 GiB less 8 for everything else) with `jobs` jobs of
+/// two predictions in flight each.
+pub fn max_scene_memory_for_jobs(jobs: usize) -> u64 {
+    (16u64 << 30) / (2 * jobs.max(1) as u64)
+}
+
+/// The bounds every prediction of this process runs within, set once from the command line.
+static LIMITS: RwLock<Limits> = RwLock::new(Limits {
+    max_memory: DEFAULT_MAX_SCENE_MEMORY,
+    timeout: Some(DEFAULT_ORACLE_TIMEOUT),
+});
+
+/// Sets the bounds of every later prediction (`--max-scene-memory`, `--oracle-timeout`).
+pub fn set_oracle_limits(limits: Limits) {
+    if let Ok(mut l) = LIMITS.write() {
+        *l = limits;
+    }
+}
+
+/// The bounds predictions run within.
+pub fn oracle_limits() -> Limits {
+    LIMITS.read().map(|l| *l).unwrap_or(Limits {
+        max_memory: DEFAULT_MAX_SCENE_MEMORY,
+        timeout: Some(DEFAULT_ORACLE_TIMEOUT),
+    })
+}
+
+/// The oracle's bounds on the command line.
+#[derive(Debug, Clone, clap::Args)]
+pub struct OracleArgs {
+    /// GiB one scene may need (the oracle's footprint estimate, the stack's storage included);
+    /// a scene over it is refused before it runs.
+    #[arg(long, default_value_t = (DEFAULT_MAX_SCENE_MEMORY >> 30) as f64)]
+    pub max_scene_memory: f64,
+    /// Seconds one oracle prediction may take; one that runs out is reported as a timeout.
+    #[arg(long, default_value_t = DEFAULT_ORACLE_TIMEOUT.as_secs())]
+    pub oracle_timeout: u64,
+}
+
+impl OracleArgs {
+    /// Makes these the bounds of every later prediction.
+    pub fn apply(&self) {
+        set_oracle_limits(Limits {
+            max_memory: (self.max_scene_memory.max(0.0) * (1u64 << 30) as f64) as u64,
+            timeout: Some(Duration::from_secs(self.oracle_timeout)),
+        });
+    }
+}
+
+/// The prediction of `scene` under `model` within [`oracle_limits`].
+pub fn predict_bounded(scene: &Scene, model: Model) -> Result<Prediction, Refusal> {
+    predict_within(scene, model, oracle_limits())
+}
+
+/// The status of a case the oracle could not judge: a scene over the memory limit is
+/// unsupported (never run), a prediction that ran out of time a timeout (a bad result).
+pub fn refusal_status(r: &Refusal) -> Status {
+    match r {
+        Refusal::TooBig { .. } => Status::Unsupported,
+        Refusal::TimedOut { .. } => Status::Timeout,
+    }
+}
+
+/// The report of a case the oracle refused.
+pub fn refused(scene: &Scene, column: &str, r: &Refusal) -> CaseReport {
+    CaseReport {
+        scene: scene.name.clone(),
+        group: scene.group.clone(),
+        column: column.into(),
+        status: refusal_status(r),
+        detail: format!("oracle: {r}"),
+        profile_finding: None,
+        explain: vec![],
+        compared: 0,
+        open: 0,
+    }
+}
+
+/// The report of `scene` when it is over the memory limit: to be asked before anything runs.
+pub fn refused_before_running(scene: &Scene, column: &str) -> Option<CaseReport> {
+    umbra_oracle::limits::check_memory(scene, oracle_limits())
+        .err()
+        .map(|r| refused(scene, column, &r))
+}
 
 fn describe(v: &Verdict) -> String {
     let mut parts: Vec<String> = v.problems.clone();
@@ -30,7 +127,10 @@ pub fn trace(scene: &Scene, model: Model, v: &Verdict) -> Vec<String> {
     let Some(m) = v.mismatches.first() else {
         return vec![];
     };
-    let p = explain(scene, model, m.x, m.y);
+    let p = match explain_within(scene, model, m.x, m.y, oracle_limits()) {
+        Ok(p) => p,
+        Err(r) => return vec![format!("no trace: {r}")],
+    };
     let mut lines: Vec<String> = p
         .trace
         .iter()
@@ -45,12 +145,16 @@ pub fn trace(scene: &Scene, model: Model, v: &Verdict) -> Vec<String> {
 
 /// The spec and profile predictions of a scene, the profile's on a second thread: judging is
 /// most of a case's time (README, Benchmarks), and the worker process idles meanwhile.
-fn predict_both(scene: &Scene, spec: Model, profile: Model) -> (Prediction, Prediction) {
-    let (spec, profile) = predict_with(scene, spec, Some(profile));
-    (
+fn predict_both(
+    scene: &Scene,
+    spec: Model,
+    profile: Model,
+) -> Result<(Prediction, Prediction), Refusal> {
+    let (spec, profile) = predict_with(scene, spec, Some(profile))?;
+    Ok((
         spec,
         profile.unwrap_or_else(|| unreachable!("a profile was given")),
-    )
+    ))
 }
 
 /// [`predict_both`] where the stack may have no profile.
@@ -58,14 +162,16 @@ fn predict_with(
     scene: &Scene,
     spec: Model,
     profile: Option<Model>,
-) -> (Prediction, Option<Prediction>) {
+) -> Result<(Prediction, Option<Prediction>), Refusal> {
+    let limits = oracle_limits();
+    umbra_oracle::limits::check_memory(scene, limits)?;
     std::thread::scope(|s| {
-        let other = s.spawn(|| profile.map(|m| predict(scene, m)));
-        let spec = predict(scene, spec);
+        let other = s.spawn(|| profile.map(|m| predict_within(scene, m, limits)));
+        let spec = predict_within(scene, spec, limits);
         let profile = other
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (spec, profile)
+        Ok((spec?, profile.transpose()?))
     })
 }
 
@@ -78,7 +184,10 @@ pub fn judge_output(
     known: &Expectations,
 ) -> CaseReport {
     let spec_model = judging.spec;
-    let (spec, profile) = predict_with(scene, spec_model, judging.profile);
+    let (spec, profile) = match predict_with(scene, spec_model, judging.profile) {
+        Ok(both) => both,
+        Err(r) => return refused(scene, &judging.column, &r),
+    };
     let conformance = judge(&spec, out);
     let profile = profile.map(|p| judge(&p, out));
     let known = known.is_known(&scene.name);
@@ -152,7 +261,10 @@ pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
         mode: umbra_oracle::Mode::Spec,
         api: model.api,
     };
-    let (spec, profile) = predict_both(scene, spec_model, model);
+    let (spec, profile) = match predict_both(scene, spec_model, model) {
+        Ok(both) => both,
+        Err(r) => return refused(scene, name, &r),
+    };
     let unsupported = umbra_oracle::completeness::unsupported_by_driver(model, scene);
     let (status, detail, explain, compared, open) = match profile.as_run_output() {
         _ if !unsupported.is_empty() => (
