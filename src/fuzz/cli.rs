@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
+use umbra_backends::worker::Interrupt;
 use umbra_cases::ir::Scene;
 use umbra_oracle::{predict, Model};
 
@@ -67,10 +68,12 @@ fn load(file: &Path) -> Result<Scene, String> {
 /// `umbra fuzz`: the backend's regressions, then `--cases` generated cases; prints the summary
 /// and writes the report (matrix, index.html, JUnit, a case directory per finding). With
 /// `--persist`, findings go to the regression file and the corpus; with `--no-minimize` they
-/// are reported as found. Exit status 1 when a property broke.
+/// are reported as found. Exit status 1 when a property broke; 130 or 143 when SIGINT or
+/// SIGTERM stopped it (the report then holds the cases that finished, marked interrupted).
 pub fn fuzz_command(args: FuzzArgs) -> Outcome {
-    let mut b = open(&args.backend)?;
     let out = args.out.unwrap_or_else(dir::default_dir);
+    let _lock = crate::report::output::prepare(&out)?;
+    let mut b = open(&args.backend)?;
     let regressions = super::regression_file(b.name());
     let ids = super::backend_case_ids(b.name(), args.cases, args.seed)?;
     let options = super::FuzzOptions {
@@ -97,6 +100,7 @@ pub fn fuzz_command(args: FuzzArgs) -> Outcome {
             println!("persisted: {}", f.display());
         }
     }
+    crate::report::interrupt::exit_if_interrupted(&Interrupt::process(), &out);
     Ok(cli::verdict(summary.findings.is_empty()))
 }
 
