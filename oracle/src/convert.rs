@@ -140,8 +140,8 @@ fn encode_channel(model: Model, ty: ChannelType, v: Range) -> (Range, Rules) {
     }
 }
 
-/// Spec binary32: the shader's binary32 value; a denormal may be flushed to zero (GL 4.6
-/// §2.3.4.1, measured on llvmpipe depth), so a denormal bound widens to zero.
+/// Spec binary32: the shader's binary32 value; a denormal may be flushed to zero (GLSL 4.60
+/// §4.7.1, measured on llvmpipe depth), so a denormal bound widens to zero.
 fn spec_f32(v: Range) -> (Range, Rules) {
     let lo = fl32(v.lo) as f64;
     let hi = fl32(v.hi) as f64;
@@ -167,7 +167,7 @@ fn f32_depth_profile(driver: Driver, z: f64) -> f64 {
     }
 }
 
-/// GL 4.6 §2.3.4.1: a denormalized value may be flushed to zero, so a bound in the binary16
+/// GLSL 4.60 §4.7.1: a denormalized value may be flushed to zero, so a bound in the binary16
 /// denormal range widens to zero.
 fn flush_bound(b: f64, lower: bool) -> f64 {
     let denormal = b != 0.0 && b.abs() < half::MIN_NORMAL;

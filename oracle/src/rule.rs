@@ -11,8 +11,10 @@ pub enum Rule {
     /// GL 4.6 §2.3.4.1: floating-point operations are accurate to about 1 part in 10^5
     /// (interpolated attributes and depth).
     FloatPrecision,
-    /// GL 4.6 §2.3.4.2 / §2.3.4.1: conversion to binary16 may round to either neighbour, and a
-    /// denormal may read as zero.
+    /// Vulkan 1.3, Fundamentals, "Floating-Point Format Conversions": a value between two representable
+    /// values converts to either; GL 4.6 §2.3.4.2 only defines the binary16 encoding and fixes
+    /// no rounding, so GL is held to the same rule. GLSL 4.60 §4.7.1: a denormalized value input
+    /// to or produced in a shader may be flushed to zero.
     FloatConversion,
     /// GL 4.6 §2.3.5.2: float to normalized fixed point may round to either neighbour.
     NormalizedConversion,
@@ -54,7 +56,7 @@ impl Rule {
         match self {
             Rule::FillRuleTie => "GL 4.6 §14.6.1: pixel centre on an edge; either triangle may own it (SUBPIXEL_BITS >= 4)",
             Rule::FloatPrecision => "GL 4.6 §2.3.4.1: floating-point results accurate to about 1 part in 10^5",
-            Rule::FloatConversion => "GL 4.6 §2.3.4.2: binary16 conversion may round either way; denormals may flush to zero",
+            Rule::FloatConversion => "Vulkan 1.3 Floating-Point Format Conversions: float conversion may round to either neighbour; GLSL 4.60 §4.7.1: denormals may flush to zero",
             Rule::NormalizedConversion => "GL 4.6 §2.3.5.2: float to normalized fixed point may round either way",
             Rule::BlendPrecision => "GL 4.6 §17.3.6: blending need only have the destination's precision",
             Rule::DepthConversion => "GL 4.6 §2.3.5.2: fixed-point depth is one of the two closest values",

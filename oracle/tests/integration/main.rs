@@ -13,6 +13,7 @@ mod lints_and_explain;
 mod mipmap;
 mod program_formats;
 mod raster;
+mod rule_citations;
 mod sampling;
 mod stencil;
 mod sweep;
