@@ -27,7 +27,7 @@ pub struct FuzzArgs {
     /// Seed of the scene generator.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Report directory.
+    /// Report directory (default: target/umbra-fuzz/<backend>, apart from the run's report).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Persist findings: a line in cases/regressions/<backend>.txt (replayed first by
@@ -57,6 +57,14 @@ pub struct MinimizeArgs {
     pub backend: String,
 }
 
+/// Where `umbra fuzz` reports on `backend` unless told: beside the run's report, not in it, one
+/// directory per backend (a fault's colon made a path component).
+pub fn default_out(backend: &str) -> PathBuf {
+    dir::default_dir()
+        .with_file_name("umbra-fuzz")
+        .join(dir::file_name(backend))
+}
+
 fn open(name: &str) -> Result<Backend, String> {
     Backend::open(name, &cli::own_exe()?)
 }
@@ -71,7 +79,7 @@ fn load(file: &Path) -> Result<Scene, String> {
 /// are reported as found. Exit status 1 when a property broke; 130 or 143 when SIGINT or
 /// SIGTERM stopped it (the report then holds the cases that finished, marked interrupted).
 pub fn fuzz_command(args: FuzzArgs) -> Outcome {
-    let out = args.out.unwrap_or_else(dir::default_dir);
+    let out = args.out.unwrap_or_else(|| default_out(&args.backend));
     let _lock = crate::report::output::prepare(&out)?;
     let mut b = open(&args.backend)?;
     let regressions = super::regression_file(b.name());
@@ -171,4 +179,22 @@ pub fn minimize_command(args: MinimizeArgs) -> Outcome {
     println!("{}", umbra_cases::to_ron(&f.minimized));
     eprint!("{}", verdict_text(&f.report));
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fuzz_reports_beside_the_run_report_one_directory_per_backend() {
+        let run = dir::default_dir();
+        let fuzz = default_out("fault:incr-wrap");
+        assert_eq!(fuzz.parent().and_then(|p| p.parent()), run.parent());
+        assert!(
+            fuzz.ends_with("umbra-fuzz/fault_incr-wrap"),
+            "{}",
+            fuzz.display()
+        );
+        assert_ne!(default_out("gl-llvmpipe"), fuzz);
+    }
 }
