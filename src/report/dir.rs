@@ -140,6 +140,7 @@ pub fn write_summary_marked(
         text.push_str(m);
         text.push_str("\n\n");
     }
+    text.push_str(&super::provenance::summary_block(dir));
     text.push_str(matrix);
     text.push('\n');
     for n in notes {

@@ -82,6 +82,7 @@ pub fn render_marked(
             escape(m)
         );
     }
+    h.push_str(&super::provenance::html_block(dir));
     let mut groups: Vec<&str> = reports.iter().map(|r| r.group.as_str()).collect();
     groups.sort_unstable();
     groups.dedup();

@@ -100,6 +100,7 @@ pub fn write_junit_marked(
 ) -> std::io::Result<()> {
     write_atomic(
         &dir.join("junit.xml"),
-        render_marked(marker, reports, columns).as_bytes(),
+        super::provenance::with_junit_properties(dir, render_marked(marker, reports, columns))
+            .as_bytes(),
     )
 }

@@ -13,3 +13,4 @@ pub mod junit;
 pub mod lock;
 pub mod matrix;
 pub mod output;
+pub mod provenance;

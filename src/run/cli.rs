@@ -14,9 +14,8 @@ use crate::report::dir;
 /// The conformance run's arguments.
 #[derive(Debug, Parser)]
 pub struct RunArgs {
-    /// Stacks to run, comma-separated (default: all).
-    #[arg(long, value_delimiter = ',')]
-    pub stacks: Vec<String>,
+    #[command(flatten)]
+    pub stacks: cli::StackArgs,
     /// Report directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -43,7 +42,7 @@ impl RunArgs {
 pub fn run_command(args: RunArgs) -> Outcome {
     let options = RunOptions {
         exe: cli::own_exe()?,
-        stacks: cli::stacks(&args.stacks)?,
+        stacks: args.stacks.resolve()?,
         out: args.out.unwrap_or_else(dir::default_dir),
         timeout: Duration::from_secs(args.timeout),
         effect_size: suite::PRESENTABLE_SIZE,
@@ -51,6 +50,9 @@ pub fn run_command(args: RunArgs) -> Outcome {
         seed: args.seed,
     };
     let summary = run(&options)?;
+    for line in summary.provenance.lines() {
+        println!("{line}");
+    }
     println!("{}", summary.matrix);
     for (stack, why) in &summary.missing {
         println!("stack {} not available: {why}", stack.name());

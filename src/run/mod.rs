@@ -18,6 +18,7 @@ use crate::report::case::{CaseReport, Status};
 use crate::report::completion::Completion;
 use crate::report::dir;
 use crate::report::output::{self, Rewrites};
+use crate::report::provenance::Provenance;
 use crate::report::{interrupt, matrix};
 
 /// Generated cases per stack in a run by default (seed 1: the first of the cases the property
@@ -52,6 +53,8 @@ pub struct RunSummary {
     pub matrix: String,
     /// What the harness noticed on the way (workers that died between cases).
     pub notes: Vec<String>,
+    /// What ran and how (written as provenance.json, at the top of every report file).
+    pub provenance: Provenance,
 }
 
 impl RunSummary {
@@ -76,7 +79,10 @@ const PROFILES: [(Driver, &str); 4] = [
 pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
     let _lock = output::prepare(&options.out)?;
     let flag = Interrupt::process();
-    let mut summary = RunSummary::default();
+    let mut summary = RunSummary {
+        provenance: Provenance::start(options.seed, options.fuzz_cases),
+        ..RunSummary::default()
+    };
     let result = run_into(options, &flag, &mut summary);
     let completion = match &result {
         Ok(c) => c.clone(),
@@ -145,6 +151,9 @@ fn run_into(
             }
         };
         let judging = stacks::Judging::of(worker.info());
+        summary
+            .provenance
+            .add_stack(worker.info(), judging.profile, &known);
         summary.columns.push(stack.name().to_string());
         for (done, case) in cases.iter().enumerate() {
             let result = match worker.try_run(&case.scene) {
@@ -219,6 +228,11 @@ fn write_report(
     completion: &Completion,
 ) -> Result<(), String> {
     summary.matrix = matrix::render(&summary.reports, &summary.columns);
+    summary.provenance.count(&summary.reports);
+    summary
+        .provenance
+        .write(&options.out)
+        .map_err(|e| format!("{}: cannot write the report: {e}", options.out.display()))?;
     let mut notes: Vec<String> = summary
         .missing
         .iter()

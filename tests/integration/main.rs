@@ -7,6 +7,7 @@ mod conformance;
 mod cross_api;
 mod fuzz;
 mod properties;
+mod provenance;
 mod report_html;
 mod report_integrity;
 mod repro_c;

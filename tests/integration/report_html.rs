@@ -239,6 +239,7 @@ fn index_html_has_matrix_and_cases_in_chromium() {
     image::RgbaImage::from_pixel(2, 2, image::Rgba([255, 0, 0, 255]))
         .save(case_dir.join("command3-color-difference.png"))
         .expect("a PNG");
+    let provenance = crate::provenance::write_sample(&dir, &reports);
     html::write_index(&dir, &reports, &columns, &["stack x not available".into()])
         .expect("index.html written");
     let page = dir.join("index.html");
@@ -267,6 +268,11 @@ fn index_html_has_matrix_and_cases_in_chromium() {
             "no matrix row {g}"
         );
     }
+    let fields = [provenance.date.as_str(), provenance.command_line[0].as_str()];
+    for f in crate::provenance::FIELDS.iter().chain(&fields) {
+        assert!(dom.contains(f), "no provenance field {f} in the DOM:\n{dom}");
+    }
+    assert!(dom.contains("id=\"other-driver\""), "no other-driver warning");
     let rows = dom.matches("<tr class=\"case\"").count();
     assert_eq!(rows, 7, "case rows in the DOM");
     // The stencil row of gl-llvmpipe: 1 pass 1 FAIL, coloured as its worst status.
