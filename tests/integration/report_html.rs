@@ -268,11 +268,20 @@ fn index_html_has_matrix_and_cases_in_chromium() {
             "no matrix row {g}"
         );
     }
-    let fields = [provenance.date.as_str(), provenance.command_line[0].as_str()];
+    let fields = [
+        provenance.date.as_str(),
+        provenance.command_line[0].as_str(),
+    ];
     for f in crate::provenance::FIELDS.iter().chain(&fields) {
-        assert!(dom.contains(f), "no provenance field {f} in the DOM:\n{dom}");
+        assert!(
+            dom.contains(f),
+            "no provenance field {f} in the DOM:\n{dom}"
+        );
     }
-    assert!(dom.contains("id=\"other-driver\""), "no other-driver warning");
+    assert!(
+        dom.contains("id=\"other-driver\""),
+        "no other-driver warning"
+    );
     let rows = dom.matches("<tr class=\"case\"").count();
     assert_eq!(rows, 7, "case rows in the DOM");
     // The stencil row of gl-llvmpipe: 1 pass 1 FAIL, coloured as its worst status.
