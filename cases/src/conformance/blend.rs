@@ -271,6 +271,39 @@ fn separate(format: Format, default: bool) -> Scene {
     end(s, c, target)
 }
 
+/// 4x1 RGBA8_SNORM, destination 0.5, source 0.75, ADD of ONE and a constant factor whose
+/// constant lies beyond [-1, 1]. GL 4.6 §17.3.6.5 clamps the constant only for UNORM targets;
+/// on SNORM only the factors are clamped to [-1, 1] (§17.3.6.1), Vulkan clamps no constant.
+/// Column 0: ONE_MINUS_CONSTANT_COLOR of (1.5, 1.25, 2, 1.5), factors (-0.5, -0.25, -1, -0.5),
+/// giving (0.5, 0.625, 0.25, 0.5); column 1: ONE_MINUS_CONSTANT_ALPHA of 1.25, 0.625; column 2:
+/// CONSTANT_COLOR of (-0.5, -0.25, 1.5, 2), giving (0.5, 0.625, 1, 1); column 3:
+/// ONE_MINUS_CONSTANT_COLOR of (-0.5, 0.5, 1, 3), giving (1, 1, 0.75, 0.25). Every result is
+/// at least 0, so the scene isolates the constant from Mesa's [0, 1] clamp of SNORM colours.
+fn snorm_constant_beyond_one() -> Scene {
+    let (w, h) = (4, 1);
+    let target = target_of(Format::Rgba8Snorm, false);
+    let mut s = scene("blend-constant-beyond-one-rgba8-snorm-fbo", "blend", w, h);
+    let mut c = target.bind(&mut s, w, h);
+    c.push(clear(Some([0.5; 4]), None, None));
+    let columns = [
+        (BlendFactor::OneMinusConstantColor, [1.5, 1.25, 2.0, 1.5]),
+        (BlendFactor::OneMinusConstantAlpha, [0.0, 0.0, 0.0, 1.25]),
+        (BlendFactor::ConstantColor, [-0.5, -0.25, 1.5, 2.0]),
+        (BlendFactor::OneMinusConstantColor, [-0.5, 0.5, 1.0, 3.0]),
+    ];
+    for (x, (dst, constant)) in columns.into_iter().enumerate() {
+        let comp = BlendComponent {
+            equation: BlendEquation::Add,
+            src: BlendFactor::One,
+            dst,
+        };
+        c.push(state(comp, comp));
+        c.push(Command::BlendColor(constant));
+        c.push(flat(column(w, h, x as u32, 0.5), [0.75; 4]));
+    }
+    end(s, c, target)
+}
+
 /// Every scene of the family.
 pub fn all() -> Vec<Scene> {
     let mut out = Vec::new();
@@ -291,5 +324,6 @@ pub fn all() -> Vec<Scene> {
         out.push(src_factors(format, false));
         out.push(equations(format, false));
     }
+    out.push(snorm_constant_beyond_one());
     out
 }

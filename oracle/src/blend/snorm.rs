@@ -13,9 +13,12 @@ use crate::convert::{snorm_profile, snorm_softpipe};
 use crate::model::Driver;
 use umbra_cases::ir::BlendEquation;
 
-/// Operands: source clamped to `[min, 1]`, destination `max(raw / 127, -1)` in binary32,
-/// constant clamped to [-1, 1].
+/// Operands: source clamped to `[min, 1]`, destination `max(raw / 127, -1)` in binary32. Mesa's
+/// GL drivers clamp the constant to [-1, 1] (measured: constant 1.5 under ONE_MINUS_CONSTANT
+/// acts as 1 on llvmpipe, softpipe and zink, a driver bug: GL 4.6 §17.3.6.5 clamps it only for
+/// UNORM); lavapipe is not measured (wgpu cannot blend SNORM) and keeps it, as Vulkan 1.3 does.
 fn operands(min: f32, channels: usize, src: [f64; 4], dst: [f64; 4], k: [f32; 4]) -> Operands<F> {
+    let gl = min == 0.0;
     let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
     for c in 0..channels {
         d[c] = F((dst[c] as f32 * (1.0 / 127.0)).max(-1.0));
@@ -23,7 +26,7 @@ fn operands(min: f32, channels: usize, src: [f64; 4], dst: [f64; 4], k: [f32; 4]
     Operands {
         s: src.map(|x| F((x as f32).clamp(min, 1.0))),
         d,
-        c: k.map(|x| F(x.clamp(-1.0, 1.0))),
+        c: k.map(|x| F(if gl { x.clamp(-1.0, 1.0) } else { x })),
     }
 }
 

@@ -77,6 +77,20 @@ impl Grid {
         }
     }
 
+    /// The blend constant in units. GL 4.6 §17.3.6.5 clamps it to [0, 1] only for an unsigned
+    /// normalized destination; a signed one keeps it as set and clamps only the factors formed
+    /// from it (§17.3.6.1), so ONE_MINUS_CONSTANT of 1.5 is -0.5. Vulkan 1.3 clamps no constant,
+    /// which on a UNORM destination gives the same factors once they are clamped.
+    fn constant_units(self, v: f32) -> Range {
+        match self {
+            Grid::Fixed { min, max } if min < 0.0 => {
+                let (lo, hi) = floor_ceil_product(v as f64, max);
+                Range::new(lo, hi)
+            }
+            _ => self.to_units(Range::exact(v as f64)),
+        }
+    }
+
     /// Fixed point clamps factors and results to its range; float does not.
     fn clamp(self, r: Range) -> Range {
         match self {
@@ -243,7 +257,7 @@ pub fn output(
     let o = Operands {
         s: src.map(|v| U(g.to_units(v), g)),
         d,
-        c: constant.map(|v| U(g.to_units(Range::exact(v as f64)), g)),
+        c: constant.map(|v| U(g.constant_units(v), g)),
     };
     let mut out = [Range::exact(0.0); 4];
     let mut rules = Rules::NONE;

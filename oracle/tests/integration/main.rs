@@ -2,6 +2,7 @@
 //! `umbra_cases::conformance::kit`.
 
 mod blend;
+mod blend_constant;
 mod blit;
 mod completeness;
 mod convert;
