@@ -87,8 +87,8 @@ pub fn worker(
     for r in &reports {
         match r.status {
             Status::Pass | Status::ExpectedFail | Status::UnexpectedPass => t.pass += 1,
-            Status::Unsupported => t.unsupported += 1,
-            Status::Fail | Status::Crash | Status::Timeout => {
+            Status::Unsupported | Status::TooBig => t.unsupported += 1,
+            Status::Fail | Status::Crash | Status::Timeout | Status::OracleTimeout => {
                 t.fail += 1;
                 t.first_failure.get_or_insert_with(|| {
                     format!(

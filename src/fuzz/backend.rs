@@ -9,7 +9,7 @@ use umbra_cases::ir::{RunOutput, Scene};
 
 use super::fault::Fault;
 use crate::harness::expectations::{self, Expectations};
-use crate::harness::judge::judge_worker;
+use crate::harness::judge::{judge_worker, refused_before_running};
 use crate::harness::stack_defs;
 use crate::harness::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
@@ -159,6 +159,9 @@ impl Backend {
                 judging,
                 ..
             } => {
+                if let Some(refused) = refused_before_running(scene, worker.stack().name()) {
+                    return (refused, None);
+                }
                 let result = worker.run(scene);
                 let output = match &result {
                     CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),

@@ -6,10 +6,11 @@ use std::process::ExitCode;
 use clap::Args;
 use umbra_backends::worker::Interrupt;
 use umbra_cases::ir::Scene;
-use umbra_oracle::{predict, Model};
+use umbra_oracle::Model;
 
 use super::{minimize_on, verdict_text, Backend};
 use crate::cli::{self, Outcome};
+use crate::harness::judge::{predict_bounded, OracleArgs};
 use crate::harness::{stacks, suite};
 use crate::report::dir;
 
@@ -37,6 +38,8 @@ pub struct FuzzArgs {
     /// Report failures as found, without shrinking them (a quick triage).
     #[arg(long)]
     pub no_minimize: bool,
+    #[command(flatten)]
+    pub oracle: OracleArgs,
 }
 
 /// The replay command's arguments.
@@ -46,6 +49,8 @@ pub struct ReplayArgs {
     /// A stack name or fault:<name>.
     #[arg(long)]
     pub backend: Option<String>,
+    #[command(flatten)]
+    pub oracle: OracleArgs,
 }
 
 /// The minimize command's arguments.
@@ -55,6 +60,8 @@ pub struct MinimizeArgs {
     /// A stack name or fault:<name>.
     #[arg(long)]
     pub backend: String,
+    #[command(flatten)]
+    pub oracle: OracleArgs,
 }
 
 /// Where `umbra fuzz` reports on `backend` unless told: beside the run's report, not in it, one
@@ -79,6 +86,7 @@ fn load(file: &Path) -> Result<Scene, String> {
 /// are reported as found. Exit status 1 when a property broke; 130 or 143 when SIGINT or
 /// SIGTERM stopped it (the report then holds the cases that finished, marked interrupted).
 pub fn fuzz_command(args: FuzzArgs) -> Outcome {
+    args.oracle.apply();
     let out = args.out.unwrap_or_else(|| default_out(&args.backend));
     let _lock = crate::report::output::prepare(&out)?;
     let mut b = open(&args.backend)?;
@@ -115,9 +123,10 @@ pub fn fuzz_command(args: FuzzArgs) -> Outcome {
 /// `umbra replay`: without a backend the oracle's prediction summary and lints; with one the
 /// verdict and explain trace (exit status 1 on failure).
 pub fn replay_command(args: ReplayArgs) -> Outcome {
+    args.oracle.apply();
     let scene = load(&args.file)?;
     let Some(name) = args.backend else {
-        print!("{}", prediction_summary(&scene, Model::GL_SPEC));
+        print!("{}", prediction_summary(&scene, Model::GL_SPEC)?);
         return Ok(ExitCode::SUCCESS);
     };
     let r = open(&name)?.run(&scene);
@@ -126,9 +135,9 @@ pub fn replay_command(args: ReplayArgs) -> Outcome {
 }
 
 /// What the oracle predicts for `scene`: per read-back its size and how many texels are exact,
-/// the expected diagnostics, and the lints.
-pub fn prediction_summary(scene: &Scene, model: Model) -> String {
-    let p = predict(scene, model);
+/// the expected diagnostics, and the lints; or why the oracle refused it (its limits).
+pub fn prediction_summary(scene: &Scene, model: Model) -> Result<String, String> {
+    let p = predict_bounded(scene, model).map_err(|r| format!("{}: oracle: {r}", scene.name))?;
     let mut t = format!("{}: {} commands\n", scene.name, scene.commands.len());
     for r in &p.readbacks {
         let exact = r.plane.texels.iter().filter(|x| x.is_exact()).count();
@@ -153,12 +162,13 @@ pub fn prediction_summary(scene: &Scene, model: Model) -> String {
     for l in &p.lints {
         t.push_str(&format!("lint: {l}\n"));
     }
-    t
+    Ok(t)
 }
 
 /// `umbra minimize`: prints the minimized RON of a scene that breaks a property on the backend
 /// (an unexpected conformance failure, or a profile mismatch not in its expectations).
 pub fn minimize_command(args: MinimizeArgs) -> Outcome {
+    args.oracle.apply();
     let scene = load(&args.file)?;
     let mut b = open(&args.backend)?;
     let first = b.run(&scene);

@@ -207,7 +207,8 @@ pub fn fuzz_ids(
         match backend.broken(&r) {
             Some(broken) => {
                 bar.set_message(format!("minimizing {}", scene.name));
-                let f = if options.minimize {
+                // An oracle timeout is reported as found: every candidate could take as long.
+                let f = if options.minimize && r.status != Status::OracleTimeout {
                     minimize_case(
                         backend,
                         Some(&mut *tree),

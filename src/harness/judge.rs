@@ -76,12 +76,12 @@ pub fn predict_bounded(scene: &Scene, model: Model) -> Result<Prediction, Refusa
     predict_within(scene, model, oracle_limits())
 }
 
-/// The status of a case the oracle could not judge: a scene over the memory limit is
-/// unsupported (never run), a prediction that ran out of time a timeout (a bad result).
+/// The status of a case the oracle could not judge: a scene over the memory limit is too big
+/// (never run), a prediction that ran out of time an oracle timeout (a bad result).
 pub fn refusal_status(r: &Refusal) -> Status {
     match r {
-        Refusal::TooBig { .. } => Status::Unsupported,
-        Refusal::TimedOut { .. } => Status::Timeout,
+        Refusal::TooBig { .. } => Status::TooBig,
+        Refusal::TimedOut { .. } => Status::OracleTimeout,
     }
 }
 

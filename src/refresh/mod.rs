@@ -65,7 +65,11 @@ pub fn refresh(exe: &Path, stack: &Stack) -> Result<Refresh, String> {
     let mut out = Refresh::default();
     for r in &reports {
         match r.status {
-            Status::Fail | Status::Crash | Status::Timeout | Status::UnexpectedPass => out
+            Status::Fail
+            | Status::Crash
+            | Status::Timeout
+            | Status::OracleTimeout
+            | Status::UnexpectedPass => out
                 .unexpected
                 .push(format!("{} {}: {}", r.status, r.scene, r.detail)),
             _ => {}

@@ -12,10 +12,14 @@ pub enum Status {
     Unsupported,
     Crash,
     Timeout,
+    /// The oracle's prediction ran past `--oracle-timeout`: the case is not judged.
+    OracleTimeout,
+    /// The scene may need more memory than `--max-scene-memory` allows: refused before it ran.
+    TooBig,
 }
 
 impl Status {
-    pub const ALL: [Status; 7] = [
+    pub const ALL: [Status; 9] = [
         Status::Pass,
         Status::Fail,
         Status::ExpectedFail,
@@ -23,11 +27,17 @@ impl Status {
         Status::Unsupported,
         Status::Crash,
         Status::Timeout,
+        Status::OracleTimeout,
+        Status::TooBig,
     ];
 
-    /// Fails the run: an unexpected failure, a crash or a timeout.
+    /// Fails the run: an unexpected failure, a crash, a timeout of the stack or the oracle.
+    /// (A scene too big to predict is the input's limit, not a failure: it is listed apart.)
     pub fn is_bad(self) -> bool {
-        matches!(self, Status::Fail | Status::Crash | Status::Timeout)
+        matches!(
+            self,
+            Status::Fail | Status::Crash | Status::Timeout | Status::OracleTimeout
+        )
     }
 
     pub fn short(self) -> &'static str {
@@ -39,6 +49,8 @@ impl Status {
             Status::Unsupported => "unsup",
             Status::Crash => "CRASH",
             Status::Timeout => "TIMEOUT",
+            Status::OracleTimeout => "OTIMEOUT",
+            Status::TooBig => "too-big",
         }
     }
 }

@@ -20,18 +20,22 @@ fn class(s: Status) -> &'static str {
         Status::Unsupported => "unsup",
         Status::Crash => "crash",
         Status::Timeout => "timeout",
+        Status::OracleTimeout => "timeout",
+        Status::TooBig => "unsup",
     }
 }
 
 /// The worst status of a cell decides its colour.
 fn worst(counts: &BTreeMap<Status, usize>) -> Status {
-    const ORDER: [Status; 7] = [
+    const ORDER: [Status; 9] = [
         Status::Crash,
         Status::Timeout,
+        Status::OracleTimeout,
         Status::Fail,
         Status::UnexpectedPass,
         Status::ExpectedFail,
         Status::Unsupported,
+        Status::TooBig,
         Status::Pass,
     ];
     ORDER

@@ -60,14 +60,14 @@ pub fn render_marked(marker: Option<&str>, reports: &[CaseReport], columns: &[St
             let detail = escape(&r.detail);
             let first = escape(r.detail.lines().next().unwrap_or(""));
             match r.status {
-                Status::Fail | Status::Crash | Status::Timeout => {
+                Status::Fail | Status::Crash | Status::Timeout | Status::OracleTimeout => {
                     let _ = write!(
                         x,
                         "<failure type=\"{}\" message=\"{first}\">{detail}</failure>",
                         r.status.short()
                     );
                 }
-                Status::Unsupported => {
+                Status::Unsupported | Status::TooBig => {
                     let _ = write!(x, "<skipped message=\"{first}\"/>");
                 }
                 Status::ExpectedFail => {

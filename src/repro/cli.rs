@@ -7,6 +7,7 @@ use clap::Args;
 
 use super::{emit, Emit};
 use crate::cli::Outcome;
+use crate::harness::judge::OracleArgs;
 
 /// The repro command's arguments.
 #[derive(Debug, Args)]
@@ -15,10 +16,13 @@ pub struct ReproArgs {
     /// What to emit: c (EGL surfaceless + GL 3.3 core; link with -lEGL -lGL).
     #[arg(long, default_value = "c")]
     pub emit: String,
+    #[command(flatten)]
+    pub oracle: OracleArgs,
 }
 
 /// Prints the program for the scene in `file`.
 pub fn repro_command(args: ReproArgs) -> Outcome {
+    args.oracle.apply();
     if Emit::from_name(&args.emit).is_none() {
         return Err(format!(
             "--emit '{}' is not supported (supported: c)",

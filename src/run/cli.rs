@@ -8,6 +8,7 @@ use clap::Parser;
 
 use super::{console, run, RunOptions, DEFAULT_FUZZ_CASES};
 use crate::cli::{self, Outcome};
+use crate::harness::judge::OracleArgs;
 use crate::harness::suite;
 use crate::report::dir;
 
@@ -28,6 +29,8 @@ pub struct RunArgs {
     /// Seed of the generated cases.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    #[command(flatten)]
+    pub oracle: OracleArgs,
 }
 
 impl RunArgs {
@@ -40,6 +43,7 @@ impl RunArgs {
 /// Runs the suite and the generated cases, prints the matrix, the lints and every bad result,
 /// and writes the report; exit status 1 on an unexpected failure, crash or timeout.
 pub fn run_command(args: RunArgs) -> Outcome {
+    args.oracle.apply();
     let options = RunOptions {
         exe: cli::own_exe()?,
         stacks: args.stacks.resolve()?,

@@ -6,6 +6,7 @@ mod common;
 mod conformance;
 mod cross_api;
 mod fuzz;
+mod limits;
 mod properties;
 mod provenance;
 mod report_html;
