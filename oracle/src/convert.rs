@@ -156,14 +156,15 @@ fn spec_f32(v: Range) -> (Range, Rules) {
     (Range::new(lo2, hi2), rules)
 }
 
-/// Binary32 depth on a driver: llvmpipe, zink and lavapipe flush denormals to zero (measured on
-/// llvmpipe: 1e-45 stores 0), softpipe keeps them.
-fn f32_depth_profile(driver: Driver, z: f64) -> f64 {
+/// Binary32 depth on a driver: every Mesa driver flushes a denormal to zero (re-measured,
+/// docs/measurements/draw-d32f-denormal.ron: window z 1e-45 stores 0 on all five stacks,
+/// softpipe included), which GLSL 4.60 §4.7.1 allows.
+fn f32_depth_profile(_driver: Driver, z: f64) -> f64 {
     let f = fl32(z);
-    match driver {
-        Driver::Softpipe => f as f64,
-        _ if f.is_subnormal() => 0.0,
-        _ => f as f64,
+    if f.is_subnormal() {
+        0.0
+    } else {
+        f as f64
     }
 }
 

@@ -375,3 +375,23 @@ fn depth_clears_round_in_double_precision_on_the_profiles() {
     );
     assert!(spec.0.contains(1_353_456.0) && spec.0.contains(1_353_457.0));
 }
+
+/// docs/measurements/draw-d32f-denormal.ron: a D32F fragment at window z 1e-45 stores 0 on
+/// every stack, softpipe too (re-measured); GLSL 4.60 §4.7.1 lets a denormal flush to zero.
+#[test]
+fn every_profile_flushes_a_denormal_d32f_depth() {
+    let tiny = Range::exact(f32::from_bits(1) as f64);
+    for d in [
+        Driver::Llvmpipe,
+        Driver::Softpipe,
+        Driver::Zink,
+        Driver::Lavapipe,
+    ] {
+        let stored = encode_depth(Model::profile(d), Format::Depth32f, tiny).0;
+        assert_eq!(stored.value(), Some(0.0), "{d:?}");
+    }
+    // The smallest normal value is kept.
+    let normal = Range::exact(f32::MIN_POSITIVE as f64);
+    let stored = encode_depth(Model::profile(Driver::Softpipe), Format::Depth32f, normal).0;
+    assert_eq!(stored.value(), Some(f32::MIN_POSITIVE as f64));
+}
