@@ -138,12 +138,16 @@ fn spec_nearest(level: &Plane, coord: [Range; 2]) -> (Rgba, Rules) {
 
 /// The shader holds a sample as binary32: bounds widen to the enclosing binary32 values, and
 /// a `filtered` value of a float format (or depth), or a normalized value `c / (2^b - 1)` that
-/// binary32 does not hold, to GL's "about 1 part in 10^5" (GL 4.6 §2.3.4.1: the conversion is
-/// a floating-point division; gallivm multiplies by a rounded reciprocal), all
-/// Rule::FloatPrecision.
+/// binary32 does not hold (UNORM colour or UNORM depth, GL 4.6 §2.3.5.1), to GL's "about 1
+/// part in 10^5" (GL 4.6 §2.3.4.1: the conversion is a floating-point division; gallivm
+/// multiplies by a rounded reciprocal, so a D24 texel 6291456 reads 0.37500006), all
+/// Rule::FloatPrecision. Read-backs of sampled depth widen the same way
+/// (convert::sample_unorm_depth).
 fn as_binary32(level: &Plane, v: Rgba, filtered: bool) -> (Rgba, Rules) {
-    let normalized = quantum(level).is_some();
-    let float = filtered && !normalized;
+    let unorm_depth = level.aspect == Aspect::Depth
+        && matches!(level.format.depth_type(), Some(ChannelType::Unorm(_)));
+    let normalized = quantum(level).is_some() || unorm_depth;
+    let float = filtered && quantum(level).is_none();
     let mut rules = Rules::NONE;
     let out = v.map(|r| {
         let unrepresentable = |x: f64| x.is_finite() && x as f32 as f64 != x;

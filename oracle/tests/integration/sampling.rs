@@ -209,3 +209,35 @@ fn linear_sampling_of_storage_never_written_is_open_in_every_profile() {
         assert!(v.iter().all(|r| r.is_exact()), "{drv:?}: {v:?}");
     }
 }
+
+#[test]
+fn nearest_d24_lookup_admits_the_float_accuracy_of_the_conversion() {
+    // docs/measurements/sample-d24.ron: raw 6291456 = 0.375 * (2^24 - 1) + 0.375, so the value
+    // is c / (2^24 - 1) = 0.37500002235 (GL 4.6 §2.3.5.1), between the binary32 values 0.375
+    // and 0x3EC00001 = 0.37500003 (softpipe's fl(raw / (2^24 - 1))). The conversion is accurate
+    // to about 1 part in 10^5 (§2.3.4.1), so gallivm's fl(raw * fl(1 / (2^24 - 1))) =
+    // 0x3EC00002 = 0.37500006 (measured on llvmpipe, zink, lavapipe) is admitted too; 0.376
+    // (2.7e-3 off) is not.
+    let raw = 6_291_456.0;
+    let p = Plane::filled(
+        Format::Depth24Stencil8,
+        Aspect::Depth,
+        1,
+        1,
+        [Range::exact(raw); 4],
+    );
+    let (v, rules) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Nearest);
+    let gallivm = f32::from_bits(0x3EC0_0002) as f64;
+    assert_eq!(gallivm as f32, 0.375_000_06_f32);
+    assert!(v[0].contains(gallivm), "{v:?}");
+    assert!(v[0].contains(f32::from_bits(0x3EC0_0001) as f64), "{v:?}");
+    assert!(!v[0].contains(0.376), "{v:?}");
+    assert!(rules.contains(Rule::FloatPrecision));
+    let (lp, _) = sample(
+        Model::profile(Driver::Lavapipe),
+        &p,
+        at(0.5),
+        Filter::Nearest,
+    );
+    assert_eq!(lp[0], Range::exact(gallivm));
+}
