@@ -245,16 +245,21 @@ impl Job<'_> {
             return Read::Outside;
         }
         let t = self.src.texel(i as u32, j as u32);
-        // llvmpipe and zink blit scaled or flipped D24 depth with a shader: the value is read as
-        // a float (convert.rs gallivm_d24_read) and converted back (measured: 15728639 comes out
-        // as 15728640 in a reversed blit).
+        // llvmpipe and zink blit scaled or flipped D24 depth with a shader, and umbra's wgpu
+        // backend blits all depth with one (a `textureLoad` written to `frag_depth`): the value
+        // is read as a float (convert.rs gallivm_d24_read) and converted back (measured: raw
+        // 15728639 comes out as 15728640 in a reversed blit on gl-llvmpipe, gl-zink, wgpu-gl
+        // and wgpu-vulkan, docs/measurements/blit-d24-reversed.ron).
+        let scaled_or_flipped = self.ax.is_scaled()
+            || self.ay.is_scaled()
+            || self.ax.is_reversed()
+            || self.ay.is_reversed();
+        let through_shader = wgpu_emulated(self.model)
+            || (scaled_or_flipped
+                && matches!(self.model.driver(), Some(Driver::Llvmpipe | Driver::Zink)));
         if self.src.aspect == Aspect::Depth
             && self.src.format.depth_type() == Some(umbra_cases::ir::ChannelType::Unorm(24))
-            && matches!(self.model.driver(), Some(Driver::Llvmpipe | Driver::Zink))
-            && (self.ax.is_scaled()
-                || self.ay.is_scaled()
-                || self.ax.is_reversed()
-                || self.ay.is_reversed())
+            && through_shader
         {
             if let Some(raw) = t.hull()[0].value() {
                 let z = crate::convert::gallivm_d24_read(raw);

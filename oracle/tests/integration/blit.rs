@@ -425,3 +425,41 @@ fn linear_blit_of_storage_never_written_is_open_in_every_profile() {
         }
     }
 }
+
+#[test]
+fn d24_blits_through_a_shader_round_trip_the_float_read() {
+    // docs/measurements/blit-d24-reversed.ron: raw 15728639 blitted reversed (2 -> 2, x
+    // flipped) stores 15728640 on gl-llvmpipe, gl-zink and wgpu-vulkan (umbra's wgpu backend
+    // blits depth with a shader: read as a float, converted back) and 15728639 on gl-softpipe.
+    let raw = 15728639.0;
+    let src = Plane::filled(
+        Format::Depth24Stencil8,
+        Aspect::Depth,
+        2,
+        1,
+        [Range::exact(raw); 4],
+    );
+    let dst = Plane::filled(
+        Format::Depth24Stencil8,
+        Aspect::Depth,
+        2,
+        1,
+        [Range::exact(0.0); 4],
+    );
+    for (drv, stored) in [
+        (Driver::Llvmpipe, 15728640.0),
+        (Driver::Zink, 15728640.0),
+        (Driver::Lavapipe, 15728640.0),
+        (Driver::Softpipe, raw),
+    ] {
+        let out = run(
+            Model::profile(drv),
+            &src,
+            [0, 0, 2, 1],
+            &dst,
+            [2, 0, 0, 1],
+            Filter::Nearest,
+        );
+        assert_eq!(row(&out, 0), [stored, stored], "{drv:?}");
+    }
+}
