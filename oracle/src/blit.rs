@@ -43,6 +43,9 @@
 
 mod axis;
 
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+
 pub use axis::{Axis, Ratio};
 
 use umbra_cases::ir::{ChannelType, Filter, Format, Rect};
@@ -147,6 +150,35 @@ enum Read {
     Copy(Texel),
 }
 
+impl Read {
+    /// The read as stored at destination pixel `to` from source texel `from`. GL 4.6 Appendix A
+    /// guarantees equal depths only for the same pixel under the same state (Rule 1), so a
+    /// copied depth that moved is another geometry's: it gets an origin of its own, which no
+    /// draw matches (a later EQUAL is decided on the values, Rule::DepthNotInvariant where
+    /// they may be equal). A copy to the same pixel keeps its origin.
+    fn at(self, from: (i64, i64), to: (i64, i64)) -> Read {
+        match self {
+            Read::Copy(mut t) if from != to => {
+                for s in t.alternatives.iter_mut() {
+                    s.origin = moved_origin(s.origin, from, to);
+                }
+                Read::Copy(t)
+            }
+            r => r,
+        }
+    }
+}
+
+/// The origin of a depth sample copied from `from` to `to`; no origin stays no origin.
+fn moved_origin(origin: Origin, from: (i64, i64), to: (i64, i64)) -> Origin {
+    if origin == Origin::default() {
+        return origin;
+    }
+    let mut h = DefaultHasher::new();
+    (origin.0, from, to).hash(&mut h);
+    Origin(h.finish() | 1)
+}
+
 impl Job<'_> {
     /// The new texel of destination pixel `(x, y)`, which held `old`.
     fn pixel(&self, x: i64, y: i64, old: &Texel, dst_format: Format) -> Texel {
@@ -159,7 +191,7 @@ impl Job<'_> {
                 rules = rules.union(rx).union(ry);
                 for &j in &cy {
                     for &i in &cx {
-                        reads.push(self.nearest_read(i, j, dst_format));
+                        reads.push(self.nearest_read(i, j, dst_format).at((i, j), (x, y)));
                     }
                 }
             }

@@ -122,6 +122,84 @@ fn same_geometry(second: CompareFunc) -> Scene {
     s
 }
 
+/// How [`equal_after_depth_blit`] moves the depth it copies.
+#[derive(Debug, Clone, Copy)]
+enum DepthBlitMove {
+    /// One pixel to the right: `[0, 7) -> [1, 8)`.
+    Offset,
+    /// Reversed in x: `[0, 8) -> [8, 0)`.
+    Flipped,
+    /// Doubled in x: `[0, 4) -> [0, 8)`; pixel 0 copies its own texel (u = 0.25).
+    Scaled,
+}
+
+/// 8x2: a quad sloped in x (window z 0.125 to 0.875, 0.09375 per pixel) drawn with ALWAYS into
+/// FBO 0, its depth blitted (NEAREST) into FBO 1 cleared to depth 1, then the same quad drawn
+/// in FBO 1 with EQUAL in green. GL 4.6 Appendix A guarantees the same depth only for the same
+/// pixel under the same state: a texel the blit moved holds another pixel's depth, 0.09375 or
+/// more away, so EQUAL fails there (black) and passes only where a pixel got its own value
+/// back (green: pixel 0 of the scaled blit).
+fn equal_after_depth_blit(how: DepthBlitMove) -> Scene {
+    let (w, h) = (8, 2);
+    let (what, src, dst) = match how {
+        DepthBlitMove::Offset => ("offset", [0, 0, 7, 2], [1, 0, 8, 2]),
+        DepthBlitMove::Flipped => ("flipped", [0, 0, 8, 2], [8, 0, 0, 2]),
+        DepthBlitMove::Scaled => ("scaled", [0, 0, 4, 2], [0, 0, 8, 2]),
+    };
+    let mut s = scene(
+        &format!("depth-equal-after-{what}-depth-blit"),
+        "depth",
+        w,
+        h,
+    );
+    for _ in 0..2 {
+        s.renderbuffers.push(renderbuffer(Format::Rgba8, w, h));
+        s.renderbuffers
+            .push(renderbuffer(Format::Depth24Stencil8, w, h));
+        let r = s.renderbuffers.len() as u32;
+        s.framebuffers.push(fbo(vec![
+            (AttachmentPoint::Color(0), Attachment::Renderbuffer(r - 2)),
+            (
+                AttachmentPoint::DepthStencil,
+                Attachment::Renderbuffer(r - 1),
+            ),
+        ]));
+    }
+    let v = |x: f32, y: f32| vertex(w, h, x, y, 0.125 + 0.75 * x / w as f32, vec![]);
+    let sloped = vec![
+        v(0.0, 0.0),
+        v(8.0, 0.0),
+        v(8.0, 2.0),
+        v(0.0, 0.0),
+        v(8.0, 2.0),
+        v(0.0, 2.0),
+    ];
+    s.commands = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        viewport(w, h),
+        clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), None),
+        depth_test(CompareFunc::Always, true),
+        flat(sloped.clone(), [1.0, 0.0, 0.0, 1.0]),
+        Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
+        clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), None),
+        Command::Blit(Blit {
+            src,
+            dst,
+            mask: BlitMask {
+                color: false,
+                depth: true,
+                stencil: false,
+            },
+            filter: Filter::Nearest,
+        }),
+        Command::BindFramebuffer(FramebufferRef::Fbo(1)),
+        depth_test(CompareFunc::Equal, false),
+        flat(sloped, [0.0, 1.0, 0.0, 1.0]),
+        Command::ReadBack(ReadBuffer::Color),
+    ];
+    s
+}
+
 /// glDepthRange(n, f): column k at clip z = Z[k] (w = 1) stores window depth n + (f - n) z
 /// (ZERO_TO_ONE clip control), written with ALWAYS. Then LESS at z = 0.4375 over everything:
 /// passes (blue) where the stored depth is above the new one.
@@ -196,5 +274,8 @@ pub fn all() -> Vec<Scene> {
             "depth-range-quarter-to-three-quarters-fbo-d32f",
         ),
         range(0.75, 0.25, d32f, "depth-range-reversed-fbo-d32f"),
+        equal_after_depth_blit(DepthBlitMove::Offset),
+        equal_after_depth_blit(DepthBlitMove::Flipped),
+        equal_after_depth_blit(DepthBlitMove::Scaled),
     ]
 }

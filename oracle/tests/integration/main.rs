@@ -7,6 +7,7 @@ mod blit;
 mod completeness;
 mod convert;
 mod depth;
+mod depth_invariance;
 mod effects;
 mod lecture_stencil;
 mod limits;
