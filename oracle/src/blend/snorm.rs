@@ -13,12 +13,20 @@ use crate::convert::{snorm_profile, snorm_softpipe};
 use crate::model::Driver;
 use umbra_cases::ir::BlendEquation;
 
-/// Operands: source clamped to `[min, 1]`, destination `max(raw / 127, -1)` in binary32. Mesa's
-/// GL drivers clamp the constant to [-1, 1] (measured: constant 1.5 under ONE_MINUS_CONSTANT
-/// acts as 1 on llvmpipe, softpipe and zink, a driver bug: GL 4.6 §17.3.6.5 clamps it only for
-/// UNORM); lavapipe is not measured (wgpu cannot blend SNORM) and keeps it, as Vulkan 1.3 does.
-fn operands(min: f32, channels: usize, src: [f64; 4], dst: [f64; 4], k: [f32; 4]) -> Operands<F> {
-    let gl = min == 0.0;
+/// Operands: source clamped to `[min, 1]`, destination `max(raw / 127, -1)` in binary32, the
+/// constant clamped to `constant` when set. Mesa's GL drivers clamp the constant (a driver bug:
+/// GL 4.6 §17.3.6.5 clamps it only for UNORM): to [-1, 1] on llvmpipe and zink, to [0, 1] on
+/// softpipe (measured, blend-constant-beyond-one-rgba8-snorm-fbo: 1.5 acts as 1 everywhere,
+/// -0.5 under CONSTANT_COLOR as 0 on softpipe only); lavapipe is not measured (wgpu cannot
+/// blend SNORM) and keeps it, as Vulkan 1.3 does.
+fn operands(
+    min: f32,
+    constant: Option<(f32, f32)>,
+    channels: usize,
+    src: [f64; 4],
+    dst: [f64; 4],
+    k: [f32; 4],
+) -> Operands<F> {
     let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
     for c in 0..channels {
         d[c] = F((dst[c] as f32 * (1.0 / 127.0)).max(-1.0));
@@ -26,7 +34,7 @@ fn operands(min: f32, channels: usize, src: [f64; 4], dst: [f64; 4], k: [f32; 4]
     Operands {
         s: src.map(|x| F((x as f32).clamp(min, 1.0))),
         d,
-        c: k.map(|x| F(if gl { x.clamp(-1.0, 1.0) } else { x })),
+        c: k.map(|x| F(constant.map_or(x, |(lo, hi)| x.clamp(lo, hi)))),
     }
 }
 
@@ -55,12 +63,12 @@ pub fn gallivm(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let min = if driver == Driver::Lavapipe {
-        -1.0
+    let (min, constant) = if driver == Driver::Lavapipe {
+        (-1.0, None)
     } else {
-        0.0
+        (0.0, Some((-1.0, 1.0)))
     };
-    let o = operands(min, channels, src, dst, k);
+    let o = operands(min, constant, channels, src, dst, k);
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
         let v = channel(state, c, &o).clamp(-1.0, 1.0);
@@ -77,7 +85,7 @@ pub fn softpipe(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let o = operands(0.0, channels, src, dst, k);
+    let o = operands(0.0, Some((0.0, 1.0)), channels, src, dst, k);
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
         let v = channel(state, c, &o).clamp(-1.0, 1.0);
