@@ -18,6 +18,7 @@ use crate::framebuffer;
 use crate::interpolate::Interpolator;
 use crate::lint::LintKind;
 use crate::memory::ImageId;
+use crate::model::Model;
 use crate::range::{Range, Rgba};
 use crate::raster::{self, Coverage, Facing};
 use crate::rule::{Rule, Rules};
@@ -160,12 +161,13 @@ impl Executor<'_> {
         let mut candidates: Vec<Candidate> = Vec::new();
         for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {
             let tri = [&tri[0], &tri[1], &tri[2]];
-            if tri.iter().any(|v| v.position[3] <= 0.0) {
+            // A denormal w may be flushed to 0 (GLSL 4.60 §4.7.1; every Mesa driver does).
+            if tri.iter().any(|v| flush_denormal(v.position[3]) <= 0.0) {
                 self.lint(
                     index,
                     LintKind::Unmodelled {
                         what: format!(
-                            "triangle {t} has a vertex with w <= 0 (homogeneous clipping)"
+                            "triangle {t} has a vertex with w <= 0 or a denormal w (homogeneous clipping)"
                         ),
                     },
                 );
@@ -257,7 +259,7 @@ impl Executor<'_> {
         };
         let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
         let interp = Interpolator::new(self.model, &window, tri, slack, rows, self.ctx.viewport);
-        let z_clip = z_clipping(tri);
+        let z_clip = z_clipping(self.model, tri);
         let vp = self.ctx.viewport;
         let [bx0, by0, bx1, by1] = setup.bounds;
         let x0 = bx0.max(vp.x as i64).max(0);
@@ -292,9 +294,9 @@ impl Executor<'_> {
                 // GL 4.6 §13.7: primitives are clipped to 0 <= z_c <= w_c.
                 if let Some(clip) = z_clip {
                     match clip.test(z, self.ctx.depth.range) {
-                        Some(false) => continue,
-                        Some(true) => {}
-                        None => maybe = maybe.with(Rule::FloatPrecision),
+                        Ok(false) => continue,
+                        Ok(true) => {}
+                        Err(rule) => maybe = maybe.with(rule),
                     }
                 }
                 let (mut outputs, mut output_rules) =
@@ -810,29 +812,70 @@ pub fn show4(c: Rgba) -> String {
     format!("({})", c.map(show).join(", "))
 }
 
+/// `x` with a denormal flushed to zero, as every Mesa driver's vertex stage does (measured:
+/// a triangle at z_c = -1e-45 is drawn on all five stacks, not clipped).
+fn flush_denormal(x: f32) -> f32 {
+    if x.is_subnormal() {
+        0.0
+    } else {
+        x
+    }
+}
+
 /// Clip-space z clipping (GL 4.6 §13.7) when a vertex lies outside 0 <= z_c <= w_c.
 #[derive(Debug, Clone, Copy)]
-struct ZClip;
+struct ZClip {
+    /// How far flushing a denormal z_c to zero may move a window depth (spec mode; GLSL 4.60
+    /// §4.7.1 lets the vertex shader flush a denormal input): `max |z_c / w_c| (f - n)` over
+    /// the vertices whose z_c is denormal. Window depth is affine in z_ndc, so an interpolated
+    /// depth moves by at most that.
+    flush: f64,
+}
 
-fn z_clipping(tri: [&umbra_cases::ir::Vertex; 3]) -> Option<ZClip> {
+fn z_clipping(model: Model, tri: [&umbra_cases::ir::Vertex; 3]) -> Option<ZClip> {
+    let z = |v: &umbra_cases::ir::Vertex| {
+        if model.is_spec() {
+            v.position[2]
+        } else {
+            flush_denormal(v.position[2])
+        }
+    };
+    let flush = if model.is_spec() {
+        tri.iter()
+            .filter(|v| v.position[2].is_subnormal())
+            .map(|v| (v.position[2] as f64 / v.position[3] as f64).abs())
+            .fold(0.0, f64::max)
+    } else {
+        0.0
+    };
     tri.iter()
-        .any(|v| v.position[2] < 0.0 || v.position[2] > v.position[3])
-        .then_some(ZClip)
+        .any(|v| z(v) < 0.0 || z(v) > v.position[3])
+        .then_some(ZClip { flush })
 }
 
 impl ZClip {
-    /// Whether the fragment survives clipping: `None` when the spec leaves it open. The
-    /// window depth is affine in z_ndc, so the test is on z_w against the depth range.
-    fn test(&self, z: Range, range: [f32; 2]) -> Option<bool> {
+    /// Whether the fragment survives clipping, or the rule that leaves it open. The window
+    /// depth is affine in z_ndc, so the test is on z_w against the depth range.
+    fn test(&self, z: Range, range: [f32; 2]) -> Result<bool, Rule> {
         let n = range[0].clamp(0.0, 1.0) as f64;
         let f = range[1].clamp(0.0, 1.0) as f64;
         let (lo, hi) = (n.min(f), n.max(f));
-        if z.lo >= lo && z.hi <= hi {
-            Some(true)
-        } else if z.hi < lo || z.lo > hi {
-            Some(false)
-        } else {
-            None
+        let decide = |z: Range| {
+            if z.lo >= lo && z.hi <= hi {
+                Some(true)
+            } else if z.hi < lo || z.lo > hi {
+                Some(false)
+            } else {
+                None
+            }
+        };
+        let Some(inside) = decide(z) else {
+            return Err(Rule::FloatPrecision);
+        };
+        let flushed = z.widen(self.flush * (hi - lo));
+        match decide(flushed) {
+            Some(d) if d == inside => Ok(inside),
+            _ => Err(Rule::FloatConversion),
         }
     }
 }

@@ -173,6 +173,22 @@ fn culling() -> Scene {
 }
 
 /// Every scene of the family.
+/// 4x1, one red column per clip z (w = 1): -1e-45 and 1e-45 (binary32 denormals, which GLSL
+/// 4.60 §4.7.1 lets the vertex shader flush to zero: the first may be clipped, GL 4.6 §13.7, or
+/// drawn at z 0; every Mesa stack draws it), -1e-30 (normal, outside 0 <= z_c <= w_c: clipped,
+/// black) and 0 (on the near plane: drawn).
+fn denormal_clip_z() -> Scene {
+    let (w, h) = (4, 1);
+    let mut s = scene("raster-denormal-clip-z", "raster", w, h);
+    let mut c = vec![clear(Some([0.0, 0.0, 0.0, 1.0]), None, None)];
+    for (x, z) in [-1e-45f32, 1e-45, -1e-30, 0.0].into_iter().enumerate() {
+        c.push(flat(column(w, h, x as u32, z), [1.0, 0.0, 0.0, 1.0]));
+    }
+    c.push(Command::ReadBack(ReadBuffer::Color));
+    s.commands = c;
+    s
+}
+
 pub fn all() -> Vec<Scene> {
     vec![
         quad_split(),
@@ -181,5 +197,6 @@ pub fn all() -> Vec<Scene> {
         thin(),
         zero_area(),
         culling(),
+        denormal_clip_z(),
     ]
 }
