@@ -126,7 +126,9 @@ pub fn replay_command(args: ReplayArgs) -> Outcome {
     args.oracle.apply();
     let scene = load(&args.file)?;
     let Some(name) = args.backend else {
-        print!("{}", prediction_summary(&scene, Model::GL_SPEC)?);
+        let summary = prediction_summary(&scene, Model::GL_SPEC)
+            .map_err(|e| format!("{}: {e}", args.file.display()))?;
+        print!("{summary}");
         return Ok(ExitCode::SUCCESS);
     };
     let r = open(&name)?.run(&scene);
@@ -137,7 +139,7 @@ pub fn replay_command(args: ReplayArgs) -> Outcome {
 /// What the oracle predicts for `scene`: per read-back its size and how many texels are exact,
 /// the expected diagnostics, and the lints; or why the oracle refused it (its limits).
 pub fn prediction_summary(scene: &Scene, model: Model) -> Result<String, String> {
-    let p = predict_bounded(scene, model).map_err(|r| format!("{}: oracle: {r}", scene.name))?;
+    let p = predict_bounded(scene, model).map_err(|r| format!("oracle: {r}"))?;
     let mut t = format!("{}: {} commands\n", scene.name, scene.commands.len());
     for r in &p.readbacks {
         let exact = r.plane.texels.iter().filter(|x| x.is_exact()).count();

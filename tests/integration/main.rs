@@ -12,5 +12,6 @@ mod provenance;
 mod report_html;
 mod report_integrity;
 mod repro_c;
+mod robustness;
 mod stacks;
 mod worker;
