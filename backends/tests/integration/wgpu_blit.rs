@@ -18,12 +18,7 @@ fn source_scene(name: &str, w: u32, h: u32, tail: Vec<Command>) -> Scene {
         kit::clear(Some([0.0, 0.0, 1.0, 1.0]), None, None),
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
         // The viewport stays the default framebuffer's size until set (GL 4.6 §13.8.1).
-        Command::Viewport(Rect {
-            x: 0,
-            y: 0,
-            width: 16,
-            height: 4,
-        }),
+        kit::viewport(16, 4),
         kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
         Command::ColorMask {
             draw_buffer: None,
@@ -230,12 +225,7 @@ fn linear_rgba32f_blit_is_unfused_lerp() {
         .collect();
     let mut c = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-        Command::Viewport(Rect {
-            x: 0,
-            y: 0,
-            width: n as u32,
-            height: 1,
-        }),
+        kit::viewport(n as u32, 1),
     ];
     for (x, v) in vals.iter().enumerate() {
         let x0 = -1.0 + x as f32 * 2.0 / n as f32;
@@ -306,12 +296,7 @@ fn stencil_blit_copies_bits_or_is_unsupported() {
     };
     let mut c = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-        Command::Viewport(Rect {
-            x: 0,
-            y: 0,
-            width: 16,
-            height: 1,
-        }),
+        kit::viewport(16, 1),
     ];
     for x in 0..16 {
         let x0 = -1.0 + x as f32 / 8.0;
@@ -343,11 +328,7 @@ fn stencil_blit_copies_bits_or_is_unsupported() {
             },
         }),
         Command::BindDrawFramebuffer(FramebufferRef::Default),
-        Command::Clear(Clear {
-            color: None,
-            depth: None,
-            stencil: Some(0x0F),
-        }),
+        kit::clear(None, None, Some(0x0F)),
         Command::Blit(Blit {
             src: [0, 0, 16, 1],
             dst: [0, 0, 8, 1],

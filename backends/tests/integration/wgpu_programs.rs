@@ -116,7 +116,7 @@ fn mrt_writes_each_output_to_its_draw_buffer() {
 /// Texture 0: 4x4 RGBA8 whose column x has R = 40x (A = 255); texture 1: `aux` (attached to
 /// COLOR0, or DEPTH for a depth format) cleared by `aux_clear`; then `program` drawn over the
 /// 4x4 default framebuffer.
-fn effect_scene(name: &str, aux: Format, aux_clear: Clear, program: Program) -> Scene {
+fn effect_scene(name: &str, aux: Format, aux_clear: Command, program: Program) -> Scene {
     let mut c = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(0)),
         kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
@@ -133,7 +133,7 @@ fn effect_scene(name: &str, aux: Format, aux_clear: Clear, program: Program) -> 
         ));
     }
     c.push(Command::BindFramebuffer(FramebufferRef::Fbo(1)));
-    c.push(Command::Clear(aux_clear));
+    c.push(aux_clear);
     c.push(Command::BindFramebuffer(FramebufferRef::Default));
     c.push(quad(-1.0, -1.0, 1.0, 1.0, 0.0, program));
     c.push(Command::ReadBack(ReadBuffer::Color));
@@ -155,11 +155,7 @@ fn depth_of_field_box_mean() {
     let s = effect_scene(
         "dof",
         Format::Depth32f,
-        Clear {
-            color: None,
-            depth: Some(1.0),
-            stencil: None,
-        },
+        kit::clear(None, Some(1.0), None),
         Program::DepthOfField(DepthOfField {
             color: 0,
             depth: 1,
@@ -181,11 +177,7 @@ fn motion_blur_samples_along_velocity() {
     let s = effect_scene(
         "motion-blur",
         Format::Rgba16f,
-        Clear {
-            color: Some([2.0, 0.0, 0.0, 0.0]),
-            depth: None,
-            stencil: None,
-        },
+        kit::clear(Some([2.0, 0.0, 0.0, 0.0]), None, None),
         Program::MotionBlur(MotionBlur {
             color: 0,
             velocity: 1,
@@ -208,22 +200,13 @@ fn depth_blit_copies_depth() {
         2,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::Viewport(Rect {
-                x: 0,
-                y: 0,
-                width: 8,
-                height: 4,
-            }),
+            kit::viewport(8, 4),
             Command::Depth(DepthState {
                 enabled: true,
                 func: CompareFunc::Always,
                 ..Default::default()
             }),
-            Command::Clear(Clear {
-                color: None,
-                depth: Some(1.0),
-                stencil: None,
-            }),
+            kit::clear(None, Some(1.0), None),
             quad(-1.0, -1.0, 0.0, 1.0, 0.25, kit::flat_program([0.0; 4])),
             quad(0.0, -1.0, 1.0, 1.0, 0.5, kit::flat_program([0.0; 4])),
             Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
@@ -282,12 +265,7 @@ fn generate_mipmap_box_filters_and_level_sampling() {
         1,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::Viewport(Rect {
-                x: 0,
-                y: 0,
-                width: 4,
-                height: 4,
-            }),
+            kit::viewport(4, 4),
             kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
             // The lower-left 2x2 texels white: level 1 texel (0, 0) averages four 1s, the others
             // four 0s; level 2 averages (1, 0, 0, 0) -> 0.25 -> RNE(63.75) = 64.
@@ -339,11 +317,7 @@ fn depth_texture_samples_as_red() {
                 func: CompareFunc::Always,
                 ..Default::default()
             }),
-            Command::Clear(Clear {
-                color: None,
-                depth: Some(1.0),
-                stencil: None,
-            }),
+            kit::clear(None, Some(1.0), None),
             quad(-1.0, -1.0, 0.0, 1.0, 0.0, kit::flat_program([0.0; 4])),
             Command::BindFramebuffer(FramebufferRef::Default),
             textured_quad(Program::Outputs(vec![Source::Texture {

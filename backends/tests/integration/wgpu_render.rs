@@ -69,11 +69,7 @@ fn depth_and_stencil_clears() {
         4,
         4,
         vec![
-            Command::Clear(Clear {
-                color: None,
-                depth: Some(0.25),
-                stencil: Some(300),
-            }),
+            kit::clear(None, Some(0.25), Some(300)),
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Depth),
             Command::Stencil(StencilState {
@@ -90,11 +86,7 @@ fn depth_and_stencil_clears() {
                 width: 4,
                 height: 2,
             })),
-            Command::Clear(Clear {
-                color: None,
-                depth: Some(0.75),
-                stencil: Some(0xFF),
-            }),
+            kit::clear(None, Some(0.75), Some(0xFF)),
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Depth),
         ],
@@ -218,11 +210,7 @@ fn stencil_replace_incr_and_truncated_reference() {
         8,
         8,
         vec![
-            Command::Clear(Clear {
-                color: Some([0.0; 4]),
-                depth: None,
-                stencil: Some(0),
-            }),
+            kit::clear(Some([0.0; 4]), None, Some(0)),
             stencil(CompareFunc::Always, 5, StencilOp::Replace),
             quad(-1.0, -1.0, 0.0, 1.0, 0.0, kit::flat_program(RED)),
             stencil(CompareFunc::Equal, 5, StencilOp::Incr),
@@ -232,11 +220,7 @@ fn stencil_replace_incr_and_truncated_reference() {
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Color),
             // INCR saturates: 254 + 1 + 1 = 255 (INCR_WRAP would give 0).
-            Command::Clear(Clear {
-                color: None,
-                depth: None,
-                stencil: Some(254),
-            }),
+            kit::clear(None, None, Some(254)),
             stencil(CompareFunc::Always, 0, StencilOp::Incr),
             quad(-1.0, -1.0, 1.0, 1.0, 0.0, kit::flat_program(RED)),
             quad(-1.0, -1.0, 1.0, 1.0, 0.0, kit::flat_program(RED)),
@@ -287,11 +271,7 @@ fn depth_less() {
         8,
         4,
         vec![
-            Command::Clear(Clear {
-                color: Some([0.0; 4]),
-                depth: Some(1.0),
-                stencil: None,
-            }),
+            kit::clear(Some([0.0; 4]), Some(1.0), None),
             Command::Depth(DepthState {
                 enabled: true,
                 func: CompareFunc::Less,
@@ -303,11 +283,7 @@ fn depth_less() {
             Command::ReadBack(ReadBuffer::Depth),
             // The same in an FBO with a DEPTH_COMPONENT32F renderbuffer (read back exactly).
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::Clear(Clear {
-                color: Some([0.0; 4]),
-                depth: Some(1.0),
-                stencil: None,
-            }),
+            kit::clear(Some([0.0; 4]), Some(1.0), None),
             quad(-1.0, -1.0, 0.0, 1.0, 0.3, kit::flat_program(RED)),
             quad(-1.0, -1.0, 1.0, 1.0, 0.75, kit::flat_program(GREEN)),
             Command::ReadBack(ReadBuffer::Color),
@@ -580,11 +556,7 @@ fn two_sided_stencil_needs_one_reference_when_both_faces_draw() {
             )));
         }
         let c = vec![
-            Command::Clear(Clear {
-                color: None,
-                depth: None,
-                stencil: Some(0),
-            }),
+            kit::clear(None, None, Some(0)),
             Command::Stencil(StencilState {
                 enabled: true,
                 front,
@@ -710,12 +682,7 @@ fn rgba16f_reads_back_widened() {
         2,
         vec![
             Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            Command::Viewport(Rect {
-                x: 0,
-                y: 0,
-                width: 2,
-                height: 2,
-            }),
+            kit::viewport(2, 2),
             kit::clear(Some([0.25, -2.5, 65504.0, 1.0]), None, None),
             quad(
                 -1.0,
