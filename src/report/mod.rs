@@ -1,5 +1,5 @@
 //! The report: what was found per case, and the files written from it (the report directory,
-//! summary.txt, index.html, junit.xml, images). Both the conformance run and the fuzzer write
+//! summary.txt, index.html, junit.xml, results.csv/json, images). Both the conformance run and the fuzzer write
 //! through it.
 
 pub mod case;
@@ -14,3 +14,4 @@ pub mod lock;
 pub mod matrix;
 pub mod output;
 pub mod provenance;
+pub mod results;

@@ -1,5 +1,6 @@
-//! The report's three top files (summary.txt, index.html, junit.xml), written together, each
-//! carrying the incomplete-run marker while the run has not finished.
+//! The report's top files (summary.txt, index.html, junit.xml, results.csv, results.json),
+//! written together, each carrying the incomplete-run marker while the run has not finished
+//! (results.csv has no place for it: results.json and junit.xml say it).
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -7,7 +8,7 @@ use std::time::{Duration, Instant};
 use super::case::CaseReport;
 use super::completion::Completion;
 use super::lock::ReportLock;
-use super::{dir, html, junit};
+use super::{dir, html, junit, results};
 
 /// What the top files show.
 #[derive(Debug, Clone, Copy)]
@@ -18,7 +19,7 @@ pub struct Contents<'a> {
     pub notes: &'a [String],
 }
 
-/// Writes summary.txt, index.html and junit.xml in `out`, marked as `completion` says; the
+/// Writes summary.txt, index.html, junit.xml, results.csv and results.json in `out`, marked as `completion` says; the
 /// notes end with the stale case folders.
 pub fn write_top_files(out: &Path, c: Contents, completion: &Completion) -> Result<(), String> {
     let marker = completion.marker();
@@ -28,7 +29,8 @@ pub fn write_top_files(out: &Path, c: Contents, completion: &Completion) -> Resu
     let io = |e: std::io::Error| format!("{}: cannot write the report: {e}", out.display());
     dir::write_summary_marked(out, marker, c.matrix, c.reports, &notes).map_err(io)?;
     html::write_index_marked(out, marker, c.reports, c.columns, &notes).map_err(io)?;
-    junit::write_junit_marked(out, marker, c.reports, c.columns).map_err(io)
+    junit::write_junit_marked(out, marker, c.reports, c.columns).map_err(io)?;
+    results::write_results(out, marker, c.reports, c.columns).map_err(io)
 }
 
 /// How often a run in progress rewrites its report (so that a run killed outright leaves its

@@ -11,6 +11,7 @@ mod properties;
 mod provenance;
 mod report_html;
 mod report_integrity;
+mod report_results;
 mod repro_c;
 mod robustness;
 mod stacks;
