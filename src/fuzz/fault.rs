@@ -159,6 +159,7 @@ impl Fault {
                 explain: vec![],
                 compared: 0,
                 open: 0,
+                signature: None,
             },
         };
         report.column = self.name().into();

@@ -1,17 +1,31 @@
 //! Per-stack expectations: known driver bugs that turn a failure into ExpectedFail. Each entry
-//! carries the minimized scene, the evidence and the spec rule it breaks
-//! (expectations/<stack>.ron).
+//! carries a short name, the signature of what the bug does, the minimized scene, the evidence
+//! and the spec rule it breaks (expectations/<stack>.ron). A failure is excused when every part
+//! of its signature is one a known entry of the stack has, in whatever scene it is met.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use umbra_backends::{BackendInfo, Stack};
 
+use super::signature::{Observed, Signature};
+
 /// A known failure of one stack.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct KnownFailure {
-    /// Scene name it applies to.
+    /// A short name reports use: `xfail (known: NAME)`; the scene's name when not given.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub name: String,
+    /// The scene it was found in (a listed scene that passes is an unexpected pass).
     pub scene: String,
+    /// The signature parts the bug produces (`signature::Part` as displayed). An entry without
+    /// any excuses its own scene by name, whatever fails there (entries made before signatures).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub signature: Vec<String>,
+    /// Where the driver profile models the bug, what models it: then a texel is excused only
+    /// when the profile also predicts it exactly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
     /// The spec rule the driver breaks.
     pub rule: String,
     /// What was observed (pixel, expected, got).
@@ -50,9 +64,53 @@ pub struct Expectations {
     pub known_profile_findings: Vec<KnownProfileFinding>,
 }
 
+impl KnownFailure {
+    /// The name reports use.
+    pub fn display_name(&self) -> &str {
+        if self.name.is_empty() {
+            &self.scene
+        } else {
+            &self.name
+        }
+    }
+
+    /// This entry explains a part of a failure's signature.
+    pub fn explains(&self, observed: &Observed) -> bool {
+        let text = observed.part.to_string();
+        self.signature.contains(&text) && (self.model.is_none() || observed.profile_predicts)
+    }
+}
+
 impl Expectations {
+    /// The entry listed for this scene name (the first), whatever its signature.
     pub fn is_known(&self, scene: &str) -> Option<&KnownFailure> {
         self.known_failures.iter().find(|k| k.scene == scene)
+    }
+
+    /// The known entries that together explain every part of `signature`, a failure of
+    /// `scene`: each part by an entry that has it (any scene), or the whole failure by an entry
+    /// of this scene without a signature. Empty when some part is explained by none: a failure
+    /// that is not (only) a known bug.
+    pub fn excusing(&self, scene: &str, signature: &Signature) -> Vec<&KnownFailure> {
+        let mut by: Vec<&KnownFailure> = Vec::new();
+        for observed in &signature.parts {
+            match self.known_failures.iter().find(|k| k.explains(observed)) {
+                Some(k) if by.iter().any(|b| std::ptr::eq(*b, k)) => {}
+                Some(k) => by.push(k),
+                None => {
+                    by.clear();
+                    break;
+                }
+            }
+        }
+        if by.is_empty() {
+            let legacy = self
+                .known_failures
+                .iter()
+                .find(|k| k.scene == scene && k.signature.is_empty());
+            by.extend(legacy);
+        }
+        by
     }
 
     pub fn is_known_profile_finding(&self, scene: &str) -> bool {

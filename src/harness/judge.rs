@@ -10,6 +10,7 @@ use umbra_oracle::verdict::{judge, PixelMismatch, Verdict};
 use umbra_oracle::{explain_within, predict_within, Limits, Model, Prediction, Refusal};
 
 use super::expectations::Expectations;
+use super::signature;
 use super::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
 
@@ -97,6 +98,7 @@ pub fn refused(scene: &Scene, column: &str, r: &Refusal) -> CaseReport {
         explain: vec![],
         compared: 0,
         open: 0,
+        signature: None,
     }
 }
 
@@ -189,20 +191,54 @@ pub fn judge_output(
         Err(r) => return refused(scene, &judging.column, &r),
     };
     let conformance = judge(&spec, out);
-    let profile = profile.map(|p| judge(&p, out));
-    let known = known.is_known(&scene.name);
-    let status = match (conformance.passed(), known) {
-        (true, None) => Status::Pass,
-        (true, Some(_)) => Status::UnexpectedPass,
-        (false, None) => Status::Fail,
-        (false, Some(_)) => Status::ExpectedFail,
+    let verdict_of_profile = profile.as_ref().map(|p| judge(p, out));
+    let signature = (!conformance.passed()).then(|| {
+        let trace = signature::tracer(scene, spec_model);
+        signature::compute(
+            scene,
+            &spec,
+            profile.as_ref(),
+            out,
+            &conformance.problems,
+            &trace,
+        )
+    });
+    let listed = known.is_known(&scene.name);
+    let excused = signature
+        .as_ref()
+        .map(|s| known.excusing(&scene.name, s))
+        .unwrap_or_default();
+    let status = match (conformance.passed(), listed, excused.is_empty()) {
+        (true, None, _) => Status::Pass,
+        (true, Some(_), _) => Status::UnexpectedPass,
+        (false, _, true) => Status::Fail,
+        (false, _, false) => Status::ExpectedFail,
     };
-    let detail = match (conformance.passed(), known) {
-        (false, Some(k)) => format!("known: {} ({})", k.rule, describe(&conformance)),
-        (false, None) => describe(&conformance),
+    let shown = signature
+        .as_ref()
+        .map(|s| s.to_string())
+        .unwrap_or_default();
+    let detail = match (conformance.passed(), listed) {
+        _ if !excused.is_empty() => {
+            let names: Vec<&str> = excused.iter().map(|k| k.display_name()).collect();
+            let rules: Vec<&str> = excused.iter().map(|k| k.rule.as_str()).collect();
+            format!(
+                "known: {}: {} ({}) [signature: {shown}]",
+                names.join(", "),
+                rules.join("; "),
+                describe(&conformance)
+            )
+        }
+        (false, Some(k)) => format!(
+            "{} [signature: {shown}; the scene's known failure {} does not explain it all]",
+            describe(&conformance),
+            k.display_name()
+        ),
+        (false, None) => format!("{} [signature: {shown}]", describe(&conformance)),
         (true, Some(k)) => format!("listed as failing ({}) but passed", k.rule),
         (true, None) => String::new(),
     };
+    let profile = verdict_of_profile;
     let explain = match (&profile, judging.profile) {
         _ if !conformance.passed() => trace(scene, spec_model, &conformance),
         (Some(p), Some(model)) => trace(scene, model, p),
@@ -218,6 +254,7 @@ pub fn judge_output(
         explain,
         compared: conformance.compared,
         open: conformance.open,
+        signature,
     }
 }
 
@@ -238,6 +275,7 @@ pub fn judge_worker(
         explain: vec![],
         compared: 0,
         open: 0,
+        signature: None,
     };
     match result {
         WorkerResult::Outcome(Outcome::Ran(out)) => judge_output(scene, judging, &out, known),
@@ -307,5 +345,6 @@ pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
         explain,
         compared,
         open,
+        signature: None,
     }
 }

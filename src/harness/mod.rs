@@ -3,6 +3,7 @@
 
 pub mod expectations;
 pub mod judge;
+pub mod signature;
 pub mod stack_defs;
 pub mod stacks;
 pub mod suite;

@@ -78,4 +78,7 @@ pub struct CaseReport {
     /// Texels compared, and how many the spec left open.
     pub compared: usize,
     pub open: usize,
+    /// What the conformance failure is, independent of the scene (a failing or expected-fail
+    /// case; `None` otherwise): findings are grouped and known bugs matched by it.
+    pub signature: Option<crate::harness::signature::Signature>,
 }
