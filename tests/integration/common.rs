@@ -6,6 +6,8 @@ use std::time::Duration;
 
 use umbra_backends::worker::{Worker, WorkerOptions};
 use umbra_backends::Stack;
+use umbra_cases::conformance::kit;
+use umbra_cases::ir::{Command, ReadBuffer, Scene};
 
 /// UMBRA_REQUIRE_BACKENDS=1: a missing stack fails the test.
 pub fn required() -> bool {
@@ -60,4 +62,19 @@ pub fn spawn_with_or_skip(stack: Stack, options: WorkerOptions, what: &str) -> O
             None
         }
     }
+}
+
+/// A 3x2 default framebuffer cleared to (1, 0, 0, 1): RGBA8 stores RNE(c * 255), so every
+/// texel reads (255, 0, 0, 255).
+pub fn red_scene() -> Scene {
+    kit::scene_with(
+        "red",
+        "smoke",
+        3,
+        2,
+        vec![
+            kit::clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    )
 }

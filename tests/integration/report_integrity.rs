@@ -15,8 +15,6 @@ use umbra::report::lock::{ReportLock, LOCK_FILE};
 use umbra::report::{dir, output};
 use umbra_backends::worker::{CaseResult, Interrupt, Interrupted, Request, WorkerOptions};
 use umbra_backends::{Outcome, Stack};
-use umbra_cases::conformance::kit;
-use umbra_cases::ir::{Command as SceneCommand, ReadBuffer, Scene};
 
 use crate::common;
 
@@ -222,6 +220,7 @@ fn report(column: &str, scene: &str) -> CaseReport {
         explain: vec![],
         compared: 1,
         open: 0,
+        signature: None,
     }
 }
 
@@ -296,20 +295,6 @@ fn every_marker_names_how_the_run_ended() {
         .contains("in progress"));
 }
 
-/// A 3x2 default framebuffer cleared to red and read back.
-fn red_scene() -> Scene {
-    kit::scene_with(
-        "red",
-        "smoke",
-        3,
-        2,
-        vec![
-            kit::clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
-            SceneCommand::ReadBack(ReadBuffer::Color),
-        ],
-    )
-}
-
 fn assert_ran(result: &CaseResult) {
     assert!(
         matches!(result, CaseResult::Outcome(Outcome::Ran(_))),
@@ -342,13 +327,13 @@ fn a_worker_killed_while_idle_costs_no_case() {
     else {
         return;
     };
-    assert_ran(&w.run(&red_scene()));
+    assert_ran(&w.run(&common::red_scene()));
     // Dead and reaped before the next case, and killed just before it (the request may
     // reach the pipe of a worker not yet gone): neither is charged to the case.
     for settle in [Duration::from_millis(300), Duration::ZERO] {
         kill("-KILL", w.pid().expect("a running worker"));
         std::thread::sleep(settle);
-        assert_ran(&w.run(&red_scene()));
+        assert_ran(&w.run(&common::red_scene()));
         let deaths = w.take_deaths_between_cases();
         assert_eq!(deaths.len(), 1, "{deaths:?}");
         assert!(
@@ -357,7 +342,7 @@ fn a_worker_killed_while_idle_costs_no_case() {
         );
         assert!(deaths[0].contains("SIGKILL"), "{deaths:?}");
     }
-    assert_ran(&w.run(&red_scene()));
+    assert_ran(&w.run(&common::red_scene()));
     assert!(w.take_deaths_between_cases().is_empty());
 }
 
@@ -392,7 +377,10 @@ fn a_case_ended_by_the_harness_interrupt_is_interrupted_not_crashed() {
     );
     raiser.join().expect("raiser");
     // Interrupted, the client starts no further case.
-    assert_eq!(w.try_run(&red_scene()), Err(Interrupted { signal: 2 }));
+    assert_eq!(
+        w.try_run(&common::red_scene()),
+        Err(Interrupted { signal: 2 })
+    );
 }
 
 #[test]

@@ -26,21 +26,6 @@ fn hooks(timeout: Duration) -> WorkerOptions {
     }
 }
 
-/// A 3x2 default framebuffer cleared to (1, 0, 0, 1): RGBA8 stores RNE(c * 255), so every
-/// texel reads (255, 0, 0, 255).
-fn red_scene() -> Scene {
-    kit::scene_with(
-        "red",
-        "smoke",
-        3,
-        2,
-        vec![
-            kit::clear(Some([1.0, 0.0, 0.0, 1.0]), None, None),
-            Command::ReadBack(ReadBuffer::Color),
-        ],
-    )
-}
-
 fn assert_red(result: CaseResult) {
     let CaseResult::Outcome(Outcome::Ran(out)) = result else {
         panic!("expected a run, got {result:?}");
@@ -60,9 +45,9 @@ fn each_gl_stack_runs_in_its_worker() {
             continue;
         };
         assert_eq!(w.info().stack, stack);
-        assert_red(w.run(&red_scene()));
+        assert_red(w.run(&common::red_scene()));
         // One context per worker, reused: a second case on the same worker.
-        assert_red(w.run(&red_scene()));
+        assert_red(w.run(&common::red_scene()));
     }
 }
 
@@ -81,7 +66,7 @@ fn hang_is_a_timeout_and_the_next_case_runs() {
         other => panic!("expected a timeout, got {other:?}"),
     }
     assert!(t.elapsed() >= timeout, "answered before the timeout");
-    assert_red(w.run(&red_scene()));
+    assert_red(w.run(&common::red_scene()));
 }
 
 #[test]
@@ -89,7 +74,7 @@ fn abort_is_a_crash_and_the_next_case_runs() {
     let Some(mut w) = spawn(Stack::gl_llvmpipe(), hooks(Duration::from_secs(20))) else {
         return;
     };
-    assert_red(w.run(&red_scene()));
+    assert_red(w.run(&common::red_scene()));
     match w.request(&Request::Abort) {
         CaseResult::Crash { status, stderr } => {
             // abort() raises SIGABRT (6 on Linux).
@@ -98,7 +83,7 @@ fn abort_is_a_crash_and_the_next_case_runs() {
         }
         other => panic!("expected a crash, got {other:?}"),
     }
-    assert_red(w.run(&red_scene()));
+    assert_red(w.run(&common::red_scene()));
 }
 
 #[test]
@@ -108,7 +93,7 @@ fn hooks_are_refused_without_the_flag() {
     };
     assert!(matches!(w.request(&Request::Abort), CaseResult::Refused(_)));
     assert!(matches!(w.request(&Request::Hang), CaseResult::Refused(_)));
-    assert_red(w.run(&red_scene()));
+    assert_red(w.run(&common::red_scene()));
 }
 
 #[test]
@@ -116,14 +101,14 @@ fn an_invalid_scene_is_refused_with_its_path() {
     let Some(mut w) = spawn(Stack::gl_llvmpipe(), WorkerOptions::default()) else {
         return;
     };
-    let mut s = red_scene();
+    let mut s = common::red_scene();
     s.commands
         .insert(0, Command::BindFramebuffer(FramebufferRef::Fbo(3)));
     match w.run(&s) {
         CaseResult::Refused(why) => assert!(why.contains("commands[0]"), "{why}"),
         other => panic!("expected a refusal, got {other:?}"),
     }
-    assert_red(w.run(&red_scene()));
+    assert_red(w.run(&common::red_scene()));
 }
 
 /// A 256x256 RGBA32F read-back through the worker: the texels come back exactly (the clear
@@ -133,7 +118,7 @@ fn large_float_readback_round_trips() {
     let Some(mut w) = spawn(Stack::gl_llvmpipe(), WorkerOptions::default()) else {
         return;
     };
-    let mut s = red_scene();
+    let mut s = common::red_scene();
     s.default_framebuffer = DefaultFramebuffer {
         width: 4,
         height: 4,
