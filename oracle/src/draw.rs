@@ -352,7 +352,11 @@ impl Executor<'_> {
     }
 
     /// Identity of a draw's depth under the current state, for the invariance rule: the same
-    /// vertices under the same viewport and depth range rasterize the same (GL 4.6 Appendix A).
+    /// vertices under the same viewport and depth range rasterize the same (GL 4.6 Appendix A,
+    /// Rule 1). The program is not part of it: the IR's vertex stage is `gl_Position =
+    /// position` in every program, declared `invariant` by every backend (`@invariant` in WGSL),
+    /// so GLSL 4.60 §4.8.1 makes gl_Position the same across programs (same expression, same
+    /// inputs), and no IR program writes depth, so every program gets the same window depth.
     fn origin(&self, vertices: &[umbra_cases::ir::Vertex]) -> Origin {
         let mut h = DefaultHasher::new();
         for v in vertices {

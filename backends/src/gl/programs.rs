@@ -134,8 +134,13 @@ fn build(gl: &glow::Context, shape: &Shape) -> Result<Linked, String> {
 }
 
 /// Position at location 0, varying `i` at location `1 + i`, passed through unchanged.
+/// gl_Position is declared `invariant` (GLSL 4.60 §4.8.1): every program computes it with the
+/// same expression from the same input, so redrawn geometry gets the same depth whatever the
+/// other outputs and the fragment shader, which the oracle's invariance rule relies on.
 pub fn vertex_source(varyings: usize) -> String {
-    let mut s = String::from("#version 330 core\nlayout(location = 0) in vec4 a_position;\n");
+    let mut s = String::from(
+        "#version 330 core\ninvariant gl_Position;\nlayout(location = 0) in vec4 a_position;\n",
+    );
     for i in 0..varyings {
         let _ = writeln!(
             s,

@@ -58,8 +58,11 @@ fn uniform_block() -> String {
 
 const PRELUDE: &str = "\
 @group(0) @binding(0) var<uniform> u: U;
+// @invariant: every module computes the position the same way, so redrawn geometry gets the same
+// depth whatever the fragment shader (WGSL: invariant across entry points with the same data and
+// control flow); the oracle's invariance rule relies on it.
 struct V {
-    @builtin(position) pos: vec4<f32>,
+    @invariant @builtin(position) pos: vec4<f32>,
     @location(0) v0: vec4<f32>,
     @location(1) v1: vec4<f32>,
     @location(2) v2: vec4<f32>,

@@ -98,8 +98,23 @@ fn same_geometry(second: CompareFunc) -> Scene {
     let (w, h) = (16, 8);
     let name = format!("depth-{}-second-pass-same-geometry", func_name(second));
     let mut s = scene(&name, "depth", w, h);
+    let tris = sloped_triangles(w, h);
+    s.commands = vec![
+        clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), None),
+        depth_test(CompareFunc::Less, true),
+        flat(tris.clone(), [1.0, 0.0, 0.0, 1.0]),
+        depth_test(second, true),
+        flat(tris, [0.0, 1.0, 0.0, 1.0]),
+        Command::ReadBack(ReadBuffer::Color),
+        Command::ReadBack(ReadBuffer::Depth),
+    ];
+    s
+}
+
+/// Three sloped triangles over a `w` x `h` viewport (16x8 in the scenes using them).
+fn sloped_triangles(w: u32, h: u32) -> Vec<Vertex> {
     let v = |x: f32, y: f32, z: f32| vertex(w, h, x, y, z, vec![]);
-    let tris = vec![
+    vec![
         v(0.3, 0.7, 0.1),
         v(9.6, 1.2, 0.9),
         v(4.1, 7.4, 0.45),
@@ -109,15 +124,32 @@ fn same_geometry(second: CompareFunc) -> Scene {
         v(2.2, 0.1, 0.7),
         v(13.3, 0.4, 0.05),
         v(8.5, 3.9, 0.6),
-    ];
+    ]
+}
+
+/// [`sloped_triangles`] drawn with LESS by a flat-colour program, then again with EQUAL by a
+/// different program (two varyings, outputting the second, green). Every backend declares
+/// gl_Position `invariant` and computes it with the same expression from the same input (GLSL
+/// 4.60 §4.8.1), and no program writes depth, so the window depths are the same (GL 4.6
+/// Appendix A) and EQUAL passes wherever the first pass wrote: green exactly where red was.
+fn same_geometry_other_program() -> Scene {
+    let (w, h) = (16, 8);
+    let mut s = scene("depth-equal-second-pass-other-program", "depth", w, h);
+    let vertices = sloped_triangles(w, h);
+    let green = vertices
+        .iter()
+        .map(|v| Vertex {
+            position: v.position,
+            varyings: vec![[1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0]],
+        })
+        .collect();
     s.commands = vec![
         clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), None),
         depth_test(CompareFunc::Less, true),
-        flat(tris.clone(), [1.0, 0.0, 0.0, 1.0]),
-        depth_test(second, true),
-        flat(tris, [0.0, 1.0, 0.0, 1.0]),
+        flat(vertices, [1.0, 0.0, 0.0, 1.0]),
+        depth_test(CompareFunc::Equal, true),
+        outputs(green, vec![Source::Varying(1)]),
         Command::ReadBack(ReadBuffer::Color),
-        Command::ReadBack(ReadBuffer::Depth),
     ];
     s
 }
@@ -261,6 +293,7 @@ pub fn all() -> Vec<Scene> {
         write_mask_off(),
         same_geometry(CompareFunc::Equal),
         same_geometry(CompareFunc::LessEqual),
+        same_geometry_other_program(),
         range(
             0.25,
             0.75,

@@ -3,10 +3,12 @@
 
 use umbra_cases::conformance;
 use umbra_cases::ir::Scene;
+use umbra_oracle::rule::Rule;
 use umbra_oracle::{predict, Driver, Model};
 
 const BLACK: [f64; 4] = [0.0, 0.0, 0.0, 255.0];
 const GREEN: [f64; 4] = [0.0, 255.0, 0.0, 255.0];
+const RED: [f64; 4] = [255.0, 0.0, 0.0, 255.0];
 
 fn conformance_scene(name: &str) -> Scene {
     conformance::all()
@@ -55,4 +57,42 @@ fn equal_after_a_scaled_depth_blit_passes_only_where_a_pixel_got_its_own_depth()
     let mut want = [BLACK; 8];
     want[0] = GREEN;
     assert_row("depth-equal-after-scaled-depth-blit", want);
+}
+
+#[test]
+fn equal_redraw_by_another_program_passes_where_the_same_program_would() {
+    // Both scenes draw the same sloped triangles with LESS, then again with EQUAL in green: one
+    // with the same flat program, one with a program of two varyings. gl_Position is invariant
+    // in every backend's vertex stage and computed the same way (GLSL 4.60 §4.8.1), so both
+    // second passes are decided and pass at the same pixels: exactly where the first
+    // pass drew.
+    let same = predict(
+        &conformance_scene("depth-equal-second-pass-same-geometry"),
+        Model::GL_SPEC,
+    );
+    let other = predict(
+        &conformance_scene("depth-equal-second-pass-other-program"),
+        Model::GL_SPEC,
+    );
+    let (a, b) = (&same.readbacks[0].plane, &other.readbacks[0].plane);
+    let mut green = 0;
+    for y in 0..a.height {
+        for x in 0..a.width {
+            let (ta, tb) = (a.texel(x, y), b.texel(x, y));
+            // The same outcomes at every pixel (fill-rule ties admit several in both; the
+            // varying may read 254, GL 4.6 §2.3.4.1), left open by the depth test only where
+            // the same program's redraw is (another triangle's depth, where they overlap).
+            assert_eq!(
+                ta.rules.contains(Rule::DepthNotInvariant),
+                tb.rules.contains(Rule::DepthNotInvariant),
+                "({x},{y}) {tb:?}"
+            );
+            for c in [BLACK, RED, GREEN] {
+                assert_eq!(ta.admits(&c, 4), tb.admits(&c, 4), "({x},{y}) {c:?} {tb:?}");
+            }
+            green +=
+                (tb.admits(&GREEN, 4) && !tb.admits(&RED, 4) && !tb.admits(&BLACK, 4)) as usize;
+        }
+    }
+    assert!(green > 40, "{green} green pixels");
 }
