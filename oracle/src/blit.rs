@@ -1,7 +1,12 @@
 //! glBlitFramebuffer (GL 4.6 §18.3.1), pixel by pixel over the destination rectangle.
 //!
-//! Mapping: axis.rs, exact. NEAREST reads texel `floor(u)`; at an integer `u` the spec does not
-//! fix the texel (Rule::BlitNearestTie: `u - 1` and `u`). LINEAR filters at `u - 1/2` as
+//! Mapping: axis.rs, exact. NEAREST reads texel `floor(u)`. GL 4.6 §18.3.1 says only that the
+//! source is stretched to fit (and that equal dimensions apply no filtering, so a same-size
+//! blit is an exact copy); it fixes no arithmetic for `u`, which is then a floating-point
+//! computation accurate to about 1 part in 10^5 (§2.3.4.1). So within `1e-5 |u|` of a texel
+//! boundary, and at an integer `u`, either neighbouring texel may be read (Rule::BlitNearestTie);
+//! elsewhere the texel is `floor(u)`. A blitter stepping `u` with fewer fraction bits would be
+//! less accurate than §2.3.4.1 allows. LINEAR filters at `u - 1/2` as
 //! textures do (sampling.rs), reads outside the read buffer clamp to its edge, and clamping to
 //! the source rectangle is optional (Rule::BlitLinearClamp: both). Colour is converted (decode,
 //! then encode as a shader output is); depth and stencil are copied raw (NEAREST only; the
@@ -253,6 +258,18 @@ impl Job<'_> {
         let u = a.coord(i);
         let k = u.floor();
         if !u.is_integer() {
+            // Spec: within GL's float accuracy of a boundary either texel (module docs).
+            let f = u.fract();
+            let magnitude = (u.num as f64 / u.den as f64).abs();
+            let near = f.min(1.0 - f) <= crate::interpolate::FLOAT_ACCURACY * magnitude;
+            if self.model.is_spec() && a.is_scaled() && near {
+                let pair = if f < 0.5 {
+                    vec![k - 1, k]
+                } else {
+                    vec![k, k + 1]
+                };
+                return (pair, Rules::one(Rule::BlitNearestTie));
+            }
             return (vec![k], Rules::NONE);
         }
         let both = (vec![k - 1, k], Rules::one(Rule::BlitNearestTie));

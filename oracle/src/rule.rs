@@ -27,7 +27,8 @@ pub enum Rule {
     DepthNotInvariant,
     /// GL 4.6 §18.3.1: a LINEAR blit may or may not clamp reads to the source rectangle.
     BlitLinearClamp,
-    /// GL 4.6 §18.3.1: a NEAREST blit whose source coordinate falls on a texel boundary.
+    /// GL 4.6 §18.3.1 / §2.3.4.1: a scaled NEAREST blit whose source coordinate is on a texel
+    /// boundary or within floating-point accuracy (1 part in 10^5) of one reads either texel.
     BlitNearestTie,
     /// GL 4.6 §18.3.1: a blit reads as glReadPixels does; values from outside the read
     /// framebuffer are undefined (§18.2).
@@ -62,7 +63,7 @@ impl Rule {
             Rule::DepthConversion => "GL 4.6 §2.3.5.2: fixed-point depth is one of the two closest values",
             Rule::DepthNotInvariant => "GL 4.6 Appendix A: depth of different (non-invariant) geometry is not guaranteed equal",
             Rule::BlitLinearClamp => "GL 4.6 §18.3.1: LINEAR blits may or may not clamp to the source rectangle",
-            Rule::BlitNearestTie => "GL 4.6 §18.3.1: NEAREST blit source coordinate on a texel boundary",
+            Rule::BlitNearestTie => "GL 4.6 §18.3.1/§2.3.4.1: NEAREST blit source coordinate on a texel boundary or within float accuracy of one",
             Rule::BlitSourceOutside => "GL 4.6 §18.3.1/§18.2: blit source outside the read framebuffer, undefined",
             Rule::TexelSelection => "GL 4.6 §8.14.2: texel selection and LINEAR weights have implementation precision",
             Rule::MipmapFilter => "GL 4.6 §8.14.4: glGenerateMipmap requires no particular filter",

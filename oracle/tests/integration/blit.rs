@@ -463,3 +463,37 @@ fn d24_blits_through_a_shader_round_trip_the_float_read() {
         assert_eq!(row(&out, 0), [stored, stored], "{drv:?}");
     }
 }
+
+#[test]
+fn nearest_within_float_accuracy_of_a_boundary_reads_either_texel() {
+    // 3 -> 100000: u = (2i + 1) * 3 / 200000. GL 4.6 §18.3.1 fixes no arithmetic for u, which
+    // is then accurate to 1 part in 10^5 (§2.3.4.1). Pixel 33333: u = 1.000005, 5e-6 above the
+    // boundary between texels 0 and 1 (within 1e-5 u): either texel. Pixel 33332: u = 0.999975,
+    // 2.5e-5 below it: texel 0 only. Profiles read floor(u): texel 1, then texel 0.
+    let src = plane(3, 1, |x, _| 10.0 * (x + 1) as f64);
+    let dst = untouched(100_000, 1);
+    let (s, d) = ([0, 0, 3, 1], [0, 0, 100_000, 1]);
+    let out = run(Model::GL_SPEC, &src, s, &dst, d, Filter::Nearest);
+    let near = out.texel(33_333, 0);
+    assert!(near.admits(&[10.0, 0.0, 0.0, 255.0], 4), "{near:?}");
+    assert!(near.admits(&[20.0, 0.0, 0.0, 255.0], 4), "{near:?}");
+    assert!(near.rules.contains(Rule::BlitNearestTie));
+    let off = out.texel(33_332, 0);
+    assert!(
+        off.is_exact() && off.admits(&[10.0, 0.0, 0.0, 255.0], 4),
+        "{off:?}"
+    );
+    for drv in DRIVERS {
+        let out = run(Model::profile(drv), &src, s, &dst, d, Filter::Nearest);
+        assert_eq!(
+            out.texel(33_333, 0).hull()[0].value(),
+            Some(20.0),
+            "{drv:?}"
+        );
+        assert_eq!(
+            out.texel(33_332, 0).hull()[0].value(),
+            Some(10.0),
+            "{drv:?}"
+        );
+    }
+}
