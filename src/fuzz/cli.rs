@@ -40,6 +40,10 @@ pub struct FuzzArgs {
     pub no_minimize: bool,
     #[command(flatten)]
     pub oracle: OracleArgs,
+    /// A CI baseline (deqp-runner's `name,Status` lines, names `<backend>@<scene>`): a listed
+    /// failure is expected, a listed pass unexpected.
+    #[arg(long, value_name = "FILE")]
+    pub baseline: Option<PathBuf>,
 }
 
 /// The replay command's arguments.
@@ -87,6 +91,7 @@ fn load(file: &Path) -> Result<Scene, String> {
 /// SIGTERM stopped it (the report then holds the cases that finished, marked interrupted).
 pub fn fuzz_command(args: FuzzArgs) -> Outcome {
     args.oracle.apply();
+    crate::report::baseline::activate_from(args.baseline.as_deref())?;
     let out = args.out.unwrap_or_else(|| default_out(&args.backend));
     let _lock = crate::report::output::prepare(&out)?;
     let mut b = open(&args.backend)?;
@@ -117,7 +122,20 @@ pub fn fuzz_command(args: FuzzArgs) -> Outcome {
         }
     }
     crate::report::interrupt::exit_if_interrupted(&Interrupt::process(), &out);
-    Ok(cli::verdict(summary.findings.is_empty()))
+    Ok(cli::verdict(
+        summary.findings.iter().all(excused_by_baseline),
+    ))
+}
+
+/// The `--baseline` lists the case a conformance finding was found as.
+fn excused_by_baseline(f: &super::Finding) -> bool {
+    let Some(b) = crate::report::baseline::active() else {
+        return false;
+    };
+    let mut found = f.report.clone();
+    found.scene = f.original.name.clone();
+    b.apply(&mut found);
+    matches!(f.broken, super::Broken::Conformance(_)) && !found.status.is_bad()
 }
 
 /// `umbra replay`: without a backend the oracle's prediction summary and lints; with one the

@@ -2,6 +2,7 @@
 //! summary.txt, index.html, junit.xml, results.csv/json, images). Both the conformance run and the fuzzer write
 //! through it.
 
+pub mod baseline;
 pub mod case;
 pub mod completion;
 pub mod dir;

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use super::case::CaseReport;
 use super::completion::Completion;
 use super::lock::ReportLock;
-use super::{dir, html, junit, results};
+use super::{baseline, dir, html, junit, matrix, results};
 
 /// What the top files show.
 #[derive(Debug, Clone, Copy)]
@@ -19,9 +19,26 @@ pub struct Contents<'a> {
     pub notes: &'a [String],
 }
 
-/// Writes summary.txt, index.html, junit.xml, results.csv and results.json in `out`, marked as `completion` says; the
-/// notes end with the stale case folders.
+/// Writes summary.txt, index.html, junit.xml, results.csv and results.json in `out`, marked as
+/// `completion` says; the notes end with the stale case folders. The process's `--baseline` (see
+/// [`baseline::active`]) judges the cases first, the matrix redrawn from them.
 pub fn write_top_files(out: &Path, c: Contents, completion: &Completion) -> Result<(), String> {
+    let judged;
+    let redrawn;
+    let c = match baseline::active() {
+        Some(b) => {
+            let mut reports = c.reports.to_vec();
+            b.apply_all(&mut reports);
+            judged = reports;
+            redrawn = matrix::render(&judged, c.columns);
+            Contents {
+                matrix: &redrawn,
+                reports: &judged,
+                ..c
+            }
+        }
+        None => c,
+    };
     let marker = completion.marker();
     let marker = marker.as_deref();
     let mut notes = c.notes.to_vec();

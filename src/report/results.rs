@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::case::{CaseReport, Status};
 use super::dir::write_atomic;
+use crate::harness::signature::Signature;
 
 /// The separator between column and scene in a case name.
 pub const NAME_SEPARATOR: char = '@';
@@ -182,6 +183,9 @@ pub struct CaseRecord {
     pub explain: Vec<String>,
     pub compared: usize,
     pub open: usize,
+    /// What the failure is (see `harness::signature`), null for a case without one.
+    #[serde(default)]
+    pub signature: Option<Signature>,
 }
 
 impl CaseRecord {
@@ -199,6 +203,7 @@ impl CaseRecord {
             explain: r.explain.clone(),
             compared: r.compared,
             open: r.open,
+            signature: r.signature.clone(),
         }
     }
 

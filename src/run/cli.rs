@@ -10,7 +10,7 @@ use super::{console, run, RunOptions, DEFAULT_FUZZ_CASES};
 use crate::cli::{self, Outcome};
 use crate::harness::judge::OracleArgs;
 use crate::harness::suite;
-use crate::report::dir;
+use crate::report::{baseline, dir, matrix};
 
 /// The conformance run's arguments.
 #[derive(Debug, Parser)]
@@ -31,6 +31,10 @@ pub struct RunArgs {
     pub seed: u64,
     #[command(flatten)]
     pub oracle: OracleArgs,
+    /// A CI baseline (deqp-runner's `name,Status` lines, names `<stack>@<scene>`): a listed
+    /// failure is expected, a listed pass unexpected.
+    #[arg(long, value_name = "FILE")]
+    pub baseline: Option<PathBuf>,
 }
 
 impl RunArgs {
@@ -44,6 +48,7 @@ impl RunArgs {
 /// and writes the report; exit status 1 on an unexpected failure, crash or timeout.
 pub fn run_command(args: RunArgs) -> Outcome {
     args.oracle.apply();
+    baseline::activate_from(args.baseline.as_deref())?;
     let options = RunOptions {
         exe: cli::own_exe()?,
         stacks: args.stacks.resolve()?,
@@ -53,7 +58,11 @@ pub fn run_command(args: RunArgs) -> Outcome {
         fuzz_cases: args.fuzz_cases,
         seed: args.seed,
     };
-    let summary = run(&options)?;
+    let mut summary = run(&options)?;
+    if let Some(b) = baseline::active() {
+        b.apply_all(&mut summary.reports);
+        summary.matrix = matrix::render(&summary.reports, &summary.columns);
+    }
     for line in summary.provenance.lines() {
         println!("{line}");
     }

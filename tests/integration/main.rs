@@ -9,6 +9,7 @@ mod fuzz;
 mod limits;
 mod properties;
 mod provenance;
+mod report_baseline;
 mod report_html;
 mod report_integrity;
 mod report_results;
