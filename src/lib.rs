@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod cli;
+pub mod compare;
 pub mod explain;
 pub mod fuzz;
 pub mod harness;

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use umbra::bench::cli::BenchArgs;
 use umbra::cli::exit;
+use umbra::compare::cli::CompareArgs;
 use umbra::explain::ExplainArgs;
 use umbra::fuzz::cli::{FuzzArgs, MinimizeArgs, ReplayArgs};
 use umbra::refresh::cli::ExpectationsArgs;
@@ -50,6 +51,10 @@ enum Command {
     /// regressions, the property cases) with expectations/<stack>.ron; --write makes the known
     /// profile findings what was found (known failures are left to people).
     Expectations(ExpectationsArgs),
+    /// Run the same cases on two stacks (or compare two earlier results): regressions, fixes
+    /// and changed outputs per case, each regression minimized with both sides' images; exit 1
+    /// on a regression.
+    Compare(CompareArgs),
     /// Serve scenes for one driver stack over stdin/stdout (started by the harness).
     Worker(WorkerArgs),
 }
@@ -69,6 +74,7 @@ fn main() -> ExitCode {
         Command::Expectations(a) => {
             exit("expectations", umbra::refresh::cli::expectations_command(a))
         }
+        Command::Compare(a) => exit("compare", umbra::compare::cli::compare_command(a)),
         Command::Worker(a) => exit("worker", umbra::worker::worker_command(a)),
     }
 }

@@ -3,6 +3,7 @@
 
 mod cli;
 mod common;
+mod compare;
 mod conformance;
 mod cross_api;
 mod fuzz;
