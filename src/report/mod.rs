@@ -7,6 +7,7 @@ pub mod case;
 pub mod completion;
 pub mod dir;
 pub mod escape;
+pub mod findings;
 pub mod html;
 pub mod images;
 pub mod interrupt;

@@ -1,11 +1,13 @@
 //! index.html and junit.xml of a small hand-built report: junit.xml is well-formed and its
-//! counts match the statuses; index.html, loaded by headless Chromium, has the matrix and every
-//! case. Without Chromium the browser part is skipped, unless UMBRA_REQUIRE_BACKENDS=1.
+//! counts match the statuses; index.html, loaded by headless Chromium, has the matrix (each
+//! cell a link to its first case), the findings grouped by signature, every case with the
+//! failures first and its images in command order. Without Chromium the browser part is skipped, unless UMBRA_REQUIRE_BACKENDS=1.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use umbra::harness::signature::{Observed, Part, Signature};
 use umbra::report::case::{CaseReport, Status};
 use umbra::report::{html, junit};
 
@@ -26,6 +28,26 @@ fn case(scene: &str, group: &str, column: &str, status: Status, detail: &str) ->
         },
         compared: 16,
         open: 0,
+        signature: None,
+    }
+}
+
+/// The signature of a stencil failure.
+fn stencil_signature() -> Signature {
+    let part = Part {
+        command: "Draw".into(),
+        stage: "stencil".into(),
+        rule: "§17.3.3".into(),
+        buffer: "Stencil".into(),
+        format: "Depth24Stencil8".into(),
+        channels: "s".into(),
+    };
+    Signature {
+        parts: vec![Observed {
+            part,
+            texels: 4,
+            profile_predicts: false,
+        }],
     }
 }
 
@@ -36,13 +58,16 @@ fn reports() -> (Vec<CaseReport>, Vec<String>) {
     let mut r = Vec::new();
     for c in &columns {
         r.push(case("stencil-a", "stencil", c, Status::Pass, ""));
-        r.push(case(
+        let mut failed = case(
             "stencil-b",
             "stencil",
             c,
             Status::Fail,
             "pixel (0,0) expected <1> & \"2\", got '3'",
-        ));
+        );
+        failed.detail.push_str(&format!(" on {c}"));
+        failed.signature = Some(stencil_signature());
+        r.push(failed);
         r.push(case(
             "blend-a",
             "blend",
@@ -233,12 +258,25 @@ fn dump_dom(browser: &Path, page: &Path, profile: &Path) -> String {
 fn index_html_has_matrix_and_cases_in_chromium() {
     let (reports, columns) = reports();
     let dir = common::temp_dir("html");
-    // A case image where report.rs puts it, so the page must link it.
+    // Case images where dir.rs puts them, so the page must link them, in command order.
     let case_dir = dir.join("cases").join("gl-llvmpipe").join("stencil-b");
     std::fs::create_dir_all(&case_dir).expect("case dir");
-    image::RgbaImage::from_pixel(2, 2, image::Rgba([255, 0, 0, 255]))
-        .save(case_dir.join("command3-color-difference.png"))
-        .expect("a PNG");
+    let images = [
+        "command3-color-expected.png",
+        "command3-color-expected-alpha.png",
+        "command3-color-open.png",
+        "command3-color-actual.png",
+        "command3-color-actual-alpha.png",
+        "command3-color-difference.png",
+        "command12-stencil-expected.png",
+        "command12-stencil-actual.png",
+        "command12-stencil-difference.png",
+    ];
+    for name in images {
+        image::RgbaImage::from_pixel(2, 2, image::Rgba([255, 0, 0, 255]))
+            .save(case_dir.join(name))
+            .expect("a PNG");
+    }
     let provenance = crate::provenance::write_sample(&dir, &reports);
     html::write_index(&dir, &reports, &columns, &["stack x not available".into()])
         .expect("index.html written");
@@ -284,12 +322,64 @@ fn index_html_has_matrix_and_cases_in_chromium() {
     );
     let rows = dom.matches("<tr class=\"case\"").count();
     assert_eq!(rows, 7, "case rows in the DOM");
-    // The stencil row of gl-llvmpipe: 1 pass 1 FAIL, coloured as its worst status.
+    // The stencil row of gl-llvmpipe: 1 pass 1 FAIL, coloured as its worst status, a link to
+    // its first case on the page (the failing one, as failures come first).
     assert!(
-        dom.contains("<td class=\"fail\">1 pass 1 FAIL</td>"),
+        dom.contains(
+            "<td class=\"fail\"><a href=\"#case-gl-llvmpipe-stencil-b\">1 pass 1 FAIL</a></td>"
+        ),
         "stencil cell:\n{dom}"
     );
-    assert!(dom.contains("src=\"cases/gl-llvmpipe/stencil-b/command3-color-difference.png\""));
+    // Every matrix cell links to a case cell of its column that exists.
+    let matrix = &dom[dom.find("<table id=\"matrix\">").expect("matrix")..];
+    let matrix = &matrix[..matrix.find("</table>").expect("matrix end")];
+    let links: Vec<&str> = matrix
+        .split("<a href=\"#")
+        .skip(1)
+        .filter_map(|l| l.split('"').next())
+        .collect();
+    assert_eq!(links.len(), 3 * 2, "one link per non-empty cell");
+    for l in &links {
+        assert!(dom.contains(&format!("id=\"{l}\"")), "no case cell {l}");
+    }
+    // Failures first: the case rows run from the bad scenes to the passing one.
+    let order: Vec<&str> = dom
+        .split("<tr class=\"case\" id=\"")
+        .skip(1)
+        .filter_map(|r| r.split('"').next())
+        .collect();
+    assert_eq!(
+        order,
+        [
+            "stencil-b",
+            "blit-b",
+            "blit-c",
+            "blend-b",
+            "blend-a",
+            "blit-a",
+            "stencil-a"
+        ],
+        "case rows"
+    );
+    // Images in command order: command3's six before command12's three, expected first.
+    let shown: Vec<&str> = dom
+        .split("src=\"cases/gl-llvmpipe/stencil-b/")
+        .skip(1)
+        .filter_map(|r| r.split('"').next())
+        .collect();
+    assert_eq!(shown, images, "images in command order");
+    // Findings grouped by signature: both columns' stencil-b under one, new before known.
+    let findings = &dom[dom.find("<div id=\"findings\">").expect("findings")..];
+    let kinds: Vec<&str> = findings
+        .split("data-kind=\"")
+        .skip(1)
+        .filter_map(|r| r.split('"').next())
+        .collect();
+    assert_eq!(kinds, ["new", "new", "new", "known"], "finding groups");
+    assert!(
+        findings.contains("Draw/stencil/§17.3.3 Stencil Depth24Stencil8 [s]</code> (2 cases)"),
+        "the signature group:\n{findings}"
+    );
     assert!(
         dom.contains("expected &lt;1&gt; &amp; \"2\", got '3'"),
         "escaped detail"
