@@ -95,17 +95,31 @@ impl Backend {
         }
     }
 
-    /// `scene` breaks `property` again, on its own: a stack confirms a failure of its warm
-    /// worker in a fresh one (so that no state left by an earlier scene decides; most candidates
-    /// pass and cost no start-up), and on a faulty oracle the unfaulted profile must pass it (so
-    /// that minimizing never drifts onto an oracle finding).
-    pub fn still_fails(&mut self, scene: &Scene, property: Broken) -> bool {
+    /// `scene` breaks `property` again, judged in the warm worker: each scene runs from a clean
+    /// state there (new objects, every piece of state set by the scene), so this is what
+    /// minimization asks of its candidates; the result is confirmed on its own
+    /// ([`Backend::still_fails`]). On a faulty oracle the unfaulted profile must pass it
+    /// (so that minimizing never drifts onto an oracle finding).
+    pub fn still_fails_warm(&mut self, scene: &Scene, property: Broken) -> bool {
         let r = self.run(scene);
         if self.broken(&r) != Some(property) {
             return false;
         }
         match self {
             Backend::Fault(_) => super::fault::clean_passes(scene),
+            Backend::Stack { .. } => true,
+        }
+    }
+
+    /// `scene` breaks `property` again on its own: a stack confirms a failure of its warm
+    /// worker in a fresh one (so that no state left by an earlier scene decides; a scene that
+    /// passes costs no start-up).
+    pub fn still_fails(&mut self, scene: &Scene, property: Broken) -> bool {
+        if !self.still_fails_warm(scene, property) {
+            return false;
+        }
+        match self {
+            Backend::Fault(_) => true,
             Backend::Stack { .. } => {
                 let again = self.run_alone(scene);
                 self.broken(&again) == Some(property)

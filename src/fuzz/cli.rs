@@ -39,6 +39,8 @@ pub struct FuzzArgs {
     #[arg(long)]
     pub no_minimize: bool,
     #[command(flatten)]
+    pub budget: super::budget::BudgetArgs,
+    #[command(flatten)]
     pub oracle: OracleArgs,
     /// A CI baseline (deqp-runner's `name,Status` lines, names `<backend>@<scene>`): a listed
     /// failure is expected, a listed pass unexpected.
@@ -91,6 +93,7 @@ fn load(file: &Path) -> Result<Scene, String> {
 /// SIGTERM stopped it (the report then holds the cases that finished, marked interrupted).
 pub fn fuzz_command(args: FuzzArgs) -> Outcome {
     args.oracle.apply();
+    args.budget.apply();
     crate::report::baseline::activate_from(args.baseline.as_deref())?;
     let out = args.out.unwrap_or_else(|| default_out(&args.backend));
     let _lock = crate::report::output::prepare(&out)?;

@@ -9,7 +9,7 @@ use umbra_cases::ir::{
 };
 use umbra_oracle::{predict, Driver, Model};
 
-use crate::harness::expectations::Expectations;
+use crate::harness::expectations::{self, Expectations};
 use crate::harness::judge::{judge_output, judge_profile};
 use crate::harness::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
@@ -27,6 +27,10 @@ pub enum Fault {
     ConstantAlphaAsColor,
     /// LINEAR blits filter as NEAREST.
     LinearBlitAsNearest,
+    /// INCR wraps, on top of the known bugs of gl-llvmpipe that its profile models, judged
+    /// with gl-llvmpipe's expectations: a second, different failure in a scene with a known one
+    /// (not in [`Fault::ALL`]: the fuzzer's own tests use it).
+    KnownPlusIncrWrap,
 }
 
 impl Fault {
@@ -38,6 +42,9 @@ impl Fault {
         Fault::LinearBlitAsNearest,
     ];
 
+    /// Faults composed with known bugs, for the tests of known-failure matching.
+    pub const COMPOSED: [Fault; 1] = [Fault::KnownPlusIncrWrap];
+
     /// The backend name: `fault:<name>`.
     pub fn name(self) -> &'static str {
         match self {
@@ -46,11 +53,15 @@ impl Fault {
             Fault::SwappedFaces => "fault:swapped-faces",
             Fault::ConstantAlphaAsColor => "fault:constant-alpha-as-color",
             Fault::LinearBlitAsNearest => "fault:linear-blit-as-nearest",
+            Fault::KnownPlusIncrWrap => "fault:known-plus-incr-wrap",
         }
     }
 
     pub fn from_name(name: &str) -> Option<Fault> {
-        Fault::ALL.into_iter().find(|f| f.name() == name)
+        Fault::ALL
+            .into_iter()
+            .chain(Fault::COMPOSED)
+            .find(|f| f.name() == name)
     }
 
     /// The scene the faulty implementation effectively runs. A stencil fault affects draws
@@ -98,7 +109,7 @@ impl Fault {
     /// The stencil state the faulty implementation draws with.
     fn stencil(self, st: &mut StencilState) {
         match self {
-            Fault::IncrWrap => {
+            Fault::IncrWrap | Fault::KnownPlusIncrWrap => {
                 for face in [&mut st.front, &mut st.back] {
                     for op in ops(face) {
                         if *op == StencilOp::Incr {
@@ -147,7 +158,7 @@ impl Fault {
         let mut report = match &output {
             Some(out) => {
                 let judging = Judging::expected(&Stack::gl_llvmpipe());
-                judge_output(scene, &judging, out, &Expectations::default())
+                judge_output(scene, &judging, out, &self.known())
             }
             None => CaseReport {
                 scene: scene.name.clone(),
@@ -164,6 +175,19 @@ impl Fault {
         };
         report.column = self.name().into();
         (report, output)
+    }
+}
+
+impl Fault {
+    /// The expectations the fault is judged with: gl-llvmpipe's for a composed fault (a file
+    /// that does not load counts as none), none otherwise.
+    fn known(self) -> Expectations {
+        match self {
+            Fault::KnownPlusIncrWrap => {
+                expectations::load(&Stack::gl_llvmpipe()).unwrap_or_default()
+            }
+            _ => Expectations::default(),
+        }
     }
 }
 

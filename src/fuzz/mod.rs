@@ -3,6 +3,7 @@
 //! report directory with its verdict and explain trace.
 
 pub mod backend;
+pub mod budget;
 pub mod cli;
 pub mod fault;
 pub mod minimize;
@@ -19,6 +20,7 @@ use crate::report::case::{CaseReport, Status};
 use crate::report::completion::Completion;
 use crate::report::dir;
 pub use backend::{Backend, Broken};
+pub use budget::Budget;
 use umbra_backends::worker::Interrupt;
 
 /// Generated scenes per run by default: enough for each injected fault to be found (see
@@ -49,9 +51,20 @@ pub struct Finding {
     /// Accepted proptest shrink steps, then the time both minimizers took.
     pub shrink_steps: usize,
     pub minimize_time: Duration,
+    /// The signature of the case as found (before minimizing), what duplicates are matched by.
+    pub first_signature: String,
+    /// Later cases that broke the same property with the same signature: listed under this
+    /// one, not minimized.
+    pub duplicates: Vec<String>,
 }
 
 impl Finding {
+    /// What groups findings: the property and the signature of the case as found (the
+    /// conformance failure's, or a profile finding's), or its status when it has none.
+    pub fn group(&self) -> String {
+        group_key(self.broken, &self.first_signature)
+    }
+
     /// The broken property's evidence: the profile mismatch or the conformance detail.
     pub fn why(&self) -> String {
         match self.broken {
@@ -104,8 +117,41 @@ impl FuzzSummary {
                 f.shrink_steps,
                 why.lines().next().unwrap_or("")
             ));
+            if !f.duplicates.is_empty() {
+                t.push_str(&format!(
+                    "  and {} more with its signature ({}): {}\n",
+                    f.duplicates.len(),
+                    f.group(),
+                    f.duplicates.join(", ")
+                ));
+            }
+        }
+        for r in self
+            .reports
+            .iter()
+            .filter(|r| r.status == Status::ExpectedFail)
+        {
+            t.push_str(&format!("{}: xfail (known: {})\n", r.scene, known_names(r)));
         }
         t
+    }
+}
+
+/// The known entries an expected failure's detail names (`known: NAMES: rule ...`).
+pub fn known_names(r: &CaseReport) -> &str {
+    r.detail
+        .strip_prefix("known: ")
+        .and_then(|d| d.split(": ").next())
+        .unwrap_or("?")
+}
+
+/// The key findings are grouped by: the property, and the signature (or, without one, nothing
+/// more: crashes and timeouts of one status are one group).
+fn group_key(broken: Broken, signature: &str) -> String {
+    if signature.is_empty() {
+        broken.to_string()
+    } else {
+        format!("{broken}: {signature}")
     }
 }
 
@@ -175,6 +221,19 @@ pub fn fuzz_ids(
     seed: u64,
     options: FuzzOptions,
 ) -> FuzzSummary {
+    fuzz_ids_within(backend, ids, seed, options, &Budget::Process)
+}
+
+/// [`fuzz_ids`], minimizing within `budget`; a finding met once it is spent is reported as
+/// found. One case per signature is minimized: later cases with the same one are listed under
+/// it ([`Finding::duplicates`]).
+pub fn fuzz_ids_within(
+    backend: &mut Backend,
+    ids: &[CaseId],
+    seed: u64,
+    options: FuzzOptions,
+    budget: &Budget,
+) -> FuzzSummary {
     let progress = options.progress;
     let bar = if progress {
         ProgressBar::new(ids.len() as u64)
@@ -206,9 +265,32 @@ pub fn fuzz_ids(
         }
         match backend.broken(&r) {
             Some(broken) => {
+                let signature = r.signature.as_ref().map(|s| s.to_string());
+                let key = group_key(broken, signature.as_deref().unwrap_or(""));
+                if let Some(f) = findings
+                    .iter_mut()
+                    .find(|f: &&mut Finding| f.group() == key)
+                {
+                    // The same failure again: listed under the first, not minimized.
+                    f.duplicates.push(scene.name.clone());
+                    reports.push(r);
+                    scenes.push(scene);
+                    bar.inc(1);
+                    continue;
+                }
                 bar.set_message(format!("minimizing {}", scene.name));
                 // An oracle timeout is reported as found: every candidate could take as long.
-                let f = if options.minimize && r.status != Status::OracleTimeout {
+                let f = if !options.minimize || r.status == Status::OracleTimeout {
+                    unminimized(scene, broken, (r, output), id.key)
+                } else if budget.spent() {
+                    let mut f = unminimized(scene, broken, (r, output), id.key);
+                    f.report.detail = format!(
+                        "not minimized: the minimize budget ({:?}) is spent\n{}",
+                        budget.ledger().total.unwrap_or_default(),
+                        f.report.detail
+                    );
+                    f
+                } else {
                     minimize_case(
                         backend,
                         Some(&mut *tree),
@@ -216,9 +298,8 @@ pub fn fuzz_ids(
                         broken,
                         (r, output),
                         id.key,
+                        budget,
                     )
-                } else {
-                    unminimized(scene, broken, (r, output), id.key)
                 };
                 if interrupt.signal().is_some() {
                     break;
@@ -269,10 +350,16 @@ fn unminimized(
         original: scene.clone(),
         minimized: scene,
         broken,
+        first_signature: report
+            .signature
+            .as_ref()
+            .map(|s| s.to_string())
+            .unwrap_or_default(),
         report,
         output,
         shrink_steps: 0,
         minimize_time: Duration::ZERO,
+        duplicates: vec![],
     }
 }
 
@@ -290,14 +377,19 @@ pub fn minimize_generated(backend: &mut Backend, id: &CaseId) -> Option<Finding>
         broken,
         first,
         id.key,
+        &Budget::Process,
     ))
 }
 
 /// Shrinks a failing case: proptest's shrinking over its plan `tree` (a generated case; none for
-/// a scene from a file), then the domain minimizer, keeping a candidate while it breaks `broken` again on its own
+/// a scene from a file), then the domain minimizer, keeping a candidate while it breaks `broken`
+/// again ([`Backend::still_fails_warm`]: judged in the warm worker, which runs every scene from
+/// a clean state). The result is confirmed on its own in a fresh worker; when it does not fail
+/// there, the domain minimizer starts again from the case, every candidate confirmed on its own
 /// ([`Backend::still_fails`]). A case that does not fail on its own (state left by an earlier
 /// case; on a faulty oracle, a failure of the unfaulted profile too) is kept whole, and its
-/// detail says so.
+/// detail says so. Within the `--minimize-budget` ([`budget`]): past it, no candidate is
+/// accepted and the smallest scene found so far is the result.
 fn minimize_case(
     backend: &mut Backend,
     tree: Option<&mut dyn ValueTree<Value = Plan>>,
@@ -305,34 +397,39 @@ fn minimize_case(
     broken: Broken,
     first: (CaseReport, Option<RunOutput>),
     key: [u8; 32],
+    budget: &Budget,
 ) -> Finding {
     let started = Instant::now();
+    let charge = budget::Charge::start(budget);
     let name = scene.name.clone();
+    let mut found = unminimized(scene.clone(), broken, first, key);
     if !backend.still_fails(&scene, broken) {
-        let mut f = unminimized(scene, broken, first, key);
-        f.report.detail = format!(
+        found.report.detail = format!(
             "not minimized: it does not fail this way on its own\n{}",
-            f.report.detail
+            found.report.detail
         );
-        f.minimize_time = started.elapsed();
-        return f;
+        found.minimize_time = started.elapsed();
+        return found;
     }
-    let mut fails = |s: &Scene| backend.still_fails(s, broken);
+    let mut warm = |s: &Scene| !charge.over() && backend.still_fails_warm(s, broken);
     let (shrunk, shrink_steps) = match tree {
-        Some(tree) => shrink(tree, &name, &mut fails),
+        Some(tree) => shrink(tree, &name, &mut warm),
         None => (scene.clone(), 0),
     };
-    let minimized = minimize::minimize(&shrunk, &mut fails);
-    let (report, output) = backend.run_alone_with_output(&minimized);
+    let mut minimized = minimize::minimize(&shrunk, &mut warm);
+    let (mut report, mut output) = backend.run_alone_with_output(&minimized);
+    if backend.broken(&report) != Some(broken) {
+        let mut alone = |s: &Scene| !charge.over() && backend.still_fails(s, broken);
+        minimized = minimize::minimize(&scene, &mut alone);
+        (report, output) = backend.run_alone_with_output(&minimized);
+    }
     Finding {
-        key,
-        original: scene,
         minimized,
-        broken,
         report,
         output,
         shrink_steps,
         minimize_time: started.elapsed(),
+        ..found
     }
 }
 
@@ -367,7 +464,15 @@ fn shrink(
 /// Runs the same minimization on a scene read from a file (no plan to shrink with proptest).
 pub fn minimize_on(backend: &mut Backend, scene: &Scene, first: CaseReport) -> Finding {
     match backend.broken(&first) {
-        Some(broken) => minimize_case(backend, None, scene.clone(), broken, (first, None), [0; 32]),
+        Some(broken) => minimize_case(
+            backend,
+            None,
+            scene.clone(),
+            broken,
+            (first, None),
+            [0; 32],
+            &Budget::Process,
+        ),
         None => {
             let broken = Broken::Conformance(first.status);
             unminimized(scene.clone(), broken, (first, None), [0; 32])

@@ -22,10 +22,10 @@ pub struct KnownFailure {
     /// any excuses its own scene by name, whatever fails there (entries made before signatures).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub signature: Vec<String>,
-    /// Where the driver profile models the bug, what models it: then a texel is excused only
-    /// when the profile also predicts it exactly.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model: Option<String>,
+    /// Where the driver profile models the bug, what models it (empty: not modelled): then a
+    /// texel is excused only when the profile also predicts it exactly.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub model: String,
     /// The spec rule the driver breaks.
     pub rule: String,
     /// What was observed (pixel, expected, got).
@@ -74,10 +74,20 @@ impl KnownFailure {
         }
     }
 
-    /// This entry explains a part of a failure's signature.
+    /// This entry explains a part of a failure's signature: the entry lists the part, or one
+    /// of the same command, stage, rule, buffer and format whose channels include the part's
+    /// (which channels a bug shows depends on the values it meets); and where the bug is
+    /// modelled, the profile predicts the part's texels.
     pub fn explains(&self, observed: &Observed) -> bool {
-        let text = observed.part.to_string();
-        self.signature.contains(&text) && (self.model.is_none() || observed.profile_predicts)
+        let part = &observed.part;
+        let listed = self.signature.iter().any(|s| match s.rsplit_once(" [") {
+            Some((head, channels)) => {
+                let channels = channels.strip_suffix(']').unwrap_or(channels);
+                head == part.head() && part.channels.chars().all(|c| channels.contains(c))
+            }
+            None => *s == part.to_string(),
+        });
+        listed && (self.model.is_empty() || observed.profile_predicts)
     }
 }
 

@@ -36,11 +36,23 @@ pub struct Part {
     pub channels: String,
 }
 
+impl Part {
+    /// The part without its channels: `Draw/blend/§17.3.6 Color Rgba8`.
+    pub fn head(&self) -> String {
+        let stage = format!("{}/{}/{}", self.command, self.stage, self.rule);
+        if self.buffer.is_empty() {
+            stage
+        } else {
+            format!("{stage} {} {}", self.buffer, self.format)
+        }
+    }
+}
+
 impl fmt::Display for Part {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}/{}/{}", self.command, self.stage, self.rule)?;
+        f.write_str(&self.head())?;
         if !self.buffer.is_empty() {
-            write!(f, " {} {} [{}]", self.buffer, self.format, self.channels)?;
+            write!(f, " [{}]", self.channels)?;
         }
         Ok(())
     }

@@ -1,0 +1,104 @@
+//! Known failures matched by what they do (issue #14 items 1 and 2): a known bug excuses a
+//! failure only when it explains every differing texel, in whatever scene it is met; findings
+//! are de-duplicated by signature and minimization keeps within its budget.
+
+use std::time::{Duration, Instant};
+
+use umbra::fuzz::fault::Fault;
+use umbra::fuzz::{case_ids, fuzz_ids_within, Backend, Budget, FuzzOptions, DEFAULT_CASES};
+use umbra::report::case::Status;
+use umbra_cases::conformance::kit;
+use umbra_cases::ir::{Command, FramebufferRef, ReadBuffer, Scene, StencilFace, StencilOp};
+
+/// gl-llvmpipe's known failure that its profile models: Mesa clamps the SNORM blend constant.
+fn known_scene() -> Scene {
+    let path = umbra::harness::suite::corpus_dir().join("mesa-snorm-blend-constant-clamped.ron");
+    umbra_cases::load_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+const KNOWN: &str = "known: mesa-snorm-blend-constant-clamped";
+
+/// The known scene, then INCR of the stencil value `start` in the default framebuffer: INCR of
+/// 255 keeps 255 (GL 4.6 §17.3.3), the faulty INCR wraps to 0; below 255 both add one.
+fn with_incr(mut scene: Scene, start: i32) -> Scene {
+    let incr = StencilFace {
+        dppass: StencilOp::Incr,
+        ..StencilFace::default()
+    };
+    scene.commands.extend([
+        Command::BindFramebuffer(FramebufferRef::Default),
+        kit::clear(None, None, Some(start)),
+        kit::stencil_both(incr),
+        kit::flat(kit::full_viewport(0.5), [0.0, 1.0, 0.0, 1.0]),
+        Command::ReadBack(ReadBuffer::Stencil),
+    ]);
+    scene
+}
+
+#[test]
+fn a_known_bug_is_reported_as_itself_in_any_scene() {
+    let fault = Fault::KnownPlusIncrWrap;
+    let r = fault.run(&known_scene());
+    assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
+    assert!(r.detail.starts_with(KNOWN), "{}", r.detail);
+    // Under another name, and with the stencil commands that the fault does not change there
+    // (a stencil test that passes with KEEP), it is the same known bug.
+    let mut elsewhere = known_scene();
+    elsewhere.name = "not-listed-anywhere".into();
+    let r = fault.run(&elsewhere);
+    assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
+    assert!(r.detail.starts_with(KNOWN), "{}", r.detail);
+}
+
+#[test]
+fn a_second_failure_in_a_known_scene_fails() {
+    // Where the fault changes nothing, only the known bug differs.
+    let r = Fault::KnownPlusIncrWrap.run(&with_incr(known_scene(), 7));
+    assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
+    let r = Fault::KnownPlusIncrWrap.run(&with_incr(known_scene(), 255));
+    assert_eq!(r.status, Status::Fail, "{}", r.detail);
+    let signature = r.signature.expect("a failure has a signature");
+    let texts = signature.texts();
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.contains("/stencil/") && t.ends_with("[s]")),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t.contains("/blend/")), "{texts:?}");
+    assert!(r.detail.contains("does not explain it all"), "{}", r.detail);
+}
+
+/// Under one broad fault, every finding is minimized once per signature, the others listed
+/// under it, and minimization ends within its budget.
+#[test]
+fn findings_are_minimized_once_per_signature_within_the_budget() {
+    let budget = Duration::from_secs(20);
+    let options = FuzzOptions {
+        progress: false,
+        minimize: true,
+    };
+    let started = Instant::now();
+    let ids = case_ids(&[], DEFAULT_CASES, 1);
+    let backend = &mut Backend::Fault(Fault::IncrWrap);
+    let summary = fuzz_ids_within(backend, &ids, 1, options, &Budget::of(budget));
+    let took = started.elapsed();
+    let groups: Vec<String> = summary.findings.iter().map(|f| f.group()).collect();
+    let mut distinct = groups.clone();
+    distinct.sort();
+    distinct.dedup();
+    assert_eq!(distinct.len(), groups.len(), "{}", summary.text());
+    let duplicates: usize = summary.findings.iter().map(|f| f.duplicates.len()).sum();
+    assert!(
+        duplicates > 0,
+        "no two cases share a signature\n{}",
+        summary.text()
+    );
+    let minimizing: Duration = summary.findings.iter().map(|f| f.minimize_time).sum();
+    // One last candidate may be judged after the deadline, and the result is confirmed.
+    assert!(
+        minimizing <= budget + Duration::from_secs(5),
+        "{minimizing:?} minimizing, {took:?} in all\n{}",
+        summary.text()
+    );
+}
