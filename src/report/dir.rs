@@ -222,8 +222,10 @@ fn remove_case_files(case: &Path) -> std::io::Result<bool> {
 
 /// A file name umbra writes in a case folder.
 fn is_case_file(name: &str) -> bool {
-    matches!(name, "scene.ron" | "verdict.txt" | "original.ron")
-        || [".png", ".exr", ".tmp"].iter().any(|e| name.ends_with(e))
+    matches!(
+        name,
+        "scene.ron" | "verdict.txt" | "original.ron" | "repro.c" | "repro.txt"
+    ) || [".png", ".exr", ".tmp"].iter().any(|e| name.ends_with(e))
 }
 
 /// The case folders in `dir/cases` (`cases/<column>/<scene>`).

@@ -16,4 +16,5 @@ pub mod lock;
 pub mod matrix;
 pub mod output;
 pub mod provenance;
+pub mod repro_files;
 pub mod results;

@@ -1,6 +1,7 @@
 //! The report's top files (summary.txt, index.html, junit.xml, results.csv, results.json),
 //! written together, each carrying the incomplete-run marker while the run has not finished
-//! (results.csv has no place for it: results.json and junit.xml say it).
+//! (results.csv has no place for it: results.json and junit.xml say it), and the repro.c of
+//! every bad GL case.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -8,7 +9,7 @@ use std::time::{Duration, Instant};
 use super::case::CaseReport;
 use super::completion::Completion;
 use super::lock::ReportLock;
-use super::{baseline, dir, html, junit, matrix, results};
+use super::{baseline, dir, html, junit, matrix, repro_files, results};
 
 /// What the top files show.
 #[derive(Debug, Clone, Copy)]
@@ -47,7 +48,8 @@ pub fn write_top_files(out: &Path, c: Contents, completion: &Completion) -> Resu
     dir::write_summary_marked(out, marker, c.matrix, c.reports, &notes).map_err(io)?;
     html::write_index_marked(out, marker, c.reports, c.columns, &notes).map_err(io)?;
     junit::write_junit_marked(out, marker, c.reports, c.columns).map_err(io)?;
-    results::write_results(out, marker, c.reports, c.columns).map_err(io)
+    results::write_results(out, marker, c.reports, c.columns).map_err(io)?;
+    repro_files::write_repros(out, c.reports).map_err(io)
 }
 
 /// How often a run in progress rewrites its report (so that a run killed outright leaves its

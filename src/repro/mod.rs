@@ -3,6 +3,7 @@
 
 pub mod c;
 pub mod cli;
+pub mod header;
 mod names;
 mod prelude;
 

@@ -13,6 +13,7 @@ mod provenance;
 mod report_baseline;
 mod report_html;
 mod report_integrity;
+mod report_repro;
 mod report_results;
 mod repro_c;
 mod robustness;
