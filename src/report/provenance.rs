@@ -254,11 +254,17 @@ pub fn html_block(dir: &Path) -> String {
     h
 }
 
-/// `xml` (a junit.xml document) with the provenance as `<properties>` of every test suite.
+/// `xml` (a junit.xml document) with the provenance as `<properties>` of every test suite, and
+/// the run's start as the `timestamp` of the document and of every suite (UTC, JUnit's form
+/// without a zone).
 pub fn with_junit_properties(dir: &Path, xml: String) -> String {
     let Some(p) = Provenance::read(dir) else {
         return xml;
     };
+    let stamp = format!(" timestamp=\"{}\" ", markup(p.date.trim_end_matches('Z')));
+    let xml = xml
+        .replace("<testsuites ", &format!("<testsuites{stamp}"))
+        .replace("<testsuite ", &format!("<testsuite{stamp}"));
     let mut out = String::with_capacity(xml.len() * 2);
     let mut rest = xml.as_str();
     while let Some(start) = rest.find("<testsuite ") {

@@ -107,6 +107,7 @@ fn junit_kind(s: CiStatus) -> &'static str {
 fn results_csv_and_json_parse_and_agree_with_junit_xml() {
     let (reports, columns) = reports();
     let dir = common::temp_dir("results");
+    let provenance = crate::provenance::write_sample(&dir, &reports);
     let contents = output::Contents {
         matrix: "",
         reports: &reports,
@@ -137,6 +138,13 @@ fn results_csv_and_json_parse_and_agree_with_junit_xml() {
             "{name} in junit.xml"
         );
     }
+    // junit.xml has the run's start as timestamp of the document and of every suite.
+    let stamp = format!("timestamp=\"{}\"", provenance.date.trim_end_matches('Z'));
+    assert_eq!(
+        junit.matches(&stamp).count(),
+        1 + columns.len(),
+        "{stamp} in\n{junit}"
+    );
     // The statuses are deqp-runner's words.
     let csv_statuses: Vec<&str> = csv.lines().filter_map(|l| l.split(',').nth(1)).collect();
     for s in [
