@@ -276,6 +276,24 @@ pub fn two_faced_draw() -> impl Strategy<Value = GenDraw> {
     .prop_flat_map(shaded)
 }
 
+/// The triangles of `d` drawn by another program: flat shading becomes interpolated and back
+/// (the IR's Constant and Varying sources are different fragment shaders), with new colours.
+pub fn other_program(d: GenDraw) -> impl Strategy<Value = GenDraw> {
+    let n = d.triangles.len();
+    let flat = matches!(d.shading, Shading::Flat(_));
+    let shading = if flat {
+        prop::collection::vec([color(), color(), color()], n)
+            .prop_map(Shading::Interpolated)
+            .boxed()
+    } else {
+        color().prop_map(Shading::Flat).boxed()
+    };
+    shading.prop_map(move |shading| GenDraw {
+        triangles: d.triangles.clone(),
+        shading,
+    })
+}
+
 /// A draw that covers much of the target: a quad split on its diagonal, half of the time the
 /// whole target.
 pub fn covering_draw() -> impl Strategy<Value = GenDraw> {

@@ -4,10 +4,11 @@
 
 use proptest::prelude::*;
 
-use super::geometry::{covering_draw, draw, two_faced_draw, GenDraw};
+use super::geometry::{covering_draw, draw, other_program, two_faced_draw, GenDraw};
 use super::state::{
-    alpha_apart_blend_color, blend_color, blend_state, color, color_mask,
-    constant_alpha_blend_state, depth_state, raster_state, stencil_state, two_faced_stencil_state,
+    alpha_apart_blend_color, blend_color, blend_color_beyond_one, blend_state, color, color_mask,
+    constant_alpha_blend_state, constant_factor_blend_state, depth_state, raster_state,
+    stencil_state, two_faced_stencil_state,
 };
 use super::SIZE;
 use crate::ir::{
@@ -84,6 +85,7 @@ fn fbo_spec() -> impl Strategy<Value = FboSpec> {
         prop_oneof![
             4 => Just(Format::Rgba8),
             1 => Just(Format::R8),
+            2 => Just(Format::Rgba8Snorm),
             1 => Just(Format::Rgba16f),
             1 => Just(Format::Rgba32f),
         ],
@@ -259,13 +261,13 @@ fn step(fbo: Option<FboSpec>) -> impl Strategy<Value = Step> {
     // Per-draw-buffer state differing between the buffers (only an MRT FBO has two).
     if fbo.is_some_and(|f| f.color1.is_some()) {
         arms.push((
-            2,
+            3,
             (0u8..2, blend_state())
                 .prop_map(|(draw_buffer, state)| Step::BlendIndexed { draw_buffer, state })
                 .boxed(),
         ));
         arms.push((
-            2,
+            3,
             (0u8..2, color_mask())
                 .prop_map(|(draw_buffer, mask)| Step::ColorMaskIndexed { draw_buffer, mask })
                 .boxed(),
@@ -282,6 +284,77 @@ fn no_culling() -> impl Strategy<Value = Step> {
             front_face,
         })
     })
+}
+
+/// Depth testing with writes under `func`.
+fn depth_with(func: CompareFunc, write: bool) -> Step {
+    Step::Depth(DepthState {
+        enabled: true,
+        func,
+        write,
+        range: [0.0, 1.0],
+    })
+}
+
+/// A draw with LESS (writing depth), then EQUAL over it: the same triangles drawn by another
+/// program (GL 4.6 Appendix A with invariant gl_Position: passes where the first drew) or other
+/// geometry (passes only where the depths happen to be equal; LEQUAL would pass wherever it is
+/// nearer).
+fn equal_redraw() -> impl Strategy<Value = Vec<Step>> {
+    let first = prop_oneof![covering_draw().boxed(), draw()];
+    (first, any::<bool>(), draw())
+        .prop_flat_map(|(d, same_geometry, other)| {
+            let second = if same_geometry {
+                other_program(d.clone()).boxed()
+            } else {
+                Just(other).boxed()
+            };
+            (Just(d), second)
+        })
+        .prop_map(|(d, second)| {
+            vec![
+                depth_with(CompareFunc::Less, true),
+                Step::Draw(d),
+                depth_with(CompareFunc::Equal, true),
+                Step::Draw(second),
+            ]
+        })
+}
+
+/// A draw into the FBO (LESS, writing depth), its depth and stencil blitted (NEAREST, offset,
+/// scaled or reversed) onto the default framebuffer, then the same triangles drawn there by
+/// another program with EQUAL: the blitted depth is another pixel's (GL 4.6 Appendix A).
+fn depth_blit_equal(size: u32) -> impl Strategy<Value = Vec<Step>> {
+    (
+        covering_draw(),
+        blit_span(size, false),
+        blit_span(size, false),
+    )
+        .prop_flat_map(|(d, x, y)| (Just(d.clone()), other_program(d), Just((x, y))))
+        .prop_map(|(d, again, ((x0, x1), (y0, y1)))| {
+            vec![
+                depth_with(CompareFunc::Less, true),
+                Step::Draw(d),
+                Step::Blit {
+                    dst: [x0, y0, x1, y1],
+                    filter: Filter::Nearest,
+                    depth_stencil: true,
+                },
+                depth_with(CompareFunc::Equal, false),
+                Step::Draw(again),
+            ]
+        })
+}
+
+/// A blend constant beyond [-1, 1] under a constant factor, then a draw: float targets use it
+/// as set, UNORM clamps it, SNORM clamps only the factors (GL 4.6 §17.3.6.1, §17.3.6.5).
+fn constant_beyond_one() -> impl Strategy<Value = Vec<Step>> {
+    (
+        blend_color_beyond_one(),
+        constant_factor_blend_state(),
+        draw(),
+    )
+        .prop_map(|(k, b, d)| vec![Step::BlendColor(k), Step::Blend(b), Step::Draw(d)])
 }
 
 /// Short sequences aimed at the edges where implementations go wrong, each ending in the draw
@@ -328,6 +401,41 @@ fn recipe(fbo: Option<FboSpec>) -> impl Strategy<Value = Vec<Step>> {
     ]
 }
 
+/// Float and SNORM FBOs (where the blend constant beyond [-1, 1] shows) favour the recipes below.
+fn signed_or_float(fbo: Option<FboSpec>) -> bool {
+    fbo.is_some_and(|f| {
+        matches!(
+            f.color,
+            Format::Rgba8Snorm | Format::Rgba16f | Format::Rgba32f
+        )
+    })
+}
+
+fn invariance_weight(fbo: Option<FboSpec>) -> u32 {
+    if signed_or_float(fbo) {
+        3
+    } else {
+        1
+    }
+}
+
+/// The recipes for the classes of GL 4.6 Appendix A and §17.3.6.5: a redraw under EQUAL (by
+/// another program, or of other geometry), a depth blit then EQUAL (with an FBO that has
+/// depth), and a blend constant beyond [-1, 1] (favoured on float and SNORM FBOs).
+fn invariance_and_constant_recipe(fbo: Option<FboSpec>) -> impl Strategy<Value = Vec<Step>> {
+    let mut arms = vec![
+        (2, equal_redraw().boxed()),
+        (
+            if signed_or_float(fbo) { 6 } else { 1 },
+            constant_beyond_one().boxed(),
+        ),
+    ];
+    if let Some(f) = fbo.filter(|f| f.depth_stencil.is_some()) {
+        arms.push((3, depth_blit_equal(f.size).boxed()));
+    }
+    proptest::strategy::Union::new_weighted(arms)
+}
+
 /// Most steps a plan holds.
 pub const MAX_STEPS: usize = 10;
 
@@ -338,6 +446,7 @@ pub fn plan() -> impl Strategy<Value = Plan> {
         let chunk = prop_oneof![
             10 => step(fbo).prop_map(|s| vec![s]).boxed(),
             2 => recipe(fbo).boxed(),
+            invariance_weight(fbo) => invariance_and_constant_recipe(fbo).boxed(),
         ];
         (
             Just(fbo),

@@ -237,6 +237,82 @@ pub fn alpha_apart_blend_color() -> impl Strategy<Value = [f32; 4]> {
         })
 }
 
+/// A blend constant with at least one channel beyond [-1, 1]: GL core stores it unclamped, float
+/// targets use it as set, UNORM targets clamp it to [0, 1] (GL 4.6 §17.3.6.5) and SNORM targets
+/// clamp only the factors made of it (§17.3.6.1), so ONE_MINUS_CONSTANT differs per target.
+pub fn blend_color_beyond_one() -> impl Strategy<Value = [f32; 4]> {
+    let beyond = prop_oneof![
+        Just(-2.0f32),
+        Just(-1.5f32),
+        Just(-1.25f32),
+        Just(1.25f32),
+        Just(1.5f32),
+        Just(2.0f32),
+        Just(3.0f32),
+    ];
+    let any_channel = prop_oneof![
+        2 => beyond.clone(),
+        1 => Just(0.0f32),
+        1 => Just(0.5f32),
+        1 => Just(1.0f32),
+        1 => Just(-0.5f32),
+    ];
+    (
+        [
+            any_channel.clone(),
+            any_channel.clone(),
+            any_channel.clone(),
+            any_channel,
+        ],
+        0usize..4,
+        beyond,
+    )
+        .prop_map(|(mut k, at, v)| {
+            if k.iter().all(|c| c.abs() <= 1.0) {
+                k[at] = v;
+            }
+            k
+        })
+}
+
+/// The factors made of the blend constant.
+const CONSTANT_FACTORS: [BlendFactor; 4] = [
+    BlendFactor::ConstantColor,
+    BlendFactor::OneMinusConstantColor,
+    BlendFactor::ConstantAlpha,
+    BlendFactor::OneMinusConstantAlpha,
+];
+
+/// Blending enabled with a constant factor (CONSTANT_* or ONE_MINUS_CONSTANT_*) on the source or
+/// destination of the colour and the alpha part, under an equation that uses the factors.
+pub fn constant_factor_blend_state() -> impl Strategy<Value = BlendState> {
+    let component = (
+        proptest::sample::select(vec![
+            BlendEquation::Add,
+            BlendEquation::Subtract,
+            BlendEquation::ReverseSubtract,
+        ]),
+        proptest::sample::select(CONSTANT_FACTORS.to_vec()),
+        proptest::sample::select(BlendFactor::ALL.to_vec()),
+        any::<bool>(),
+    )
+        .prop_map(|(equation, constant, other, on_src)| {
+            let (src, dst) = if on_src {
+                (constant, other)
+            } else {
+                (other, constant)
+            };
+            BlendComponent { equation, src, dst }
+        });
+    (component.clone(), prop::option::weighted(0.5, component)).prop_map(|(color, alpha)| {
+        BlendState {
+            enabled: true,
+            color,
+            alpha: alpha.unwrap_or(color),
+        }
+    })
+}
+
 /// The factors that read the constant's alpha.
 const CONSTANT_ALPHA_FACTORS: [BlendFactor; 2] = [
     BlendFactor::ConstantAlpha,

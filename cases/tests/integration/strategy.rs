@@ -564,3 +564,128 @@ fn mrt_with_per_buffer_state_occurs() {
         "{read_both} MRT scenes reading both buffers"
     );
 }
+
+/// State before a command, for the classes of GL 4.6 Appendix A and §17.3.6.5.
+#[derive(Default)]
+struct Seen {
+    /// The colour format draws land in (the FBO's, or RGBA8 on the default framebuffer).
+    target: Option<Format>,
+    blend: BlendState,
+    blend_color: [f32; 4],
+    depth: DepthState,
+    depth_blit: bool,
+    /// Earlier draws: vertex positions and program.
+    draws: Vec<(Vec<[f32; 4]>, Program)>,
+}
+
+fn positions(d: &Draw) -> Vec<[f32; 4]> {
+    d.vertices.iter().map(|v| v.position).collect()
+}
+
+/// Per seed 1..=5, how many of the first 200 scenes hold a draw `p` accepts in the state
+/// before it.
+fn scenes_drawing(p: impl Fn(&Seen, &Draw) -> bool) -> Vec<usize> {
+    (1..=5)
+        .map(|seed| {
+            generate(seed, 200)
+                .iter()
+                .filter(|s| {
+                    let fbo_format = s.textures.first().map(|t| t.format);
+                    let mut t = Seen {
+                        target: Some(Format::Rgba8),
+                        ..Seen::default()
+                    };
+                    let mut hit = false;
+                    for c in &s.commands {
+                        match c {
+                            Command::Draw(d) => {
+                                hit |= p(&t, d);
+                                t.draws.push((positions(d), d.program.clone()));
+                            }
+                            Command::Blend {
+                                draw_buffer: None,
+                                state,
+                            } => t.blend = *state,
+                            Command::BlendColor(k) => t.blend_color = *k,
+                            Command::Depth(d) => t.depth = *d,
+                            Command::Blit(b) => t.depth_blit |= b.mask.depth,
+                            Command::BindFramebuffer(f) | Command::BindDrawFramebuffer(f) => {
+                                t.target = match f {
+                                    FramebufferRef::Default => Some(Format::Rgba8),
+                                    FramebufferRef::Fbo(_) => fbo_format,
+                                }
+                            }
+                            _ => {}
+                        }
+                    }
+                    hit
+                })
+                .count()
+        })
+        .collect()
+}
+
+/// Blending on with a factor made of the constant, which has a channel beyond [-1, 1].
+fn constant_beyond_one(t: &Seen) -> bool {
+    use BlendFactor::*;
+    let constant = |f: BlendFactor| {
+        matches!(
+            f,
+            ConstantColor | OneMinusConstantColor | ConstantAlpha | OneMinusConstantAlpha
+        )
+    };
+    let c = t.blend.color;
+    t.blend.enabled
+        && !matches!(c.equation, BlendEquation::Min | BlendEquation::Max)
+        && (constant(c.src) || constant(c.dst))
+        && t.blend_color.iter().any(|k| k.abs() > 1.0)
+}
+
+fn depth_equal(t: &Seen) -> bool {
+    t.depth.enabled && t.depth.func == CompareFunc::Equal
+}
+
+/// The classes where a driver that clamps the blend constant, treats EQUAL as LEQUAL, or reuses
+/// a depth across programs or blits shows: before the invariance-and-constant recipe, 200 cases
+/// of seed 1 let such a driver pass. Measured per 200 scenes of seeds 1..=5: SNORM 2-9, float
+/// 3-8, EQUAL after a depth blit 4-8, another program over the same geometry 21-35, other
+/// geometry under EQUAL 27-40; the bounds are at or below the least of each.
+#[test]
+fn invariance_and_blend_constant_classes_occur_on_every_seed() {
+    let snorm =
+        scenes_drawing(|t, _| t.target == Some(Format::Rgba8Snorm) && constant_beyond_one(t));
+    assert!(
+        snorm.iter().all(|&n| n >= 2),
+        "SNORM, constant beyond 1: {snorm:?}"
+    );
+    let float = scenes_drawing(|t, _| {
+        matches!(t.target, Some(Format::Rgba16f | Format::Rgba32f)) && constant_beyond_one(t)
+    });
+    assert!(
+        float.iter().all(|&n| n >= 2),
+        "float, constant beyond 1: {float:?}"
+    );
+    let after_depth_blit = scenes_drawing(|t, _| t.depth_blit && depth_equal(t));
+    assert!(
+        after_depth_blit.iter().all(|&n| n >= 3),
+        "EQUAL after a depth blit: {after_depth_blit:?}"
+    );
+    let other_program = scenes_drawing(|t, d| {
+        let p = positions(d);
+        t.draws
+            .iter()
+            .any(|(q, prog)| *q == p && *prog != d.program)
+    });
+    assert!(
+        other_program.iter().all(|&n| n >= 8),
+        "same geometry, another program: {other_program:?}"
+    );
+    let other_geometry = scenes_drawing(|t, d| {
+        let p = positions(d);
+        depth_equal(t) && !t.draws.is_empty() && t.draws.iter().all(|(q, _)| *q != p)
+    });
+    assert!(
+        other_geometry.iter().all(|&n| n >= 8),
+        "other geometry under EQUAL: {other_geometry:?}"
+    );
+}
