@@ -175,6 +175,18 @@ impl Worker {
         std::mem::take(&mut self.between_cases)
     }
 
+    /// Replaces the worker process with a fresh one, so that nothing an earlier case left in
+    /// the driver decides the next (a rerun of an unexpected result). On an error no process
+    /// is left, and the next request tries to start one again.
+    pub fn restart(&mut self) -> Result<(), String> {
+        if let Some(p) = self.process.take() {
+            p.close();
+        }
+        let (process, _) = start(&self.exe, &self.stack, &self.options)?;
+        self.process = Some(process);
+        Ok(())
+    }
+
     /// The process id of the running worker, if one is running.
     pub fn pid(&self) -> Option<u32> {
         self.process.as_ref().map(|p| p.child.id())
