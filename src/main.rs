@@ -55,6 +55,8 @@ enum Command {
     /// and changed outputs per case, each regression minimized with both sides' images; exit 1
     /// on a regression.
     Compare(CompareArgs),
+    /// Join the reports of shard runs (`run --shard I/N`) into one report, in case order.
+    Merge(umbra::run::merge::MergeArgs),
     /// Serve scenes for one driver stack over stdin/stdout (started by the harness).
     Worker(WorkerArgs),
 }
@@ -75,6 +77,7 @@ fn main() -> ExitCode {
             exit("expectations", umbra::refresh::cli::expectations_command(a))
         }
         Command::Compare(a) => exit("compare", umbra::compare::cli::compare_command(a)),
+        Command::Merge(a) => exit("merge", umbra::run::merge::merge_command(a)),
         Command::Worker(a) => exit("worker", umbra::worker::worker_command(a)),
     }
 }

@@ -88,7 +88,11 @@ pub fn worker(
         match r.status {
             Status::Pass | Status::ExpectedFail | Status::UnexpectedPass => t.pass += 1,
             Status::Unsupported | Status::TooBig => t.unsupported += 1,
-            Status::Fail | Status::Crash | Status::Timeout | Status::OracleTimeout => {
+            Status::Fail
+            | Status::Crash
+            | Status::Timeout
+            | Status::OracleTimeout
+            | Status::Flake => {
                 t.fail += 1;
                 t.first_failure.get_or_insert_with(|| {
                     format!(

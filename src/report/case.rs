@@ -16,10 +16,13 @@ pub enum Status {
     OracleTimeout,
     /// The scene may need more memory than `--max-scene-memory` allows: refused before it ran.
     TooBig,
+    /// An unexpected result that reruns in fresh workers did not repeat: never a pass, listed
+    /// with every outcome, and (as in deqp-runner) not a failure of the run.
+    Flake,
 }
 
 impl Status {
-    pub const ALL: [Status; 9] = [
+    pub const ALL: [Status; 10] = [
         Status::Pass,
         Status::Fail,
         Status::ExpectedFail,
@@ -29,6 +32,7 @@ impl Status {
         Status::Timeout,
         Status::OracleTimeout,
         Status::TooBig,
+        Status::Flake,
     ];
 
     /// Fails the run: an unexpected failure, a crash, a timeout of the stack or the oracle.
@@ -51,6 +55,7 @@ impl Status {
             Status::Timeout => "TIMEOUT",
             Status::OracleTimeout => "OTIMEOUT",
             Status::TooBig => "too-big",
+            Status::Flake => "FLAKE",
         }
     }
 }

@@ -6,10 +6,12 @@ use std::time::Duration;
 
 use clap::Parser;
 
-use super::{console, run, RunOptions, DEFAULT_FUZZ_CASES};
+use super::select::{Selection, Shard};
+use super::{console, flake, list, parallel, run, RunOptions, DEFAULT_FUZZ_CASES};
 use crate::cli::{self, Outcome};
 use crate::harness::judge::OracleArgs;
 use crate::harness::suite;
+use crate::report::case::Status;
 use crate::report::{baseline, dir, matrix};
 
 /// The conformance run's arguments.
@@ -35,6 +37,37 @@ pub struct RunArgs {
     /// failure is expected, a listed pass unexpected.
     #[arg(long, value_name = "FILE")]
     pub baseline: Option<PathBuf>,
+    /// Workers per stack (and judging threads); the report is the same for any number.
+    #[arg(long, default_value_t = parallel::default_jobs())]
+    pub jobs: usize,
+    /// Run the I-th of N parts of the cases (1-based, e.g. `--shard
+    /// $CI_NODE_INDEX/$CI_NODE_TOTAL`); `umbra merge` joins the parts' reports.
+    #[arg(long)]
+    pub shard: Option<Shard>,
+    /// Run only the scenes whose name matches one of these globs (`*`, `?`).
+    #[arg(long)]
+    pub include: Vec<String>,
+    /// Skip the scenes whose name matches one of these globs.
+    #[arg(long)]
+    pub exclude: Vec<String>,
+    /// Run only the scenes named in this file (one per line, `#` comments; results.csv's
+    /// `<column>@<scene>` names work too).
+    #[arg(long, value_name = "FILE")]
+    pub caselist: Option<PathBuf>,
+    /// Print the names of the cases the run would execute (after filters and shard) and exit.
+    #[arg(long)]
+    pub list: bool,
+    /// Reruns, each in a fresh worker, of an unexpected result; differing outcomes are a Flake.
+    #[arg(long, default_value_t = flake::DEFAULT_RETRIES)]
+    pub flake_retries: usize,
+    /// Go on with the interrupted run whose report is in DIR (asked with the same options),
+    /// skipping the cases it finished; the report is completed there.
+    #[arg(long, value_name = "DIR", conflicts_with = "out")]
+    pub resume: Option<PathBuf>,
+    /// Test hook: the stacks answer every other run of the scenes matching this glob with a
+    /// crash (a flaky backend).
+    #[arg(long, hide = true)]
+    pub test_flaky_scenes: Option<String>,
 }
 
 impl RunArgs {
@@ -49,15 +82,36 @@ impl RunArgs {
 pub fn run_command(args: RunArgs) -> Outcome {
     args.oracle.apply();
     baseline::activate_from(args.baseline.as_deref())?;
+    let caselist = match &args.caselist {
+        Some(path) => Some(Selection::read_caselist(path)?),
+        None => None,
+    };
+    let resume = args.resume.is_some();
     let options = RunOptions {
         exe: cli::own_exe()?,
         stacks: args.stacks.resolve()?,
-        out: args.out.unwrap_or_else(dir::default_dir),
+        out: args.resume.or(args.out).unwrap_or_else(dir::default_dir),
         timeout: Duration::from_secs(args.timeout),
         effect_size: suite::PRESENTABLE_SIZE,
         fuzz_cases: args.fuzz_cases,
         seed: args.seed,
+        jobs: args.jobs.max(1),
+        selection: Selection {
+            include: args.include,
+            exclude: args.exclude,
+            caselist,
+            shard: args.shard,
+        },
+        flake_retries: args.flake_retries,
+        resume,
+        flaky_scenes: args.test_flaky_scenes,
     };
+    if args.list {
+        for name in list(&options)? {
+            println!("{name}");
+        }
+        return Ok(cli::verdict(true));
+    }
     let mut summary = run(&options)?;
     if let Some(b) = baseline::active() {
         b.apply_all(&mut summary.reports);
@@ -77,7 +131,8 @@ pub fn run_command(args: RunArgs) -> Outcome {
         println!("{line}");
     }
     let bad = summary.bad();
-    for r in &bad {
+    let flakes = summary.reports.iter().filter(|r| r.status == Status::Flake);
+    for r in bad.iter().copied().chain(flakes) {
         println!(
             "{} {} on {}: {}",
             r.status,

@@ -53,7 +53,8 @@ pub fn column_lines(reports: &[CaseReport], columns: &[String]) -> Vec<String> {
         .collect()
 }
 
-/// The run's verdict in one line: PASS, or FAIL with the count of each bad status.
+/// The run's verdict in one line: PASS, or FAIL with the count of each bad status; flakes
+/// counted apart.
 pub fn verdict_line(reports: &[CaseReport], missing_stacks: usize) -> String {
     let mut bad: BTreeMap<Status, usize> = BTreeMap::new();
     for r in reports.iter().filter(|r| r.status.is_bad()) {
@@ -78,6 +79,12 @@ pub fn verdict_line(reports: &[CaseReport], missing_stacks: usize) -> String {
     };
     if missing_stacks > 0 {
         text.push_str(&format!("; {missing_stacks} stacks not available"));
+    }
+    let flakes = reports.iter().filter(|r| r.status == Status::Flake).count();
+    if flakes > 0 {
+        text.push_str(&format!(
+            "; {flakes} FLAKE (outcomes differed on reruns: not passes, not counted as failures)"
+        ));
     }
     text
 }
@@ -107,6 +114,7 @@ mod tests {
             explain: vec![],
             compared: 0,
             open: 0,
+            signature: None,
         }
     }
 

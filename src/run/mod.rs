@@ -2,24 +2,38 @@
 
 pub mod cli;
 pub mod console;
+pub mod flake;
+pub mod journal;
+pub mod merge;
+pub mod parallel;
+pub mod select;
 
-use std::path::PathBuf;
-use std::time::Duration;
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
-use umbra_backends::worker::{CaseResult, Interrupt, Worker, WorkerOptions};
+use umbra_backends::worker::{CaseResult, Interrupt, Interrupted, Worker, WorkerOptions};
 use umbra_backends::Outcome;
 use umbra_backends::Stack;
+use umbra_cases::ir::Scene;
 use umbra_oracle::lint::Lint;
 use umbra_oracle::{predict, Driver, Model};
 
+use crate::harness::expectations::{self, Expectations};
 use crate::harness::judge::{judge_profile, judge_worker};
-use crate::harness::{expectations, stacks, suite};
+use crate::harness::stacks::{self, Judging};
+use crate::harness::suite;
 use crate::report::case::{CaseReport, Status};
 use crate::report::completion::Completion;
 use crate::report::dir;
+use crate::report::lock::ReportLock;
 use crate::report::output::{self, Rewrites};
 use crate::report::provenance::Provenance;
 use crate::report::{interrupt, matrix};
+use flake::FlakyHook;
+use journal::{Entry, Journal, Line, Stage};
+use select::Selection;
 
 /// Generated cases per stack in a run by default (seed 1: the first of the cases the property
 /// tests run, so that both share the stacks' expectations).
@@ -39,6 +53,31 @@ pub struct RunOptions {
     /// their seed.
     pub fuzz_cases: usize,
     pub seed: u64,
+    /// Workers per stack and judging threads.
+    pub jobs: usize,
+    /// Which cases run (filters and shard).
+    pub selection: Selection,
+    /// Reruns of an unexpected result in a fresh worker.
+    pub flake_retries: usize,
+    /// Go on with the interrupted run whose report is in `out`.
+    pub resume: bool,
+    /// Test hook: the scenes (a glob) the stacks answer flakily.
+    pub flaky_scenes: Option<String>,
+}
+
+impl RunOptions {
+    /// What decides the cases of a run (a resumed run must be asked the same).
+    fn fingerprint(&self) -> String {
+        let stacks: Vec<&str> = self.stacks.iter().map(|s| s.name()).collect();
+        format!(
+            "stacks [{}] effect size {} generated cases {} seed {} {}",
+            stacks.join(","),
+            self.effect_size,
+            self.fuzz_cases,
+            self.seed,
+            self.selection.describe()
+        )
+    }
 }
 
 /// What a run found.
@@ -71,172 +110,469 @@ const PROFILES: [(Driver, &str); 4] = [
     (Driver::Lavapipe, "oracle:lavapipe"),
 ];
 
+/// The names of the cases a run with `options` executes: the suite's, then the generated
+/// cases' of every stack (each name once).
+pub fn list(options: &RunOptions) -> Result<Vec<String>, String> {
+    let cases = suite::all(options.effect_size)?;
+    let picked = options
+        .selection
+        .pick(cases.iter().map(|c| c.scene.name.as_str()));
+    let mut names: Vec<String> = picked
+        .into_iter()
+        .map(|i| cases[i].scene.name.clone())
+        .collect();
+    let mut seen: HashSet<String> = names.iter().cloned().collect();
+    for stack in &options.stacks {
+        let ids = crate::fuzz::backend_case_ids(stack.name(), options.fuzz_cases, options.seed)?;
+        for i in options
+            .selection
+            .pick(ids.iter().map(|id| id.name.as_str()))
+        {
+            if seen.insert(ids[i].name.clone()) {
+                names.push(ids[i].name.clone());
+            }
+        }
+    }
+    Ok(names)
+}
+
 /// Runs the suite. The report directory is locked first (a second run on it is refused at
-/// once, an unwritable one before any work) and the case folders of an earlier run removed.
-/// The report is rewritten as cases finish, marked in progress, and at the end marked finished,
-/// stopped on an error, or interrupted: on SIGINT or SIGTERM the process exits 130 or 143 once
-/// the report with every finished case is written.
+/// once, an unwritable one before any work) and the case folders of an earlier run removed
+/// (kept when resuming it). Every case is in the journal as it finishes; the report is
+/// rewritten as cases finish, marked in progress, and at the end marked finished, stopped on
+/// an error, or interrupted: on SIGINT or SIGTERM the process exits 130 or 143 once the report
+/// with every finished case is written.
 pub fn run(options: &RunOptions) -> Result<RunSummary, String> {
-    let _lock = output::prepare(&options.out)?;
+    let _lock = prepare(options)?;
     let flag = Interrupt::process();
-    let mut summary = RunSummary {
-        provenance: Provenance::start(options.seed, options.fuzz_cases),
-        ..RunSummary::default()
+    let fingerprint = options.fingerprint();
+    let (journal, finished) = if options.resume {
+        Journal::resume(&options.out, &fingerprint)?
+    } else {
+        (Journal::create(&options.out, &fingerprint)?, vec![])
     };
-    let result = run_into(options, &flag, &mut summary);
+    let mut state = RunState {
+        options,
+        interrupt: flag.clone(),
+        journal,
+        finished: finished
+            .into_iter()
+            .map(|e| {
+                let key = (e.record.column.clone(), e.stage, e.record.scene.clone());
+                (key, e)
+            })
+            .collect(),
+        rewrites: Rewrites::new(),
+        summary: RunSummary {
+            provenance: Provenance::start(options.seed, options.fuzz_cases),
+            ..RunSummary::default()
+        },
+    };
+    let result = state.run_all();
     let completion = match &result {
         Ok(c) => c.clone(),
         Err(e) => Completion::Failed(e.clone()),
     };
-    let written = write_report(options, &mut summary, &completion);
+    let mut summary = state.summary;
+    let written = write_report(&options.out, &mut summary, &completion);
     result?;
     written?;
     interrupt::exit_if_interrupted(&flag, &options.out);
     Ok(summary)
 }
 
-/// The run's cases into `summary`, until they are done (`Finished`) or the run is interrupted.
-fn run_into(
-    options: &RunOptions,
-    interrupt: &Interrupt,
-    summary: &mut RunSummary,
-) -> Result<Completion, String> {
-    let cases = suite::all(options.effect_size)?;
-    for case in &cases {
-        for lint in predict(&case.scene, Model::GL_SPEC).lints {
-            summary.lints.push((case.scene.name.clone(), lint));
-        }
+/// The report directory's lock and the signal handlers; a new run also removes the case
+/// folders of an earlier one, a resumed run keeps them (they are its finished cases).
+fn prepare(options: &RunOptions) -> Result<ReportLock, String> {
+    if !options.resume {
+        return output::prepare(&options.out);
     }
-    // The oracle's self-check: every driver profile must predict values the spec allows.
-    for (driver, name) in PROFILES {
-        summary.columns.push(name.to_string());
+    let lock = ReportLock::acquire(&options.out)?;
+    interrupt::install()?;
+    Ok(lock)
+}
+
+/// One case that finished, and what the harness noticed while it ran.
+struct Finished {
+    report: CaseReport,
+    notes: Vec<String>,
+    seconds: Option<f64>,
+}
+
+/// A run under way.
+struct RunState<'a> {
+    options: &'a RunOptions,
+    interrupt: Interrupt,
+    journal: Journal,
+    /// What the interrupted run being resumed finished, by column, stage and scene.
+    finished: HashMap<(String, Stage, String), Entry>,
+    rewrites: Rewrites,
+    summary: RunSummary,
+}
+
+impl RunState<'_> {
+    /// The run's cases into the summary, until they are done (`Finished`) or the run is
+    /// interrupted.
+    fn run_all(&mut self) -> Result<Completion, String> {
+        let options = self.options;
+        let all = suite::all(options.effect_size)?;
+        let picked = options
+            .selection
+            .pick(all.iter().map(|c| c.scene.name.as_str()));
+        let cases: Vec<(usize, &Scene)> = picked.iter().map(|&i| (i, &all[i].scene)).collect();
+        for &(index, scene) in &cases {
+            for lint in predict(scene, Model::GL_SPEC).lints {
+                let text = format!("lint: {}: {lint}", scene.name);
+                self.journal.append(Line::Lint { index, text })?;
+                self.summary.lints.push((scene.name.clone(), lint));
+            }
+        }
+        // The oracle's self-check: every driver profile must predict values the spec allows.
+        for (driver, name) in PROFILES {
+            if let Some(c) = self.profile_column(driver, name, &cases)? {
+                return Ok(c);
+            }
+        }
+        // A valid report from the start: an interrupted run leaves what it had measured.
+        self.write(&Completion::InProgress)?;
+        for stack in &options.stacks {
+            if let Some(c) = self.stack_columns(stack, &cases)? {
+                return Ok(c);
+            }
+        }
+        Ok(Completion::Finished)
+    }
+
+    /// The column of one driver profile.
+    fn profile_column(
+        &mut self,
+        driver: Driver,
+        name: &str,
+        cases: &[(usize, &Scene)],
+    ) -> Result<Option<Completion>, String> {
         // A profile models its driver's known bugs too: they are expected failures here.
         let known = Stack::builtins()
             .into_iter()
             .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
             .map(|s| expectations::load(&s))
             .collect::<Result<Vec<_>, _>>()?;
-        for (done, case) in cases.iter().enumerate() {
-            if let Some(signal) = interrupt.signal() {
-                return Ok(interrupted(signal, name, done, cases.len()));
-            }
-            let mut r = judge_profile(&case.scene, Model::profile(driver), name);
-            if r.status == Status::Fail {
-                if let Some(k) = known.iter().find_map(|k| k.is_known(&r.scene)) {
-                    r.status = Status::ExpectedFail;
-                    r.detail = format!("known: {} ({})", k.rule, r.detail);
-                }
-            }
-            summary.reports.push(r);
-        }
+        let interrupt = self.interrupt.clone();
+        self.column(
+            name,
+            Stage::Suite,
+            cases,
+            |_| Some(()),
+            |_, scene| {
+                interrupt.signal().is_none().then(|| {
+                    let mut r = judge_profile(scene, Model::profile(driver), name);
+                    if r.status == Status::Fail {
+                        if let Some(k) = known.iter().find_map(|k| k.is_known(&r.scene)) {
+                            r.status = Status::ExpectedFail;
+                            r.detail = format!("known: {} ({})", k.rule, r.detail);
+                        }
+                    }
+                    Ok(Finished {
+                        report: r,
+                        notes: vec![],
+                        seconds: None,
+                    })
+                })
+            },
+        )
+        .map(|(_, c)| c)
     }
-    let write = |summary: &mut RunSummary| write_report(options, summary, &Completion::InProgress);
-    // A valid report from the start: an interrupted run leaves what it had measured.
-    write(summary)?;
-    let mut rewrites = Rewrites::new();
-    for stack in &options.stacks {
+
+    /// A stack's columns: the suite on `--jobs` workers, then its generated cases.
+    fn stack_columns(
+        &mut self,
+        stack: &Stack,
+        cases: &[(usize, &Scene)],
+    ) -> Result<Option<Completion>, String> {
+        let options = self.options;
         let known = expectations::load(stack)?;
         let worker_options = WorkerOptions {
             timeout: options.timeout,
+            interrupt: self.interrupt.clone(),
             ..WorkerOptions::default()
         };
-        let mut worker = match Worker::spawn(&options.exe, stack.clone(), worker_options) {
+        let worker = match Worker::spawn(&options.exe, stack.clone(), worker_options.clone()) {
             Ok(w) => w,
             Err(why) => {
-                summary.missing.push((
-                    stack.clone(),
-                    format!("{why} (Debian packages: {})", stack.package()),
-                ));
-                continue;
+                let why = format!("{why} (Debian packages: {})", stack.package());
+                self.journal.append(Line::Missing {
+                    stack: stack.name().to_string(),
+                    why: why.clone(),
+                })?;
+                self.summary.missing.push((stack.clone(), why));
+                return Ok(None);
             }
         };
-        let judging = stacks::Judging::of(worker.info());
-        summary
+        let judging = Judging::of(worker.info());
+        self.summary
             .provenance
             .add_stack(worker.info(), judging.profile, &known);
-        summary.columns.push(stack.name().to_string());
-        for (done, case) in cases.iter().enumerate() {
-            let result = match worker.try_run(&case.scene) {
-                Ok(result) => result,
-                Err(i) => return Ok(interrupted(i.signal, stack.name(), done, cases.len())),
-            };
-            summary.notes.extend(
-                worker
-                    .take_deaths_between_cases()
-                    .into_iter()
-                    .map(|d| format!("{}: {d} (before {})", stack.name(), case.scene.name)),
-            );
-            let actual = match &result {
-                CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),
-                _ => None,
-            };
-            let r = judge_worker(&case.scene, &judging, result, &known);
-            let io = |e: std::io::Error| {
-                format!("{}: cannot write the report: {e}", options.out.display())
-            };
-            dir::write_case(&options.out, &case.scene, &r).map_err(io)?;
-            // Effects are for people to look at; failures for people to debug.
-            if case.scene.group.starts_with("effect-")
-                || r.status.is_bad()
-                || r.profile_finding.is_some()
-            {
-                dir::write_case_images(
-                    &options.out,
-                    &case.scene,
-                    &r,
-                    stacks::spec_model(stack),
-                    actual.as_ref(),
-                )
-                .map_err(io)?;
-            }
-            summary.reports.push(r);
-            if let Some(signal) = interrupt.signal() {
-                return Ok(interrupted(signal, stack.name(), done + 1, cases.len()));
-            }
-            if rewrites.due() {
-                write(summary)?;
-            }
+        let first = Mutex::new(Some(worker));
+        let spawn = |thread: usize| match thread {
+            0 => first.lock().ok()?.take(),
+            _ => Worker::spawn(&options.exe, stack.clone(), worker_options.clone()).ok(),
+        };
+        let hook = options.flaky_scenes.as_deref().map(FlakyHook::new);
+        let case = CaseRun {
+            out: &options.out,
+            stack,
+            judging: &judging,
+            known: &known,
+            retries: options.flake_retries,
+            hook: hook.as_ref(),
+        };
+        let (workers, completion) =
+            self.column(stack.name(), Stage::Suite, cases, spawn, |worker, scene| {
+                case.run(worker, scene)
+            })?;
+        if completion.is_some() {
+            return Ok(completion);
         }
-        write(summary)?;
-        let mut backend = crate::fuzz::Backend::from_worker(worker, &options.exe)?;
-        let ids = crate::fuzz::backend_case_ids(stack.name(), options.fuzz_cases, options.seed)?;
-        let fuzzed = crate::fuzz::fuzz_ids(
-            &mut backend,
-            &ids,
-            options.seed,
-            crate::fuzz::FuzzOptions {
-                progress: true,
-                minimize: true,
-            },
-        );
-        crate::fuzz::write_findings(&options.out, &fuzzed, stacks::spec_model(stack))?;
-        let fuzz_done = fuzzed.reports.len();
-        summary.reports.extend(fuzzed.reports);
-        if let Some(signal) = interrupt.signal() {
-            let column = format!("{} (generated cases)", stack.name());
-            return Ok(interrupted(signal, &column, fuzz_done, ids.len()));
-        }
-        write(summary)?;
+        self.write(&Completion::InProgress)?;
+        self.generated(stack, workers.into_iter().next())
     }
-    Ok(Completion::Finished)
+
+    /// A stack's generated cases (its regressions first), on one worker through the fuzzer.
+    fn generated(
+        &mut self,
+        stack: &Stack,
+        worker: Option<Worker>,
+    ) -> Result<Option<Completion>, String> {
+        let options = self.options;
+        let column = stack.name();
+        let ids = crate::fuzz::backend_case_ids(column, options.fuzz_cases, options.seed)?;
+        let picked = options
+            .selection
+            .pick(ids.iter().map(|id| id.name.as_str()));
+        let mut slots: Vec<Option<CaseReport>> = vec![None; picked.len()];
+        let mut pending = Vec::new();
+        for (k, &i) in picked.iter().enumerate() {
+            let key = (column.to_string(), Stage::Generated, ids[i].name.clone());
+            match self.finished.get(&key) {
+                Some(e) => slots[k] = Some(e.report()?),
+                None => pending.push(k),
+            }
+        }
+        if !pending.is_empty() {
+            let worker = match worker {
+                Some(w) => w,
+                None => Worker::spawn(&options.exe, stack.clone(), WorkerOptions::default())
+                    .map_err(|e| format!("{column}: {e}"))?,
+            };
+            let mut backend = crate::fuzz::Backend::from_worker(worker, &options.exe)?;
+            let todo: Vec<crate::fuzz::CaseId> =
+                pending.iter().map(|&k| ids[picked[k]].clone()).collect();
+            let fuzzed = crate::fuzz::fuzz_ids(
+                &mut backend,
+                &todo,
+                options.seed,
+                crate::fuzz::FuzzOptions {
+                    progress: true,
+                    minimize: true,
+                },
+            );
+            crate::fuzz::write_findings(&options.out, &fuzzed, stacks::spec_model(stack))?;
+            // The fuzzer reports its cases in the order given, up to an interrupt.
+            for (&k, r) in pending.iter().zip(fuzzed.reports) {
+                let entry = Entry::new(Stage::Generated, picked[k], &r, None);
+                self.journal.append(Line::Case(Box::new(entry)))?;
+                slots[k] = Some(r);
+            }
+        }
+        let done = slots.iter().flatten().count();
+        self.summary.reports.extend(slots.into_iter().flatten());
+        if let Some(signal) = self.interrupt.signal() {
+            let column = format!("{column} (generated cases)");
+            return Ok(Some(interrupted(signal, &column, done, picked.len())));
+        }
+        self.write(&Completion::InProgress)?;
+        Ok(None)
+    }
+
+    /// Runs one column's `cases` (index in the unfiltered list, scene): those the resumed run
+    /// finished are taken from its journal, the others go to `task` on `--jobs` threads, each
+    /// with its state from `init`. Each case is journaled as it finishes, the report rewritten
+    /// every few seconds; the column's reports join the summary in case order. Returns the
+    /// threads' states, and where the run was interrupted if it was.
+    fn column<S: Send>(
+        &mut self,
+        column: &str,
+        stage: Stage,
+        cases: &[(usize, &Scene)],
+        init: impl Fn(usize) -> Option<S> + Sync,
+        task: impl Fn(&mut S, &Scene) -> Option<Result<Finished, String>> + Sync,
+    ) -> Result<(Vec<S>, Option<Completion>), String> {
+        self.summary.columns.push(column.to_string());
+        self.journal.append(Line::Column {
+            name: column.to_string(),
+        })?;
+        let mut slots: Vec<Option<CaseReport>> = vec![None; cases.len()];
+        let mut pending = Vec::new();
+        for (k, (_, scene)) in cases.iter().enumerate() {
+            let key = (column.to_string(), stage, scene.name.clone());
+            match self.finished.get(&key) {
+                Some(e) => slots[k] = Some(e.report()?),
+                None => pending.push(k),
+            }
+        }
+        let RunState {
+            options,
+            journal,
+            rewrites,
+            summary,
+            ..
+        } = self;
+        let states = parallel::run_parallel(
+            options.jobs,
+            pending.len(),
+            init,
+            |state, p| {
+                let started = Instant::now();
+                let finished = task(state, cases[pending[p]].1)?;
+                Some(finished.map(|f| Finished {
+                    seconds: f.seconds.or(Some(started.elapsed().as_secs_f64())),
+                    ..f
+                }))
+            },
+            |p, finished| {
+                let f = finished?;
+                let k = pending[p];
+                let entry = Entry::new(stage, cases[k].0, &f.report, f.seconds);
+                journal.append(Line::Case(Box::new(entry)))?;
+                for text in f.notes {
+                    journal.append(Line::Note { text: text.clone() })?;
+                    summary.notes.push(text);
+                }
+                slots[k] = Some(f.report);
+                if rewrites.due() {
+                    let base = summary.reports.len();
+                    summary.reports.extend(slots.iter().flatten().cloned());
+                    let written = write_report(&options.out, summary, &Completion::InProgress);
+                    summary.reports.truncate(base);
+                    written?;
+                }
+                Ok(())
+            },
+        )?;
+        let done = slots.iter().flatten().count();
+        self.summary.reports.extend(slots.into_iter().flatten());
+        let completion = self
+            .interrupt
+            .signal()
+            .map(|signal| interrupted(signal, column, done, cases.len()));
+        Ok((states, completion))
+    }
+
+    fn write(&mut self, completion: &Completion) -> Result<(), String> {
+        write_report(&self.options.out, &mut self.summary, completion)
+    }
+}
+
+/// How one suite case runs on a stack: run, judge, rerun an unexpected result, write its files.
+struct CaseRun<'a> {
+    out: &'a Path,
+    stack: &'a Stack,
+    judging: &'a Judging,
+    known: &'a Expectations,
+    retries: usize,
+    hook: Option<&'a FlakyHook>,
+}
+
+impl CaseRun<'_> {
+    /// `scene` on `worker`; `None` when the run was interrupted before it finished.
+    fn run(&self, worker: &mut Worker, scene: &Scene) -> Option<Result<Finished, String>> {
+        let (first, actual) = self.attempt(worker, scene).ok()?;
+        let mut notes = deaths(worker, scene);
+        let report = flake::settle(first, self.retries, || {
+            let again = match worker.restart() {
+                Ok(()) => self.attempt(worker, scene).ok()?.0,
+                Err(e) => {
+                    let result = CaseResult::Crash {
+                        status: format!("a fresh worker did not start: {e}"),
+                        stderr: String::new(),
+                    };
+                    judge_worker(scene, self.judging, result, self.known)
+                }
+            };
+            notes.extend(deaths(worker, scene));
+            Some(again)
+        })?;
+        Some(
+            self.write(scene, &report, actual.as_ref())
+                .map(|()| Finished {
+                    report,
+                    notes,
+                    seconds: None,
+                }),
+        )
+    }
+
+    /// One run of `scene` and its verdict, with what the stack produced.
+    fn attempt(
+        &self,
+        worker: &mut Worker,
+        scene: &Scene,
+    ) -> Result<(CaseReport, Option<umbra_cases::ir::RunOutput>), Interrupted> {
+        let mut result = worker.try_run(scene)?;
+        if let Some(hook) = self.hook {
+            result = hook.apply(&scene.name, result);
+        }
+        let actual = match &result {
+            CaseResult::Outcome(Outcome::Ran(out)) => Some(out.clone()),
+            _ => None,
+        };
+        Ok((
+            judge_worker(scene, self.judging, result, self.known),
+            actual,
+        ))
+    }
+
+    /// The case's folder: effects are for people to look at, failures for people to debug.
+    fn write(
+        &self,
+        scene: &Scene,
+        r: &CaseReport,
+        actual: Option<&umbra_cases::ir::RunOutput>,
+    ) -> Result<(), String> {
+        let io =
+            |e: std::io::Error| format!("{}: cannot write the report: {e}", self.out.display());
+        dir::write_case(self.out, scene, r).map_err(io)?;
+        if scene.group.starts_with("effect-")
+            || r.status.is_bad()
+            || r.status == Status::Flake
+            || r.profile_finding.is_some()
+        {
+            let spec = stacks::spec_model(self.stack);
+            dir::write_case_images(self.out, scene, r, spec, actual).map_err(io)?;
+        }
+        Ok(())
+    }
+}
+
+/// The workers that died while idle before `scene`, as notes.
+fn deaths(worker: &mut Worker, scene: &Scene) -> Vec<String> {
+    let stack = worker.stack().name().to_string();
+    worker
+        .take_deaths_between_cases()
+        .into_iter()
+        .map(|d| format!("{stack}: {d} (before {})", scene.name))
+        .collect()
 }
 
 /// Writes the report's top files from `summary`, marked as `completion` says.
 fn write_report(
-    options: &RunOptions,
+    out: &Path,
     summary: &mut RunSummary,
     completion: &Completion,
 ) -> Result<(), String> {
-    summary.matrix = matrix::render(&summary.reports, &summary.columns);
-    summary.provenance.count(&summary.reports);
-    summary
-        .provenance
-        .write(&options.out)
-        .map_err(|e| format!("{}: cannot write the report: {e}", options.out.display()))?;
     let mut notes: Vec<String> = summary
         .missing
         .iter()
-        .map(|(s, why)| format!("stack {} not available: {why}", s.name()))
+        .map(|(s, why)| missing_note(s.name(), why))
         .collect();
     notes.extend(
         summary
@@ -245,13 +581,34 @@ fn write_report(
             .map(|(scene, l)| format!("lint: {scene}: {l}")),
     );
     notes.extend(summary.notes.iter().cloned());
+    write_files(out, summary, &notes, completion)
+}
+
+/// The report's line for a stack that could not be started.
+fn missing_note(stack: &str, why: &str) -> String {
+    format!("stack {stack} not available: {why}")
+}
+
+/// Writes provenance.json and the top files of `summary` with `notes`.
+fn write_files(
+    out: &Path,
+    summary: &mut RunSummary,
+    notes: &[String],
+    completion: &Completion,
+) -> Result<(), String> {
+    summary.matrix = matrix::render(&summary.reports, &summary.columns);
+    summary.provenance.count(&summary.reports);
+    summary
+        .provenance
+        .write(out)
+        .map_err(|e| format!("{}: cannot write the report: {e}", out.display()))?;
     let contents = output::Contents {
         matrix: &summary.matrix,
         reports: &summary.reports,
         columns: &summary.columns,
-        notes: &notes,
+        notes,
     };
-    output::write_top_files(&options.out, contents, completion)
+    output::write_top_files(out, contents, completion)
 }
 
 /// Where an interrupt stopped the run: column `column` after `done` of its `total` cases.

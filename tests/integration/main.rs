@@ -17,5 +17,6 @@ mod report_repro;
 mod report_results;
 mod repro_c;
 mod robustness;
+mod run_parallel;
 mod stacks;
 mod worker;
