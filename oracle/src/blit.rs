@@ -298,7 +298,7 @@ impl Job<'_> {
         // backend blits all depth with one (a `textureLoad` written to `frag_depth`): the value
         // is read as a float (convert.rs gallivm_d24_read) and converted back (measured: raw
         // 15728639 comes out as 15728640 in a reversed blit on gl-llvmpipe, gl-zink, wgpu-gl
-        // and wgpu-vulkan, docs/measurements/blit-d24-reversed.ron).
+        // and wgpu-vulkan, cases/corpus/measured-blit-d24-reversed.ron).
         let scaled_or_flipped = self.ax.is_scaled()
             || self.ay.is_scaled()
             || self.ax.is_reversed()

@@ -157,7 +157,7 @@ fn spec_f32(v: Range) -> (Range, Rules) {
 }
 
 /// Binary32 depth on a driver: every Mesa driver flushes a denormal to zero (re-measured,
-/// docs/measurements/draw-d32f-denormal.ron: window z 1e-45 stores 0 on all five stacks,
+/// cases/corpus/measured-draw-d32f-denormal.ron: window z 1e-45 stores 0 on all five stacks,
 /// softpipe included), which GLSL 4.60 §4.7.1 allows.
 fn f32_depth_profile(_driver: Driver, z: f64) -> f64 {
     let f = fl32(z);

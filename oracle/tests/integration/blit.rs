@@ -428,7 +428,7 @@ fn linear_blit_of_storage_never_written_is_open_in_every_profile() {
 
 #[test]
 fn d24_blits_through_a_shader_round_trip_the_float_read() {
-    // docs/measurements/blit-d24-reversed.ron: raw 15728639 blitted reversed (2 -> 2, x
+    // cases/corpus/measured-blit-d24-reversed.ron: raw 15728639 blitted reversed (2 -> 2, x
     // flipped) stores 15728640 on gl-llvmpipe, gl-zink and wgpu-vulkan (umbra's wgpu backend
     // blits depth with a shader: read as a float, converted back) and 15728639 on gl-softpipe.
     let raw = 15728639.0;

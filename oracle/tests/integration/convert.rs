@@ -376,7 +376,7 @@ fn depth_clears_round_in_double_precision_on_the_profiles() {
     assert!(spec.0.contains(1_353_456.0) && spec.0.contains(1_353_457.0));
 }
 
-/// docs/measurements/draw-d32f-denormal.ron: a D32F fragment at window z 1e-45 stores 0 on
+/// cases/corpus/measured-draw-d32f-denormal.ron: a D32F fragment at window z 1e-45 stores 0 on
 /// every stack, softpipe too (re-measured); GLSL 4.60 §4.7.1 lets a denormal flush to zero.
 #[test]
 fn every_profile_flushes_a_denormal_d32f_depth() {

@@ -212,7 +212,7 @@ fn linear_sampling_of_storage_never_written_is_open_in_every_profile() {
 
 #[test]
 fn nearest_d24_lookup_admits_the_float_accuracy_of_the_conversion() {
-    // docs/measurements/sample-d24.ron: raw 6291456 = 0.375 * (2^24 - 1) + 0.375, so the value
+    // cases/corpus/measured-sample-d24.ron: raw 6291456 = 0.375 * (2^24 - 1) + 0.375, so the value
     // is c / (2^24 - 1) = 0.37500002235 (GL 4.6 §2.3.5.1), between the binary32 values 0.375
     // and 0x3EC00001 = 0.37500003 (softpipe's fl(raw / (2^24 - 1))). The conversion is accurate
     // to about 1 part in 10^5 (§2.3.4.1), so gallivm's fl(raw * fl(1 / (2^24 - 1))) =
