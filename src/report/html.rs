@@ -24,16 +24,18 @@ fn class(s: Status) -> &'static str {
         Status::Timeout => "timeout",
         Status::OracleTimeout => "timeout",
         Status::TooBig => "unsup",
+        Status::Flake => "flake",
     }
 }
 
 /// The worst status of a cell decides its colour.
 fn worst(counts: &BTreeMap<Status, usize>) -> Status {
-    const ORDER: [Status; 9] = [
+    const ORDER: [Status; 10] = [
         Status::Crash,
         Status::Timeout,
         Status::OracleTimeout,
         Status::Fail,
+        Status::Flake,
         Status::UnexpectedPass,
         Status::ExpectedFail,
         Status::Unsupported,
@@ -175,6 +177,7 @@ pub fn render_marked(
 fn attention(r: &CaseReport) -> u8 {
     match r.status {
         s if s.is_bad() => 0,
+        Status::Flake => 1,
         Status::UnexpectedPass => 2,
         _ if r.profile_finding.is_some() => 2,
         Status::ExpectedFail => 3,

@@ -1,6 +1,7 @@
 //! junit.xml of the report directory: one testsuite per column, one testcase per scene.
-//! FAIL, CRASH and TIMEOUT are failures (with the detail), unsupported cases are skipped, and
-//! expected failures count as passed with a system-out note. A run that did not finish adds a
+//! FAIL, CRASH and TIMEOUT are failures (with the detail), unsupported cases and flakes are
+//! skipped (a flake is never read as a pass), and expected failures and unexpected passes
+//! count as passed with a system-out note. A run that did not finish adds a
 //! testsuite `umbra.run` whose one testcase is an error carrying the incomplete-run marker, so
 //! that CI never reads an interrupted run as green. Written atomically.
 
@@ -75,6 +76,12 @@ pub fn render_marked(marker: Option<&str>, reports: &[CaseReport], columns: &[St
                 }
                 Status::UnexpectedPass => {
                     let _ = write!(x, "<system-out>unexpected pass: {detail}</system-out>");
+                }
+                Status::Flake => {
+                    let _ = write!(
+                        x,
+                        "<skipped message=\"FLAKE: {first}\"/><system-out>{detail}</system-out>"
+                    );
                 }
                 Status::Pass => {}
             }

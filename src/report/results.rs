@@ -64,6 +64,7 @@ impl CiStatus {
             Status::Unsupported | Status::TooBig => CiStatus::Skip,
             Status::Crash => CiStatus::Crash,
             Status::Timeout | Status::OracleTimeout => CiStatus::Timeout,
+            Status::Flake => CiStatus::Flake,
         }
     }
 
