@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use umbra_backends::{BackendInfo, Stack};
 
-use super::signature::{Observed, Signature};
+use super::signature::{Observed, Part, Signature};
 
 /// A known failure of one stack.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -73,22 +73,20 @@ impl KnownFailure {
             &self.name
         }
     }
+}
 
-    /// This entry explains a part of a failure's signature: the entry lists the part, or one
-    /// of the same command, stage, rule, buffer and format whose channels include the part's
-    /// (which channels a bug shows depends on the values it meets); and where the bug is
-    /// modelled, the profile predicts the part's texels.
-    pub fn explains(&self, observed: &Observed) -> bool {
-        let part = &observed.part;
-        let listed = self.signature.iter().any(|s| match s.rsplit_once(" [") {
-            Some((head, channels)) => {
-                let channels = channels.strip_suffix(']').unwrap_or(channels);
-                head == part.head() && part.channels.chars().all(|c| channels.contains(c))
-            }
-            None => *s == part.to_string(),
-        });
-        listed && (self.model.is_empty() || observed.profile_predicts)
+/// The channels of a listed part of the same head as `part` (`Some("")` for a part without
+/// channels that is `part`), `None` for another part.
+fn listed_channels<'a>(listed: &'a str, part: &Part) -> Option<&'a str> {
+    match listed.rsplit_once(" [") {
+        Some((head, channels)) if head == part.head() => channels.strip_suffix(']'),
+        None if listed == part.to_string() => Some(""),
+        _ => None,
     }
+}
+
+fn covers(listed: &str, channels: &str) -> bool {
+    channels.chars().all(|c| listed.contains(c))
 }
 
 impl Expectations {
@@ -104,7 +102,7 @@ impl Expectations {
     pub fn excusing(&self, scene: &str, signature: &Signature) -> Vec<&KnownFailure> {
         let mut by: Vec<&KnownFailure> = Vec::new();
         for observed in &signature.parts {
-            match self.known_failures.iter().find(|k| k.explains(observed)) {
+            match self.bug_explaining(observed) {
                 Some(k) if by.iter().any(|b| std::ptr::eq(*b, k)) => {}
                 Some(k) => by.push(k),
                 None => {
@@ -121,6 +119,26 @@ impl Expectations {
             by.extend(legacy);
         }
         by
+    }
+
+    /// The first entry of the known bug that explains `observed`: one bug is every entry of
+    /// its name, and the channels of its parts of one head are those of all its entries; where
+    /// an entry says the bug is modelled, the profile must predict the part's texels.
+    fn bug_explaining(&self, observed: &Observed) -> Option<&KnownFailure> {
+        let part = &observed.part;
+        self.known_failures.iter().find(|k| {
+            let bug = || {
+                self.known_failures
+                    .iter()
+                    .filter(|o| o.display_name() == k.display_name())
+            };
+            let listed: Vec<&str> = bug()
+                .flat_map(|o| o.signature.iter().filter_map(|s| listed_channels(s, part)))
+                .collect();
+            let listed = !listed.is_empty() && covers(&listed.concat(), &part.channels);
+            let modelled = bug().any(|o| !o.model.is_empty());
+            listed && (!modelled || observed.profile_predicts)
+        })
     }
 
     pub fn is_known_profile_finding(&self, scene: &str) -> bool {

@@ -5,7 +5,12 @@
 use std::time::{Duration, Instant};
 
 use umbra::fuzz::fault::Fault;
-use umbra::fuzz::{case_ids, fuzz_ids_within, Backend, Budget, FuzzOptions, DEFAULT_CASES};
+use umbra::fuzz::{
+    case_ids, fuzz_ids, fuzz_ids_within, known_names, Backend, Budget, FuzzOptions, DEFAULT_CASES,
+};
+use umbra_backends::Stack;
+
+use crate::common;
 use umbra::report::case::Status;
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::{Command, FramebufferRef, ReadBuffer, Scene, StencilFace, StencilOp};
@@ -101,4 +106,32 @@ fn findings_are_minimized_once_per_signature_within_the_budget() {
         "{minimizing:?} minimizing, {took:?} in all\n{}",
         summary.text()
     );
+}
+
+/// softpipe's unclamped-clear bug, met in generated cases of seeds 2 and 3 (found on seed 1),
+/// is reported as that known bug.
+#[test]
+fn softpipes_unclamped_clear_is_known_on_seeds_2_and_3() {
+    let Some(worker) = common::spawn_or_skip(Stack::gl_softpipe(), "known bugs on other seeds")
+    else {
+        return;
+    };
+    let mut backend = Backend::from_worker(worker, common::exe()).expect("the expectations load");
+    let quick = FuzzOptions {
+        progress: false,
+        minimize: false,
+    };
+    for seed in [2, 3] {
+        let summary = fuzz_ids(
+            &mut backend,
+            &case_ids(&[], DEFAULT_CASES, seed),
+            seed,
+            quick,
+        );
+        let known = summary.reports.iter().filter(|r| {
+            r.status == Status::ExpectedFail
+                && known_names(r).contains("softpipe-unorm-blend-reads-unclamped-clear")
+        });
+        assert!(known.count() > 0, "seed {seed}:\n{}", summary.text());
+    }
 }
