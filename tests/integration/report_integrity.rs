@@ -113,6 +113,7 @@ fn an_unwritable_report_directory_is_refused_before_any_work() {
 fn case_lines(summary: &str, column: &str) -> usize {
     summary
         .lines()
+        .skip_while(|l| *l != "cases:")
         .filter(|l| l.split_whitespace().nth(1) == Some(column))
         .count()
 }
