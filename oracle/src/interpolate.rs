@@ -191,6 +191,9 @@ impl Interpolator {
                 let z = v.map(|w| w.z);
                 let (l, gradient) = barycentric(v, x, y);
                 let value = l[0] * z[0] + l[1] * z[1] + l[2] * z[2];
+                if !value.is_finite() {
+                    return degenerate_hull(z);
+                }
                 let magnitude = z.iter().fold(0.0f64, |m, a| m.max(a.abs()));
                 Range::exact(value)
                     .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
@@ -214,6 +217,9 @@ impl Interpolator {
                 let (l, gradient) = barycentric(v, x, y);
                 let q = [0, 1, 2].map(|k| l[k] * v[k].inv_w);
                 let value = (q[0] * a[0] + q[1] * a[1] + q[2] * a[2]) / (q[0] + q[1] + q[2]);
+                if !value.is_finite() {
+                    return degenerate_hull(a);
+                }
                 let magnitude = a.iter().fold(0.0f64, |m, b| m.max(b.abs()));
                 Range::exact(value)
                     .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
@@ -295,6 +301,17 @@ fn barycentric(v: &[WindowVertex; 3], x: i64, y: i64) -> ([f64; 3], f64) {
         .iter()
         .fold(0.0f64, |m, s| m.max(*s));
     (l, span)
+}
+
+/// The value at a fragment of a triangle of zero area in real arithmetic (covered only once its
+/// vertices snap, GL 4.6 §14.6.1): its barycentric coordinates are not defined, but any of them
+/// weigh the vertices non-negatively, so the value lies in the hull of the vertices' values
+/// (widened by the float accuracy, §2.3.4.1).
+fn degenerate_hull(a: [f64; 3]) -> Range {
+    let lo = a.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = a.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let magnitude = lo.abs().max(hi.abs());
+    Range::new(lo, hi).widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
 }
 
 /// How far a linearly interpolated value can move when each vertex moves by `slack` pixels.

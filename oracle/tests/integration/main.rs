@@ -6,6 +6,7 @@ mod blend_constant;
 mod blit;
 mod completeness;
 mod convert;
+mod degenerate_interpolation;
 mod denormal_clip;
 mod depth;
 mod depth_invariance;
