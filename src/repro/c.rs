@@ -482,7 +482,8 @@ fn draw(b: &mut String, i: usize, d: &umbra_cases::ir::Draw) -> Result<(), Unsup
             k + 1
         );
     }
-    vs.push_str("void main() {\n    gl_Position = a_position;\n");
+    // The same invariance the backends declare (GLSL 4.60 §4.8.1).
+    vs.push_str("invariant gl_Position;\nvoid main() {\n    gl_Position = a_position;\n");
     for k in 0..varyings {
         let _ = writeln!(vs, "    v{k} = a_v{k};");
     }
