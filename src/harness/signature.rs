@@ -23,8 +23,8 @@ pub struct Part {
     /// The command that decided the texels: `Draw`, `Clear`, `Blit`, `GenerateMipmap`, or
     /// `ReadBack` when nothing before the read-back wrote them.
     pub command: String,
-    /// The pipeline stage of that decision: raster, stencil, depth, blend, output, clear, blit,
-    /// mipmap, readback or diagnostics.
+    /// The pipeline stage of that decision: stencil, depth, blend, output, clear, blit, mipmap,
+    /// readback or diagnostics.
     pub stage: String,
     /// The section of the spec that decides the stage.
     pub rule: String,
@@ -296,8 +296,8 @@ enum Decided<'a> {
 }
 
 /// The stage of a draw that decided a texel, from its trace at the pixel: a test the spec says
-/// rejects the fragment, a coverage the spec leaves open, else blending (when enabled) or the
-/// colour output's conversion.
+/// rejects the fragment, else blending (when enabled) or the colour output's conversion. (A
+/// coverage the spec leaves open is no stage of its own: the value written decides.)
 fn draw_stage(
     scene: &Scene,
     index: usize,
@@ -318,8 +318,6 @@ fn draw_stage(
         ("stencil", "§17.3.3")
     } else if rejected_by("depth") {
         ("depth", "§17.3.4")
-    } else if text.contains("maybe covered") {
-        ("raster", "§14.6.1")
     } else if blending(scene, index) {
         ("blend", "§17.3.6")
     } else {
