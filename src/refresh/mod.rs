@@ -133,6 +133,7 @@ mod tests {
                 rule: "GL 4.6 §17.3.6: it's clamped".into(),
                 evidence: "x".into(),
                 minimized: "cases/corpus/a.ron".into(),
+                ..KnownFailure::default()
             }],
             known_profile_findings: vec![KnownProfileFinding {
                 scene: "gen-1-2".into(),
