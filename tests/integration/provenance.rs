@@ -66,6 +66,7 @@ fn case(column: &str) -> CaseReport {
         explain: vec![],
         compared: 4,
         open: 0,
+        signature: None,
     }
 }
 
