@@ -7,10 +7,10 @@ use umbra_cases::ir::{
     BlendFactor, BlendState, Clear, Command, Filter, RunOutput, Scene, StencilFace, StencilOp,
     StencilState,
 };
-use umbra_oracle::{predict, Driver, Model};
+use umbra_oracle::{predict, predict_within, Driver, Model};
 
 use crate::harness::expectations::{self, Expectations};
-use crate::harness::judge::{judge_output, judge_profile};
+use crate::harness::judge::{judge_output, oracle_limits};
 use crate::harness::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
 
@@ -27,10 +27,6 @@ pub enum Fault {
     ConstantAlphaAsColor,
     /// LINEAR blits filter as NEAREST.
     LinearBlitAsNearest,
-    /// INCR wraps, on top of the known bugs of gl-llvmpipe that its profile models, judged
-    /// with gl-llvmpipe's expectations: a second, different failure in a scene with a known one
-    /// (not in [`Fault::ALL`]: the fuzzer's own tests use it).
-    KnownPlusIncrWrap,
 }
 
 impl Fault {
@@ -42,9 +38,6 @@ impl Fault {
         Fault::LinearBlitAsNearest,
     ];
 
-    /// Faults composed with known bugs, for the tests of known-failure matching.
-    pub const COMPOSED: [Fault; 1] = [Fault::KnownPlusIncrWrap];
-
     /// The backend name: `fault:<name>`.
     pub fn name(self) -> &'static str {
         match self {
@@ -53,15 +46,11 @@ impl Fault {
             Fault::SwappedFaces => "fault:swapped-faces",
             Fault::ConstantAlphaAsColor => "fault:constant-alpha-as-color",
             Fault::LinearBlitAsNearest => "fault:linear-blit-as-nearest",
-            Fault::KnownPlusIncrWrap => "fault:known-plus-incr-wrap",
         }
     }
 
     pub fn from_name(name: &str) -> Option<Fault> {
-        Fault::ALL
-            .into_iter()
-            .chain(Fault::COMPOSED)
-            .find(|f| f.name() == name)
+        Fault::ALL.into_iter().find(|f| f.name() == name)
     }
 
     /// The scene the faulty implementation effectively runs. A stencil fault affects draws
@@ -109,7 +98,7 @@ impl Fault {
     /// The stencil state the faulty implementation draws with.
     fn stencil(self, st: &mut StencilState) {
         match self {
-            Fault::IncrWrap | Fault::KnownPlusIncrWrap => {
+            Fault::IncrWrap => {
                 for face in [&mut st.front, &mut st.back] {
                     for op in ops(face) {
                         if *op == StencilOp::Incr {
@@ -158,7 +147,7 @@ impl Fault {
         let mut report = match &output {
             Some(out) => {
                 let judging = Judging::expected(&Stack::gl_llvmpipe());
-                judge_output(scene, &judging, out, &self.known())
+                judge_output(scene, &judging, out, &llvmpipe_known())
             }
             None => CaseReport {
                 scene: scene.name.clone(),
@@ -178,23 +167,28 @@ impl Fault {
     }
 }
 
-impl Fault {
-    /// The expectations the fault is judged with: gl-llvmpipe's for a composed fault (a file
-    /// that does not load counts as none), none otherwise.
-    fn known(self) -> Expectations {
-        match self {
-            Fault::KnownPlusIncrWrap => {
-                expectations::load(&Stack::gl_llvmpipe()).unwrap_or_default()
-            }
-            _ => Expectations::default(),
-        }
-    }
+/// Every fault is llvmpipe's profile with one more bug, so it is judged with gl-llvmpipe's
+/// expectations: the bugs the profile models are known failures there (a file that does not
+/// load counts as none), and a fault's failure is a second, different one.
+fn llvmpipe_known() -> Expectations {
+    expectations::load(&Stack::gl_llvmpipe()).unwrap_or_default()
 }
 
-/// The unfaulted llvmpipe profile passes `scene` (the failure is the fault's, not a profile
-/// finding of the oracle).
+/// The unfaulted llvmpipe profile passes `scene`, but for gl-llvmpipe's known bugs (the failure
+/// is the fault's, not one the profile models or a profile finding of the oracle).
 pub fn clean_passes(scene: &Scene) -> bool {
-    judge_profile(scene, Model::profile(Driver::Llvmpipe), "llvmpipe").status == Status::Pass
+    let model = Model::profile(Driver::Llvmpipe);
+    let Some(out) = predict_within(scene, model, oracle_limits())
+        .ok()
+        .and_then(|p| p.as_run_output())
+    else {
+        return false;
+    };
+    let judging = Judging::expected(&Stack::gl_llvmpipe());
+    matches!(
+        judge_output(scene, &judging, &out, &llvmpipe_known()).status,
+        Status::Pass | Status::ExpectedFail
+    )
 }
 
 /// A scene as the faulty implementation runs it.

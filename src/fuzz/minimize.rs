@@ -89,6 +89,7 @@ pub fn candidates(scene: &Scene) -> Vec<Scene> {
             out.push(s);
         }
     }
+    out.extend(viewport_folded(scene));
     for (i, c) in scene.commands.iter().enumerate() {
         for reset in resets(c) {
             let mut s = scene.clone();
@@ -105,6 +106,44 @@ pub fn candidates(scene: &Scene) -> Vec<Scene> {
         }
     }
     out
+}
+
+/// A viewport command dropped, and the draws it governed moved to where it put them: each
+/// vertex taken through that viewport into the one in effect without it (the default
+/// framebuffer's, when it is the first viewport command). A small viewport that made a steep
+/// gradient over a few texels then needs no command of its own.
+fn viewport_folded(scene: &Scene) -> Option<Scene> {
+    let i = scene
+        .commands
+        .iter()
+        .position(|c| matches!(c, Command::Viewport(_)))?;
+    let Command::Viewport(v) = scene.commands[i] else {
+        return None;
+    };
+    let (w, h) = (
+        scene.default_framebuffer.width as f32,
+        scene.default_framebuffer.height as f32,
+    );
+    // x_ndc' = ((x_ndc + 1) v.width / 2 + v.x) 2 / w - 1, times w_c to stay in clip space.
+    let sx = v.width as f32 / w;
+    let tx = (v.width as f32 + 2.0 * v.x as f32) / w - 1.0;
+    let sy = v.height as f32 / h;
+    let ty = (v.height as f32 + 2.0 * v.y as f32) / h - 1.0;
+    let mut s = scene.clone();
+    s.commands.remove(i);
+    for c in s.commands[i..].iter_mut() {
+        match c {
+            Command::Viewport(_) => break,
+            Command::Draw(d) => {
+                for vertex in &mut d.vertices {
+                    let [x, y, z, wc] = vertex.position;
+                    vertex.position = [x * sx + wc * tx, y * sy + wc * ty, z, wc];
+                }
+            }
+            _ => {}
+        }
+    }
+    Some(s)
 }
 
 /// `d` as one counter-clockwise triangle over all of clip space, each vertex with the first
@@ -395,5 +434,43 @@ fn half_rect(r: Rect) -> Rect {
         y: r.y / 2,
         width: r.width / 2,
         height: r.height / 2,
+    }
+}
+
+#[cfg(test)]
+mod viewport_tests {
+    use super::*;
+    use umbra_cases::conformance::kit;
+
+    #[test]
+    fn a_folded_viewport_puts_the_draw_where_the_viewport_did() {
+        // A 2x2 viewport at (2, 4) of an 8x8 framebuffer: clip (1, 1) is its top-right corner,
+        // window (4, 6), which is NDC (0, 0.5) of the whole framebuffer.
+        let scene = kit::scene_with(
+            "v",
+            "t",
+            8,
+            8,
+            vec![
+                Command::Viewport(Rect {
+                    x: 2,
+                    y: 4,
+                    width: 2,
+                    height: 2,
+                }),
+                kit::flat(vec![kit::vertex(1, 1, 1.0, 1.0, 0.5, vec![]); 3], [1.0; 4]),
+                Command::ReadBack(umbra_cases::ir::ReadBuffer::Color),
+            ],
+        );
+        let folded = viewport_folded(&scene).expect("a viewport to fold");
+        assert_eq!(folded.commands.len(), 2);
+        let Command::Draw(d) = &folded.commands[0] else {
+            panic!("{folded:?}")
+        };
+        let p = d.vertices[0].position;
+        assert!(
+            (p[0] - 0.0).abs() < 1e-6 && (p[1] - 0.5).abs() < 1e-6,
+            "{p:?}"
+        );
     }
 }

@@ -42,7 +42,7 @@ fn with_incr(mut scene: Scene, start: i32) -> Scene {
 
 #[test]
 fn a_known_bug_is_reported_as_itself_in_any_scene() {
-    let fault = Fault::KnownPlusIncrWrap;
+    let fault = Fault::IncrWrap;
     let r = fault.run(&known_scene());
     assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
     assert!(r.detail.starts_with(KNOWN), "{}", r.detail);
@@ -58,9 +58,9 @@ fn a_known_bug_is_reported_as_itself_in_any_scene() {
 #[test]
 fn a_second_failure_in_a_known_scene_fails() {
     // Where the fault changes nothing, only the known bug differs.
-    let r = Fault::KnownPlusIncrWrap.run(&with_incr(known_scene(), 7));
+    let r = Fault::IncrWrap.run(&with_incr(known_scene(), 7));
     assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
-    let r = Fault::KnownPlusIncrWrap.run(&with_incr(known_scene(), 255));
+    let r = Fault::IncrWrap.run(&with_incr(known_scene(), 255));
     assert_eq!(r.status, Status::Fail, "{}", r.detail);
     let signature = r.signature.expect("a failure has a signature");
     let texts = signature.texts();
