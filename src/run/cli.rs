@@ -9,6 +9,7 @@ use clap::Parser;
 use super::select::{Selection, Shard};
 use super::{console, flake, list, parallel, run, RunOptions, DEFAULT_FUZZ_CASES};
 use crate::cli::{self, Outcome};
+use crate::fuzz::budget::BudgetArgs;
 use crate::harness::judge::OracleArgs;
 use crate::harness::suite;
 use crate::report::case::Status;
@@ -33,6 +34,8 @@ pub struct RunArgs {
     pub seed: u64,
     #[command(flatten)]
     pub oracle: OracleArgs,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
     /// A CI baseline (deqp-runner's `name,Status` lines, names `<stack>@<scene>`): a listed
     /// failure is expected, a listed pass unexpected.
     #[arg(long, value_name = "FILE")]
@@ -81,6 +84,7 @@ impl RunArgs {
 /// and writes the report; exit status 1 on an unexpected failure, crash or timeout.
 pub fn run_command(args: RunArgs) -> Outcome {
     args.oracle.apply();
+    args.budget.apply();
     baseline::activate_from(args.baseline.as_deref())?;
     let caselist = match &args.caselist {
         Some(path) => Some(Selection::read_caselist(path)?),
