@@ -392,11 +392,9 @@ mod tests {
         }
     }
 
-    #[test]
-    fn png_images_are_top_down_mark_open_texels_and_flag_mismatches() {
-        let dir = std::env::temp_dir().join(format!("umbra-images-{}", std::process::id()));
-        // Actual: red is wrong (black) at (0, 0); the others allowed.
-        let actual = Readback {
+    /// A 2x2 RGBA8 colour read-back of command 0 holding `texels`.
+    fn rgba8_2x2(texels: Vec<u32>) -> Readback {
+        Readback {
             command: 0,
             buffer: ReadBuffer::Color,
             format: Format::Rgba8,
@@ -404,12 +402,19 @@ mod tests {
                 width: 2,
                 height: 2,
                 channels: 4,
-                texels: Texels::Unorm(vec![
-                    0, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 10, 20, 30, 255,
-                ]),
+                texels: Texels::Unorm(texels),
             },
             observed: Observation::Stored,
-        };
+        }
+    }
+
+    #[test]
+    fn png_images_are_top_down_mark_open_texels_and_flag_mismatches() {
+        let dir = std::env::temp_dir().join(format!("umbra-images-{}", std::process::id()));
+        // Actual: red is wrong (black) at (0, 0); the others allowed.
+        let actual = rgba8_2x2(vec![
+            0, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 10, 20, 30, 255,
+        ]);
         let paths = write_images(&dir, "t", &expected(), Some(&actual)).expect("written");
         assert_eq!(paths.len(), 6, "{paths:?}");
         assert!(paths.iter().all(|p| p.exists()));
@@ -456,20 +461,9 @@ mod tests {
     #[test]
     fn translucent_actual_colour_is_shown_opaque_with_its_alpha_beside_it() {
         let dir = std::env::temp_dir().join(format!("umbra-images-a-{}", std::process::id()));
-        let actual = Readback {
-            command: 0,
-            buffer: ReadBuffer::Color,
-            format: Format::Rgba8,
-            image: Image {
-                width: 2,
-                height: 2,
-                channels: 4,
-                texels: Texels::Unorm(vec![
-                    200, 100, 50, 0, 0, 255, 0, 64, 0, 0, 255, 255, 1, 2, 3, 4,
-                ]),
-            },
-            observed: Observation::Stored,
-        };
+        let actual = rgba8_2x2(vec![
+            200, 100, 50, 0, 0, 255, 0, 64, 0, 0, 255, 255, 1, 2, 3, 4,
+        ]);
         write_images(&dir, "t", &expected(), Some(&actual)).expect("written");
         let read = |n: &str| image::open(dir.join(n)).expect("a PNG").to_rgba8();
         assert_eq!(read("t-actual.png").get_pixel(0, 1).0, [200, 100, 50, 255]);

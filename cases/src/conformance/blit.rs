@@ -67,18 +67,6 @@ fn from_gradient(name: &str, format: Format, dw: u32, dh: u32) -> (Scene, Vec<Co
     (s, c)
 }
 
-fn color_blit(src: [i32; 4], dst: [i32; 4], filter: Filter) -> Command {
-    Command::Blit(Blit {
-        src,
-        dst,
-        mask: BlitMask {
-            color: true,
-            ..BlitMask::default()
-        },
-        filter,
-    })
-}
-
 fn filter_name(f: Filter) -> &'static str {
     match f {
         Filter::Nearest => "nearest",
