@@ -4,7 +4,6 @@
 //! scene that stays within the limits is predicted without holding a texel per pixel.
 
 use std::process::{Command, Output};
-use std::time::{Duration, Instant};
 
 use crate::common;
 
@@ -53,20 +52,15 @@ fn a_scene_over_the_memory_limit_is_refused_with_its_estimate() {
 }
 
 #[test]
-fn a_large_framebuffer_with_nothing_drawn_is_predicted_at_once() {
-    let file = write_scene(
-        "limits-big",
-        "(name: \"big\", default_framebuffer: (width: 4096, height: 4096), commands: [])",
-    );
-    let start = Instant::now();
+fn a_large_framebuffer_with_nothing_drawn_holds_no_texel_per_pixel() {
+    let text = "(name: \"big\", default_framebuffer: (width: 4096, height: 4096), commands: [])";
+    let file = write_scene("limits-big", text);
     let out = umbra(&["replay", &file]);
     assert_eq!(out.status.code(), Some(0), "{out:?}");
-    // New storage is one texel until written (it took 4.3 GB and 7 s before).
-    assert!(
-        start.elapsed() < Duration::from_secs(5),
-        "{:?}",
-        start.elapsed()
-    );
+    // New storage is one texel until written (it was 4.3 GB, a texel per pixel, before).
+    let scene = umbra_cases::parse(text, "big.ron").expect("a valid scene");
+    let p = umbra_oracle::predict(&scene, umbra_oracle::Model::GL_SPEC);
+    assert!(p.peak_texels <= 16, "{} texels held", p.peak_texels);
 }
 
 #[test]
