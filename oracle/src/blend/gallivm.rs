@@ -8,20 +8,20 @@ use crate::convert::{half, unorm_rne};
 
 /// An 8-bit UNORM value in the integer blend path.
 #[derive(Clone, Copy)]
-struct I8(i32);
+struct Unorm8(i32);
 
-impl FactorArith for I8 {
-    fn zero() -> I8 {
-        I8(0)
+impl FactorArith for Unorm8 {
+    fn zero() -> Unorm8 {
+        Unorm8(0)
     }
-    fn one() -> I8 {
-        I8(255)
+    fn one() -> Unorm8 {
+        Unorm8(255)
     }
-    fn one_minus(self) -> I8 {
-        I8(255 - self.0)
+    fn one_minus(self) -> Unorm8 {
+        Unorm8(255 - self.0)
     }
-    fn min(self, o: I8) -> I8 {
-        I8(self.0.min(o.0))
+    fn min(self, o: Unorm8) -> Unorm8 {
+        Unorm8(self.0.min(o.0))
     }
 }
 
@@ -41,14 +41,14 @@ pub fn unorm8(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let mut d = [I8(0), I8(0), I8(0), I8(255)];
+    let mut d = [Unorm8(0), Unorm8(0), Unorm8(0), Unorm8(255)];
     for c in 0..channels {
-        d[c] = I8(dst[c] as i32);
+        d[c] = Unorm8(dst[c] as i32);
     }
     let o = Operands {
-        s: src.map(|x| I8(unorm_rne(x, 8) as i32)),
+        s: src.map(|x| Unorm8(unorm_rne(x, 8) as i32)),
         d,
-        c: k.map(|x| I8(unorm_rne(x as f64, 8) as i32)),
+        c: k.map(|x| Unorm8(unorm_rne(x as f64, 8) as i32)),
     };
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
@@ -74,27 +74,27 @@ pub fn unorm8(
 
 /// A binary32 value in the float blend path.
 #[derive(Clone, Copy)]
-pub struct F(pub f32);
+pub struct Binary32(pub f32);
 
-impl FactorArith for F {
-    fn zero() -> F {
-        F(0.0)
+impl FactorArith for Binary32 {
+    fn zero() -> Binary32 {
+        Binary32(0.0)
     }
-    fn one() -> F {
-        F(1.0)
+    fn one() -> Binary32 {
+        Binary32(1.0)
     }
-    fn one_minus(self) -> F {
-        F(1.0 - self.0)
+    fn one_minus(self) -> Binary32 {
+        Binary32(1.0 - self.0)
     }
-    fn min(self, o: F) -> F {
-        F(self.0.min(o.0))
+    fn min(self, o: Binary32) -> Binary32 {
+        Binary32(self.0.min(o.0))
     }
 }
 
 /// One channel of the float path on already formed operands: separate `fmul`/`fadd`, except
 /// equal factors, `(s ± d) * F`, and one-channel targets with complementary factors and ADD,
 /// `fma(Fs, s - d, d)`.
-pub fn float_channel(state: &BlendState, channels: usize, c: usize, o: &Operands<F>) -> f32 {
+pub fn float_channel(state: &BlendState, channels: usize, c: usize, o: &Operands<Binary32>) -> f32 {
     let comp = component(state, c);
     let (s, d) = (o.s[c].0, o.d[c].0);
     let fs = factor(comp.src, c, o).0;
@@ -136,16 +136,16 @@ pub fn float_with(
     src: [f64; 4],
     dst: [f64; 4],
     k: [f32; 4],
-    channel: impl Fn(usize, &Operands<F>) -> f32,
+    channel: impl Fn(usize, &Operands<Binary32>) -> f32,
 ) -> [f64; 4] {
-    let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
+    let mut d = [Binary32(0.0), Binary32(0.0), Binary32(0.0), Binary32(1.0)];
     for (c, dc) in d.iter_mut().enumerate().take(channels) {
-        *dc = F(dst[c] as f32);
+        *dc = Binary32(dst[c] as f32);
     }
     let o = Operands {
-        s: src.map(|x| F(x as f32)),
+        s: src.map(|x| Binary32(x as f32)),
         d,
-        c: k.map(F),
+        c: k.map(Binary32),
     };
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {

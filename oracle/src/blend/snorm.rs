@@ -8,7 +8,7 @@ use umbra_cases::ir::BlendState;
 
 use super::factor::Operands;
 use super::factor::{component, factor};
-use super::gallivm::F;
+use super::gallivm::Binary32;
 use crate::convert::{snorm_profile, snorm_softpipe};
 use crate::model::Driver;
 use umbra_cases::ir::BlendEquation;
@@ -26,20 +26,20 @@ fn operands(
     src: [f64; 4],
     dst: [f64; 4],
     k: [f32; 4],
-) -> Operands<F> {
-    let mut d = [F(0.0), F(0.0), F(0.0), F(1.0)];
+) -> Operands<Binary32> {
+    let mut d = [Binary32(0.0), Binary32(0.0), Binary32(0.0), Binary32(1.0)];
     for c in 0..channels {
-        d[c] = F((dst[c] as f32 * (1.0 / 127.0)).max(-1.0));
+        d[c] = Binary32((dst[c] as f32 * (1.0 / 127.0)).max(-1.0));
     }
     Operands {
-        s: src.map(|x| F((x as f32).clamp(min, 1.0))),
+        s: src.map(|x| Binary32((x as f32).clamp(min, 1.0))),
         d,
-        c: k.map(|x| F(constant.map_or(x, |(lo, hi)| x.clamp(lo, hi)))),
+        c: k.map(|x| Binary32(constant.map_or(x, |(lo, hi)| x.clamp(lo, hi)))),
     }
 }
 
 /// One channel, separate operations, factors clamped to [-1, 1] (§17.3.6.1).
-fn channel(state: &BlendState, c: usize, o: &Operands<F>) -> f32 {
+fn channel(state: &BlendState, c: usize, o: &Operands<Binary32>) -> f32 {
     let comp = component(state, c);
     let (s, d) = (o.s[c].0, o.d[c].0);
     let fs = factor(comp.src, c, o).0.clamp(-1.0, 1.0);

@@ -5,11 +5,11 @@
 use umbra_cases::ir::{BlendEquation, BlendState, ChannelType};
 
 use super::factor::{component, factor, Operands};
-use super::gallivm::F;
+use super::gallivm::Binary32;
 use crate::convert::unorm_rne;
 
 /// One channel with separate `fmul` and `fadd`.
-fn channel(state: &BlendState, c: usize, o: &Operands<F>) -> f32 {
+fn channel(state: &BlendState, c: usize, o: &Operands<Binary32>) -> f32 {
     let comp = component(state, c);
     let (s, d) = (o.s[c].0, o.d[c].0);
     let fs = factor(comp.src, c, o).0;
@@ -47,9 +47,9 @@ pub fn unorm8(
 /// clamped to [0, 1], from the held destination `dst` (read as is, even outside [0, 1]).
 pub fn unorm8_held(state: &BlendState, src: [f64; 4], dst: [f32; 4], k: [f32; 4]) -> [f32; 4] {
     let o = Operands {
-        s: src.map(|x| F((x as f32).clamp(0.0, 1.0))),
-        d: dst.map(F),
-        c: k.map(|x| F(x.clamp(0.0, 1.0))),
+        s: src.map(|x| Binary32((x as f32).clamp(0.0, 1.0))),
+        d: dst.map(Binary32),
+        c: k.map(|x| Binary32(x.clamp(0.0, 1.0))),
     };
     std::array::from_fn(|c| channel(state, c, &o).clamp(0.0, 1.0))
 }

@@ -177,40 +177,55 @@ fn mul(g: Grid, a: Range, b: Range) -> Range {
     }
 }
 
-/// An interval in units together with its grid, for factor selection.
+/// An operand of factor selection: every value it may take, in units of its grid.
 #[derive(Clone, Copy)]
-struct U(Range, Grid);
+struct GridUnits {
+    units: Range,
+    grid: Grid,
+}
 
-impl FactorArith for U {
-    fn zero() -> U {
-        U(Range::exact(0.0), Grid::F32)
+impl GridUnits {
+    fn on(grid: Grid, units: Range) -> GridUnits {
+        GridUnits { units, grid }
     }
-    fn one() -> U {
-        U(Range::exact(1.0), Grid::F32)
+}
+
+impl FactorArith for GridUnits {
+    fn zero() -> GridUnits {
+        GridUnits::on(Grid::F32, Range::exact(0.0))
     }
-    fn one_minus(self) -> U {
-        let one = Range::exact(self.1.one());
-        U(self.1.clamp(self.1.snap(add(one, neg(self.0)))), self.1)
+    fn one() -> GridUnits {
+        GridUnits::on(Grid::F32, Range::exact(1.0))
     }
-    fn min(self, o: U) -> U {
-        U(self.0.min(o.0), self.1)
+    fn one_minus(self) -> GridUnits {
+        let g = self.grid;
+        let one = Range::exact(g.one());
+        GridUnits::on(g, g.clamp(g.snap(add(one, neg(self.units)))))
+    }
+    fn min(self, o: GridUnits) -> GridUnits {
+        GridUnits::on(self.grid, self.units.min(o.units))
     }
 }
 
 /// A factor's value in units (ZERO and ONE come back grid-less and are rescaled here).
-fn factor_units(g: Grid, f: umbra_cases::ir::BlendFactor, ch: usize, o: &Operands<U>) -> Range {
+fn factor_units(
+    g: Grid,
+    f: umbra_cases::ir::BlendFactor,
+    ch: usize,
+    o: &Operands<GridUnits>,
+) -> Range {
     use umbra_cases::ir::BlendFactor::{One, SrcAlphaSaturate, Zero};
     match f {
         Zero => Range::exact(0.0),
         One => Range::exact(g.one()),
         SrcAlphaSaturate if ch == 3 => Range::exact(g.one()),
-        _ => g.clamp(factor(f, ch, o).0),
+        _ => g.clamp(factor(f, ch, o).units),
     }
 }
 
 /// Every value of one channel, in units.
-fn channel(g: Grid, comp: &BlendComponent, ch: usize, o: &Operands<U>) -> Range {
-    let (s, d) = (o.s[ch].0, o.d[ch].0);
+fn channel(g: Grid, comp: &BlendComponent, ch: usize, o: &Operands<GridUnits>) -> Range {
+    let (s, d) = (o.s[ch].units, o.d[ch].units);
     let fs = factor_units(g, comp.src, ch, o);
     let fd = factor_units(g, comp.dst, ch, o);
     let sf = g.snap(mul(g, s, fs));
@@ -249,15 +264,15 @@ pub fn output(
 ) -> (Rgba, Rules) {
     let g = Grid::of(ty);
     // Destination alpha of a format without alpha reads 1 (GL 4.6 Table 15.1).
-    let mut d = [U(Range::exact(0.0), g); 4];
-    d[3] = U(Range::exact(g.one()), g);
+    let mut d = [GridUnits::on(g, Range::exact(0.0)); 4];
+    d[3] = GridUnits::on(g, Range::exact(g.one()));
     for (c, v) in d.iter_mut().enumerate().take(format.color_channels()) {
-        *v = U(g.clamp(dst_raw[c]), g);
+        *v = GridUnits::on(g, g.clamp(dst_raw[c]));
     }
     let o = Operands {
-        s: src.map(|v| U(g.to_units(v), g)),
+        s: src.map(|v| GridUnits::on(g, g.to_units(v))),
         d,
-        c: constant.map(|v| U(g.constant_units(v), g)),
+        c: constant.map(|v| GridUnits::on(g, g.constant_units(v))),
     };
     let mut out = [Range::exact(0.0); 4];
     let mut rules = Rules::NONE;

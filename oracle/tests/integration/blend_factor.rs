@@ -3,7 +3,7 @@
 
 use umbra_cases::ir::{BlendComponent, BlendEquation, BlendFactor, BlendState};
 use umbra_oracle::blend::factor::{complementary, component, factor, Operands};
-use umbra_oracle::blend::gallivm::F;
+use umbra_oracle::blend::gallivm::Binary32;
 use BlendFactor::*;
 
 // Dyadic operands: every value and its `1 - x` is exact in binary32, and no two coincide.
@@ -11,11 +11,11 @@ const S: [f32; 4] = [0.125, 0.25, 0.375, 0.625];
 const D: [f32; 4] = [0.5, 0.875, 0.0625, 0.75];
 const C: [f32; 4] = [0.1875, 0.3125, 0.4375, 0.9375];
 
-fn operands() -> Operands<F> {
+fn operands() -> Operands<Binary32> {
     Operands {
-        s: S.map(F),
-        d: D.map(F),
-        c: C.map(F),
+        s: S.map(Binary32),
+        d: D.map(Binary32),
+        c: C.map(Binary32),
     }
 }
 
@@ -56,9 +56,9 @@ fn every_factor_on_every_channel() {
 fn saturate_takes_the_smaller_of_source_alpha_and_one_minus_destination_alpha() {
     // As 0.125 against 1 - Ad = 0.5: the source alpha is the smaller this time.
     let o = Operands {
-        s: [0.9, 0.9, 0.9, 0.125].map(F),
-        d: [0.0, 0.0, 0.0, 0.5].map(F),
-        c: [0.0; 4].map(F),
+        s: [0.9, 0.9, 0.9, 0.125].map(Binary32),
+        d: [0.0, 0.0, 0.0, 0.5].map(Binary32),
+        c: [0.0; 4].map(Binary32),
     };
     assert_eq!(factor(SrcAlphaSaturate, 0, &o).0, 0.125);
     assert_eq!(factor(SrcAlphaSaturate, 3, &o).0, 1.0);
