@@ -50,6 +50,11 @@ pub fn output(
             (_, _) => gallivm::float(state, ty, n, s, d, constant),
         }
     };
+    // Exact inputs (the usual case in a profile) give one evaluation.
+    let exact = |c: &Rgba| c.iter().all(|r| r.is_one_value());
+    if exact(&src) && exact(&dst_raw) {
+        return (at(|r| r.lo).map(Range::exact), Rules::NONE);
+    }
     let (lo, hi) = (at(|r| r.lo), at(|r| r.hi));
     (
         std::array::from_fn(|c| Range::new(lo[c], hi[c])),

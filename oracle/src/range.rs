@@ -56,9 +56,19 @@ impl Range {
         }
     }
 
-    /// Applies a monotonically non-decreasing function to both bounds.
+    /// Applies a monotonically non-decreasing function to both bounds (once when they are the
+    /// same bits: `f` is a function, so both ends would give the same value).
     pub fn map_monotonic(self, f: impl Fn(f64) -> f64) -> Range {
+        if self.is_one_value() {
+            return Range::exact(f(self.lo));
+        }
         Range::new(f(self.lo), f(self.hi))
+    }
+
+    /// True when both bounds are the same bits (unlike [`Range::is_exact`], `-0.0` and `0.0`
+    /// differ, and a NaN is one value).
+    pub fn is_one_value(self) -> bool {
+        self.lo.to_bits() == self.hi.to_bits()
     }
 
     /// Clamps both bounds to `[lo, hi]`.
