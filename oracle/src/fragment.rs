@@ -55,7 +55,7 @@ pub fn shade(
 }
 
 fn varying(interp: &Interpolator, i: u8, x: i64, y: i64) -> Rgba {
-    [0, 1, 2, 3].map(|c| interp.varying(i as usize * 4 + c, x, y))
+    interp.varying(i as usize, x, y)
 }
 
 fn source(

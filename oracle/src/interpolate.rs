@@ -4,7 +4,7 @@
 use umbra_cases::ir::{Rect, Vertex};
 
 use crate::model::{Driver, Model};
-use crate::range::Range;
+use crate::range::{Range, Rgba};
 use crate::transform::{self, Rows, WindowVertex};
 
 /// Relative accuracy of floating-point results (GL 4.6 §2.3.4.1: "about 1 part in 10^5").
@@ -220,8 +220,10 @@ impl Interpolator {
         }
     }
 
-    /// Varying channel `c` (4 * varying + component) at the centre of pixel (x, y).
-    pub fn varying(&self, c: usize, x: i64, y: i64) -> Range {
+    /// The four channels of varying `i` at the centre of pixel (x, y). What the channels share
+    /// (barycentric weights, 1/w) is evaluated once; each channel is what evaluating it alone
+    /// gives.
+    pub fn varying(&self, i: usize, x: i64, y: i64) -> Rgba {
         match &self.kind {
             Kind::Real {
                 v,
@@ -229,42 +231,45 @@ impl Interpolator {
                 position_slack,
                 clip_slack,
             } => {
-                let a = varyings[c];
                 let (l, gradient) = barycentric(v, x, y);
                 let q = [0, 1, 2].map(|k| l[k] * v[k].inv_w);
-                let numerator = q[0] * a[0] + q[1] * a[1] + q[2] * a[2];
                 let denominator = q[0] + q[1] + q[2];
-                let value = numerator / denominator;
-                if !value.is_finite() {
-                    return degenerate_hull(a);
-                }
-                let magnitude = a.iter().fold(0.0f64, |m, b| m.max(b.abs()));
-                let widened = Range::exact(value)
-                    .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
-                    .widen(gradient_slack(gradient, a, *position_slack));
-                if *clip_slack == 0.0 {
-                    return widened;
-                }
-                // GL 4.6 §13.7: a/w and 1/w are affine over the polygon, each vertex on their
-                // planes; moved vertices shift both (as for depth), and the quotient stays a
-                // weighted mean of the vertices' values.
                 let w = v.map(|w| w.inv_w);
-                let n = Range::exact(numerator)
-                    .widen(plane_gradient_l1(v, [0, 1, 2].map(|k| a[k] * w[k])) * clip_slack);
-                let d = Range::exact(denominator).widen(plane_gradient_l1(v, w) * clip_slack);
-                let hull = degenerate_hull(a);
-                let quotient = if d.lo > 0.0 {
-                    let r = [n.lo / d.lo, n.lo / d.hi, n.hi / d.lo, n.hi / d.hi];
-                    Range::new(
-                        r.iter().copied().fold(f64::INFINITY, f64::min),
-                        r.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                    )
-                    .widen(widened.hi - value)
-                } else {
-                    hull
-                };
-                Range::new(quotient.lo.max(hull.lo), quotient.hi.min(hull.hi))
-                    .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
+                let d_range = (*clip_slack != 0.0)
+                    .then(|| Range::exact(denominator).widen(plane_gradient_l1(v, w) * clip_slack));
+                std::array::from_fn(|c| {
+                    let a = varyings[i * 4 + c];
+                    let numerator = q[0] * a[0] + q[1] * a[1] + q[2] * a[2];
+                    let value = numerator / denominator;
+                    if !value.is_finite() {
+                        return degenerate_hull(a);
+                    }
+                    let magnitude = a.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+                    let widened = Range::exact(value)
+                        .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
+                        .widen(gradient_slack(gradient, a, *position_slack));
+                    let Some(d) = d_range else {
+                        return widened;
+                    };
+                    // GL 4.6 §13.7: a/w and 1/w are affine over the polygon, each vertex on
+                    // their planes; moved vertices shift both (as for depth), and the quotient
+                    // stays a weighted mean of the vertices' values.
+                    let n = Range::exact(numerator)
+                        .widen(plane_gradient_l1(v, [0, 1, 2].map(|k| a[k] * w[k])) * clip_slack);
+                    let hull = degenerate_hull(a);
+                    let quotient = if d.lo > 0.0 {
+                        let r = [n.lo / d.lo, n.lo / d.hi, n.hi / d.lo, n.hi / d.hi];
+                        Range::new(
+                            r.iter().copied().fold(f64::INFINITY, f64::min),
+                            r.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                        )
+                        .widen(widened.hi - value)
+                    } else {
+                        hull
+                    };
+                    Range::new(quotient.lo.max(hull.lo), quotient.hi.min(hull.hi))
+                        .widen(FLOAT_ACCURACY * INTERPOLATION_OPS * magnitude)
+                })
             }
             Kind::Planes {
                 inv_w,
@@ -274,14 +279,17 @@ impl Interpolator {
                 ..
             } => {
                 let y = driver_row(*rows, y);
-                let a = varyings[c].at(x, y, *setup);
                 let inv_w = inv_w.at(x, y, *setup);
                 // lp_bld_interp.c multiplies by the reciprocal of 1/w; tgsi_exec.c divides.
-                let v = match setup {
-                    Setup::Gallivm => a * (1.0 / inv_w),
-                    Setup::Softpipe => a / inv_w,
-                };
-                Range::exact(v as f64)
+                let w = 1.0 / inv_w;
+                std::array::from_fn(|c| {
+                    let a = varyings[i * 4 + c].at(x, y, *setup);
+                    let v = match setup {
+                        Setup::Gallivm => a * w,
+                        Setup::Softpipe => a / inv_w,
+                    };
+                    Range::exact(v as f64)
+                })
             }
         }
     }
