@@ -43,9 +43,9 @@ pub struct Setup {
 enum Edges {
     /// Spec mode, real arithmetic: `e[k]` are the boxes of edge k's ends (vertex k to k + 1),
     /// a vertex's own or, where clipping cut the edge, the new vertex's.
-    Interval { e: [[[Iv; 2]; 2]; 3] },
+    Interval { e: Box<OrientedEdges> },
     /// llvmpipe, zink, lavapipe: 8 subpixel bits, integer edge functions, a tie rule.
-    Fixed { v: [[i64; 2]; 3], tie: TieRule },
+    Fixed { edges: [FixedEdge; 3] },
     /// softpipe: float scanline spans.
     Spans { v: [[f32; 2]; 3] },
 }
@@ -93,7 +93,7 @@ pub fn setup(
                 (Driver::Lavapipe, _) | (Driver::Zink, true) => TieRule::LeftTop,
                 _ => TieRule::LeftBottom,
             };
-            (Edges::Fixed { v: p, tie }, Some(area > 0))
+            (fixed_edges(&p, area, tie), Some(area > 0))
         }
     };
     let xs = v.map(|w| w.x);
@@ -152,7 +152,12 @@ fn spec_edges(v: &[WindowVertex; 3], clips: &[Option<EdgeClip>; 3]) -> (Edges, O
     } else {
         None
     };
-    (Edges::Interval { e }, ccw)
+    (
+        Edges::Interval {
+            e: Box::new([true, false].map(|ccw| orient(&e, ccw))),
+        },
+        ccw,
+    )
 }
 
 type Iv = (f64, f64);
@@ -216,17 +221,52 @@ impl Setup {
     pub fn coverage(&self, x: i64, y: i64) -> Option<Coverage> {
         match &self.edges {
             Edges::Interval { e } => interval_coverage(e, self.ccw, x, y),
-            Edges::Fixed { v, tie } => fixed_coverage(v, *tie, x, y),
+            Edges::Fixed { edges } => fixed_coverage(edges, x, y),
             Edges::Spans { v } => span_coverage(v, x, y),
         }
     }
+}
+
+/// A directed edge in spec mode: from vertex `from` to `to`, the boxes of its ends `a` and
+/// `b`, and the intervals of `b - a` in x and y.
+#[derive(Debug, Clone, Copy)]
+struct IntervalEdge {
+    from: usize,
+    to: usize,
+    a: [Iv; 2],
+    b: [Iv; 2],
+    delta: [Iv; 2],
+}
+
+/// A triangle's edges taken counter-clockwise (index 0: as given, the triangle is
+/// counter-clockwise) and clockwise (index 1: the edges in reverse, each reversed).
+type OrientedEdges = [[IntervalEdge; 3]; 2];
+
+/// The edges of `e` (the boxes of edge k's ends) in the order a triangle of winding `ccw`
+/// tests them.
+fn orient(e: &[[[Iv; 2]; 2]; 3], ccw: bool) -> [IntervalEdge; 3] {
+    [0, 1, 2].map(|k| {
+        let (from, to, [a, b]) = if ccw {
+            (k, (k + 1) % 3, e[k])
+        } else {
+            let j = 2 - k;
+            ((j + 1) % 3, j, [e[j][1], e[j][0]])
+        };
+        IntervalEdge {
+            from,
+            to,
+            a,
+            b,
+            delta: [isub(b[0], a[0]), isub(b[1], a[1])],
+        }
+    })
 }
 
 /// Edge test in real arithmetic over the boxes of the edges' ends: inside when every edge
 /// function is positive for every position in the boxes, outside when one is negative for all.
 /// The edge function is multilinear in the ends' coordinates: where the interval bound leaves
 /// its sign open, the exact range over the boxes' corners decides.
-fn interval_coverage(e: &[[[Iv; 2]; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -> Option<Coverage> {
+fn interval_coverage(e: &OrientedEdges, ccw: Option<bool>, x: i64, y: i64) -> Option<Coverage> {
     let p = (x as f64 + 0.5, y as f64 + 0.5);
     let Some(ccw) = ccw else {
         // The sign of the area is open: a pixel is a candidate only if it lies inside (or on)
@@ -237,17 +277,11 @@ fn interval_coverage(e: &[[[Iv; 2]; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -
         return inside_either.then_some(Coverage::Tie { edges: vec![] });
     };
     let mut ties = Vec::new();
-    for k in 0..3 {
-        // Counter-clockwise: edge k as given; clockwise: the edges in reverse, each reversed.
-        let (from, to, [a, b]) = if ccw {
-            (k, (k + 1) % 3, e[k])
-        } else {
-            let j = 2 - k;
-            ((j + 1) % 3, j, [e[j][1], e[j][0]])
-        };
+    for edge in &e[if ccw { 0 } else { 1 }] {
+        let (a, b) = (edge.a, edge.b);
         let mut f = isub(
-            imul(isub(b[0], a[0]), isub((p.1, p.1), a[1])),
-            imul(isub(b[1], a[1]), isub((p.0, p.0), a[0])),
+            imul(edge.delta[0], isub((p.1, p.1), a[1])),
+            imul(edge.delta[1], isub((p.0, p.0), a[0])),
         );
         if f.0 <= 0.0 && f.1 >= 0.0 {
             let edge = |[ax, ay, bx, by]: [f64; 4]| (bx - ax) * (p.1 - ay) - (by - ay) * (p.0 - ax);
@@ -257,7 +291,7 @@ fn interval_coverage(e: &[[[Iv; 2]; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -
             return None;
         }
         if f.0 <= 0.0 {
-            ties.push((from, to));
+            ties.push((edge.from, edge.to));
         }
     }
     Some(if ties.is_empty() {
@@ -267,31 +301,48 @@ fn interval_coverage(e: &[[[Iv; 2]; 2]; 3], ccw: Option<bool>, x: i64, y: i64) -
     })
 }
 
-/// llvmpipe's integer edge functions (lp_setup_tri.c, lp_rast_tri.c) with its tie rule.
-fn fixed_coverage(v: &[[i64; 2]; 3], tie: TieRule, x: i64, y: i64) -> Option<Coverage> {
-    let area =
-        (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
+/// One directed edge of llvmpipe's triangle, counter-clockwise (y up): from `a`, direction
+/// `(dx, dy)` in 24.8 fixed point, and whether a pixel centre exactly on it is covered.
+#[derive(Debug, Clone, Copy)]
+struct FixedEdge {
+    a: [i64; 2],
+    dx: i64,
+    dy: i64,
+    owns_ties: bool,
+}
+
+/// The edges of the snapped triangle `v` (twice its signed area `area`), oriented
+/// counter-clockwise, with the tie rule applied to each.
+fn fixed_edges(v: &[[i64; 2]; 3], area: i64, tie: TieRule) -> Edges {
     let order: [usize; 3] = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
-    let (px, py) = (x * 256, y * 256);
-    for k in 0..3 {
+    let edges = [0, 1, 2].map(|k| {
         let a = v[order[k]];
         let b = v[order[(k + 1) % 3]];
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let e = dx * (py - a[1]) - dy * (px - a[0]);
-        if e < 0 {
-            return None;
+        // Interior on the left of each directed edge (counter-clockwise, y up): a left edge
+        // runs downwards, a bottom edge rightwards, a top edge leftwards.
+        let owns_ties = dy < 0
+            || match tie {
+                TieRule::LeftBottom => dy == 0 && dx > 0,
+                TieRule::LeftTop => dy == 0 && dx < 0,
+            };
+        FixedEdge {
+            a,
+            dx,
+            dy,
+            owns_ties,
         }
-        if e == 0 {
-            // Interior on the left of each directed edge (counter-clockwise, y up): a left edge
-            // runs downwards, a bottom edge rightwards, a top edge leftwards.
-            let owns = dy < 0
-                || match tie {
-                    TieRule::LeftBottom => dy == 0 && dx > 0,
-                    TieRule::LeftTop => dy == 0 && dx < 0,
-                };
-            if !owns {
-                return None;
-            }
+    });
+    Edges::Fixed { edges }
+}
+
+/// llvmpipe's integer edge functions (lp_setup_tri.c, lp_rast_tri.c) with its tie rule.
+fn fixed_coverage(edges: &[FixedEdge; 3], x: i64, y: i64) -> Option<Coverage> {
+    let (px, py) = (x * 256, y * 256);
+    for edge in edges {
+        let e = edge.dx * (py - edge.a[1]) - edge.dy * (px - edge.a[0]);
+        if e < 0 || (e == 0 && !edge.owns_ties) {
+            return None;
         }
     }
     Some(Coverage::Inside)
