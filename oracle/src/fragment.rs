@@ -36,14 +36,16 @@ pub fn shade(
     let _ = scene;
     let mut rules = Rules::NONE;
     let outputs = match program {
-        Program::Outputs(sources) => sources
-            .iter()
-            .map(|s| {
+        Program::Outputs(sources) => {
+            // Pushed one by one: collecting through the iterator cost more than the sources.
+            let mut outputs = Outputs::new();
+            for s in sources {
                 let (v, r) = source(model, *s, memory, interp, x, y);
                 rules = rules.union(r);
-                v
-            })
-            .collect(),
+                outputs.push(v);
+            }
+            outputs
+        }
         Program::DepthOfField(d) => {
             let (v, r) = depth_of_field(model, memory, d, x, y);
             rules = rules.union(r);
