@@ -251,10 +251,11 @@ impl Executor<'_> {
         let fb = self.ctx.draw_framebuffer;
         let (w, h) = framebuffer::size(self.scene, &self.memory, fb);
         for id in framebuffer::all_images(self.scene, fb) {
-            let image = self.memory.image_mut(id);
+            let image = self.memory.image(id);
             if image.width == w && image.height == h {
                 continue;
             }
+            let image = self.memory.image_mut(id);
             for plane in [&mut image.color, &mut image.depth, &mut image.stencil]
                 .into_iter()
                 .flatten()

@@ -3,6 +3,7 @@
 
 use umbra_cases::ir::{Attachment, Format, Scene};
 
+use crate::outcome::JointTable;
 use crate::range::Range;
 use crate::rule::{Rule, Rules};
 use crate::store::{Aspect, Plane, Texel};
@@ -16,6 +17,8 @@ pub struct Image {
     pub color: Option<Plane>,
     pub depth: Option<Plane>,
     pub stencil: Option<Plane>,
+    /// Writes other than a draw's fragments so far: a joint record made before one is stale.
+    pub writes: u64,
 }
 
 /// Names an image.
@@ -57,6 +60,7 @@ impl Image {
             color: plane(format.is_color(), Aspect::Color),
             depth: plane(format.has_depth(), Aspect::Depth),
             stencil: plane(format.has_stencil(), Aspect::Stencil),
+            writes: 0,
         }
     }
 
@@ -85,6 +89,8 @@ pub struct Memory {
     /// textures[t][level]
     pub textures: Vec<Vec<Image>>,
     pub renderbuffers: Vec<Image>,
+    /// The pixels whose outcomes are correlated across aspects (outcome.rs).
+    pub joint: JointTable,
 }
 
 /// Size of mip level `level` of a `width` x `height` texture (GL 4.6 §8.14.3).
@@ -115,6 +121,7 @@ impl Memory {
                 .iter()
                 .map(|r| Image::new(r.format, r.width, r.height))
                 .collect(),
+            joint: JointTable::default(),
         }
     }
 
@@ -140,7 +147,15 @@ impl Memory {
         }
     }
 
+    /// The image `id` for a write other than a draw's fragments: its joint records go stale.
     pub fn image_mut(&mut self, id: ImageId) -> &mut Image {
+        let image = self.image_mut_by_draw(id);
+        image.writes += 1;
+        image
+    }
+
+    /// The image `id` for a draw's fragment, which keeps the pixel's joint record itself.
+    pub fn image_mut_by_draw(&mut self, id: ImageId) -> &mut Image {
         match id {
             ImageId::DefaultColor => &mut self.default_color,
             ImageId::DefaultDepthStencil => &mut self.default_depth_stencil,
