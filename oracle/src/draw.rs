@@ -9,6 +9,7 @@ use smallvec::{smallvec, SmallVec};
 
 use umbra_cases::ir::{CullFace, Draw, FrontFace, Program, Source, StencilFace};
 
+use crate::clip;
 use crate::convert;
 use crate::depth::{self, Outcome};
 use crate::execute::Executor;
@@ -24,7 +25,7 @@ use crate::rule::{Rule, Rules};
 use crate::scissor;
 use crate::stencil;
 use crate::store::{Aspect, Origin, Sample, Texel};
-use crate::transform;
+use crate::transform::{self, Corner};
 
 /// The images a draw writes.
 struct Targets {
@@ -161,6 +162,8 @@ impl Executor<'_> {
         self.lint_stencil_reference(index);
         let origin = self.origin(&draw.vertices);
         let mut candidates: Vec<Candidate> = Vec::new();
+        let (viewport, depth_range) = (self.ctx.viewport, self.ctx.depth.range);
+        let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
         for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {
             let tri = [&tri[0], &tri[1], &tri[2]];
             // A denormal w may be flushed to 0 (GLSL 4.60 §4.7.1; every Mesa driver does).
@@ -176,16 +179,19 @@ impl Executor<'_> {
                 self.unmodelled_draw(&targets);
                 continue;
             }
-            self.rasterize(
-                t,
-                tri,
-                &targets,
-                (width, height),
-                &draw.program,
-                feedback,
-                origin,
-                &mut candidates,
-            );
+            // GL 4.6 §13.7: the profiles draw a clipped triangle as the driver's fan.
+            for corners in clip::triangles(self.model, tri, viewport, depth_range, rows) {
+                self.rasterize(
+                    t,
+                    &corners,
+                    &targets,
+                    (width, height),
+                    &draw.program,
+                    feedback,
+                    origin,
+                    &mut candidates,
+                );
+            }
         }
         pair_shared_edges(&mut candidates);
         let mut equal_not_invariant = 0;
@@ -212,7 +218,7 @@ impl Executor<'_> {
     fn rasterize(
         &mut self,
         t: usize,
-        tri: [&umbra_cases::ir::Vertex; 3],
+        corners: &[Corner; 3],
         targets: &Targets,
         (width, height): (u32, u32),
         program: &Program,
@@ -220,8 +226,8 @@ impl Executor<'_> {
         origin: Origin,
         out: &mut Vec<Candidate>,
     ) {
-        let window = tri
-            .map(|v| transform::to_window(self.model, v, self.ctx.viewport, self.ctx.depth.range));
+        let tri = [0, 1, 2].map(|k| &*corners[k].vertex);
+        let window = [0, 1, 2].map(|k| corners[k].window);
         // GL 4.6 §13.7: where clipping cuts an edge it makes a new vertex (spec mode).
         let clips = [0, 1, 2].map(|k| {
             self.model
@@ -275,9 +281,14 @@ impl Executor<'_> {
             tri,
             (slack, clip_slack),
             rows,
-            self.ctx.viewport,
+            [0, 1, 2].map(|k| corners[k].driver_y),
         );
-        let z_clip = z_clipping(self.model, tri, clip_slack > 0.0);
+        // The profiles clipped the geometry itself (clip.rs); spec mode clips per fragment.
+        let z_clip = if self.model.is_spec() {
+            z_clipping(self.model, tri, clip_slack > 0.0)
+        } else {
+            None
+        };
         let clip_rules = if clip_slack > 0.0 {
             Rules::one(Rule::ClippedVertex)
         } else {

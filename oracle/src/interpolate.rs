@@ -1,11 +1,11 @@
 //! Attribute and depth interpolation across a triangle (GL 4.6 §14.6.1, eq. 14.9 for
 //! perspective-correct varyings, eq. 14.10 for window depth).
 
-use umbra_cases::ir::{Rect, Vertex};
+use umbra_cases::ir::Vertex;
 
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
-use crate::transform::{self, Rows, WindowVertex};
+use crate::transform::{Rows, WindowVertex};
 
 /// Relative accuracy of floating-point results (GL 4.6 §2.3.4.1: "about 1 part in 10^5").
 pub const FLOAT_ACCURACY: f64 = 1e-5;
@@ -123,16 +123,17 @@ impl Plane {
 }
 
 impl Interpolator {
-    /// Sets up interpolation of `vertices` (their window positions `window`) drawn through
-    /// `viewport` into a target whose rows the driver numbers `rows`; `clip_slack` is how far a
-    /// vertex made by clipping may land from where it belongs (spec mode; 0: not clipped).
+    /// Sets up interpolation of `vertices` (their window positions `window`, and their window y
+    /// `driver_y` in the rows `rows` the driver numbers the target's rows in); `clip_slack` is
+    /// how far a vertex made by clipping may land from where it belongs (spec mode; 0: not
+    /// clipped).
     pub fn new(
         model: Model,
         window: &[WindowVertex; 3],
         vertices: [&Vertex; 3],
         (position_slack, clip_slack): (f64, f64),
         rows: Rows,
-        viewport: Rect,
+        driver_y: [f32; 3],
     ) -> Interpolator {
         let channels = vertices[0].varyings.len() * 4;
         let channel = |v: &Vertex, c: usize| v.varyings[c / 4][c % 4];
@@ -148,13 +149,7 @@ impl Interpolator {
                 },
             },
             Some(d) => {
-                let y = |k: usize| match rows {
-                    Rows::BottomUp => window[k].y as f32,
-                    Rows::TopDown { height } => {
-                        transform::driver_window_y_top_down(model, vertices[k], viewport, height)
-                    }
-                };
-                let p0 = [0, 1, 2].map(|k| [window[k].x as f32, y(k)]);
+                let p0 = [0, 1, 2].map(|k| [window[k].x as f32, driver_y[k]]);
                 let order = setup_order(d, &p0);
                 let p = order.map(|k| p0[k]);
                 let inv_w = window.map(|w| w.inv_w as f32);

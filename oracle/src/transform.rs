@@ -1,6 +1,8 @@
 //! Coordinate transformations (GL 4.6 §13.8): clip coordinates to window coordinates, with
 //! glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE), the convention of every umbra backend.
 
+use std::borrow::Cow;
+
 use umbra_cases::ir::{Rect, Vertex};
 
 use crate::model::{Api, Driver, Model};
@@ -94,6 +96,37 @@ pub fn driver_window_y_top_down(model: Model, v: &Vertex, viewport: Rect, height
     match model.driver() {
         Some(Driver::Softpipe) => yd * -half_h + translate,
         _ => yd.mul_add(-half_h, translate),
+    }
+}
+
+/// A vertex as rasterization receives it: its attributes, its window position (GL rows, y up)
+/// and its window y in the rows the driver sets its planes up in ([`driver_rows`]).
+#[derive(Debug, Clone)]
+pub struct Corner<'a> {
+    pub vertex: Cow<'a, Vertex>,
+    pub window: WindowVertex,
+    pub driver_y: f32,
+}
+
+impl<'a> Corner<'a> {
+    /// Vertex `v` of a draw, transformed as `model` transforms it (GL 4.6 §13.8.1).
+    pub fn of(
+        model: Model,
+        v: &'a Vertex,
+        viewport: Rect,
+        depth_range: [f32; 2],
+        rows: Rows,
+    ) -> Corner<'a> {
+        let window = to_window(model, v, viewport, depth_range);
+        let driver_y = match rows {
+            Rows::BottomUp => window.y as f32,
+            Rows::TopDown { height } => driver_window_y_top_down(model, v, viewport, height),
+        };
+        Corner {
+            vertex: Cow::Borrowed(v),
+            window,
+            driver_y,
+        }
     }
 }
 

@@ -20,6 +20,7 @@ mod denormal_clip;
 mod depth;
 mod depth_invariance;
 mod depth_of_field_read;
+mod driver_clipping;
 mod effects;
 mod error_order;
 mod lecture_stencil;

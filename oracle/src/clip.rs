@@ -1,0 +1,239 @@
+//! The driver profiles' clipper: what Mesa's draw module (draw_pipe_clip.c, shared by
+//! llvmpipe, softpipe, and lavapipe under zink and wgpu) rasterizes for a triangle that leaves
+//! the clip volume (GL 4.6 §13.7; Vulkan 1.3 "Primitive Clipping"). None of these drivers has a
+//! guard band for triangles: a triangle with a vertex outside any of the six planes is cut
+//! against each plane in turn, in binary32, and the polygon left is drawn as a fan of
+//! triangles, each set up and rasterized on its own. The facts and how they were measured:
+//! docs/drivers.md, "Clipping".
+//!
+//! Spec mode does not come here: it keeps the triangle whole and bounds what clipping may do
+//! (`transform::clip_edge`, `Rule::ClippedVertex`).
+
+use std::borrow::Cow;
+
+use smallvec::{smallvec, SmallVec};
+use umbra_cases::ir::{Rect, Vertex};
+
+use crate::model::{Driver, Model};
+use crate::transform::{Corner, Rows, WindowVertex};
+
+/// The view volume's planes in the draw module's order (draw_context.c: x <= w, x >= -w,
+/// y <= w, y >= -w, near, far), each as (x, y, z, w) coefficients of the signed distance, with
+/// glClipControl's ZERO_TO_ONE near plane z >= 0 (draw_pt_post_vs.c under clip_halfz).
+const PLANES: [[f32; 4]; 6] = [
+    [-1.0, 0.0, 0.0, 1.0],
+    [1.0, 0.0, 0.0, 1.0],
+    [0.0, -1.0, 0.0, 1.0],
+    [0.0, 1.0, 0.0, 1.0],
+    [0.0, 0.0, 1.0, 0.0],
+    [0.0, 0.0, -1.0, 1.0],
+];
+
+/// The triangles a draw's triangle `tri` is rasterized as under `model`: itself when every
+/// vertex is inside the clip volume (and always in spec mode), none when clipping leaves less
+/// than a triangle, else the fan of the clipped polygon.
+pub fn triangles<'a>(
+    model: Model,
+    tri: [&'a Vertex; 3],
+    viewport: Rect,
+    depth_range: [f32; 2],
+    rows: Rows,
+) -> SmallVec<[[Corner<'a>; 3]; 1]> {
+    let whole = || tri.map(|v| Corner::of(model, v, viewport, depth_range, rows));
+    let Some(driver) = model.driver() else {
+        return smallvec![whole()];
+    };
+    let positions = tri.map(|v| v.position.map(flush_denormal));
+    let masks = positions.map(outside_mask);
+    // draw_pipe_clip.c clip_tri: inside every plane, as is; outside one plane, nothing.
+    let mask = masks[0] | masks[1] | masks[2];
+    if mask == 0 {
+        return smallvec![whole()];
+    }
+    if masks[0] & masks[1] & masks[2] != 0 {
+        return SmallVec::new();
+    }
+    let start: Vec<Node> = (0..3)
+        .map(|k| Node {
+            position: positions[k],
+            varyings: Cow::Borrowed(&tri[k].varyings[..]),
+            original: Some(k),
+        })
+        .collect();
+    let Some(polygon) = cut(start, mask) else {
+        return SmallVec::new();
+    };
+    let corner = |n: &Node<'a>| match n.original {
+        Some(k) => Corner::of(model, tri[k], viewport, depth_range, rows),
+        None => new_corner(n, viewport, depth_range, rows),
+    };
+    let corners: Vec<Corner<'a>> = polygon.iter().map(corner).collect();
+    fan(driver, &corners)
+}
+
+/// A vertex of the polygon being clipped: an original one (its index) or one clipping made.
+#[derive(Debug, Clone)]
+struct Node<'a> {
+    position: [f32; 4],
+    varyings: Cow<'a, [[f32; 4]]>,
+    original: Option<usize>,
+}
+
+/// The vertex stage flushes denormal outputs to zero (GLSL 4.60 §4.7.1; docs/drivers.md,
+/// "Denormal clip coordinates"), so clipping sees the flushed position.
+fn flush_denormal(c: f32) -> f32 {
+    if c.is_subnormal() {
+        0.0
+    } else {
+        c
+    }
+}
+
+/// The planes `p` is outside of, bit k for plane k: the vertex stage's cliptest
+/// (draw_cliptest_tmp.h, draw_llvm.c generate_clipmask), `-x + w < 0` and so on in binary32.
+fn outside_mask(p: [f32; 4]) -> u32 {
+    let [x, y, z, w] = p;
+    let outside = [
+        w - x < 0.0,
+        x + w < 0.0,
+        w - y < 0.0,
+        y + w < 0.0,
+        z < 0.0,
+        w - z < 0.0,
+    ];
+    (0..6).filter(|&k| outside[k]).fold(0, |m, k| m | 1 << k)
+}
+
+/// The signed distance of `p` to plane `k`, as draw_pipe_clip.c's dot4 computes it in binary32
+/// (left to right, unfused: every product is exact, so only the sums round).
+fn distance(p: [f32; 4], k: usize) -> f32 {
+    let c = PLANES[k];
+    p[0] * c[0] + p[1] * c[1] + p[2] * c[2] + p[3] * c[3]
+}
+
+/// draw_pipe_clip.c do_clip_tri: the polygon cut against each plane of `mask` in turn (lowest
+/// first), keeping the vertices at distance >= 0 and making one where an edge changes side,
+/// interpolated from the end nearer the plane. `None` when a distance is not a number (the
+/// triangle is discarded) or fewer than three vertices are left.
+fn cut(mut polygon: Vec<Node<'_>>, mask: u32) -> Option<Vec<Node<'_>>> {
+    for k in (0..6).filter(|k| mask >> k & 1 == 1) {
+        if polygon.len() < 3 {
+            break;
+        }
+        let mut out = Vec::with_capacity(polygon.len() + 1);
+        let n = polygon.len();
+        let mut prev = &polygon[0];
+        let mut dp_prev = distance(prev.position, k);
+        if dp_prev.is_nan() || dp_prev.is_infinite() {
+            return None;
+        }
+        for i in 1..=n {
+            let vert = &polygon[i % n];
+            let dp = distance(vert.position, k);
+            if dp.is_nan() || dp.is_infinite() {
+                return None;
+            }
+            let different_sign = if dp_prev >= 0.0 {
+                out.push(prev.clone());
+                dp < 0.0
+            } else {
+                dp >= 0.0
+            };
+            if different_sign {
+                let denom = dp - dp_prev;
+                // Going out (dp < 0) or coming back in: t from the end nearer the plane.
+                let from_vert = if dp < 0.0 {
+                    -dp < dp_prev
+                } else {
+                    dp <= -dp_prev
+                };
+                out.push(if from_vert {
+                    interpolate(dp / denom, vert, prev)
+                } else {
+                    interpolate(-dp_prev / denom, prev, vert)
+                });
+            }
+            prev = vert;
+            dp_prev = dp;
+        }
+        polygon = out;
+    }
+    (polygon.len() >= 3).then_some(polygon)
+}
+
+/// draw_pipe_clip.c interp: the vertex at `t` from `out` towards `in_`, every clip coordinate
+/// and (perspective-correct) varying as `out + t * (in - out)` in binary32.
+fn interpolate<'a>(t: f32, out: &Node<'a>, in_: &Node<'a>) -> Node<'a> {
+    let lerp = |o: f32, i: f32| o + t * (i - o);
+    Node {
+        position: [0, 1, 2, 3].map(|c| lerp(out.position[c], in_.position[c])),
+        varyings: Cow::Owned(
+            out.varyings
+                .iter()
+                .zip(in_.varyings.iter())
+                .map(|(o, i)| [0, 1, 2, 3].map(|c| lerp(o[c], i[c])))
+                .collect(),
+        ),
+        original: None,
+    }
+}
+
+/// A vertex clipping made, through draw_pipe_clip.c interp's own perspective division and
+/// viewport transformation: `pos * (1 / w) * scale + translate` in binary32, unfused (C code,
+/// not the vertex stage's fused multiply-add), in the driver's rows.
+fn new_corner<'a>(n: &Node<'a>, viewport: Rect, depth_range: [f32; 2], rows: Rows) -> Corner<'a> {
+    let [xc, yc, zc, wc] = n.position;
+    let half_w = viewport.width as f32 / 2.0;
+    let half_h = viewport.height as f32 / 2.0;
+    let ox = viewport.x as f32 + half_w;
+    let oy = viewport.y as f32 + half_h;
+    // GL 4.6 §13.8.1: the depth range is clamped to [0, 1].
+    let near = depth_range[0].clamp(0.0, 1.0);
+    let far = depth_range[1].clamp(0.0, 1.0);
+    let oow = 1.0 / wc;
+    let x = xc * oow * half_w + ox;
+    let z = zc * oow * (far - near) + near;
+    let (y, driver_y) = match rows {
+        Rows::BottomUp => {
+            let y = yc * oow * half_h + oy;
+            (y as f64, y)
+        }
+        // The viewport inverted, as for every vertex of a top-down target
+        // (transform::driver_window_y_top_down); GL's row of that position.
+        Rows::TopDown { height } => {
+            let translate = height as f32 - oy;
+            let y = yc * oow * -half_h + translate;
+            (height as f64 - y as f64, y)
+        }
+    };
+    Corner {
+        vertex: Cow::Owned(Vertex {
+            position: n.position,
+            varyings: n.varyings.to_vec(),
+        }),
+        window: WindowVertex {
+            x: x as f64,
+            y,
+            z: z as f64,
+            inv_w: oow as f64,
+        },
+        driver_y,
+    }
+}
+
+/// draw_pipe_clip.c emit_poly: the polygon as a fan from its first vertex, each triangle's
+/// vertices ordered for the provoking vertex: last under GL's convention (llvmpipe, softpipe,
+/// zink), first under Vulkan's (lavapipe).
+fn fan<'a>(driver: Driver, polygon: &[Corner<'a>]) -> SmallVec<[[Corner<'a>; 3]; 1]> {
+    let first = driver == Driver::Lavapipe;
+    (2..polygon.len())
+        .map(|i| {
+            let (a, b, c) = (&polygon[0], &polygon[i - 1], &polygon[i]);
+            if first {
+                [a.clone(), b.clone(), c.clone()]
+            } else {
+                [b.clone(), c.clone(), a.clone()]
+            }
+        })
+        .collect()
+}
