@@ -5,13 +5,12 @@
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
-use smallvec::{smallvec, SmallVec};
+use smallvec::smallvec;
 
-use umbra_cases::ir::{CullFace, Draw, FrontFace, Program, Source, StencilFace};
+use umbra_cases::ir::{Command, CullFace, Draw, FrontFace, Program, Source, StencilFace};
+use umbra_cases::limits::MAX_VERTICES_PER_DRAW;
 
 use crate::clip;
-use crate::convert;
-use crate::depth::{self, Outcome};
 use crate::execute::Executor;
 use crate::fragment::{self, Outputs};
 use crate::framebuffer;
@@ -19,21 +18,24 @@ use crate::interpolate::Interpolator;
 use crate::lint::LintKind;
 use crate::memory::ImageId;
 use crate::model::Model;
+use crate::outcome::TargetSet;
 use crate::range::{Range, Rgba};
 use crate::raster::{self, Coverage, Facing};
 use crate::rule::{Rule, Rules};
 use crate::scissor;
-use crate::stencil;
-use crate::store::{Aspect, Origin, Sample, Texel};
+use crate::shared_edge::{self, TieEdge, TieFragment};
+use crate::store::{Origin, Sample};
 use crate::transform::{self, Corner};
 
 /// The images a draw writes.
-struct Targets {
+pub(crate) struct Targets {
     /// By draw buffer index.
-    color: Vec<Option<ImageId>>,
-    depth: Option<ImageId>,
-    stencil: Option<ImageId>,
-    default_framebuffer: bool,
+    pub color: Vec<Option<ImageId>>,
+    pub depth: Option<ImageId>,
+    pub stencil: Option<ImageId>,
+    pub default_framebuffer: bool,
+    /// The same images, as a pixel's joint outcomes name them.
+    pub set: TargetSet,
 }
 
 /// Fragments between two checks of the prediction's deadline.
@@ -44,126 +46,137 @@ pub(crate) const CANDIDATE_BYTES: usize = std::mem::size_of::<Candidate>();
 
 /// A fragment found by rasterization, before the per-fragment operations.
 struct Candidate {
+    /// The Draw command, and the triangle within it.
+    command: usize,
     triangle: usize,
-    /// The edges whose ties make coverage open, as keys shared by both triangles on them.
-    tie_edges: Vec<EdgeKey>,
-    /// Folded into the candidate of the other triangle on the same shared edge.
-    merged: bool,
-    /// Winding in window coordinates: two triangles on opposite sides of a shared edge have
-    /// the same winding (a fold, where both lie on one side, has opposite windings).
-    ccw: Option<bool>,
+    /// The edges whose ties make coverage open, keyed as both triangles on them key them.
+    tie_edges: Vec<TieEdge>,
     fragment: Fragment,
 }
 
-type EdgeKey = [[u32; 4]; 2];
-
-/// An edge by its endpoints' clip coordinates, in either direction.
-fn edge_key(a: &umbra_cases::ir::Vertex, b: &umbra_cases::ir::Vertex) -> EdgeKey {
-    let (a, b) = (a.position.map(f32::to_bits), b.position.map(f32::to_bits));
-    if a <= b {
-        [a, b]
-    } else {
-        [b, a]
-    }
-}
-
-/// GL 4.6 §14.6.1: a pixel centre on an edge shared by two triangles of a draw is covered by
-/// exactly one of them. Two tie candidates sharing a tied edge, with the same face, become one
-/// fragment whose values are the hull of both (the spec does not say which it is): certain when
-/// that edge was each one's only doubt, still open (but never twice) at a shared vertex.
-fn pair_shared_edges(candidates: &mut [Candidate]) {
-    use std::collections::HashMap;
-    let mut by_key: HashMap<(i64, i64, EdgeKey), Vec<usize>> = HashMap::new();
-    for (i, c) in candidates.iter().enumerate() {
-        for k in &c.tie_edges {
-            by_key
-                .entry((c.fragment.x, c.fragment.y, *k))
-                .or_default()
-                .push(i);
-        }
-    }
-    let mut keys: Vec<_> = by_key.into_iter().collect();
-    keys.sort_by_key(|(k, _)| *k);
-    for (_, ids) in keys {
-        let &[a, b] = ids.as_slice() else { continue };
-        if candidates[a].merged || candidates[b].merged {
-            continue;
-        }
-        let (fa, fb) = (&candidates[a].fragment, &candidates[b].fragment);
-        let tie_only = Rules::one(Rule::FillRuleTie);
-        if candidates[a].triangle == candidates[b].triangle
-            || candidates[a].ccw.is_none()
-            || candidates[a].ccw != candidates[b].ccw
-            || fa.face != fb.face
-            || fa.outputs.len() != fb.outputs.len()
-            || fa.maybe != tie_only
-            || fb.maybe != tie_only
-        {
-            continue;
-        }
-        let exactly_once = candidates[a].tie_edges.len() == 1 && candidates[b].tie_edges.len() == 1;
-        let depth = fa.depth.hull(fb.depth);
-        let outputs: Outputs = fa
-            .outputs
-            .iter()
-            .zip(&fb.outputs)
-            .map(|(p, q)| [0, 1, 2, 3].map(|c| p[c].hull(q[c])))
-            .collect();
-        let rules = fa.output_rules.union(fb.output_rules);
-        let depth_rules = fa.depth_rules.union(fb.depth_rules);
-        let first = a.min(b);
-        let f = &mut candidates[first].fragment;
-        f.depth = depth;
-        f.depth_rules = depth_rules;
-        f.outputs = outputs;
-        f.output_rules = rules;
-        f.maybe = if exactly_once { Rules::NONE } else { tie_only };
-        candidates[a.max(b)].merged = true;
-    }
-}
-
 /// One fragment that reached the per-fragment operations.
-struct Fragment {
-    x: i64,
-    y: i64,
-    face: StencilFace,
+pub(crate) struct Fragment {
+    pub x: i64,
+    pub y: i64,
+    pub face: StencilFace,
     /// The other face's state when the facing is undecidable: the fragment is of one face or
     /// the other, each applied to the same stored values.
-    other_face: Option<StencilFace>,
+    pub other_face: Option<StencilFace>,
     /// The fragment may not exist (a fill-rule tie, an unknown facing, a framebuffer that may be
     /// incomplete): the rules that say so.
-    maybe: Rules,
+    pub maybe: Rules,
     /// Window depth, the rules that leave it open, and the geometry it came from.
-    depth: Range,
-    depth_rules: Rules,
-    origin: Origin,
-    outputs: Outputs,
-    output_rules: Rules,
+    pub depth: Range,
+    pub depth_rules: Rules,
+    pub origin: Origin,
+    pub outputs: Outputs,
+    pub output_rules: Rules,
+}
+
+/// The last command of the batch of draws that command `first` begins: the Draw commands
+/// adjacent to it with an identical program (nothing but draws between them, so the state and
+/// framebuffer are the same), whose shared edges pair (GL 4.6 §14.6.1). `None` when `first`
+/// continues a batch begun before it.
+pub(crate) fn batch_from(commands: &[Command], first: usize) -> Option<usize> {
+    let program = |i: usize| match commands.get(i) {
+        Some(Command::Draw(d)) => Some(&d.program),
+        _ => None,
+    };
+    let this = program(first)?;
+    if first > 0 && program(first - 1) == Some(this) {
+        return None;
+    }
+    let mut last = first;
+    let mut vertices = 0;
+    while let Some(Command::Draw(d)) = commands.get(last + 1) {
+        vertices += d.vertices.len();
+        // A batch holds every fragment at once: at most one largest draw's worth of vertices.
+        if d.program != *this || vertices > MAX_VERTICES_PER_DRAW {
+            break;
+        }
+        last += 1;
+    }
+    Some(last)
 }
 
 impl Executor<'_> {
-    /// Runs `draw` (command `index`) on the bound draw framebuffer.
-    pub(crate) fn draw(&mut self, index: usize, draw: &Draw) {
+    /// Runs the Draw commands `first..=last` (a batch, see [`batch_from`]) on the bound draw
+    /// framebuffer: every triangle rasterized, shared edges paired, each fragment applied in
+    /// command order.
+    pub(crate) fn draw_batch(&mut self, first: usize, last: usize) {
         let fb = self.ctx.draw_framebuffer;
         let scene = self.scene;
         let (width, height) = framebuffer::size(scene, &self.memory, fb);
+        let color: Vec<Option<ImageId>> = self
+            .ctx
+            .draw_buffers_of(fb)
+            .iter()
+            .map(|b| framebuffer::color_image(scene, fb, *b))
+            .collect();
+        let (depth, stencil) = (
+            framebuffer::depth_image(scene, fb),
+            framebuffer::stencil_image(scene, fb),
+        );
         let targets = Targets {
-            color: self
-                .ctx
-                .draw_buffers_of(fb)
-                .iter()
-                .map(|b| framebuffer::color_image(scene, fb, *b))
-                .collect(),
-            depth: framebuffer::depth_image(scene, fb),
-            stencil: framebuffer::stencil_image(scene, fb),
+            set: TargetSet {
+                colors: color.iter().copied().collect(),
+                depth,
+                stencil,
+            },
+            color,
+            depth,
+            stencil,
             default_framebuffer: fb == umbra_cases::ir::FramebufferRef::Default,
         };
+        let mut candidates: Vec<Candidate> = Vec::new();
+        for index in first..=last {
+            let Command::Draw(draw) = &scene.commands[index] else {
+                continue;
+            };
+            self.rasterize_draw(index, draw, &targets, (width, height), &mut candidates);
+        }
+        let ties: Vec<TieFragment> = candidates
+            .iter()
+            .map(|c| TieFragment {
+                triangle: (c.command << 32) | c.triangle,
+                geometry: c.fragment.origin.0,
+                x: c.fragment.x,
+                y: c.fragment.y,
+                edges: &c.tie_edges,
+                only_tie: c.fragment.maybe == Rules::one(Rule::FillRuleTie),
+            })
+            .collect();
+        let roles = shared_edge::pair(&ties);
+        // By command: the pixels whose depth EQUAL/NOTEQUAL test met other geometry.
+        let mut equal_not_invariant = vec![std::collections::HashSet::new(); last + 1 - first];
+        for (k, (c, role)) in candidates.iter().zip(roles).enumerate() {
+            if k % FRAGMENTS_PER_TIME_CHECK == 0 && crate::limits::out_of_time() {
+                return;
+            }
+            if self.fragment_ops(c.command, c.triangle, &targets, &c.fragment, role) {
+                equal_not_invariant[c.command - first].insert((c.fragment.x, c.fragment.y));
+            }
+        }
+        for (k, pixels) in equal_not_invariant.into_iter().enumerate() {
+            if !pixels.is_empty() {
+                let pixels = pixels.len();
+                self.lint(first + k, LintKind::DepthEqualNotInvariant { pixels });
+            }
+        }
+    }
+
+    /// Rasterizes every triangle of `draw` (command `index`) into `candidates`.
+    fn rasterize_draw(
+        &mut self,
+        index: usize,
+        draw: &Draw,
+        targets: &Targets,
+        size: (u32, u32),
+        candidates: &mut Vec<Candidate>,
+    ) {
         let feedback = self.feedback_loop(index, &draw.program);
         self.lint_stencil_reference(index);
         let origin = self.origin(&draw.vertices);
-        let mut candidates: Vec<Candidate> = Vec::new();
-        let (viewport, depth_range) = (self.ctx.viewport, self.ctx.depth.range);
-        let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
         for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {
             let tri = [&tri[0], &tri[1], &tri[2]];
             // A denormal w may be flushed to 0 (GLSL 4.60 §4.7.1; every Mesa driver does).
@@ -176,40 +189,28 @@ impl Executor<'_> {
                         ),
                     },
                 );
-                self.unmodelled_draw(&targets);
+                self.unmodelled_draw(targets);
                 continue;
             }
+            let before = candidates.len();
+            let rows = transform::driver_rows(self.model, targets.default_framebuffer, size.1);
+            let (viewport, range) = (self.ctx.viewport, self.ctx.depth.range);
             // GL 4.6 §13.7: the profiles draw a clipped triangle as the driver's fan.
-            for corners in clip::triangles(self.model, tri, viewport, depth_range, rows) {
+            for corners in clip::triangles(self.model, tri, viewport, range, rows) {
                 self.rasterize(
                     t,
                     &corners,
-                    &targets,
-                    (width, height),
+                    targets,
+                    size,
                     &draw.program,
                     feedback,
                     origin,
-                    &mut candidates,
+                    candidates,
                 );
             }
-        }
-        pair_shared_edges(&mut candidates);
-        let mut equal_not_invariant = 0;
-        for (k, c) in candidates.iter().filter(|c| !c.merged).enumerate() {
-            if k % FRAGMENTS_PER_TIME_CHECK == 0 && crate::limits::out_of_time() {
-                return;
+            for c in &mut candidates[before..] {
+                c.command = index;
             }
-            if self.fragment_ops(index, c.triangle, &targets, &c.fragment) {
-                equal_not_invariant += 1;
-            }
-        }
-        if equal_not_invariant > 0 {
-            self.lint(
-                index,
-                LintKind::DepthEqualNotInvariant {
-                    pixels: equal_not_invariant,
-                },
-            );
         }
     }
 
@@ -332,9 +333,9 @@ impl Executor<'_> {
                         .iter()
                         .map(|e| {
                             if cut(e) {
-                                [[u32::MAX; 4], [t as u32, e.0 as u32, e.1 as u32, 0]]
+                                shared_edge::unshared_edge(t, *e)
                             } else {
-                                edge_key(tri[e.0], tri[e.1])
+                                shared_edge::tie_edge(tri, *e, setup.ccw)
                             }
                         })
                         .collect();
@@ -362,10 +363,9 @@ impl Executor<'_> {
                 // fragment, not one per face).
                 if let Some(&(face, face_rules)) = faces.first() {
                     out.push(Candidate {
+                        command: 0,
                         triangle: t,
                         tie_edges: if faces.len() == 1 { tie_edges } else { vec![] },
-                        merged: false,
-                        ccw: setup.ccw,
                         fragment: Fragment {
                             x,
                             y,
@@ -490,362 +490,6 @@ impl Executor<'_> {
                 return;
             }
         }
-    }
-
-    /// Stencil test, depth test, stencil and depth writes and colour writes for one fragment.
-    /// Returns true when a depth EQUAL/NOTEQUAL test compared against other geometry.
-    fn fragment_ops(&mut self, index: usize, tri: usize, targets: &Targets, f: &Fragment) -> bool {
-        let model = self.model;
-        let (x, y) = (f.x as u32, f.y as u32);
-        let stencil_state = self.ctx.stencil;
-        let depth_state = self.ctx.depth;
-        let traced = self.traced(x, y);
-        let mut notes: Vec<String> = Vec::new();
-
-        // Stencil: the stored values it may hold, or None (test disabled or no buffer: GL 4.6
-        // §17.3.3 "the test always passes" and nothing is written).
-        let stencil_target = targets
-            .stencil
-            .filter(|_| stencil_state.enabled)
-            .map(|id| (id, self.memory.image(id).format.stencil_bits()));
-        let stencil_values: SmallVec<[Option<u32>; 2]> = match stencil_target {
-            Some((id, bits)) => {
-                stencil_alternatives(plane_texel(self, id, Aspect::Stencil, x, y), bits)
-            }
-            None => smallvec![None],
-        };
-        let bits = stencil_target.map_or(8, |(_, b)| b);
-        let faces: SmallVec<[&StencilFace; 2]> = std::iter::once(&f.face)
-            .chain(f.other_face.as_ref())
-            .collect();
-
-        // Depth: the incoming value in the buffer's format.
-        let depth_target = targets.depth.filter(|_| depth_state.enabled);
-        let (incoming, incoming_rules) = match depth_target {
-            Some(id) => {
-                let format = self.memory.image(id).format;
-                // GL 4.6 §17.3.4: fixed-point depth buffers see z_w clamped to [0, 1].
-                let (raw, rules) = convert::encode_depth(model, format, f.depth.clamp(0.0, 1.0));
-                (raw, rules.union(f.depth_rules))
-            }
-            None => (Range::exact(0.0), Rules::NONE),
-        };
-        let depth_values: SmallVec<[Option<Sample>; 2]> = match depth_target {
-            Some(id) => plane_texel(self, id, Aspect::Depth, x, y)
-                .alternatives
-                .iter()
-                .map(|s| Some(*s))
-                .collect(),
-            None => smallvec![None],
-        };
-
-        let mut new_stencil: SmallVec<[u32; 2]> = SmallVec::new();
-        let mut new_depth: SmallVec<[Sample; 2]> = SmallVec::new();
-        let mut writes_color = false;
-        let mut skips_color = false;
-        let mut either_rules = Rules::NONE;
-        let mut equal_other_geometry = false;
-        let (mut stencil_fails, mut depth_fails) = (false, false);
-        for (s, face) in stencil_values
-            .iter()
-            .flat_map(|s| faces.iter().map(move |face| (s, *face)))
-        {
-            let reference = stencil::effective_reference(model.api, face.reference, bits);
-            // GL 4.6 §17.3.3.
-            let stencil_pass = match s {
-                Some(stored) => stencil::compare(face.func, reference, *stored, face.value_mask),
-                None => true,
-            };
-            for d in &depth_values {
-                let outcome = match (stencil_pass, d) {
-                    (false, _) => Outcome::Fail,
-                    (true, None) => Outcome::Pass,
-                    (true, Some(stored)) => {
-                        let same = stored.origin == f.origin;
-                        let o = depth::test(depth_state.func, incoming, stored.value[0], same);
-                        if o == Outcome::Either {
-                            either_rules =
-                                either_rules.with(if stored.origin != Origin::default() {
-                                    Rule::DepthNotInvariant
-                                } else {
-                                    Rule::DepthConversion
-                                });
-                        }
-                        if !same
-                            && stored.origin != Origin::default()
-                            && matches!(
-                                depth_state.func,
-                                umbra_cases::ir::CompareFunc::Equal
-                                    | umbra_cases::ir::CompareFunc::NotEqual
-                            )
-                        {
-                            equal_other_geometry = true;
-                        }
-                        o
-                    }
-                };
-                let depth_passes: &[bool] = match outcome {
-                    Outcome::Pass => &[true],
-                    Outcome::Fail => &[false],
-                    Outcome::Either => &[true, false],
-                };
-                for &depth_pass in depth_passes {
-                    if let Some(stored) = s {
-                        let op = stencil::op_for(face, stencil_pass, depth_pass);
-                        let new = stencil::apply_op(op, *stored, reference, bits);
-                        let written = stencil::write(*stored, new, face.write_mask, bits);
-                        if traced {
-                            let which = crate::trace::face_name(
-                                &stencil_state.front,
-                                &stencil_state.back,
-                                face,
-                            );
-                            notes.push(crate::trace::stencil_line(
-                                face,
-                                which,
-                                reference,
-                                *stored,
-                                stencil_pass,
-                                depth_pass,
-                                written,
-                            ));
-                        }
-                        push_unique(&mut new_stencil, written);
-                    }
-                    if let Some(stored) = d {
-                        let write = stencil_pass && depth_pass && depth_state.write;
-                        if traced && stencil_pass {
-                            notes.push(crate::trace::depth_line(
-                                &depth_state,
-                                incoming,
-                                stored.value[0],
-                                depth_pass,
-                            ));
-                        }
-                        let value = if write {
-                            Sample {
-                                value: [
-                                    incoming,
-                                    Range::exact(0.0),
-                                    Range::exact(0.0),
-                                    Range::exact(1.0),
-                                ],
-                                origin: f.origin,
-                            }
-                        } else {
-                            *stored
-                        };
-                        if !new_depth.contains(&value) {
-                            new_depth.push(value);
-                        }
-                    }
-                    if stencil_pass && depth_pass {
-                        writes_color = true;
-                    } else {
-                        skips_color = true;
-                        stencil_fails |= !stencil_pass;
-                        depth_fails |= stencil_pass;
-                    }
-                }
-            }
-        }
-        let maybe = f.maybe;
-        if let Some((id, _)) = stencil_target {
-            let values: SmallVec<[Sample; 2]> = new_stencil
-                .iter()
-                .map(|v| Sample {
-                    value: [
-                        Range::exact(*v as f64),
-                        Range::exact(0.0),
-                        Range::exact(0.0),
-                        Range::exact(0.0),
-                    ],
-                    origin: Origin::default(),
-                })
-                .collect();
-            self.update(
-                id,
-                Aspect::Stencil,
-                x,
-                y,
-                &values,
-                maybe.union(either_rules),
-                !maybe.is_empty(),
-            );
-        }
-        if let Some(id) = depth_target {
-            let keep_old = !maybe.is_empty();
-            self.update(
-                id,
-                Aspect::Depth,
-                x,
-                y,
-                &new_depth,
-                maybe.union(either_rules).union(incoming_rules),
-                keep_old,
-            );
-        }
-        if writes_color {
-            // Some alternatives of the stored depth or stencil may reject the fragment: then the
-            // old colour stays possible too.
-            let color_maybe = if skips_color {
-                maybe.union(either_rules)
-            } else {
-                maybe
-            };
-            let keep_old = skips_color || !maybe.is_empty();
-            self.write_color(
-                targets,
-                f,
-                color_maybe,
-                keep_old,
-                traced.then_some(&mut notes),
-            );
-        }
-        if traced {
-            self.trace_fragment(
-                index,
-                tri,
-                (x, y),
-                maybe,
-                &f.face,
-                &targets.color,
-                (targets.depth, targets.stencil),
-                notes,
-                (stencil_fails, depth_fails, writes_color),
-            );
-        }
-        equal_other_geometry
-    }
-
-    /// Blends and writes the fragment's outputs into every draw buffer.
-    fn write_color(
-        &mut self,
-        targets: &Targets,
-        f: &Fragment,
-        maybe: Rules,
-        keep_old: bool,
-        mut notes: Option<&mut Vec<String>>,
-    ) {
-        let (x, y) = (f.x as u32, f.y as u32);
-        for (i, id) in targets.color.iter().enumerate() {
-            let Some(id) = *id else { continue };
-            let image = self.memory.image(id);
-            let Some(plane) = image.plane(Aspect::Color) else {
-                continue;
-            };
-            let format = plane.format;
-            // GL 4.6 §17.4.1: a draw buffer with no shader output receives undefined values.
-            let (src, src_rules) = match f.outputs.get(i) {
-                Some(c) => (*c, f.output_rules),
-                None => (
-                    [Range::ANY; 4],
-                    f.output_rules.with(Rule::UndefinedContents),
-                ),
-            };
-            let mask = self.ctx.color_mask[i];
-            let state = self.ctx.blend[i];
-            let old = plane.texel(x, y).clone();
-            let mut values: SmallVec<[Sample; 2]> = SmallVec::new();
-            let mut rules = src_rules.union(maybe);
-            for alt in &old.alternatives {
-                let (blended, r) = self.blend_memo.output(
-                    self.model,
-                    format,
-                    &state,
-                    src,
-                    alt.value,
-                    self.ctx.blend_color,
-                );
-                rules = rules.union(r);
-                // GL 4.6 §17.4.2: masked channels keep their value.
-                let value = [0, 1, 2, 3].map(|c| if mask[c] { blended[c] } else { alt.value[c] });
-                values.push(Sample {
-                    value,
-                    origin: Origin::default(),
-                });
-            }
-            if self.tile_cached(id) && values.len() == 1 {
-                let held = self.hold_fragment(id, (x, y), &state, mask, src, values[0].value);
-                if let Some(value) = held {
-                    values[0].value = value;
-                }
-            }
-            if let Some(notes) = notes.as_deref_mut() {
-                let written: Vec<Rgba> = values.iter().map(|v| v.value).collect();
-                notes.push(self.color_line(i, id, &state, mask, src, old.hull(), &written));
-            }
-            self.update(id, Aspect::Color, x, y, &values, rules, keep_old);
-        }
-    }
-
-    /// Replaces (or, when `keep_old`, extends) the alternatives of a texel.
-    #[allow(clippy::too_many_arguments)]
-    fn update(
-        &mut self,
-        id: ImageId,
-        aspect: Aspect,
-        x: u32,
-        y: u32,
-        values: &[Sample],
-        rules: Rules,
-        keep_old: bool,
-    ) {
-        let Some(plane) = self.memory.image_mut(id).plane_mut(aspect) else {
-            return;
-        };
-        let texel = plane.texel_mut(x, y);
-        if keep_old {
-            for v in values {
-                texel.push(*v);
-            }
-            // What was open before may still be why the new values are several.
-            texel.rules = texel.rules.union(rules);
-            return;
-        }
-        let widened =
-            values.len() > 1 || values.iter().any(|s| !s.value.iter().all(|r| r.is_exact()));
-        let mut next = Texel {
-            alternatives: Default::default(),
-            rules: Rules::NONE,
-        };
-        for v in values {
-            next.push(*v);
-        }
-        if widened {
-            next.rules = next.rules.union(rules).union(texel.rules);
-        }
-        *texel = next;
-    }
-}
-
-fn plane_texel<'a>(e: &'a Executor<'_>, id: ImageId, aspect: Aspect, x: u32, y: u32) -> &'a Texel {
-    e.memory
-        .image(id)
-        .plane(aspect)
-        .expect("the target has this aspect")
-        .texel(x, y)
-}
-
-/// The stencil indices a texel may hold (every index of an open range).
-fn stencil_alternatives(t: &Texel, bits: u8) -> SmallVec<[Option<u32>; 2]> {
-    let max = ((1u32 << bits) - 1) as f64;
-    let mut out = SmallVec::new();
-    for s in &t.alternatives {
-        let lo = s.value[0].lo.max(0.0) as u32;
-        let hi = s.value[0].hi.min(max) as u32;
-        for v in lo..=hi {
-            if !out.contains(&Some(v)) {
-                out.push(Some(v));
-            }
-        }
-    }
-    out
-}
-
-fn push_unique(v: &mut SmallVec<[u32; 2]>, x: u32) {
-    if !v.contains(&x) {
-        v.push(x);
     }
 }
 

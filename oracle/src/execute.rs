@@ -358,11 +358,15 @@ impl Executor<'_> {
                 None => self.ctx.color_mask = [*mask; 8],
             },
             Command::Raster(r) => self.ctx.raster = *r,
-            Command::Draw(draw) => {
+            Command::Draw(_) => {
                 let fb = self.ctx.draw_framebuffer;
+                // A batch of adjacent draws runs at its first; the others only check readiness.
+                let batch = crate::draw::batch_from(&self.scene.commands, i);
                 self.when_ready(i, &[fb], |e| {
-                    e.draw(i, draw);
-                    e.undefined_outside_intersection();
+                    if let Some(last) = batch {
+                        e.draw_batch(i, last);
+                        e.undefined_outside_intersection();
+                    }
                 });
             }
             Command::Blit(b) => self.blit(i, b),

@@ -420,16 +420,14 @@ fn the_portable_shadow_darkens_once_and_only_the_stencilled_ground() {
                 "{} ({x},{y}) {t:?}",
                 scene.name
             );
-            // The oracle keeps colour and stencil alternatives per texel, not jointly: where a
-            // fill-rule tie leaves the stencil open, "lit" stays admitted although only "lit
-            // with stencil 1" could be followed by the certain fragment that darkens it. So
-            // "never lit" holds for most, not all, deep shadow pixels.
+            // Colour and stencil outcomes are joint (outcome.rs): "lit" comes only with
+            // stencil 1, which the certain fragment then darkens, so no pixel stays lit.
             never_lit += !t.admits(&u8s(kit::WHITE), 4) as usize;
             once += darkened(t, 1) as usize;
             assert_exact(stencil, x, y, &[0.0], "zeroed by the shadow");
         }
-        mostly_exact(once, dark.len(), "darkened exactly once");
-        mostly_exact(never_lit, dark.len(), "never left lit");
+        assert_eq!(once, dark.len(), "{}: darkened exactly once", scene.name);
+        assert_eq!(never_lit, dark.len(), "{}: never left lit", scene.name);
         let mut exact = 0;
         for &(x, y) in &lit {
             exact += (admits(color, x, y, &u8s(kit::WHITE), "lit ground")

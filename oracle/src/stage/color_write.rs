@@ -1,0 +1,115 @@
+//! Blending (GL 4.6 §17.3.6) and the masked write (§17.4.2) into every draw buffer, for the
+//! outcomes that passed the tests; a profile's driver quirk hooks in at [`Executor::held_by_driver`].
+
+use smallvec::SmallVec;
+
+use super::{FragmentRecord, Lanes};
+use crate::draw::Targets;
+use crate::execute::Executor;
+use crate::memory::ImageId;
+use crate::range::{Range, Rgba};
+use crate::rule::Rule;
+use crate::store::{Aspect, Origin, Sample};
+
+impl Executor<'_> {
+    /// GL 4.6 §17.3.6, §17.4.2: each passing outcome's colour, blended with its own stored
+    /// value, masked channels kept.
+    pub(super) fn color_write(
+        &mut self,
+        targets: &Targets,
+        rec: &mut FragmentRecord,
+        mut lanes: Lanes,
+    ) -> Lanes {
+        let f = rec.fragment;
+        let (x, y) = (f.x as u32, f.y as u32);
+        let single = lanes.len() == 1;
+        for (i, id) in targets.color.iter().enumerate() {
+            let Some(id) = *id else { continue };
+            let Some(plane) = self.memory.image(id).plane(Aspect::Color) else {
+                continue;
+            };
+            let format = plane.format;
+            // GL 4.6 §17.4.1: a draw buffer with no shader output receives undefined values.
+            let (src, mut rules) = match f.outputs.get(i) {
+                Some(c) => (*c, f.output_rules),
+                None => (
+                    [Range::ANY; 4],
+                    f.output_rules.with(Rule::UndefinedContents),
+                ),
+            };
+            let mask = self.ctx.color_mask[i];
+            let state = self.ctx.blend[i];
+            let mut written: SmallVec<[Rgba; 1]> = SmallVec::new();
+            for lane in lanes.iter_mut().filter(|l| l.passes()) {
+                let Some(old) = lane.outcome.colors[i] else {
+                    continue;
+                };
+                let (blended, r) = self.blend_memo.output(
+                    self.model,
+                    format,
+                    &state,
+                    src,
+                    old.value,
+                    self.ctx.blend_color,
+                );
+                rules = rules.union(r);
+                // GL 4.6 §17.4.2: masked channels keep their value.
+                let mut value =
+                    [0, 1, 2, 3].map(|c| if mask[c] { blended[c] } else { old.value[c] });
+                self.held_by_driver(id, i, (x, y), single, src, &mut value);
+                if rec.notes.is_some() && !written.contains(&value) {
+                    written.push(value);
+                }
+                lane.outcome.colors[i] = Some(Sample {
+                    value,
+                    origin: Origin::default(),
+                });
+            }
+            rec.color_rules[i] = rules;
+            if let Some(notes) = rec.notes.as_mut() {
+                if !written.is_empty() {
+                    let stored = self
+                        .memory
+                        .image(id)
+                        .plane(Aspect::Color)
+                        .map(|p| p.texel(x, y).hull());
+                    let line = self.color_line(
+                        i,
+                        id,
+                        &state,
+                        mask,
+                        src,
+                        stored.unwrap_or([Range::ANY; 4]),
+                        &written,
+                    );
+                    notes.push(line);
+                }
+            }
+        }
+        lanes
+    }
+
+    /// The profile's hook on a colour write: softpipe's tile cache (tile_cache.rs) holds what
+    /// it writes and blends with what it holds. `single`: the pixel is in one state only.
+    fn held_by_driver(
+        &mut self,
+        id: ImageId,
+        buffer: usize,
+        (x, y): (u32, u32),
+        single: bool,
+        src: Rgba,
+        value: &mut Rgba,
+    ) {
+        if !self.tile_cached(id) {
+            return;
+        }
+        if !single {
+            self.tile_cache.forget(id, x, y);
+            return;
+        }
+        let (state, mask) = (self.ctx.blend[buffer], self.ctx.color_mask[buffer]);
+        if let Some(held) = self.hold_fragment(id, (x, y), &state, mask, src, *value) {
+            *value = held;
+        }
+    }
+}

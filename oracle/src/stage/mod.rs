@@ -1,0 +1,150 @@
+//! The per-fragment operations in the spec's order (GL 4.6 §17.3, as dEQP's
+//! rrFragmentOperations and softpipe's quad stages do them): each stage runs over the
+//! fragment's record and every outcome the pixel may be in (outcome.rs), splitting an outcome
+//! where the spec leaves a choice open. The orchestrator is [`Executor::fragment_ops`].
+
+mod color_write;
+mod compare;
+mod existence;
+mod update;
+mod write_back;
+
+use smallvec::SmallVec;
+
+use umbra_cases::ir::StencilFace;
+
+use crate::convert;
+use crate::draw::{Fragment, Targets};
+use crate::execute::Executor;
+use crate::memory::ImageId;
+use crate::outcome::{self, PixelOutcome};
+use crate::range::Range;
+use crate::rule::Rules;
+use crate::shared_edge::PairRole;
+
+/// One outcome as the fragment meets it, with what the tests decided for it.
+#[derive(Debug, Clone)]
+pub(crate) struct Lane {
+    pub outcome: PixelOutcome,
+    /// Index into [`FragmentRecord::faces`].
+    pub face: usize,
+    pub stencil_pass: bool,
+    pub depth_pass: bool,
+}
+
+pub(crate) type Lanes = SmallVec<[Lane; 1]>;
+
+impl Lane {
+    fn new(outcome: PixelOutcome) -> Lane {
+        Lane {
+            outcome,
+            face: 0,
+            stencil_pass: true,
+            depth_pass: true,
+        }
+    }
+
+    /// The fragment passed every test: it writes colour.
+    pub fn passes(&self) -> bool {
+        self.stencil_pass && self.depth_pass
+    }
+}
+
+/// What the stages know of one fragment and the state it meets.
+pub(crate) struct FragmentRecord<'f> {
+    pub fragment: &'f Fragment,
+    /// The fragment's face, and the other one when its facing is undecidable.
+    pub faces: SmallVec<[StencilFace; 2]>,
+    /// The stencil image and its bits, when the test is on.
+    pub stencil: Option<(ImageId, u8)>,
+    /// The depth image, when the test is on.
+    pub depth: Option<ImageId>,
+    /// The incoming depth in the depth buffer's format, and the rules that leave it open.
+    pub incoming: Range,
+    pub incoming_rules: Rules,
+    /// By draw buffer: the rules that leave the written colour open.
+    pub color_rules: SmallVec<[Rules; 1]>,
+    /// A depth EQUAL/NOTEQUAL test compared against other geometry.
+    pub equal_other_geometry: bool,
+    /// The trace's lines, when the pixel is traced.
+    pub notes: Option<Vec<String>>,
+}
+
+impl Executor<'_> {
+    fn fragment_record<'f>(&self, targets: &Targets, f: &'f Fragment) -> FragmentRecord<'f> {
+        let stencil = targets
+            .stencil
+            .filter(|_| self.ctx.stencil.enabled)
+            .map(|id| (id, self.memory.image(id).format.stencil_bits()));
+        let depth = targets.depth.filter(|_| self.ctx.depth.enabled);
+        let (incoming, incoming_rules) = match depth {
+            Some(id) => {
+                let format = self.memory.image(id).format;
+                // GL 4.6 §17.3.4: fixed-point depth buffers see z_w clamped to [0, 1].
+                let (raw, rules) =
+                    convert::encode_depth(self.model, format, f.depth.clamp(0.0, 1.0));
+                (raw, rules.union(f.depth_rules))
+            }
+            None => (Range::exact(0.0), Rules::NONE),
+        };
+        FragmentRecord {
+            fragment: f,
+            faces: std::iter::once(f.face).chain(f.other_face).collect(),
+            stencil,
+            depth,
+            incoming,
+            incoming_rules,
+            color_rules: SmallVec::from_elem(Rules::NONE, targets.color.len()),
+            equal_other_geometry: false,
+            notes: self.traced(f.x as u32, f.y as u32).then(Vec::new),
+        }
+    }
+
+    /// Applies one fragment (of triangle `tri`, command `index`) to its pixel: the stages in
+    /// the spec's order over every outcome of the pixel. `pair`: the fragment's part in a
+    /// shared-edge pair. Returns true when a depth EQUAL/NOTEQUAL test compared against other
+    /// geometry.
+    pub(crate) fn fragment_ops(
+        &mut self,
+        index: usize,
+        tri: usize,
+        targets: &Targets,
+        f: &Fragment,
+        pair: Option<PairRole>,
+    ) -> bool {
+        let (x, y) = (f.x as u32, f.y as u32);
+        let mut record = self.fragment_record(targets, f);
+        let before = outcome::read(&self.memory, &targets.set, x, y);
+        let (lanes, mut after) = existence::split(before, f, pair);
+        let lanes = self.stencil_compare(&mut record, lanes);
+        let lanes = self.depth_compare(&mut record, lanes);
+        let lanes = self.stencil_update(&mut record, lanes);
+        let lanes = self.depth_write(&record, lanes);
+        let lanes = self.color_write(targets, &mut record, lanes);
+        let stencil_fails = lanes.iter().any(|l| !l.stencil_pass);
+        let depth_fails = lanes.iter().any(|l| l.stencil_pass && !l.depth_pass);
+        let writes_color = lanes.iter().any(Lane::passes);
+        for lane in lanes {
+            outcome::push_unique(&mut after, lane.outcome);
+        }
+        if let Some(role) = pair.filter(|r| !r.first) {
+            outcome::settle(&mut after, role.pair);
+        }
+        self.write_back(targets, (x, y), &after, &record, writes_color);
+        outcome::store(&mut self.memory, &targets.set, x, y, after);
+        if let Some(notes) = record.notes {
+            self.trace_fragment(
+                index,
+                tri,
+                (x, y),
+                f.maybe,
+                &f.face,
+                &targets.color,
+                (targets.depth, targets.stencil),
+                notes,
+                (stencil_fails, depth_fails, writes_color),
+            );
+        }
+        record.equal_other_geometry
+    }
+}

@@ -1,0 +1,94 @@
+//! The pixel's planes after a fragment: each aspect's texel holds the values its outcomes hold
+//! (their marginals), with the rules that made them several.
+
+use smallvec::SmallVec;
+
+use super::FragmentRecord;
+use crate::draw::Targets;
+use crate::execute::Executor;
+use crate::memory::ImageId;
+use crate::outcome::Outcomes;
+use crate::rule::Rules;
+use crate::store::{Aspect, Sample, Texel};
+
+impl Executor<'_> {
+    /// Writes each aspect's marginal of `after` where it differs from what the texel holds;
+    /// `writes_color`: some outcome passed the tests.
+    pub(super) fn write_back(
+        &mut self,
+        targets: &Targets,
+        (x, y): (u32, u32),
+        after: &Outcomes,
+        rec: &FragmentRecord,
+        writes_color: bool,
+    ) {
+        let why = after.iter().fold(Rules::NONE, |r, o| r.union(o.why));
+        for (i, id) in targets.set.colors.iter().enumerate() {
+            let Some(id) = *id else { continue };
+            let values = after.iter().filter_map(|o| o.colors[i]);
+            let rules = writes_color.then_some(rec.color_rules[i]);
+            self.write_marginal(id, Aspect::Color, (x, y), values, (why, rules));
+        }
+        if let Some(id) = targets.set.depth {
+            let values = after.iter().filter_map(|o| o.depth);
+            let written = writes_color && rec.depth.is_some() && self.ctx.depth.write;
+            let rules = written.then_some(rec.incoming_rules);
+            self.write_marginal(id, Aspect::Depth, (x, y), values, (why, rules));
+        }
+        if let Some(id) = targets.set.stencil {
+            let values = after.iter().filter_map(|o| o.stencil);
+            let rules = rec.stencil.is_some().then_some(Rules::NONE);
+            self.write_marginal(id, Aspect::Stencil, (x, y), values, (why, rules));
+        }
+    }
+
+    fn write_marginal(
+        &mut self,
+        id: ImageId,
+        aspect: Aspect,
+        (x, y): (u32, u32),
+        values: impl Iterator<Item = Sample>,
+        (why, written): (Rules, Option<Rules>),
+    ) {
+        let mut distinct: SmallVec<[Sample; 1]> = SmallVec::new();
+        for v in values {
+            if !distinct.contains(&v) {
+                distinct.push(v);
+            }
+        }
+        let Some(plane) = self.memory.image_mut_by_draw(id).plane_mut(aspect) else {
+            return;
+        };
+        let old = plane.texel(x, y);
+        let same = old.alternatives.len() == distinct.len()
+            && distinct.iter().all(|v| old.alternatives.contains(v));
+        if distinct.is_empty() {
+            return;
+        }
+        // The values' own rules, and where they are several the splits' and the old ones.
+        let several = distinct.len() > 1;
+        let rules = written.unwrap_or(Rules::NONE).union(if several {
+            why.union(old.rules)
+        } else {
+            Rules::NONE
+        });
+        if same {
+            // Written again with the values it held: what leaves the new ones open counts too.
+            if written.is_some() && !old.is_exact() && old.rules.union(rules) != old.rules {
+                plane.texel_mut(x, y).rules = old.rules.union(rules);
+            }
+            return;
+        }
+        let mut next = Texel {
+            alternatives: Default::default(),
+            rules: Rules::NONE,
+        };
+        for v in distinct {
+            next.push(v);
+        }
+        if !next.is_exact() {
+            next.rules = next.rules.union(rules);
+        }
+        *plane.texel_mut(x, y) = next;
+    }
+}
