@@ -10,6 +10,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use umbra_cases::ir::Scene;
 
 use super::case::{CaseReport, Status};
+use crate::harness::judge::oracle_limits;
+use crate::harness::spec_cache;
 
 /// Writes `contents` to `path` atomically; an error names the file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
@@ -107,7 +109,12 @@ pub fn write_case_images(
     actual: Option<&umbra_cases::ir::RunOutput>,
 ) -> std::io::Result<()> {
     let case_dir = case_dir(dir, r);
-    let prediction = umbra_oracle::predict(scene, spec);
+    // The prediction the case was judged against, from the spec cache; one of its own only for
+    // a scene the oracle's limits refuse.
+    let prediction = match spec_cache::spec_prediction(scene, spec, oracle_limits()) {
+        Ok(p) => p,
+        Err(_) => std::sync::Arc::new(umbra_oracle::predict(scene, spec)),
+    };
     for e in &prediction.readbacks {
         let a = actual.and_then(|o| o.readbacks.iter().find(|x| x.command == e.command));
         let stem = format!("command{}-{:?}", e.command, e.buffer).to_lowercase();
