@@ -32,6 +32,7 @@ mod raster;
 mod rule_citations;
 mod sampling;
 mod scissor;
+mod shared_edges;
 mod stencil;
 mod sweep;
 mod tile_cache;
