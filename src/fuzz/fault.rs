@@ -4,8 +4,8 @@
 
 use umbra_backends::Stack;
 use umbra_cases::ir::{
-    BlendFactor, BlendState, Clear, Command, Filter, RunOutput, Scene, StencilFace, StencilOp,
-    StencilState,
+    Attachment, AttachmentPoint, BlendFactor, BlendState, ChannelType, Clear, Command, CompareFunc,
+    Filter, FramebufferRef, RunOutput, Scene, StencilFace, StencilOp, StencilState,
 };
 use umbra_oracle::{predict, predict_within, Driver, Model};
 
@@ -27,15 +27,22 @@ pub enum Fault {
     ConstantAlphaAsColor,
     /// LINEAR blits filter as NEAREST.
     LinearBlitAsNearest,
+    /// The blend colour is clamped to [0, 1] when drawing to float colour buffers (GL 4.6
+    /// §17.3.6.5 clamps it for unsigned normalized destinations only).
+    FloatBlendColorClamped,
+    /// The depth test's EQUAL passes where LEQUAL would.
+    DepthEqualAsLequal,
 }
 
 impl Fault {
-    pub const ALL: [Fault; 5] = [
+    pub const ALL: [Fault; 7] = [
         Fault::IncrWrap,
         Fault::InvertIgnoresMask,
         Fault::SwappedFaces,
         Fault::ConstantAlphaAsColor,
         Fault::LinearBlitAsNearest,
+        Fault::FloatBlendColorClamped,
+        Fault::DepthEqualAsLequal,
     ];
 
     /// The backend name: `fault:<name>`.
@@ -46,6 +53,8 @@ impl Fault {
             Fault::SwappedFaces => "fault:swapped-faces",
             Fault::ConstantAlphaAsColor => "fault:constant-alpha-as-color",
             Fault::LinearBlitAsNearest => "fault:linear-blit-as-nearest",
+            Fault::FloatBlendColorClamped => "fault:float-blend-color-clamped",
+            Fault::DepthEqualAsLequal => "fault:depth-equal-as-lequal",
         }
     }
 
@@ -55,16 +64,38 @@ impl Fault {
 
     /// The scene the faulty implementation effectively runs. A stencil fault affects draws
     /// only: a clear of stencil (which honours the front write mask) runs under the original
-    /// state, restored around it by inserted `Stencil` commands.
+    /// state, restored around it by inserted `Stencil` commands. The clamped blend colour is
+    /// set around each draw into float colour buffers (and none SNORM, where a clamp to [0, 1]
+    /// is another fault), restored after it.
     pub fn inject(self, scene: &Scene) -> Injected {
         let mut s = scene.clone();
         s.commands.clear();
         let mut origin = Vec::new();
         let mut original = StencilState::default();
         let mut faulty = original;
+        let mut blend_color = [0.0f32; 4];
+        let mut draw_framebuffer = FramebufferRef::Default;
         for (i, c) in scene.commands.iter().enumerate() {
             let mut c = c.clone();
             match (self, &mut c) {
+                (_, Command::BindFramebuffer(f) | Command::BindDrawFramebuffer(f)) => {
+                    draw_framebuffer = *f
+                }
+                (_, Command::BlendColor(k)) => blend_color = *k,
+                (Fault::FloatBlendColorClamped, Command::Draw(_))
+                    if clamps_blend_color(scene, draw_framebuffer)
+                        && blend_color.iter().any(|v| !(0.0..=1.0).contains(v)) =>
+                {
+                    s.commands
+                        .push(Command::BlendColor(blend_color.map(|v| v.clamp(0.0, 1.0))));
+                    s.commands.push(c);
+                    s.commands.push(Command::BlendColor(blend_color));
+                    origin.extend([i, i, i]);
+                    continue;
+                }
+                (Fault::DepthEqualAsLequal, Command::Depth(d)) if d.func == CompareFunc::Equal => {
+                    d.func = CompareFunc::LessEqual
+                }
                 (_, Command::Stencil(st)) => {
                     original = *st;
                     self.stencil(st);
@@ -119,7 +150,10 @@ impl Fault {
                 }
             }
             Fault::SwappedFaces => std::mem::swap(&mut st.front, &mut st.back),
-            Fault::ConstantAlphaAsColor | Fault::LinearBlitAsNearest => {}
+            Fault::ConstantAlphaAsColor
+            | Fault::LinearBlitAsNearest
+            | Fault::FloatBlendColorClamped
+            | Fault::DepthEqualAsLequal => {}
         }
     }
 
@@ -192,6 +226,32 @@ pub struct Injected {
     pub scene: Scene,
     /// For each command of `scene`, the index of the original command it stands for.
     pub origin: Vec<usize>,
+}
+
+/// Whether the float-clamping fault shows on draws into `fb` exactly as a clamped blend colour:
+/// some colour attachment is float and none SNORM (UNORM clamps the constant anyway).
+fn clamps_blend_color(scene: &Scene, fb: FramebufferRef) -> bool {
+    let FramebufferRef::Fbo(i) = fb else {
+        return false;
+    };
+    let Some(fbo) = scene.framebuffers.get(i as usize) else {
+        return false;
+    };
+    let formats: Vec<_> = fbo
+        .attachments
+        .iter()
+        .filter(|(p, _)| matches!(p, AttachmentPoint::Color(_)))
+        .filter_map(|(_, a)| match *a {
+            Attachment::Texture { texture, .. } => {
+                scene.textures.get(texture as usize).map(|t| t.format)
+            }
+            Attachment::Renderbuffer(r) => scene.renderbuffers.get(r as usize).map(|r| r.format),
+        })
+        .collect();
+    formats.iter().any(|f| f.is_float_color())
+        && !formats
+            .iter()
+            .any(|f| matches!(f.color_type(), Some(ChannelType::Snorm(_))))
 }
 
 fn ops(face: &mut StencilFace) -> impl Iterator<Item = &mut StencilOp> {
