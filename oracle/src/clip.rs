@@ -14,7 +14,7 @@ use std::borrow::Cow;
 use smallvec::{smallvec, SmallVec};
 use umbra_cases::ir::{Rect, Vertex};
 
-use crate::model::{Driver, Model};
+use crate::model::{Api, Driver, Model};
 use crate::transform::{Corner, Rows, WindowVertex};
 
 /// The view volume's planes in the draw module's order (draw_context.c: x <= w, x >= -w,
@@ -43,8 +43,9 @@ pub fn triangles<'a>(
     let Some(driver) = model.driver() else {
         return smallvec![whole()];
     };
-    let positions = tri.map(|v| v.position.map(flush_denormal));
-    let masks = positions.map(outside_mask);
+    let stack = Stack::of(model, driver);
+    let positions = tri.map(|v| stack.clip_position(v.position.map(flush_denormal)));
+    let masks = positions.map(|p| outside_mask(p, stack));
     // draw_pipe_clip.c clip_tri: inside every plane, as is; outside one plane, nothing.
     let mask = masks[0] | masks[1] | masks[2];
     if mask == 0 {
@@ -60,15 +61,44 @@ pub fn triangles<'a>(
             original: Some(k),
         })
         .collect();
-    let Some(polygon) = cut(start, mask) else {
+    let Some(polygon) = cut(start, mask, stack) else {
         return SmallVec::new();
     };
     let corner = |n: &Node<'a>| match n.original {
         Some(k) => Corner::of(model, tri[k], viewport, depth_range, rows),
-        None => new_corner(n, viewport, depth_range, rows),
+        None => new_corner(n, viewport, depth_range, rows, stack),
     };
     let corners: Vec<Corner<'a>> = polygon.iter().map(corner).collect();
-    fan(driver, &corners)
+    fan(stack, &corners)
+}
+
+/// How a stack hands its clip coordinates to the draw module.
+#[derive(Debug, Clone, Copy)]
+struct Stack {
+    /// wgpu's GL backend (the llvmpipe profile under Vulkan rules): its vertex stage writes
+    /// (x, -y, 2 z - w, w) in binary32 and GL's default -w <= z <= w volume applies.
+    wgpu_gl: bool,
+    /// Vulkan's first-vertex provoking convention (lavapipe); GL's is the last vertex.
+    first_vertex: bool,
+}
+
+impl Stack {
+    fn of(model: Model, driver: Driver) -> Stack {
+        Stack {
+            wgpu_gl: driver == Driver::Llvmpipe && model.api == Api::Vulkan,
+            first_vertex: driver == Driver::Lavapipe,
+        }
+    }
+
+    /// The position the draw module sees for clip coordinates `p` of the scene.
+    fn clip_position(self, p: [f32; 4]) -> [f32; 4] {
+        let [x, y, z, w] = p;
+        if self.wgpu_gl {
+            [x, -y, z * 2.0 - w, w]
+        } else {
+            p
+        }
+    }
 }
 
 /// A vertex of the polygon being clipped: an original one (its index) or one clipping made.
@@ -91,14 +121,15 @@ fn flush_denormal(c: f32) -> f32 {
 
 /// The planes `p` is outside of, bit k for plane k: the vertex stage's cliptest
 /// (draw_cliptest_tmp.h, draw_llvm.c generate_clipmask), `-x + w < 0` and so on in binary32.
-fn outside_mask(p: [f32; 4]) -> u32 {
+fn outside_mask(p: [f32; 4], stack: Stack) -> u32 {
     let [x, y, z, w] = p;
+    let near = if stack.wgpu_gl { z + w } else { z };
     let outside = [
         w - x < 0.0,
         x + w < 0.0,
         w - y < 0.0,
         y + w < 0.0,
-        z < 0.0,
+        near < 0.0,
         w - z < 0.0,
     ];
     (0..6).filter(|&k| outside[k]).fold(0, |m, k| m | 1 << k)
@@ -106,8 +137,13 @@ fn outside_mask(p: [f32; 4]) -> u32 {
 
 /// The signed distance of `p` to plane `k`, as draw_pipe_clip.c's dot4 computes it in binary32
 /// (left to right, unfused: every product is exact, so only the sums round).
-fn distance(p: [f32; 4], k: usize) -> f32 {
-    let c = PLANES[k];
+fn distance(p: [f32; 4], k: usize, stack: Stack) -> f32 {
+    let c = if k == 4 && stack.wgpu_gl {
+        // GL's near plane z >= -w (draw_context.c).
+        [0.0, 0.0, 1.0, 1.0]
+    } else {
+        PLANES[k]
+    };
     p[0] * c[0] + p[1] * c[1] + p[2] * c[2] + p[3] * c[3]
 }
 
@@ -115,7 +151,7 @@ fn distance(p: [f32; 4], k: usize) -> f32 {
 /// first), keeping the vertices at distance >= 0 and making one where an edge changes side,
 /// interpolated from the end nearer the plane. `None` when a distance is not a number (the
 /// triangle is discarded) or fewer than three vertices are left.
-fn cut(mut polygon: Vec<Node<'_>>, mask: u32) -> Option<Vec<Node<'_>>> {
+fn cut(mut polygon: Vec<Node<'_>>, mask: u32, stack: Stack) -> Option<Vec<Node<'_>>> {
     for k in (0..6).filter(|k| mask >> k & 1 == 1) {
         if polygon.len() < 3 {
             break;
@@ -123,13 +159,13 @@ fn cut(mut polygon: Vec<Node<'_>>, mask: u32) -> Option<Vec<Node<'_>>> {
         let mut out = Vec::with_capacity(polygon.len() + 1);
         let n = polygon.len();
         let mut prev = &polygon[0];
-        let mut dp_prev = distance(prev.position, k);
+        let mut dp_prev = distance(prev.position, k, stack);
         if dp_prev.is_nan() || dp_prev.is_infinite() {
             return None;
         }
         for i in 1..=n {
             let vert = &polygon[i % n];
-            let dp = distance(vert.position, k);
+            let dp = distance(vert.position, k, stack);
             if dp.is_nan() || dp.is_infinite() {
                 return None;
             }
@@ -181,7 +217,13 @@ fn interpolate<'a>(t: f32, out: &Node<'a>, in_: &Node<'a>) -> Node<'a> {
 /// A vertex clipping made, through draw_pipe_clip.c interp's own perspective division and
 /// viewport transformation: `pos * (1 / w) * scale + translate` in binary32, unfused (C code,
 /// not the vertex stage's fused multiply-add), in the driver's rows.
-fn new_corner<'a>(n: &Node<'a>, viewport: Rect, depth_range: [f32; 2], rows: Rows) -> Corner<'a> {
+fn new_corner<'a>(
+    n: &Node<'a>,
+    viewport: Rect,
+    depth_range: [f32; 2],
+    rows: Rows,
+    stack: Stack,
+) -> Corner<'a> {
     let [xc, yc, zc, wc] = n.position;
     let half_w = viewport.width as f32 / 2.0;
     let half_h = viewport.height as f32 / 2.0;
@@ -192,8 +234,20 @@ fn new_corner<'a>(n: &Node<'a>, viewport: Rect, depth_range: [f32; 2], rows: Row
     let far = depth_range[1].clamp(0.0, 1.0);
     let oow = 1.0 / wc;
     let x = xc * oow * half_w + ox;
-    let z = zc * oow * (far - near) + near;
+    // wgpu's GL backend: GL's depth transformation z_w = z_d (f - n) / 2 + (n + f) / 2.
+    let (z_scale, z_translate) = if stack.wgpu_gl {
+        ((far - near) * 0.5, (near + far) * 0.5)
+    } else {
+        (far - near, near)
+    };
+    let z = zc * oow * z_scale + z_translate;
     let (y, driver_y) = match rows {
+        // wgpu's GL backend flipped y itself and draws with GL's viewport, into rows the oracle
+        // numbers top-down.
+        Rows::TopDown { height } if stack.wgpu_gl => {
+            let y = yc * oow * half_h + oy;
+            (height as f64 - y as f64, y)
+        }
         Rows::BottomUp => {
             let y = yc * oow * half_h + oy;
             (y as f64, y)
@@ -224,8 +278,8 @@ fn new_corner<'a>(n: &Node<'a>, viewport: Rect, depth_range: [f32; 2], rows: Row
 /// draw_pipe_clip.c emit_poly: the polygon as a fan from its first vertex, each triangle's
 /// vertices ordered for the provoking vertex: last under GL's convention (llvmpipe, softpipe,
 /// zink), first under Vulkan's (lavapipe).
-fn fan<'a>(driver: Driver, polygon: &[Corner<'a>]) -> SmallVec<[[Corner<'a>; 3]; 1]> {
-    let first = driver == Driver::Lavapipe;
+fn fan<'a>(stack: Stack, polygon: &[Corner<'a>]) -> SmallVec<[[Corner<'a>; 3]; 1]> {
+    let first = stack.first_vertex;
     (2..polygon.len())
         .map(|i| {
             let (a, b, c) = (&polygon[0], &polygon[i - 1], &polygon[i]);

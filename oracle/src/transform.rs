@@ -32,6 +32,18 @@ pub fn to_window(model: Model, v: &Vertex, viewport: Rect, depth_range: [f32; 2]
     match model.driver() {
         // llvmpipe, zink and lavapipe share Mesa's draw module: fma(x * (1/w), scale, trans) in
         // binary32 (docs/drivers.md, "Depth conversion and interpolation").
+        // wgpu's GL backend (llvmpipe under Vulkan rules): its vertex stage writes z as
+        // 2 z - w, and GL's depth transformation takes z_d back to (f - n) / 2 z_d + (n + f) / 2.
+        Some(Driver::Llvmpipe) if model.api == Api::Vulkan => {
+            let inv_w = 1.0 / wc;
+            let zd = (zc * 2.0 - wc) * inv_w;
+            WindowVertex {
+                x: (xc * inv_w).mul_add(half_w, ox) as f64,
+                y: (yc * inv_w).mul_add(half_h, oy) as f64,
+                z: zd.mul_add((f - n) * 0.5, (n + f) * 0.5) as f64,
+                inv_w: inv_w as f64,
+            }
+        }
         Some(Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe) => {
             let inv_w = 1.0 / wc;
             WindowVertex {
