@@ -97,91 +97,102 @@ pub fn read(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
     product(memory, targets, x, y)
 }
 
-/// One aspect's values as the product ranges over them.
+/// One aspect's values as the product ranges over them: the texel's, or their hull once
+/// merged.
 struct Marginal<'a> {
-    values: SmallVec<[Sample; 1]>,
-    rules: Rules,
     texel: Option<&'a Texel>,
+    merged: Option<Sample>,
 }
 
-fn marginal(texel: Option<&Texel>) -> Marginal<'_> {
-    match texel {
-        None => Marginal {
-            values: SmallVec::new(),
-            rules: Rules::NONE,
-            texel: None,
-        },
-        Some(t) => Marginal {
-            values: t.alternatives.iter().copied().collect(),
-            rules: t.rules,
-            texel: Some(t),
-        },
+impl Marginal<'_> {
+    fn values(&self) -> &[Sample] {
+        match (&self.merged, self.texel) {
+            (Some(m), _) => std::slice::from_ref(m),
+            (None, Some(t)) => &t.alternatives,
+            (None, None) => &[],
+        }
+    }
+
+    fn count(&self) -> usize {
+        self.values().len().max(1)
     }
 }
 
 /// Every combination of the aspects' values; the reasons an aspect holds several values are
 /// the reasons its combinations differ.
 fn product(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
-    let mut aspects: SmallVec<[Marginal; 3]> = targets
+    let plane = |id: Option<ImageId>, aspect| Marginal {
+        texel: id.and_then(|id| texel(memory, id, aspect, x, y)),
+        merged: None,
+    };
+    let colors: SmallVec<[Marginal; 1]> = targets
         .colors
         .iter()
-        .map(|id| marginal(id.and_then(|id| texel(memory, id, Aspect::Color, x, y))))
+        .map(|id| plane(*id, Aspect::Color))
         .collect();
-    let buffers = aspects.len();
-    aspects.push(marginal(
-        targets
-            .depth
-            .and_then(|id| texel(memory, id, Aspect::Depth, x, y)),
-    ));
-    aspects.push(marginal(
-        targets
-            .stencil
-            .and_then(|id| texel(memory, id, Aspect::Stencil, x, y)),
-    ));
-    let count = |a: &[Marginal]| a.iter().map(|m| m.values.len().max(1)).product::<usize>();
-    let mut merged = Rules::NONE;
-    while count(&aspects) > MAX_OUTCOMES {
-        let widest = (0..aspects.len())
-            .max_by_key(|&i| aspects[i].values.len())
+    let mut depth = plane(targets.depth, Aspect::Depth);
+    let mut stencil = plane(targets.stencil, Aspect::Stencil);
+    let first = |m: &Marginal| m.values().first().copied();
+    let one = PixelOutcome {
+        colors: colors.iter().map(first).collect(),
+        depth: first(&depth),
+        stencil: first(&stencil),
+        why: Rules::NONE,
+        tags: SmallVec::new(),
+    };
+    let single = |m: &Marginal| m.values().len() <= 1;
+    // Every aspect holds one value: the common case, and every profile's.
+    if colors.iter().all(single) && single(&depth) && single(&stencil) {
+        return smallvec::smallvec![one];
+    }
+    let mut colors = colors;
+    let count = |c: &[Marginal], d: &Marginal, s: &Marginal| {
+        c.iter().map(Marginal::count).product::<usize>() * d.count() * s.count()
+    };
+    let mut why = Rules::NONE;
+    while count(&colors, &depth, &stencil) > MAX_OUTCOMES {
+        let widest = colors
+            .iter_mut()
+            .chain([&mut depth, &mut stencil])
+            .max_by_key(|m| m.values().len())
             .expect("a pixel has aspects");
-        let hull = aspects[widest]
-            .texel
-            .map(Texel::hull)
-            .expect("several values");
-        aspects[widest].values = smallvec::smallvec![Sample {
+        let hull = widest.texel.map(Texel::hull).expect("several values");
+        widest.merged = Some(Sample {
             value: hull,
             origin: Origin::default(),
-        }];
-        merged = merged.with(Rule::MergedAlternatives);
+        });
+        why = why.with(Rule::MergedAlternatives);
     }
-    let why = aspects
+    let why = colors
         .iter()
-        .filter(|m| m.values.len() > 1)
-        .fold(merged, |r, m| r.union(m.rules));
-    let mut out: Outcomes = smallvec::smallvec![PixelOutcome {
-        colors: SmallVec::new(),
-        depth: None,
-        stencil: None,
-        why: if count(&aspects) > 1 { why } else { merged },
-        tags: SmallVec::new(),
-    }];
-    for (i, m) in aspects.iter().enumerate() {
-        let set = |o: &mut PixelOutcome, v: Option<Sample>| match i {
-            _ if i < buffers => o.colors.push(v),
-            _ if i == buffers => o.depth = v,
-            _ => o.stencil = v,
-        };
-        if m.values.len() <= 1 {
+        .chain([&depth, &stencil])
+        .filter(|m| m.values().len() > 1)
+        .fold(why, |r, m| {
+            r.union(m.texel.map_or(Rules::NONE, |t| t.rules))
+        });
+    let mut out: Outcomes = smallvec::smallvec![PixelOutcome { why, ..one }];
+    let buffers = colors.len();
+    for (i, m) in colors.iter().chain([&depth, &stencil]).enumerate() {
+        if m.values().len() <= 1 {
             for o in &mut out {
-                set(o, m.values.first().copied());
+                let v = m.values().first().copied();
+                match i {
+                    _ if i < buffers => o.colors[i] = v,
+                    _ if i == buffers => o.depth = v,
+                    _ => o.stencil = v,
+                }
             }
             continue;
         }
         let mut next = Outcomes::new();
         for o in &out {
-            for v in &m.values {
+            for v in m.values() {
                 let mut o = o.clone();
-                set(&mut o, Some(*v));
+                match i {
+                    _ if i < buffers => o.colors[i] = Some(*v),
+                    _ if i == buffers => o.depth = Some(*v),
+                    _ => o.stencil = Some(*v),
+                }
                 next.push(o);
             }
         }

@@ -18,8 +18,8 @@ impl Executor<'_> {
         &mut self,
         targets: &Targets,
         rec: &mut FragmentRecord,
-        mut lanes: Lanes,
-    ) -> Lanes {
+        lanes: &mut Lanes,
+    ) {
         let f = rec.fragment;
         let (x, y) = (f.x as u32, f.y as u32);
         let single = lanes.len() == 1;
@@ -86,7 +86,6 @@ impl Executor<'_> {
                 }
             }
         }
-        lanes
     }
 
     /// The profile's hook on a colour write: softpipe's tile cache (tile_cache.rs) holds what

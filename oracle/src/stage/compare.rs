@@ -2,7 +2,7 @@
 
 use smallvec::SmallVec;
 
-use super::{FragmentRecord, Lanes};
+use super::{FragmentRecord, Lane, Lanes};
 use crate::depth::{self, Outcome};
 use crate::execute::Executor;
 use crate::outcome::stencil_sample;
@@ -21,12 +21,31 @@ fn indices(s: &Sample, bits: u8) -> SmallVec<[u32; 1]> {
 impl Executor<'_> {
     /// GL 4.6 §17.3.3: `(ref & mask) func (stored & mask)`, per face of an undecidable facing
     /// (one fragment of either face); with the test off or no stencil buffer it passes.
-    pub(super) fn stencil_compare(&self, rec: &mut FragmentRecord, lanes: Lanes) -> Lanes {
+    pub(super) fn stencil_compare(&self, rec: &mut FragmentRecord, lanes: &mut Lanes) {
         let Some((_, bits)) = rec.stencil else {
             return self.face_split(rec, lanes);
         };
+        // One face and one stored index each: decided in place.
+        let single = |s: &Sample| s.value[0].lo == s.value[0].hi;
+        if rec.faces.len() == 1
+            && lanes
+                .iter()
+                .all(|l| l.outcome.stencil.as_ref().is_none_or(single))
+        {
+            let face = &rec.faces[0];
+            let reference = stencil::effective_reference(self.model.api, face.reference, bits);
+            for l in lanes.iter_mut() {
+                let Some(stored) = l.outcome.stencil.as_mut() else {
+                    continue;
+                };
+                let index = indices(stored, bits)[0];
+                *stored = stencil_sample(index);
+                l.stencil_pass = stencil::compare(face.func, reference, index, face.value_mask);
+            }
+            return;
+        }
         let mut out = Lanes::new();
-        for lane in lanes {
+        for lane in lanes.drain(..) {
             let Some(stored) = lane.outcome.stencil else {
                 out.push(lane);
                 continue;
@@ -47,16 +66,16 @@ impl Executor<'_> {
                 }
             }
         }
-        out
+        *lanes = out;
     }
 
     /// Without a stencil test, an undecidable facing still splits the outcomes by face.
-    fn face_split(&self, rec: &FragmentRecord, lanes: Lanes) -> Lanes {
+    fn face_split(&self, rec: &FragmentRecord, lanes: &mut Lanes) {
         if rec.faces.len() == 1 {
-            return lanes;
+            return;
         }
         let mut out = Lanes::new();
-        for lane in lanes {
+        for lane in lanes.drain(..) {
             for k in 0..rec.faces.len() {
                 let mut l = lane.clone();
                 l.face = k;
@@ -64,27 +83,25 @@ impl Executor<'_> {
                 out.push(l);
             }
         }
-        out
+        *lanes = out;
     }
 
     /// GL 4.6 §17.3.4: `incoming func stored` for the outcomes that passed the stencil test; an
     /// open comparison splits the outcome into pass and fail.
-    pub(super) fn depth_compare(&self, rec: &mut FragmentRecord, lanes: Lanes) -> Lanes {
+    pub(super) fn depth_compare(&self, rec: &mut FragmentRecord, lanes: &mut Lanes) {
         if rec.depth.is_none() {
-            return lanes;
+            return;
         }
         let state = self.ctx.depth;
-        let mut out = Lanes::new();
-        for mut lane in lanes {
-            let stored = match lane.outcome.depth {
-                Some(stored) if lane.stencil_pass => stored,
+        let f = rec.fragment;
+        for k in 0..lanes.len() {
+            let stored = match lanes[k].outcome.depth {
+                Some(stored) if lanes[k].stencil_pass => stored,
                 _ => {
-                    lane.depth_pass = lane.stencil_pass;
-                    out.push(lane);
+                    lanes[k].depth_pass = lanes[k].stencil_pass;
                     continue;
                 }
             };
-            let f = rec.fragment;
             let same = stored.origin == f.origin;
             let result = depth::test(state.func, rec.incoming, stored.value[0], same);
             if !same
@@ -96,21 +113,10 @@ impl Executor<'_> {
             let passes: &[bool] = match result {
                 Outcome::Pass => &[true],
                 Outcome::Fail => &[false],
-                Outcome::Either => {
-                    // Appendix A: other geometry's depth may differ; else the conversion.
-                    lane.outcome.why =
-                        lane.outcome
-                            .why
-                            .with(if stored.origin != Origin::default() {
-                                Rule::DepthNotInvariant
-                            } else {
-                                Rule::DepthConversion
-                            });
-                    &[true, false]
-                }
+                Outcome::Either => &[true, false],
             };
-            for &pass in passes {
-                if let Some(notes) = rec.notes.as_mut() {
+            if let Some(notes) = rec.notes.as_mut() {
+                for &pass in passes {
                     notes.push(crate::trace::depth_line(
                         &state,
                         rec.incoming,
@@ -118,11 +124,22 @@ impl Executor<'_> {
                         pass,
                     ));
                 }
-                let mut l = lane.clone();
-                l.depth_pass = pass;
-                out.push(l);
+            }
+            lanes[k].depth_pass = passes[0];
+            if result == Outcome::Either {
+                // Appendix A: other geometry's depth may differ; else the conversion.
+                let why = if stored.origin != Origin::default() {
+                    Rule::DepthNotInvariant
+                } else {
+                    Rule::DepthConversion
+                };
+                lanes[k].outcome.why = lanes[k].outcome.why.with(why);
+                let failed = Lane {
+                    depth_pass: false,
+                    ..lanes[k].clone()
+                };
+                lanes.push(failed);
             }
         }
-        out
     }
 }

@@ -115,15 +115,18 @@ impl Executor<'_> {
         let (x, y) = (f.x as u32, f.y as u32);
         let mut record = self.fragment_record(targets, f);
         let before = outcome::read(&self.memory, &targets.set, x, y);
-        let (lanes, mut after) = existence::split(before, f, pair);
-        let lanes = self.stencil_compare(&mut record, lanes);
-        let lanes = self.depth_compare(&mut record, lanes);
-        let lanes = self.stencil_update(&mut record, lanes);
-        let lanes = self.depth_write(&record, lanes);
-        let lanes = self.color_write(targets, &mut record, lanes);
+        let (mut lanes, mut after) = existence::split(before, f, pair);
+        self.stencil_compare(&mut record, &mut lanes);
+        self.depth_compare(&mut record, &mut lanes);
+        self.stencil_update(&mut record, &mut lanes);
+        self.depth_write(&record, &mut lanes);
+        self.color_write(targets, &mut record, &mut lanes);
         let stencil_fails = lanes.iter().any(|l| !l.stencil_pass);
         let depth_fails = lanes.iter().any(|l| l.stencil_pass && !l.depth_pass);
         let writes_color = lanes.iter().any(Lane::passes);
+        if after.is_empty() && lanes.len() == 1 {
+            after = smallvec::smallvec![lanes.pop().expect("one lane").outcome];
+        }
         for lane in lanes {
             outcome::push_unique(&mut after, lane.outcome);
         }

@@ -9,12 +9,12 @@ use crate::store::Sample;
 
 impl Executor<'_> {
     /// GL 4.6 §17.3.3: sfail, dpfail or dppass by the tests' results, through the write mask.
-    pub(super) fn stencil_update(&self, rec: &mut FragmentRecord, mut lanes: Lanes) -> Lanes {
+    pub(super) fn stencil_update(&self, rec: &mut FragmentRecord, lanes: &mut Lanes) {
         let Some((_, bits)) = rec.stencil else {
-            return lanes;
+            return;
         };
         let state = self.ctx.stencil;
-        for lane in &mut lanes {
+        for lane in lanes.iter_mut() {
             let Some(stored) = lane.outcome.stencil else {
                 continue;
             };
@@ -38,13 +38,12 @@ impl Executor<'_> {
             }
             lane.outcome.stencil = Some(stencil_sample(written));
         }
-        lanes
     }
 
     /// GL 4.6 §17.3.4: a fragment that passed both tests writes its depth if the mask allows.
-    pub(super) fn depth_write(&self, rec: &FragmentRecord, mut lanes: Lanes) -> Lanes {
+    pub(super) fn depth_write(&self, rec: &FragmentRecord, lanes: &mut Lanes) {
         if rec.depth.is_none() || !self.ctx.depth.write {
-            return lanes;
+            return;
         }
         for lane in lanes.iter_mut().filter(|l| l.passes()) {
             lane.outcome.depth = Some(Sample {
@@ -57,6 +56,5 @@ impl Executor<'_> {
                 origin: rec.fragment.origin,
             });
         }
-        lanes
     }
 }
