@@ -160,15 +160,16 @@ fn neg(a: Range) -> Range {
 
 /// Exact product in units (fixed point divides by the unit), as a rigorous interval.
 fn mul(g: Grid, a: Range, b: Range) -> Range {
-    let ps = [(a.lo, b.lo), (a.lo, b.hi), (a.hi, b.lo), (a.hi, b.hi)];
-    let lo = ps
-        .iter()
-        .map(|&(x, y)| mul_dir(x, y, false))
-        .fold(f64::INFINITY, f64::min);
-    let hi = ps
-        .iter()
-        .map(|&(x, y)| mul_dir(x, y, true))
-        .fold(f64::NEG_INFINITY, f64::max);
+    // The products of the ends, each pair once: an exact operand repeats its pairs, and the
+    // least and greatest of a repeated product are those of one.
+    let ends = |r: Range| if r.is_one_value() { 1 } else { 2 };
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &x in &[a.lo, a.hi][..ends(a)] {
+        for &y in &[b.lo, b.hi][..ends(b)] {
+            lo = lo.min(mul_dir(x, y, false));
+            hi = hi.max(mul_dir(x, y, true));
+        }
+    }
     match g {
         // Integer products are exact; p / max is exact when integral and at least 1/max from
         // an integer otherwise, so flooring the f64 quotient is exact.
