@@ -159,10 +159,25 @@ impl Plane {
 
     /// Holds one texel per pixel from now on.
     pub fn make_dense(&mut self) {
-        if self.is_uniform() {
-            let t = self.texels[0].clone();
-            self.texels = vec![t; self.pixels()];
+        if !self.is_uniform() {
+            return;
         }
+        let n = self.pixels();
+        let t = &self.texels[0];
+        // One inline value (the usual uniform plane: new storage, a clear) is written out
+        // directly, without a clone's checks per texel.
+        self.texels = match *t.alternatives.as_slice() {
+            [one] => {
+                let rules = t.rules;
+                (0..n)
+                    .map(|_| Texel {
+                        alternatives: Alternatives::from_buf([one]),
+                        rules,
+                    })
+                    .collect()
+            }
+            _ => vec![t.clone(); n],
+        };
     }
 
     /// This plane with one texel per pixel.
