@@ -83,6 +83,15 @@ pub(crate) fn batch_from(commands: &[Command], first: usize) -> Option<usize> {
         _ => None,
     };
     let this = program(first)?;
+    // A program that samples an image may sample one an earlier draw of the batch writes: its
+    // draws run one by one.
+    let samples = match this {
+        Program::Outputs(sources) => sources.iter().any(|s| matches!(s, Source::Texture { .. })),
+        Program::DepthOfField(_) | Program::MotionBlur(_) => true,
+    };
+    if samples {
+        return Some(first);
+    }
     if first > 0 && program(first - 1) == Some(this) {
         return None;
     }

@@ -61,7 +61,9 @@ impl Executor<'_> {
         };
         let old = plane.texel(x, y);
         let same = old.alternatives.len() == distinct.len()
-            && distinct.iter().all(|v| old.alternatives.contains(v));
+            && distinct
+                .iter()
+                .all(|v| old.alternatives.iter().any(|o| same_bits(o, v)));
         if distinct.is_empty() {
             return;
         }
@@ -91,4 +93,13 @@ impl Executor<'_> {
         }
         *plane.texel_mut(x, y) = next;
     }
+}
+
+/// Equal to the bit (a stored -0 is not the stored +0 it compares equal to).
+fn same_bits(a: &Sample, b: &Sample) -> bool {
+    a.origin == b.origin
+        && a.value
+            .iter()
+            .zip(&b.value)
+            .all(|(p, q)| (p.lo.to_bits(), p.hi.to_bits()) == (q.lo.to_bits(), q.hi.to_bits()))
 }
