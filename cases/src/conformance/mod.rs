@@ -14,6 +14,7 @@ pub mod kit;
 pub mod mrt;
 pub mod raster;
 pub mod rtt;
+pub mod shared_edges;
 pub mod stencil;
 
 use crate::ir::Scene;
@@ -33,5 +34,6 @@ pub fn all() -> Vec<Scene> {
     out.extend(depth_read::all());
     out.extend(blit_frames::all());
     out.extend(errors::all());
+    out.extend(shared_edges::all());
     out
 }
