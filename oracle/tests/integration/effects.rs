@@ -154,9 +154,9 @@ fn exact(plane: &Plane, x: u32, y: u32) -> Option<Vec<f64>> {
     })
 }
 
-/// The texel admits `want`; returns whether it is exactly `want`. Pixels deep inside a mesh can
-/// still be open in the oracle (FillRuleTie near a shared diagonal, see the report), so region
-/// tests require every texel to admit the derived value and most to be exactly it.
+/// The texel admits `want`; returns whether it is exactly `want`. A shared diagonal's tie is
+/// exactly one of its two triangles and outcomes are joint per pixel, so region tests require
+/// every texel to be exactly the derived value.
 fn admits(plane: &Plane, x: u32, y: u32, want: &[f64], what: &str) -> bool {
     let t = plane.texel(x, y);
     assert!(
@@ -166,9 +166,9 @@ fn admits(plane: &Plane, x: u32, y: u32, want: &[f64], what: &str) -> bool {
     t.is_exact()
 }
 
-/// Most (nine tenths) of `n` region texels are exact.
-fn mostly_exact(exact: usize, n: usize, what: &str) {
-    assert!(n > 0 && exact * 10 >= n * 9, "{what}: {exact} of {n} exact");
+/// Every one of `n` region texels is exact.
+fn all_exact(exact: usize, n: usize, what: &str) {
+    assert!(n > 0 && exact == n, "{what}: {exact} of {n} exact");
 }
 
 fn assert_exact(plane: &Plane, x: u32, y: u32, want: &[f64], what: &str) {
@@ -433,7 +433,7 @@ fn the_portable_shadow_darkens_once_and_only_the_stencilled_ground() {
             exact += (admits(color, x, y, &u8s(kit::WHITE), "lit ground")
                 && admits(stencil, x, y, &[1.0], "receiver mark")) as usize;
         }
-        mostly_exact(exact, lit.len(), "lit ground");
+        all_exact(exact, lit.len(), "lit ground");
     }
 }
 
@@ -448,7 +448,7 @@ fn without_the_stencil_guard_the_overlapping_projection_darkens_twice() {
         .iter()
         .filter(|&&(x, y)| darkened(color.texel(x, y), 2))
         .count();
-    mostly_exact(twice, dark.len(), "darkened twice");
+    all_exact(twice, dark.len(), "darkened twice");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -498,7 +498,7 @@ fn the_stencil_is_one_exactly_on_the_mirror() {
         }
     }
     assert!(inside > 100 && outside > 100, "{inside} {outside}");
-    mostly_exact(exact, inside, "mirror stencil");
+    all_exact(exact, inside, "mirror stencil");
 }
 
 #[test]
@@ -783,7 +783,7 @@ fn velocity_motion_blur_keeps_still_and_uniform_regions() {
             }
         }
         assert!(still > 1000 && moving > 10, "{still} {moving}");
-        mostly_exact(moving_exact, moving, "moving boxes");
+        all_exact(moving_exact, moving, "moving boxes");
     }
 }
 
@@ -925,5 +925,5 @@ fn depth_and_stencil_blits_copy_every_determined_value() {
         }
     }
     assert!(n > 50, "{n}");
-    mostly_exact(e, n, "box ids");
+    all_exact(e, n, "box ids");
 }
