@@ -242,10 +242,10 @@ fn new_corner<'a>(
     };
     let z = zc * oow * z_scale + z_translate;
     let (y, driver_y) = match rows {
-        // wgpu's GL backend flipped y itself and draws with GL's viewport, into rows the oracle
-        // numbers top-down.
+        // wgpu's GL backend flipped y itself and draws with the viewport moved to the top
+        // (GL y = height - o_y at its centre), into rows the oracle numbers top-down.
         Rows::TopDown { height } if stack.wgpu_gl => {
-            let y = yc * oow * half_h + oy;
+            let y = yc * oow * half_h + (height as f32 - oy);
             (height as f64 - y as f64, y)
         }
         Rows::BottomUp => {

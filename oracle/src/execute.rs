@@ -655,6 +655,8 @@ impl Executor<'_> {
         }
         for (l, p) in levels.iter_mut().zip(planes) {
             l.color = Some(p);
+            // Written other than by a draw: its joint records are stale (outcome.rs).
+            l.writes += 1;
         }
         self.trace_mipmap(i, t);
     }

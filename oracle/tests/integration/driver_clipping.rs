@@ -125,3 +125,26 @@ fn triangles_wholly_outside_are_dropped_and_wholly_inside_kept() {
         assert_eq!(inside.readbacks[0].plane.texel(0, 0).hull()[0].lo, 1.0);
     }
 }
+
+/// wgpu's GL backend draws with the viewport moved to the top of the target (its y flip): a
+/// clipped triangle's new vertices must land where its unclipped vertices would. In the corpus
+/// scene a 1x1 viewport sits at the bottom-left of a 32x32 R8 texture and a triangle crossing
+/// x = w and y = w covers it: after the blend (R = 0.71 * (1 - 1), a missing destination alpha
+/// reads 1) pixel (0, 0) holds 0 and every other pixel keeps the clear's 255.
+#[test]
+fn wgpu_gl_puts_a_clipped_triangle_in_its_viewport() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../cases/corpus/softpipe-r8-blend-reads-cleared-alpha.ron");
+    let scene = umbra_cases::load::load_file(&path).expect("the corpus scene loads");
+    let wgpu_gl = Model {
+        mode: umbra_oracle::Mode::Profile(Driver::Llvmpipe),
+        api: umbra_oracle::Api::Vulkan,
+    };
+    let color = &predict(&scene, wgpu_gl).readbacks[0].plane;
+    for y in 0..color.height {
+        for x in 0..color.width {
+            let want = if (x, y) == (0, 0) { 0.0 } else { 255.0 };
+            assert_eq!(color.texel(x, y).hull()[0].lo, want, "({x},{y})");
+        }
+    }
+}
