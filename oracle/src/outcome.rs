@@ -238,12 +238,12 @@ fn same_values(a: &PixelOutcome, b: &PixelOutcome) -> bool {
 
 /// Keeps `outcomes` as the pixel's joint record when they are several (and not too many),
 /// else forgets any record of the pixel.
-pub fn store(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32, outcomes: Outcomes) {
+pub fn store(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32, outcomes: &[PixelOutcome]) {
     if outcomes.len() > 1 && outcomes.len() <= MAX_OUTCOMES {
         let record = JointRecord {
             targets: targets.clone(),
             stamps: stamps(memory, targets),
-            outcomes,
+            outcomes: outcomes.iter().cloned().collect(),
         };
         memory.joint.insert((x, y), record);
     } else if !memory.joint.is_empty() {

@@ -9,8 +9,11 @@ use crate::shared_edge::PairRole;
 
 /// The outcomes the fragment is applied to, and those it leaves as they are.
 pub(super) fn split(before: Outcomes, f: &Fragment, pair: Option<PairRole>) -> (Lanes, Outcomes) {
-    let mut applied = Lanes::new();
     let mut skipped = Outcomes::new();
+    if pair.is_none() && f.maybe.is_empty() {
+        return (before.into_iter().map(Lane::new).collect(), skipped);
+    }
+    let mut applied = Lanes::new();
     for o in before {
         match pair {
             None if f.maybe.is_empty() => applied.push(Lane::new(o)),

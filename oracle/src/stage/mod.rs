@@ -125,16 +125,21 @@ impl Executor<'_> {
         let depth_fails = lanes.iter().any(|l| l.stencil_pass && !l.depth_pass);
         let writes_color = lanes.iter().any(Lane::passes);
         if after.is_empty() && lanes.len() == 1 {
-            after = smallvec::smallvec![lanes.pop().expect("one lane").outcome];
+            // One outcome after (which `settle` leaves as it is): written back where it lies,
+            // no record of it kept.
+            let after = std::slice::from_ref(&lanes[0].outcome);
+            self.write_back(targets, (x, y), after, &record, writes_color);
+            outcome::store(&mut self.memory, &targets.set, x, y, after);
+        } else {
+            for lane in lanes {
+                outcome::push_unique(&mut after, lane.outcome);
+            }
+            if let Some(role) = pair.filter(|r| !r.first) {
+                outcome::settle(&mut after, role.pair);
+            }
+            self.write_back(targets, (x, y), &after, &record, writes_color);
+            outcome::store(&mut self.memory, &targets.set, x, y, &after);
         }
-        for lane in lanes {
-            outcome::push_unique(&mut after, lane.outcome);
-        }
-        if let Some(role) = pair.filter(|r| !r.first) {
-            outcome::settle(&mut after, role.pair);
-        }
-        self.write_back(targets, (x, y), &after, &record, writes_color);
-        outcome::store(&mut self.memory, &targets.set, x, y, after);
         if let Some(notes) = record.notes {
             self.trace_fragment(
                 index,

@@ -7,7 +7,7 @@ use super::FragmentRecord;
 use crate::draw::Targets;
 use crate::execute::Executor;
 use crate::memory::ImageId;
-use crate::outcome::Outcomes;
+use crate::outcome::PixelOutcome;
 use crate::rule::Rules;
 use crate::store::{Aspect, Sample, Texel};
 
@@ -18,7 +18,7 @@ impl Executor<'_> {
         &mut self,
         targets: &Targets,
         (x, y): (u32, u32),
-        after: &Outcomes,
+        after: &[PixelOutcome],
         rec: &FragmentRecord,
         writes_color: bool,
     ) {
