@@ -2,6 +2,9 @@
 //! a depth sample and a stencil value that hold together. The planes keep each aspect's values
 //! (the marginals of the outcomes); [`JointRecord`]s keep the tuples where they are correlated.
 
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
 use smallvec::SmallVec;
 
 use crate::memory::{ImageId, Memory};
@@ -75,7 +78,32 @@ pub struct JointRecord {
 }
 
 /// The pixels whose outcomes are correlated, by position.
-pub type JointTable = std::collections::HashMap<(u32, u32), JointRecord>;
+pub type JointTable = HashMap<(u32, u32), JointRecord, BuildHasherDefault<PixelHasher>>;
+
+/// FxHash's multiplicative step over a pixel's coordinates: the keys are small integers no
+/// adversary picks, so SipHash's cost buys nothing.
+#[derive(Default)]
+pub struct PixelHasher(u64);
+
+impl PixelHasher {
+    fn add(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+}
+
+impl Hasher for PixelHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        bytes.iter().for_each(|b| self.add(*b as u64));
+    }
+
+    fn write_u32(&mut self, n: u32) {
+        self.add(n as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
 
 fn stamps(memory: &Memory, targets: &TargetSet) -> SmallVec<[u64; 3]> {
     targets.images().map(|id| memory.image(id).writes).collect()
