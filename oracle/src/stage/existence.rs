@@ -8,6 +8,7 @@ use crate::outcome::{push_unique, Outcomes, PairState, PixelOutcome, Tag};
 use crate::shared_edge::PairRole;
 
 /// The outcomes the fragment is applied to, and those it leaves as they are.
+#[inline(always)]
 pub(super) fn split(before: Outcomes, f: &Fragment, pair: Option<PairRole>) -> (Lanes, Outcomes) {
     let mut skipped = Outcomes::new();
     if pair.is_none() && f.maybe.is_empty() {
