@@ -15,7 +15,7 @@ use smallvec::{smallvec, SmallVec};
 use umbra_cases::ir::{Rect, Vertex};
 
 use crate::model::{Api, Driver, Model};
-use crate::transform::{Corner, Rows, WindowVertex};
+use crate::transform::{Corner, Rows, ViewportScale, WindowVertex};
 
 /// The view volume's planes in the draw module's order (draw_context.c: x <= w, x >= -w,
 /// y <= w, y >= -w, near, far), each as (x, y, z, w) coefficients of the signed distance, with
@@ -225,13 +225,14 @@ fn new_corner<'a>(
     stack: Stack,
 ) -> Corner<'a> {
     let [xc, yc, zc, wc] = n.position;
-    let half_w = viewport.width as f32 / 2.0;
-    let half_h = viewport.height as f32 / 2.0;
-    let ox = viewport.x as f32 + half_w;
-    let oy = viewport.y as f32 + half_h;
-    // GL 4.6 §13.8.1: the depth range is clamped to [0, 1].
-    let near = depth_range[0].clamp(0.0, 1.0);
-    let far = depth_range[1].clamp(0.0, 1.0);
+    let ViewportScale {
+        half_w,
+        half_h,
+        ox,
+        oy,
+        near,
+        far,
+    } = ViewportScale::of(viewport, depth_range);
     let oow = 1.0 / wc;
     let x = xc * oow * half_w + ox;
     // wgpu's GL backend: GL's depth transformation z_w = z_d (f - n) / 2 + (n + f) / 2.

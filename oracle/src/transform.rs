@@ -18,17 +18,46 @@ pub struct WindowVertex {
     pub inv_w: f64,
 }
 
+/// The parameters of the viewport transformation (GL 4.6 §13.8.1) in binary32: p_x/2, p_y/2,
+/// the centre (o_x, o_y) and the depth range n, f.
+#[derive(Debug, Clone, Copy)]
+pub struct ViewportScale {
+    pub half_w: f32,
+    pub half_h: f32,
+    pub ox: f32,
+    pub oy: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+impl ViewportScale {
+    pub fn of(viewport: Rect, depth_range: [f32; 2]) -> ViewportScale {
+        let half_w = viewport.width as f32 / 2.0;
+        let half_h = viewport.height as f32 / 2.0;
+        ViewportScale {
+            half_w,
+            half_h,
+            ox: viewport.x as f32 + half_w,
+            oy: viewport.y as f32 + half_h,
+            // GL 4.6 §13.8.1: the depth range is clamped to [0, 1].
+            near: depth_range[0].clamp(0.0, 1.0),
+            far: depth_range[1].clamp(0.0, 1.0),
+        }
+    }
+}
+
 /// The viewport transformation of one vertex (GL 4.6 §13.8.1, eq. 13.2 with the ZERO_TO_ONE
 /// depth mode: x_w = (p_x/2) x_d + o_x, y_w = (p_y/2) y_d + o_y, z_w = (f - n) z_d + n).
 pub fn to_window(model: Model, v: &Vertex, viewport: Rect, depth_range: [f32; 2]) -> WindowVertex {
     let [xc, yc, zc, wc] = v.position;
-    let half_w = viewport.width as f32 / 2.0;
-    let half_h = viewport.height as f32 / 2.0;
-    let ox = viewport.x as f32 + half_w;
-    let oy = viewport.y as f32 + half_h;
-    // GL 4.6 §13.8.1: the depth range is clamped to [0, 1].
-    let n = depth_range[0].clamp(0.0, 1.0);
-    let f = depth_range[1].clamp(0.0, 1.0);
+    let ViewportScale {
+        half_w,
+        half_h,
+        ox,
+        oy,
+        near: n,
+        far: f,
+    } = ViewportScale::of(viewport, depth_range);
     match model.driver() {
         // llvmpipe, zink and lavapipe share Mesa's draw module: fma(x * (1/w), scale, trans) in
         // binary32 (docs/drivers.md, "Depth conversion and interpolation").
