@@ -15,9 +15,9 @@ const H: u32 = 4;
 /// of the centres of column 4.
 const CROSSING: f32 = 4.5 + 1.0 / 4096.0;
 
-/// z_c = 1 + (x_w - CROSSING) / 16 at the vertices (w = 1); every vertex inside x and y.
-fn far_plane_scene() -> Scene {
-    let z = |x: f32| 1.0 + (x - CROSSING) / 16.0;
+/// The triangle (0, 0), (16, 0), (0, 4) in window pixels, its clip z `z(x_w)` at each vertex
+/// (w = 1), drawn with depth ALWAYS and stencil INCR after clearing, the stencil read back.
+fn counting_scene(z: impl Fn(f32) -> f32) -> Scene {
     let p = |x: f32, y: f32| vertex(W, H, x, y, z(x), vec![]);
     test_scene(
         W,
@@ -33,6 +33,11 @@ fn far_plane_scene() -> Scene {
             Command::ReadBack(ReadBuffer::Stencil),
         ],
     )
+}
+
+/// z_c = 1 + (x_w - CROSSING) / 16 at the vertices (w = 1); every vertex inside x and y.
+fn far_plane_scene() -> Scene {
+    counting_scene(|x| 1.0 + (x - CROSSING) / 16.0)
 }
 
 /// The new vertex on edge v0 -> v1 by draw_pipe_clip.c's formulas in binary32: far-plane
@@ -94,26 +99,7 @@ fn the_clipped_edge_owns_pixel_centres_as_the_driver_snaps_it() {
 /// A triangle wholly beyond one plane gives no fragment, one wholly inside is drawn as given.
 #[test]
 fn triangles_wholly_outside_are_dropped_and_wholly_inside_kept() {
-    let p = |x: f32, y: f32, z: f32| vertex(W, H, x, y, z, vec![]);
-    let scene = |z: f32| {
-        test_scene(
-            W,
-            H,
-            vec![
-                clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), Some(0)),
-                depth_test(CompareFunc::Always, true),
-                stencil_both(StencilFace {
-                    dppass: StencilOp::Incr,
-                    ..StencilFace::default()
-                }),
-                flat(
-                    vec![p(0.0, 0.0, z), p(16.0, 0.0, z), p(0.0, 4.0, z)],
-                    [1.0; 4],
-                ),
-                Command::ReadBack(ReadBuffer::Stencil),
-            ],
-        )
-    };
+    let scene = |z: f32| counting_scene(|_| z);
     for driver in [Driver::Llvmpipe, Driver::Softpipe, Driver::Lavapipe] {
         let model = Model::profile(driver);
         let beyond = predict(&scene(1.5), model);
