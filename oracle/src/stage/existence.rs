@@ -17,7 +17,6 @@ pub(super) fn split(before: Outcomes, f: &Fragment, pair: Option<PairRole>) -> (
     let mut applied = Lanes::new();
     for o in before {
         match pair {
-            None if f.maybe.is_empty() => applied.push(Lane::new(o)),
             // GL 4.6 §14.6.1: the fragment may or may not be produced.
             None => either(&mut applied, &mut skipped, o, f),
             Some(role) => paired(&mut applied, &mut skipped, o, f, role),
