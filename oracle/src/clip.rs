@@ -15,7 +15,7 @@ use smallvec::{smallvec, SmallVec};
 use umbra_cases::ir::{Rect, Vertex};
 
 use crate::model::{Api, Driver, Model};
-use crate::transform::{Corner, Rows, ViewportScale, WindowVertex};
+use crate::transform::{self, Corner, Rows, ViewportScale, WindowVertex};
 
 /// The view volume's planes in the draw module's order (draw_context.c: x <= w, x >= -w,
 /// y <= w, y >= -w, near, far), each as (x, y, z, w) coefficients of the signed distance, with
@@ -44,7 +44,8 @@ pub fn triangles<'a>(
         return smallvec![whole()];
     };
     let stack = Stack::of(model, driver);
-    let positions = tri.map(|v| stack.clip_position(v.position.map(flush_denormal)));
+    // The vertex stage flushes denormal outputs to zero, so clipping sees the flushed position.
+    let positions = tri.map(|v| stack.clip_position(v.position.map(transform::flush_denormal)));
     let masks = positions.map(|p| outside_mask(p, stack));
     // draw_pipe_clip.c clip_tri: inside every plane, as is; outside one plane, nothing.
     let mask = masks[0] | masks[1] | masks[2];
@@ -107,16 +108,6 @@ struct Node<'a> {
     position: [f32; 4],
     varyings: Cow<'a, [[f32; 4]]>,
     original: Option<usize>,
-}
-
-/// The vertex stage flushes denormal outputs to zero (GLSL 4.60 §4.7.1; docs/drivers.md,
-/// "Denormal clip coordinates"), so clipping sees the flushed position.
-fn flush_denormal(c: f32) -> f32 {
-    if c.is_subnormal() {
-        0.0
-    } else {
-        c
-    }
 }
 
 /// The planes `p` is outside of, bit k for plane k: the vertex stage's cliptest

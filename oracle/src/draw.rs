@@ -17,7 +17,6 @@ use crate::framebuffer;
 use crate::interpolate::Interpolator;
 use crate::lint::LintKind;
 use crate::memory::ImageId;
-use crate::model::Model;
 use crate::outcome::TargetSet;
 use crate::range::{Range, Rgba};
 use crate::raster::{self, Coverage, Facing};
@@ -189,7 +188,10 @@ impl Executor<'_> {
         for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {
             let tri = [&tri[0], &tri[1], &tri[2]];
             // A denormal w may be flushed to 0 (GLSL 4.60 §4.7.1; every Mesa driver does).
-            if tri.iter().any(|v| flush_denormal(v.position[3]) <= 0.0) {
+            if tri
+                .iter()
+                .any(|v| transform::flush_denormal(v.position[3]) <= 0.0)
+            {
                 self.lint(
                     index,
                     LintKind::Unmodelled {
@@ -295,7 +297,7 @@ impl Executor<'_> {
         );
         // The profiles clipped the geometry itself (clip.rs); spec mode clips per fragment.
         let z_clip = if self.model.is_spec() {
-            z_clipping(self.model, tri, clip_slack > 0.0)
+            z_clipping(tri, clip_slack > 0.0)
         } else {
             None
         };
@@ -515,16 +517,6 @@ pub fn show4(c: Rgba) -> String {
     format!("({})", c.map(show).join(", "))
 }
 
-/// `x` with a denormal flushed to zero, as every Mesa driver's vertex stage does (measured:
-/// a triangle at z_c = -1e-45 is drawn on all five stacks, not clipped).
-fn flush_denormal(x: f32) -> f32 {
-    if x.is_subnormal() {
-        0.0
-    } else {
-        x
-    }
-}
-
 /// Clip-space z clipping (GL 4.6 §13.7) when a vertex lies outside 0 <= z_c <= w_c.
 #[derive(Debug, Clone, Copy)]
 struct ZClip {
@@ -538,24 +530,15 @@ struct ZClip {
     cut: bool,
 }
 
-fn z_clipping(model: Model, tri: [&umbra_cases::ir::Vertex; 3], cut: bool) -> Option<ZClip> {
-    let z = |v: &umbra_cases::ir::Vertex| {
-        if model.is_spec() {
-            v.position[2]
-        } else {
-            flush_denormal(v.position[2])
-        }
-    };
-    let flush = if model.is_spec() {
-        tri.iter()
-            .filter(|v| v.position[2].is_subnormal())
-            .map(|v| (v.position[2] as f64 / v.position[3] as f64).abs())
-            .fold(0.0, f64::max)
-    } else {
-        0.0
-    };
+/// Spec mode's per-fragment z clipping of `tri` (the profiles clip the geometry, clip.rs).
+fn z_clipping(tri: [&umbra_cases::ir::Vertex; 3], cut: bool) -> Option<ZClip> {
+    let flush = tri
+        .iter()
+        .filter(|v| v.position[2].is_subnormal())
+        .map(|v| (v.position[2] as f64 / v.position[3] as f64).abs())
+        .fold(0.0, f64::max);
     tri.iter()
-        .any(|v| z(v) < 0.0 || z(v) > v.position[3])
+        .any(|v| v.position[2] < 0.0 || v.position[2] > v.position[3])
         .then_some(ZClip { flush, cut })
 }
 

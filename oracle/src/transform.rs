@@ -18,6 +18,17 @@ pub struct WindowVertex {
     pub inv_w: f64,
 }
 
+/// `x` with a denormal flushed to zero, as every Mesa driver's vertex stage does (GLSL 4.60
+/// §4.7.1 allows it; measured: a triangle at z_c = -1e-45 is drawn on all five stacks, not
+/// clipped; docs/drivers.md, "Denormal clip coordinates").
+pub fn flush_denormal(x: f32) -> f32 {
+    if x.is_subnormal() {
+        0.0
+    } else {
+        x
+    }
+}
+
 /// The parameters of the viewport transformation (GL 4.6 §13.8.1) in binary32: p_x/2, p_y/2,
 /// the centre (o_x, o_y) and the depth range n, f.
 #[derive(Debug, Clone, Copy)]
