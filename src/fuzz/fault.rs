@@ -272,3 +272,94 @@ fn constant_alpha_as_color(state: &mut BlendState) {
         };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use umbra_cases::conformance::kit::{depth_test, flat, test_scene, vertex};
+    use umbra_cases::ir::{Format, Framebuffer, Texture};
+
+    fn triangle() -> Command {
+        flat(
+            vec![
+                vertex(4, 4, 0.0, 0.0, 0.5, vec![]),
+                vertex(4, 4, 4.0, 0.0, 0.5, vec![]),
+                vertex(4, 4, 0.0, 4.0, 0.5, vec![]),
+            ],
+            [1.0; 4],
+        )
+    }
+
+    /// A scene drawing into an FBO whose one colour attachment is `format`, with blend colour
+    /// (2, 0.5, -1, 1).
+    fn blend_color_scene(format: Format) -> Scene {
+        let mut s = test_scene(
+            4,
+            4,
+            vec![
+                Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+                Command::BlendColor([2.0, 0.5, -1.0, 1.0]),
+                triangle(),
+            ],
+        );
+        s.textures.push(Texture {
+            format,
+            width: 4,
+            height: 4,
+            levels: 1,
+        });
+        s.framebuffers.push(Framebuffer {
+            attachments: vec![(
+                AttachmentPoint::Color(0),
+                Attachment::Texture {
+                    texture: 0,
+                    level: 0,
+                },
+            )],
+        });
+        s
+    }
+
+    #[test]
+    fn the_float_clamp_sets_the_clamped_colour_around_draws_into_float_buffers_only() {
+        let injected = Fault::FloatBlendColorClamped.inject(&blend_color_scene(Format::Rgba32f));
+        let colors: Vec<[f32; 4]> = injected
+            .scene
+            .commands
+            .iter()
+            .filter_map(|c| match c {
+                Command::BlendColor(k) => Some(*k),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(
+            colors,
+            [
+                [2.0, 0.5, -1.0, 1.0],
+                [1.0, 0.5, 0.0, 1.0],
+                [2.0, 0.5, -1.0, 1.0]
+            ]
+        );
+        assert_eq!(injected.origin, [0, 1, 2, 2, 2]);
+        let unorm = blend_color_scene(Format::Rgba8);
+        let untouched = Fault::FloatBlendColorClamped.inject(&unorm);
+        assert_eq!(untouched.scene.commands, unorm.commands);
+    }
+
+    #[test]
+    fn depth_equal_becomes_lequal_and_nothing_else_changes() {
+        let scene = test_scene(
+            4,
+            4,
+            vec![
+                depth_test(CompareFunc::Equal, true),
+                triangle(),
+                depth_test(CompareFunc::Less, true),
+            ],
+        );
+        let injected = Fault::DepthEqualAsLequal.inject(&scene);
+        let mut want = scene.commands.clone();
+        want[0] = depth_test(CompareFunc::LessEqual, true);
+        assert_eq!(injected.scene.commands, want);
+    }
+}
