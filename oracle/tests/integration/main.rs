@@ -22,6 +22,7 @@ mod depth_invariance;
 mod depth_of_field_read;
 mod driver_clipping;
 mod effects;
+mod joint_staleness;
 mod error_order;
 mod lecture_stencil;
 mod limits;
