@@ -37,7 +37,10 @@ fn mipmap_scene(mipmap: bool) -> Scene {
         depth_test(CompareFunc::Less, true),
         // Counter-clockwise (0, 0), (2, 0), (2, 2): its edge from (2, 2) to (0, 0) passes
         // through the centres (0.5, 0.5) and (1.5, 1.5); clip z 0 is window depth 0.5.
-        flat(vec![v(0.0, 0.0), v(2.0, 0.0), v(2.0, 2.0)], [0.0, 0.0, 1.0, 1.0]),
+        flat(
+            vec![v(0.0, 0.0), v(2.0, 0.0), v(2.0, 2.0)],
+            [0.0, 0.0, 1.0, 1.0],
+        ),
         Command::Depth(DepthState::default()),
     ];
     if mipmap {
