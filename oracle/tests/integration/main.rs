@@ -28,6 +28,7 @@ mod lecture_stencil;
 mod limits;
 mod lints_and_explain;
 mod mipmap;
+mod mutants_stage;
 mod program_formats;
 mod raster;
 mod rule_citations;
