@@ -315,11 +315,14 @@ impl Executor<'_> {
         // About half the bounding box is covered; growing by doubling copies every candidate.
         let area = ((x1 - x0).max(0) * (y1 - y0).max(0)) as usize;
         out.reserve(area * faces.len() / 2);
+        let mut runs = Vec::new();
         for y in y0..y1 {
             if crate::limits::out_of_time() {
                 return;
             }
-            for x in x0..x1 {
+            // Only the runs of the row that the edges leave open are queried.
+            setup.row_runs(y, x0, x1, &mut runs);
+            for x in runs.iter().flat_map(|&(a, b)| a..b) {
                 let Some(coverage) = setup.coverage(x, y) else {
                     continue;
                 };
