@@ -23,6 +23,7 @@ use crate::raster::{self, Coverage, Facing};
 use crate::rule::{Rule, Rules};
 use crate::scissor;
 use crate::shared_edge::{self, TieEdge, TieFragment};
+use crate::stage::Lanes;
 use crate::store::{Origin, Sample};
 use crate::transform::{self, Corner};
 
@@ -157,11 +158,13 @@ impl Executor<'_> {
         let roles = shared_edge::pair(&ties);
         // By command: the pixels whose depth EQUAL/NOTEQUAL test met other geometry.
         let mut equal_not_invariant = vec![std::collections::HashSet::new(); last + 1 - first];
+        let mut lanes = Lanes::new();
         for (k, (c, role)) in candidates.iter().zip(roles).enumerate() {
             if k % FRAGMENTS_PER_TIME_CHECK == 0 && crate::limits::out_of_time() {
                 return;
             }
-            if self.fragment_ops(c.command, c.triangle, &targets, &c.fragment, role) {
+            let (command, tri) = (c.command, c.triangle);
+            if self.fragment_ops(command, tri, &targets, &c.fragment, role, &mut lanes) {
                 equal_not_invariant[c.command - first].insert((c.fragment.x, c.fragment.y));
             }
         }

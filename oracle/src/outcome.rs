@@ -35,7 +35,7 @@ pub enum PairState {
 }
 
 /// One state the pixel may be in.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct PixelOutcome {
     /// By draw buffer; `None` where the buffer has no colour image.
     pub colors: SmallVec<[Option<Sample>; 1]>,
@@ -123,6 +123,52 @@ pub fn read(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
         }
     }
     product(memory, targets, x, y)
+}
+
+/// The pixel's outcome written into `into` when it holds exactly one (no valid joint record,
+/// one value in every aspect: the common case, and every profile's); `false` when it holds
+/// several ([`read`] gives them; `into` holds nothing of use). Written field by field where
+/// the caller keeps it: the record is large, and copying it cost more than reading it.
+pub fn read_single(
+    memory: &Memory,
+    targets: &TargetSet,
+    x: u32,
+    y: u32,
+    into: &mut PixelOutcome,
+) -> bool {
+    if let Some(record) = memory.joint.get(&(x, y)) {
+        if record.targets == *targets && record.stamps == stamps(memory, targets) {
+            return false;
+        }
+    }
+    let value = |id: Option<ImageId>, aspect| -> Option<Option<Sample>> {
+        match id.and_then(|id| texel(memory, id, aspect, x, y)) {
+            None => Some(None),
+            Some(t) => match *t.alternatives.as_slice() {
+                [] => Some(None),
+                [one] => Some(Some(one)),
+                _ => None,
+            },
+        }
+    };
+    let (Some(depth), Some(stencil)) = (
+        value(targets.depth, Aspect::Depth),
+        value(targets.stencil, Aspect::Stencil),
+    ) else {
+        return false;
+    };
+    into.colors.clear();
+    for id in &targets.colors {
+        let Some(color) = value(*id, Aspect::Color) else {
+            return false;
+        };
+        into.colors.push(color);
+    }
+    into.depth = depth;
+    into.stencil = stencil;
+    into.why = Rules::NONE;
+    into.tags.clear();
+    true
 }
 
 /// One aspect's values as the product ranges over them: the texel's, or their hull once

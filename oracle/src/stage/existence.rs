@@ -7,22 +7,28 @@ use crate::draw::Fragment;
 use crate::outcome::{push_unique, Outcomes, PairState, PixelOutcome, Tag};
 use crate::shared_edge::PairRole;
 
-/// The outcomes the fragment is applied to, and those it leaves as they are.
-#[inline(always)]
-pub(super) fn split(before: Outcomes, f: &Fragment, pair: Option<PairRole>) -> (Lanes, Outcomes) {
+/// The outcomes the fragment is applied to (written to `applied`), and those it leaves as
+/// they are (returned).
+pub(super) fn split(
+    before: Outcomes,
+    f: &Fragment,
+    pair: Option<PairRole>,
+    applied: &mut Lanes,
+) -> Outcomes {
+    applied.clear();
     let mut skipped = Outcomes::new();
     if pair.is_none() && f.maybe.is_empty() {
-        return (before.into_iter().map(Lane::new).collect(), skipped);
+        applied.extend(before.into_iter().map(Lane::new));
+        return skipped;
     }
-    let mut applied = Lanes::new();
     for o in before {
         match pair {
             // GL 4.6 §14.6.1: the fragment may or may not be produced.
-            None => either(&mut applied, &mut skipped, o, f),
-            Some(role) => paired(&mut applied, &mut skipped, o, f, role),
+            None => either(applied, &mut skipped, o, f),
+            Some(role) => paired(applied, &mut skipped, o, f, role),
         }
     }
-    (applied, skipped)
+    skipped
 }
 
 /// GL 4.6 §14.6.1: one of a pair, by what the pair's tag says of the outcome.

@@ -44,6 +44,13 @@ impl Lane {
         }
     }
 
+    /// As [`Lane::new`] made it, the outcome kept.
+    fn untested(&mut self) {
+        self.face = 0;
+        self.stencil_pass = true;
+        self.depth_pass = true;
+    }
+
     /// The fragment passed every test: it writes colour.
     pub fn passes(&self) -> bool {
         self.stencil_pass && self.depth_pass
@@ -102,8 +109,9 @@ impl Executor<'_> {
 
     /// Applies one fragment (of triangle `tri`, command `index`) to its pixel: the stages in
     /// the spec's order over every outcome of the pixel. `pair`: the fragment's part in a
-    /// shared-edge pair. Returns true when a depth EQUAL/NOTEQUAL test compared against other
-    /// geometry.
+    /// shared-edge pair. `lanes`: the caller's, kept from one fragment to the next so that a
+    /// pixel in one state is read into it in place. Returns true when a depth EQUAL/NOTEQUAL
+    /// test compared against other geometry.
     pub(crate) fn fragment_ops(
         &mut self,
         index: usize,
@@ -111,16 +119,30 @@ impl Executor<'_> {
         targets: &Targets,
         f: &Fragment,
         pair: Option<PairRole>,
+        lanes: &mut Lanes,
     ) -> bool {
         let (x, y) = (f.x as u32, f.y as u32);
         let mut record = self.fragment_record(targets, f);
-        let before = outcome::read(&self.memory, &targets.set, x, y);
-        let (mut lanes, mut after) = existence::split(before, f, pair);
-        self.stencil_compare(&mut record, &mut lanes);
-        self.depth_compare(&mut record, &mut lanes);
-        self.stencil_update(&mut record, &mut lanes);
-        self.depth_write(&record, &mut lanes);
-        self.color_write(targets, &mut record, &mut lanes);
+        if lanes.is_empty() {
+            lanes.push(Lane::new(PixelOutcome::default()));
+        }
+        lanes.truncate(1);
+        // A certain fragment on a pixel in one state: one lane, its outcome read where it lies.
+        let single = pair.is_none()
+            && f.maybe.is_empty()
+            && outcome::read_single(&self.memory, &targets.set, x, y, &mut lanes[0].outcome);
+        let mut after = if single {
+            lanes[0].untested();
+            outcome::Outcomes::new()
+        } else {
+            let before = outcome::read(&self.memory, &targets.set, x, y);
+            existence::split(before, f, pair, lanes)
+        };
+        self.stencil_compare(&mut record, lanes);
+        self.depth_compare(&mut record, lanes);
+        self.stencil_update(&mut record, lanes);
+        self.depth_write(&record, lanes);
+        self.color_write(targets, &mut record, lanes);
         let stencil_fails = lanes.iter().any(|l| !l.stencil_pass);
         let depth_fails = lanes.iter().any(|l| l.stencil_pass && !l.depth_pass);
         let writes_color = lanes.iter().any(Lane::passes);
@@ -131,7 +153,7 @@ impl Executor<'_> {
             self.write_back(targets, (x, y), after, &record, writes_color);
             outcome::store(&mut self.memory, &targets.set, x, y, after);
         } else {
-            for lane in lanes {
+            for lane in lanes.drain(..) {
                 outcome::push_unique(&mut after, lane.outcome);
             }
             if let Some(role) = pair.filter(|r| !r.first) {
