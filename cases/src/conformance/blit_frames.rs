@@ -1,9 +1,10 @@
 //! Blits where a framebuffer is not its attachments' size, and blits within one buffer.
 //!
-//! - A framebuffer whose attachments differ in size is their intersection (GL 4.6 §9.4.2): a
-//!   blit reads as ReadPixels does, so source pixels beyond the read framebuffer's intersection
-//!   are outside it (undefined, §18.3.1 / §18.2); the destination beyond the draw framebuffer's
-//!   intersection is undefined after the blit, a rendering command (§2.4, §9.4.2).
+//! - A framebuffer whose attachments differ in size is their intersection (GL 4.6 §9.4.2) for
+//!   rendering: the destination beyond the draw framebuffer's intersection is undefined after
+//!   the blit, a rendering command (§2.4). The source region is the intersection of the source
+//!   buffers being transferred (§18.3.1): a colour blit reads its read buffer's whole image,
+//!   whatever size the depth attachment is (Mesa clips at the framebuffer's size: a known bug).
 //! - A blit from a buffer to itself whose rectangles overlap has an undefined result (§18.3.1).
 //!
 //! Sources are an 8x8 RGBA8 texture holding a 0/1 pattern (exact in UNORM8); destinations are
@@ -56,7 +57,7 @@ fn with_small_depth(s: &mut Scene, color_texture: u32) -> u32 {
 }
 
 /// The pattern blitted (NEAREST, `src` to `dst`) from a 4x4 read framebuffer whose colour is
-/// 8x8 to the default framebuffer: outside the lower-left 4x4 the source is outside it.
+/// 8x8 to the default framebuffer: outside the lower-left 4x4 the colour is still read.
 fn read_framebuffer_smaller(what: &str, src: [i32; 4], dst: [i32; 4]) -> Scene {
     let (mut s, mut c) = with_pattern(&format!(
         "blit-read-framebuffer-smaller-than-its-color-{what}"

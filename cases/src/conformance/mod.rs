@@ -5,6 +5,7 @@
 pub mod blend;
 pub mod blit;
 pub mod blit_frames;
+pub mod blit_linear_edges;
 pub mod clip;
 pub mod completeness;
 pub mod depth;
@@ -33,6 +34,7 @@ pub fn all() -> Vec<Scene> {
     out.extend(clip::all());
     out.extend(depth_read::all());
     out.extend(blit_frames::all());
+    out.extend(blit_linear_edges::all());
     out.extend(errors::all());
     out.extend(shared_edges::all());
     out
