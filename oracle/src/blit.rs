@@ -17,6 +17,15 @@
 //! are undefined (§18.2.6), so spec mode admits any value (Rule::BlitSourceOutside). Every Mesa driver leaves such pixels untouched (measured, 600 random
 //! blits on llvmpipe and softpipe), and so do the profiles.
 //!
+//! Attachments of different sizes: §18.3.1 limits the region taken from the read framebuffer
+//! to "the intersection of the source buffers being transferred" (by `mask`; for colour the
+//! read buffer alone), and LINEAR sampling "outside the bounds of a source buffer" is
+//! CLAMP_TO_EDGE. §9.2's intersection of all attachments bounds rendering, i.e. the draw side
+//! only. So a colour blit reads the read buffer's whole image. Mesa clips the source rectangle
+//! to the framebuffer's intersection of all attachments (`fb->Width`), leaving the pixels beyond
+//! it untouched (a driver bug, modelled by the profiles), while its LINEAR footprint at the
+//! clipped edge reads the image's texels beyond it, as the spec says.
+//!
 //! Mesa also clips a source rectangle that reaches outside the read buffer by rounding the
 //! destination rectangle in binary32 (_mesa_clip_blit), which on a scaled axis leaves some
 //! in-range pixels untouched and writes some out-of-range ones (clamped): measured, not modelled
@@ -69,8 +78,12 @@ use crate::store::{Aspect, Origin, Plane, Sample, Texel};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Frame {
     /// The read framebuffer's size: with attachments of different sizes, the intersection
-    /// (GL 4.6 §9.4.2); a source texel beyond it is outside the read framebuffer.
+    /// (GL 4.6 §9.4.2). Mesa clips a blit's source to it (the profiles).
     pub read: (u32, u32),
+    /// GL 4.6 §18.3.1: the region taken from the read framebuffer, the intersection of the
+    /// source buffers being transferred (for colour the read buffer alone); a source texel
+    /// beyond it is outside the read framebuffer (spec mode).
+    pub source: (u32, u32),
     /// The draw framebuffer's size, likewise: the blit writes only inside it.
     pub draw: (u32, u32),
     /// Source and destination are the same buffer and the rectangles overlap.
@@ -82,6 +95,7 @@ impl Frame {
     pub fn of(src: &Plane, dst: &Plane) -> Frame {
         Frame {
             read: (src.width, src.height),
+            source: (src.width, src.height),
             draw: (dst.width, dst.height),
             overlap: false,
         }
@@ -133,21 +147,18 @@ pub fn blit_framed(
 ) -> Rules {
     let ax = Axis::new(src_rect[0], src_rect[2], dst_rect[0], dst_rect[2]);
     let ay = Axis::new(src_rect[1], src_rect[3], dst_rect[1], dst_rect[3]);
-    // umbra's wgpu backend blits from and to the attachments' own textures; Mesa (and the spec)
-    // from and to the framebuffers' areas.
+    // The source texels a blit may read, and the destination it may write: umbra's wgpu backend
+    // blits from and to the attachments' own textures; the spec reads the source buffers'
+    // intersection (§18.3.1); Mesa reads and writes within the framebuffers' areas (§9.4.2).
     let (read, draw) = if wgpu_emulated(model) {
         ((src.width, src.height), (dst.width, dst.height))
+    } else if model.is_spec() {
+        (frame.source, frame.draw)
     } else {
         (frame.read, frame.draw)
     };
-    let cropped;
-    let src = if read.0 < src.width || read.1 < src.height {
-        cropped = crop(src, read.0.min(src.width), read.1.min(src.height));
-        &cropped
-    } else {
-        src
-    };
-    if ax.is_empty() || ay.is_empty() || src.width == 0 || src.height == 0 {
+    let read = (read.0.min(src.width), read.1.min(src.height));
+    if ax.is_empty() || ay.is_empty() || read.0 == 0 || read.1 == 0 {
         return Rules::NONE;
     }
     let (xs, ys) = (
@@ -170,11 +181,12 @@ pub fn blit_framed(
         return undefined_overlap(dst, xs, ys);
     }
     let mesa_clip = is_mesa(model)
-        && ((ax.is_scaled() && ax.src_outside(src.width))
-            || (ay.is_scaled() && ay.src_outside(src.height)));
+        && ((ax.is_scaled() && ax.src_outside(read.0))
+            || (ay.is_scaled() && ay.src_outside(read.1)));
     let job = Job {
         model,
         src,
+        read,
         dst_size: (dst.width, dst.height),
         ax,
         ay,
@@ -215,21 +227,6 @@ fn undefined_overlap(dst: &mut Plane, xs: (i64, i64), ys: (i64, i64)) -> Rules {
     }
 }
 
-/// The lower-left `w` x `h` texels of `plane`.
-fn crop(plane: &Plane, w: u32, h: u32) -> Plane {
-    let mut out = Plane::uniform(plane.format, plane.aspect, w, h, plane.texel(0, 0).clone());
-    if plane.is_uniform() {
-        return out;
-    }
-    out.make_dense();
-    for y in 0..h {
-        for x in 0..w {
-            *out.texel_mut(x, y) = plane.texel(x, y).clone();
-        }
-    }
-    out
-}
-
 /// `[lo, hi)` of the destination span inside the buffer and the scissor.
 fn bounds(span: (i64, i64), extent: u32, scissor: Option<(i32, u32)>) -> (i64, i64) {
     let (mut lo, mut hi) = (span.0.max(0), span.1.min(extent as i64));
@@ -254,6 +251,8 @@ fn is_mesa(model: Model) -> bool {
 struct Job<'a> {
     model: Model,
     src: &'a Plane,
+    /// The lower-left texels of `src` the blit reads; a texel beyond them is outside.
+    read: (u32, u32),
     dst_size: (u32, u32),
     ax: Axis,
     ay: Axis,
@@ -307,8 +306,8 @@ impl Job<'_> {
         let mut rules = Rules::NONE;
         match self.filter {
             Filter::Nearest => {
-                let (cx, rx) = self.nearest_axis(self.ax, x, self.src.width, self.dst_size.0);
-                let (cy, ry) = self.nearest_axis(self.ay, y, self.src.height, self.dst_size.1);
+                let (cx, rx) = self.nearest_axis(self.ax, x, self.read.0, self.dst_size.0);
+                let (cy, ry) = self.nearest_axis(self.ay, y, self.read.1, self.dst_size.1);
                 rules = rules.union(rx).union(ry);
                 for &j in &cy {
                     for &i in &cx {
@@ -366,7 +365,7 @@ impl Job<'_> {
     }
 
     fn inside(&self, i: i64, j: i64) -> bool {
-        (0..self.src.width as i64).contains(&i) && (0..self.src.height as i64).contains(&j)
+        (0..self.read.0 as i64).contains(&i) && (0..self.read.1 as i64).contains(&j)
     }
 
     /// NEAREST texels on one axis for destination pixel `i`, with the rules of a tie.
@@ -457,7 +456,8 @@ impl Job<'_> {
     }
 
     /// LINEAR reads of destination pixel `(x, y)`: without and (spec only) with the rectangle
-    /// clamp.
+    /// clamp. GL 4.6 §18.3.1: a footprint beyond the source buffer reads as CLAMP_TO_EDGE, at
+    /// the read buffer's own edges (not the framebuffer's intersection); Mesa reads there too.
     fn linear_reads(&self, x: i64, y: i64, dst_format: Format) -> Vec<Read> {
         let w = self.src.width;
         let h = self.src.height;

@@ -612,8 +612,14 @@ impl Executor<'_> {
                 jobs.push((s, d, Aspect::Stencil));
             }
         }
+        // GL 4.6 §18.3.1: the region taken is the intersection of the source buffers transferred.
+        let source = jobs.iter().fold((u32::MAX, u32::MAX), |(w, h), (s, _, _)| {
+            let image = self.memory.image(*s);
+            (w.min(image.width), h.min(image.height))
+        });
         let mut frame = blit::Frame {
             read: framebuffer::size(scene, &self.memory, read),
+            source,
             draw: framebuffer::size(scene, &self.memory, draw),
             overlap: false,
         };

@@ -51,6 +51,7 @@ fn red(p: &Plane, x: u32) -> Option<f64> {
 fn source_beyond_a_smaller_read_framebuffer_is_outside_it() {
     let frame = Frame {
         read: (2, 1),
+        source: (2, 1),
         draw: (4, 1),
         overlap: false,
     };
@@ -71,6 +72,7 @@ fn source_beyond_a_smaller_read_framebuffer_is_outside_it() {
 fn a_smaller_draw_framebuffer_bounds_what_a_blit_writes() {
     let frame = Frame {
         read: (4, 1),
+        source: (4, 1),
         draw: (3, 1),
         overlap: false,
     };
@@ -92,6 +94,7 @@ fn a_smaller_draw_framebuffer_bounds_what_a_blit_writes() {
 fn an_overlapping_blit_within_one_buffer_writes_anything_in_spec_mode() {
     let frame = Frame {
         read: (4, 1),
+        source: (4, 1),
         draw: (4, 1),
         overlap: true,
     };

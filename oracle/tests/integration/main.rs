@@ -9,6 +9,7 @@ mod blend_snorm;
 mod blit;
 mod blit_axis;
 mod blit_frames;
+mod blit_linear_edges;
 mod blit_origins;
 mod clipping;
 mod completeness;
