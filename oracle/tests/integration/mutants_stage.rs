@@ -278,3 +278,24 @@ fn a_rejected_fragment_adds_nothing_to_an_undefined_depth() {
     assert!(t.rules.contains(Rule::UndefinedContents), "{t:?}");
     assert!(!t.rules.contains(Rule::DepthConversion), "{t:?}");
 }
+
+/// GL 4.6 §17.3.6: on a fixed-point buffer the blend result is clamped to [0, 1]. White plus
+/// 0.5 (127 or 128 of 255 after §2.3.5.2) under ONE, ONE is at least 1: exactly 255, a value
+/// the spec decides, so no rule leaves it open.
+#[test]
+fn an_additive_blend_that_saturates_is_exact() {
+    let s = test_scene(
+        4,
+        1,
+        vec![
+            clear(Some([1.0; 4]), None, None),
+            blend_all(BlendEquation::Add, BlendFactor::One, BlendFactor::One),
+            flat(full_viewport(0.5), [0.5; 4]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(0, 0);
+    assert!(t.is_exact() && t.admits(&[255.0; 4], 4), "{t:?}");
+    assert!(t.rules.is_empty(), "{t:?}");
+}
