@@ -9,7 +9,7 @@ use crate::execute::Executor;
 use crate::memory::ImageId;
 use crate::outcome::PixelOutcome;
 use crate::rule::Rules;
-use crate::store::{Aspect, Sample, Texel};
+use crate::store::{Aspect, Sample};
 
 impl Executor<'_> {
     /// Writes each aspect's marginal of `after` where it differs from what the texel holds;
@@ -81,17 +81,16 @@ impl Executor<'_> {
             }
             return;
         }
-        let mut next = Texel {
-            alternatives: Default::default(),
-            rules: Rules::NONE,
-        };
+        // Rewritten where it lies (a new texel moved into place cost a copy of it).
+        let next = plane.texel_mut(x, y);
+        next.alternatives.clear();
+        next.rules = Rules::NONE;
         for v in distinct {
             next.push(v);
         }
         if !next.is_exact() {
             next.rules = next.rules.union(rules);
         }
-        *plane.texel_mut(x, y) = next;
     }
 }
 
