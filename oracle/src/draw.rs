@@ -44,6 +44,17 @@ const FRAGMENTS_PER_TIME_CHECK: usize = 4096;
 /// Bytes of one rasterized fragment while a draw holds them all (footprint.rs).
 pub(crate) const CANDIDATE_BYTES: usize = std::mem::size_of::<Candidate>();
 
+/// Most candidates whose room is kept from one batch for the next (beyond it, freed).
+const SPARE_CANDIDATES_KEPT: usize = 1 << 15;
+
+thread_local! {
+    /// The last batch's candidate vector, emptied, for its room: a vector grown anew for each
+    /// batch copied every candidate at each doubling.
+    static SPARE_CANDIDATES: std::cell::Cell<Vec<Candidate>> = const {
+        std::cell::Cell::new(Vec::new())
+    };
+}
+
 /// A fragment found by rasterization, before the per-fragment operations.
 struct Candidate {
     /// The Draw command, and the triangle within it.
@@ -137,7 +148,7 @@ impl Executor<'_> {
             stencil,
             default_framebuffer: fb == umbra_cases::ir::FramebufferRef::Default,
         };
-        let mut candidates: Vec<Candidate> = Vec::new();
+        let mut candidates = SPARE_CANDIDATES.take();
         for index in first..=last {
             let Command::Draw(draw) = &scene.commands[index] else {
                 continue;
@@ -173,6 +184,10 @@ impl Executor<'_> {
                 let pixels = pixels.len();
                 self.lint(first + k, LintKind::DepthEqualNotInvariant { pixels });
             }
+        }
+        candidates.clear();
+        if candidates.capacity() <= SPARE_CANDIDATES_KEPT {
+            SPARE_CANDIDATES.set(candidates);
         }
     }
 
