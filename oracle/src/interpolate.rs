@@ -296,7 +296,7 @@ impl Interpolator {
 /// v1 under Vulkan's first-vertex one (lavapipe), which leaves the planes bit for bit as they
 /// were. The winding is the sign of the area in the driver's 24.8 fixed-point window
 /// coordinates. softpipe sorts its vertices by y (sp_setup.c setup_sort_vertices).
-fn setup_order(driver: Driver, p: &[[f32; 2]; 3]) -> [usize; 3] {
+pub(crate) fn setup_order(driver: Driver, p: &[[f32; 2]; 3]) -> [usize; 3] {
     if driver == Driver::Softpipe {
         let [y0, y1, y2] = p.map(|v| v[1]);
         return match (y0 <= y1, y1 <= y2, y2 <= y0, y0 <= y2, y2 <= y1) {
@@ -320,7 +320,7 @@ fn setup_order(driver: Driver, p: &[[f32; 2]; 3]) -> [usize; 3] {
 }
 
 /// The driver's number of GL row `y`.
-fn driver_row(rows: Rows, y: i64) -> i64 {
+pub(crate) fn driver_row(rows: Rows, y: i64) -> i64 {
     match rows {
         Rows::BottomUp => y,
         Rows::TopDown { height } => height as i64 - 1 - y,

@@ -34,6 +34,7 @@ pub mod prediction;
 pub mod raster;
 pub mod scissor;
 pub mod shared_edge;
+mod span;
 mod stage;
 pub mod stencil;
 pub mod tile_cache;

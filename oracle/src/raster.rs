@@ -1,8 +1,10 @@
 //! Polygon rasterization (GL 4.6 §14.6.1): vertex snapping, facing, and which pixel centres a
 //! triangle covers. Interpolation is in `interpolate.rs`.
 
-use crate::model::{Driver, Model};
-use crate::transform::{EdgeClip, WindowVertex};
+use crate::interpolate::driver_row;
+use crate::model::{Api, Driver, Model};
+use crate::span::Spans;
+use crate::transform::{EdgeClip, Rows, WindowVertex};
 
 /// Whether a pixel centre is covered.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -46,8 +48,8 @@ enum Edges {
     Interval { e: Box<OrientedEdges> },
     /// llvmpipe, zink, lavapipe: 8 subpixel bits, integer edge functions, a tie rule.
     Fixed { edges: [FixedEdge; 3] },
-    /// softpipe: float scanline spans.
-    Spans { v: [[f32; 2]; 3] },
+    /// softpipe: binary32 scanline spans (sp_setup.c) in the driver's rows `rows`.
+    Spans { v: Spans, rows: Rows },
 }
 
 /// Which edges own pixel centres exactly on them, in GL window coordinates (y up).
@@ -61,24 +63,48 @@ pub enum TieRule {
 /// SUBPIXEL_BITS >= 4, so a vertex may move by up to half of 1/16 pixel when snapped.
 pub(crate) const MIN_SUBPIXEL_HALF_STEP: f64 = 1.0 / 32.0;
 
-/// Sets up a triangle for `model`; `default_framebuffer` selects drivers' pbuffer tie rules,
-/// `clips` says where clipping cuts each edge (spec mode; see [`crate::transform::clip_edge`]).
-/// Returns `None` when the triangle produces no fragments.
+/// The target a triangle is drawn into as its driver sees it (the profiles): whether it is
+/// GL's default framebuffer, the order the driver numbers its rows in
+/// ([`crate::transform::driver_rows`]) and each vertex's window y in those rows.
+#[derive(Debug, Clone, Copy)]
+pub struct DriverView {
+    pub default_framebuffer: bool,
+    pub rows: Rows,
+    pub y: [f32; 3],
+}
+
+impl DriverView {
+    /// A framebuffer object whose rows the driver numbers as GL does, bottom row first.
+    pub fn framebuffer_object(v: &[WindowVertex; 3]) -> DriverView {
+        DriverView {
+            default_framebuffer: false,
+            rows: Rows::BottomUp,
+            y: v.map(|w| w.y as f32),
+        }
+    }
+}
+
+/// Sets up a triangle for `model`; `view` is its target as the driver sees it (the profiles'
+/// tie rules and softpipe's spans depend on it), `clips` says where clipping cuts each edge
+/// (spec mode; see [`crate::transform::clip_edge`]). Returns `None` when the triangle produces
+/// no fragments.
 pub fn setup(
     model: Model,
     v: &[WindowVertex; 3],
-    default_framebuffer: bool,
+    view: DriverView,
     clips: &[Option<EdgeClip>; 3],
 ) -> Option<Setup> {
     let (edges, ccw) = match model.driver() {
         None => spec_edges(v, clips),
         Some(Driver::Softpipe) => {
-            let p = v.map(|w| [w.x as f32, w.y as f32]);
-            let area = signed_area_f32(&p);
-            if area == 0.0 {
-                return None;
-            }
-            (Edges::Spans { v: p }, Some(area > 0.0))
+            // sp_setup.c works in the driver's rows: the GL frontend's inverted viewport gives
+            // a window-system buffer's vertices their y counted from the top.
+            let p = [0, 1, 2].map(|k| [v[k].x as f32, view.y[k]]);
+            let spans = Spans::new(&p)?;
+            // sp_setup.c: back-facing where calc_det < 0 (in the driver's rows).
+            let ccw = (softpipe_det(&p) < 0.0) != (view.rows == Rows::BottomUp);
+            let rows = view.rows;
+            (Edges::Spans { v: spans, rows }, Some(ccw))
         }
         Some(d) => {
             // lp_setup_tri.c: RNE((x_w - 0.5) * 256) in binary32: pixel centres at integers.
@@ -89,10 +115,7 @@ pub fn setup(
             if area == 0 {
                 return None;
             }
-            let tie = match (d, default_framebuffer) {
-                (Driver::Lavapipe, _) | (Driver::Zink, true) => TieRule::LeftTop,
-                _ => TieRule::LeftBottom,
-            };
+            let tie = tie_rule(model, d, view);
             (fixed_edges(&p, area, tie), Some(area > 0))
         }
     };
@@ -111,8 +134,29 @@ pub fn setup(
     })
 }
 
-fn signed_area_f32(p: &[[f32; 2]; 3]) -> f32 {
-    (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1])
+/// The tie rule of the integer-edge drivers in GL window coordinates. Each owns, besides left
+/// edges, the horizontal edges of least y in its own rows (lp_setup_tri.c's top-left rule;
+/// Vulkan 1.3 "Basic Polygon Rasterization", for lavapipe under zink and wgpu), except that
+/// llvmpipe honours `bottom_edge_rule`, which Mesa's GL frontend sets for a window-system
+/// buffer (st_atom_rasterizer.c: Y_0_TOP), and then owns those of greatest y; zink passes no
+/// such rule to Vulkan. Rows counted from the top turn least y into GL's top edges.
+/// wgpu's GL backend draws every target as a framebuffer object (no window-system buffer).
+fn tie_rule(model: Model, driver: Driver, view: DriverView) -> TieRule {
+    let window_system_buffer = view.default_framebuffer && model.api == Api::Gl;
+    let owns_least_y = !(driver == Driver::Llvmpipe && window_system_buffer);
+    let top_down = matches!(view.rows, Rows::TopDown { .. });
+    if owns_least_y == top_down {
+        TieRule::LeftTop
+    } else {
+        TieRule::LeftBottom
+    }
+}
+
+/// sp_setup.c calc_det: `cross(v0 - v2, v1 - v2)` in binary32.
+fn softpipe_det(p: &[[f32; 2]; 3]) -> f32 {
+    let (ex, ey) = (p[0][0] - p[2][0], p[0][1] - p[2][1]);
+    let (fx, fy) = (p[1][0] - p[2][0], p[1][1] - p[2][1]);
+    ex * fy - ey * fx
 }
 
 /// GL 4.6 §14.6.1 with SUBPIXEL_BITS >= 4: each window coordinate is known to within its own
@@ -222,7 +266,7 @@ impl Setup {
         match &self.edges {
             Edges::Interval { e } => interval_coverage(e, self.ccw, x, y),
             Edges::Fixed { edges } => fixed_coverage(edges, x, y),
-            Edges::Spans { v } => span_coverage(v, x, y),
+            Edges::Spans { v, rows } => span_coverage(v, driver_row(*rows, y), x),
         }
     }
 }
@@ -345,37 +389,11 @@ fn fixed_coverage(edges: &[FixedEdge; 3], x: i64, y: i64) -> Option<Coverage> {
     Some(Coverage::Inside)
 }
 
-/// softpipe's scanline spans (sp_setup.c): on the row through the pixel centre, the span
-/// `[(int)(xl + 0.5), (int)(xr + 0.5))` in binary32.
-fn span_coverage(v: &[[f32; 2]; 3], x: i64, y: i64) -> Option<Coverage> {
-    let (start, end) = softpipe_span(v, y)?;
+/// softpipe's span ([`crate::span`]) on the driver's row `row` (GL's bottom edges owned in a
+/// framebuffer object, its top edges in a window-system buffer, whose rows count from the top).
+fn span_coverage(v: &Spans, row: i64, x: i64) -> Option<Coverage> {
+    let (start, end) = v.row(row)?;
     (start <= x && x < end).then_some(Coverage::Inside)
-}
-
-/// softpipe's span `[start, end)` on row `y`, or `None` when the row misses the triangle.
-fn softpipe_span(v: &[[f32; 2]; 3], y: i64) -> Option<(i64, i64)> {
-    let yc = y as f32 + 0.5;
-    let ymin = v.iter().map(|p| p[1]).fold(f32::INFINITY, f32::min);
-    let ymax = v.iter().map(|p| p[1]).fold(f32::NEG_INFINITY, f32::max);
-    if !(yc >= ymin && yc < ymax) {
-        return None;
-    }
-    let mut xl = f32::INFINITY;
-    let mut xr = f32::NEG_INFINITY;
-    for k in 0..3 {
-        let a = v[k];
-        let b = v[(k + 1) % 3];
-        let (lo, hi) = if a[1] < b[1] { (a, b) } else { (b, a) };
-        if yc >= lo[1] && yc < hi[1] {
-            let t = (yc - lo[1]) / (hi[1] - lo[1]);
-            let xe = lo[0] + t * (hi[0] - lo[0]);
-            xl = xl.min(xe);
-            xr = xr.max(xe);
-        }
-    }
-    let start = (xl + 0.5) as i64;
-    let end = (xr + 0.5) as i64;
-    Some((start, end))
 }
 
 /// Spec-mode blocks of at most this many pixels are queried pixel by pixel.
@@ -400,7 +418,7 @@ impl Setup {
                 Some(span) => span,
                 None => return,
             },
-            Edges::Spans { v } => match softpipe_span(v, y) {
+            Edges::Spans { v, rows } => match v.row(driver_row(*rows, y)) {
                 Some(span) => span,
                 None => return,
             },
@@ -602,8 +620,13 @@ mod row_runs_tests {
                 _ => [None, None, None],
             };
             for model in models() {
-                for default_framebuffer in [false, true] {
-                    let Some(setup) = setup(model, &v, default_framebuffer, &clips) else {
+                let window_system = DriverView {
+                    default_framebuffer: true,
+                    rows: Rows::TopDown { height: 64 },
+                    y: v.map(|w| (64.0 - w.y) as f32),
+                };
+                for view in [DriverView::framebuffer_object(&v), window_system] {
+                    let Some(setup) = setup(model, &v, view, &clips) else {
                         continue;
                     };
                     let [x0, y0, x1, y1] = setup.bounds;

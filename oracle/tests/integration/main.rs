@@ -38,6 +38,7 @@ mod scissor;
 mod shared_edges;
 mod stencil;
 mod sweep;
+mod tie_rules;
 mod tile_cache;
 mod undecided_facing;
 mod vertex_boxes;

@@ -3,7 +3,7 @@
 //! position in the boxes agrees, open only where some positions disagree. Derived by hand.
 
 use umbra_oracle::model::Model;
-use umbra_oracle::raster::{self, Coverage, Facing};
+use umbra_oracle::raster::{self, Coverage, DriverView, Facing};
 use umbra_oracle::transform::WindowVertex;
 
 fn window(x: f64, y: f64) -> WindowVertex {
@@ -19,7 +19,8 @@ fn window(x: f64, y: f64) -> WindowVertex {
 /// the 1/16 grid, so each vertex lies anywhere in a box of half-width 1/32.
 fn coverage_of_pixel_15_0(y: f64) -> Option<Coverage> {
     let v = [window(0.03, y), window(16.03, y), window(0.03, 16.03)];
-    raster::setup(Model::GL_SPEC, &v, false, &[None; 3])
+    let view = DriverView::framebuffer_object(&v);
+    raster::setup(Model::GL_SPEC, &v, view, &[None; 3])
         .expect("a triangle")
         .coverage(15, 0)
 }
@@ -55,7 +56,8 @@ fn a_sliver_taller_than_the_boxes_has_a_decided_facing() {
             window(16.03, 0.03),
             window(8.03, 0.03 + h),
         ];
-        raster::setup(Model::GL_SPEC, &v, false, &[None; 3]).map(|s| s.facing(true))
+        let view = DriverView::framebuffer_object(&v);
+        raster::setup(Model::GL_SPEC, &v, view, &[None; 3]).map(|s| s.facing(true))
     };
     assert_eq!(facing(0.08), Some(Facing::Front));
     assert_eq!(facing(0.05), Some(Facing::Either));
