@@ -44,17 +44,6 @@ const FRAGMENTS_PER_TIME_CHECK: usize = 4096;
 /// Bytes of one rasterized fragment while a draw holds them all (footprint.rs).
 pub(crate) const CANDIDATE_BYTES: usize = std::mem::size_of::<Candidate>();
 
-/// Most candidates whose room is kept from one batch for the next (beyond it, freed).
-const SPARE_CANDIDATES_KEPT: usize = 1 << 15;
-
-thread_local! {
-    /// The last batch's candidate vector, emptied, for its room: a vector grown anew for each
-    /// batch copied every candidate at each doubling.
-    static SPARE_CANDIDATES: std::cell::Cell<Vec<Candidate>> = const {
-        std::cell::Cell::new(Vec::new())
-    };
-}
-
 /// A fragment found by rasterization, before the per-fragment operations.
 struct Candidate {
     /// The Draw command, and the triangle within it.
@@ -148,7 +137,7 @@ impl Executor<'_> {
             stencil,
             default_framebuffer: fb == umbra_cases::ir::FramebufferRef::Default,
         };
-        let mut candidates = SPARE_CANDIDATES.take();
+        let mut candidates: Vec<Candidate> = Vec::new();
         for index in first..=last {
             let Command::Draw(draw) = &scene.commands[index] else {
                 continue;
@@ -184,10 +173,6 @@ impl Executor<'_> {
                 let pixels = pixels.len();
                 self.lint(first + k, LintKind::DepthEqualNotInvariant { pixels });
             }
-        }
-        candidates.clear();
-        if candidates.capacity() <= SPARE_CANDIDATES_KEPT {
-            SPARE_CANDIDATES.set(candidates);
         }
     }
 
@@ -266,13 +251,8 @@ impl Executor<'_> {
                 .flatten()
         });
         let clip_slack = clips.iter().flatten().map(|c| c.slack).fold(0.0, f64::max);
-        let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
-        let view = raster::DriverView {
-            default_framebuffer: targets.default_framebuffer,
-            rows,
-            y: [0, 1, 2].map(|k| corners[k].driver_y),
-        };
-        let Some(setup) = raster::setup(self.model, &window, view, &clips) else {
+        let Some(setup) = raster::setup(self.model, &window, targets.default_framebuffer, &clips)
+        else {
             return;
         };
         let facing = setup.facing(self.ctx.raster.front_face == FrontFace::Ccw);
@@ -309,6 +289,7 @@ impl Executor<'_> {
         } else {
             Rules::NONE
         };
+        let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
         let interp = Interpolator::new(
             self.model,
             &window,
