@@ -251,8 +251,13 @@ impl Executor<'_> {
                 .flatten()
         });
         let clip_slack = clips.iter().flatten().map(|c| c.slack).fold(0.0, f64::max);
-        let Some(setup) = raster::setup(self.model, &window, targets.default_framebuffer, &clips)
-        else {
+        let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
+        let view = raster::DriverView {
+            default_framebuffer: targets.default_framebuffer,
+            rows,
+            y: [0, 1, 2].map(|k| corners[k].driver_y),
+        };
+        let Some(setup) = raster::setup(self.model, &window, view, &clips) else {
             return;
         };
         let facing = setup.facing(self.ctx.raster.front_face == FrontFace::Ccw);
@@ -289,7 +294,6 @@ impl Executor<'_> {
         } else {
             Rules::NONE
         };
-        let rows = transform::driver_rows(self.model, targets.default_framebuffer, height);
         let interp = Interpolator::new(
             self.model,
             &window,
