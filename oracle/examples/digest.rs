@@ -3,7 +3,9 @@
 //! seed 1, under GL and Vulkan spec mode and all four profiles, with explain traces at a few
 //! pixels. Run it on two builds and compare the lines.
 //!
-//! `cargo run --release -p umbra-oracle --example digest -- [--generated N] [--corpus DIR]`
+//! `cargo run --release -p umbra-oracle --example digest -- [--generated N] [--corpus DIR]
+//! [--per-scene MODEL]`; `--per-scene` prints one scene's prediction digest a line under that
+//! model (a name below), to find the scenes a change moved.
 
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
@@ -83,6 +85,7 @@ fn scenes(generated: usize, corpus: &PathBuf) -> Result<Vec<Scene>, String> {
 fn main() -> Result<(), String> {
     let mut generated = 1000;
     let mut corpus = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../cases/corpus"));
+    let mut per_scene = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -93,11 +96,24 @@ fn main() -> Result<(), String> {
                     .ok_or("--generated needs a count")?
             }
             "--corpus" => corpus = args.next().ok_or("--corpus needs a directory")?.into(),
+            "--per-scene" => {
+                let name = args.next().ok_or("--per-scene needs a model")?;
+                let model = models().into_iter().find(|(n, _)| *n == name);
+                per_scene = Some(model.ok_or(format!("--per-scene: no model {name}"))?.1);
+            }
             other => return Err(format!("unknown argument {other}")),
         }
     }
     let scenes = scenes(generated, &corpus)?;
     println!("scenes {}", scenes.len());
+    if let Some(model) = per_scene {
+        for s in &scenes {
+            let mut h = DefaultHasher::new();
+            hash_prediction(&predict(s, model), &mut h);
+            println!("{} {:016x}", s.name, h.finish());
+        }
+        return Ok(());
+    }
     for (name, model) in models() {
         let (mut pred, mut trace, mut peak) = (
             DefaultHasher::new(),
