@@ -75,8 +75,8 @@ pub(crate) struct Fragment {
 
 /// The last command of the batch of draws that command `first` begins: the Draw commands
 /// adjacent to it with an identical program (nothing but draws between them, so the state and
-/// framebuffer are the same), whose shared edges pair (GL 4.6 §14.6.1). `None` when `first`
-/// continues a batch begun before it.
+/// framebuffer are the same), whose shared edges pair (GL 4.6 §14.6.1); `None` when `first` is
+/// no Draw. The caller runs the draws after `first` that the batch holds as part of it.
 pub(crate) fn batch_from(commands: &[Command], first: usize) -> Option<usize> {
     let program = |i: usize| match commands.get(i) {
         Some(Command::Draw(d)) => Some(&d.program),
@@ -92,11 +92,11 @@ pub(crate) fn batch_from(commands: &[Command], first: usize) -> Option<usize> {
     if samples {
         return Some(first);
     }
-    if first > 0 && program(first - 1) == Some(this) {
-        return None;
-    }
     let mut last = first;
-    let mut vertices = 0;
+    let mut vertices = match &commands[first] {
+        Command::Draw(d) => d.vertices.len(),
+        _ => 0,
+    };
     while let Some(Command::Draw(d)) = commands.get(last + 1) {
         vertices += d.vertices.len();
         // A batch holds every fragment at once: at most one largest draw's worth of vertices.

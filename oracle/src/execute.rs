@@ -37,6 +37,8 @@ pub(crate) struct Executor<'a> {
     /// softpipe's colour tile cache (profile only).
     pub tile_cache: TileCache,
     pub blend_memo: BlendMemo,
+    /// The last Draw of the batch begun last (draw.rs `batch_from`): the draws up to it ran.
+    pub batch_through: Option<usize>,
 }
 
 /// Predicts every read-back, diagnostic and lint of `scene` under `model`, unbounded.
@@ -122,6 +124,7 @@ fn run(scene: &Scene, model: Model, trace_pixels: Vec<(u32, u32)>) -> (Predictio
         trace_pixels,
         tile_cache: TileCache::default(),
         blend_memo: BlendMemo::default(),
+        batch_through: None,
     };
     e.prediction.peak_texels = e.memory.texels_held();
     for (i, c) in scene.commands.iter().enumerate() {
@@ -361,7 +364,13 @@ impl Executor<'_> {
             Command::Draw(_) => {
                 let fb = self.ctx.draw_framebuffer;
                 // A batch of adjacent draws runs at its first; the others only check readiness.
-                let batch = crate::draw::batch_from(&self.scene.commands, i);
+                let batch = match self.batch_through {
+                    Some(last) if i <= last => None,
+                    _ => crate::draw::batch_from(&self.scene.commands, i),
+                };
+                if batch.is_some() {
+                    self.batch_through = batch;
+                }
                 self.when_ready(i, &[fb], |e| {
                     if let Some(last) = batch {
                         e.draw_batch(i, last);

@@ -94,7 +94,9 @@ pub fn of(scene: &Scene) -> Footprint {
         height: d.height,
     };
     let mut written: HashSet<ImageId> = HashSet::new();
-    for c in &scene.commands {
+    // The last Draw of the batch being summed and its fragments' bytes (a batch holds them all).
+    let mut batch: (Option<usize>, u64) = (None, 0);
+    for (i, c) in scene.commands.iter().enumerate() {
         match c {
             Command::BindDrawFramebuffer(fb) => draw_fb = *fb,
             Command::BindReadFramebuffer(fb) => read_fb = *fb,
@@ -115,7 +117,11 @@ pub fn of(scene: &Scene) -> Footprint {
                     .sum();
                 // A triangle of unknown facing is rasterized once per face.
                 let bytes = fragments.saturating_mul(2 * per_fragment);
-                fp.transient = fp.transient.max(bytes);
+                batch = match batch {
+                    (Some(last), held) if i <= last => (Some(last), held.saturating_add(bytes)),
+                    _ => (crate::draw::batch_from(&scene.commands, i), bytes),
+                };
+                fp.transient = fp.transient.max(batch.1);
             }
             Command::Blit(_) => {
                 written.extend(framebuffer::all_images(scene, draw_fb));

@@ -21,6 +21,7 @@ mod denormal_clip;
 mod depth;
 mod depth_invariance;
 mod depth_of_field_read;
+mod draw_batches;
 mod driver_clipping;
 mod effects;
 mod joint_staleness;
