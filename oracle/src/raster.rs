@@ -45,7 +45,11 @@ pub struct Setup {
 enum Edges {
     /// Spec mode, real arithmetic: `e[k]` are the boxes of edge k's ends (vertex k to k + 1),
     /// a vertex's own or, where clipping cut the edge, the new vertex's.
-    Interval { e: Box<OrientedEdges> },
+    /// `hull`: the x and y ranges of the vertex boxes (unbounded for a clipped triangle).
+    Interval {
+        e: Box<OrientedEdges>,
+        hull: [Iv; 2],
+    },
     /// llvmpipe, zink, lavapipe: 8 subpixel bits, integer edge functions, a tie rule.
     Fixed { edges: [FixedEdge; 3] },
     /// softpipe: binary32 scanline spans (sp_setup.c) in the driver's rows `rows`.
@@ -196,9 +200,22 @@ fn spec_edges(v: &[WindowVertex; 3], clips: &[Option<EdgeClip>; 3]) -> (Edges, O
     } else {
         None
     };
+    // The triangle's own vertex boxes bound it; a clipped polygon is left unbounded here (its
+    // corners need not be ends of the cut edges).
+    let hull = if clips.iter().all(Option::is_none) {
+        [0, 1].map(|i| {
+            b.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v[i].0), hi.max(v[i].1))
+                })
+        })
+    } else {
+        [(f64::NEG_INFINITY, f64::INFINITY); 2]
+    };
     (
         Edges::Interval {
             e: Box::new([true, false].map(|ccw| orient(&e, ccw))),
+            hull,
         },
         ccw,
     )
@@ -264,7 +281,15 @@ impl Setup {
     /// Coverage of the centre of pixel (x, y), or `None` when outside.
     pub fn coverage(&self, x: i64, y: i64) -> Option<Coverage> {
         match &self.edges {
-            Edges::Interval { e } => interval_coverage(e, self.ccw, x, y),
+            Edges::Interval { e, hull } => {
+                let p = [x as f64 + 0.5, y as f64 + 0.5];
+                // GL 4.6 §14.6.1: a centre inside the polygon or on its boundary lies within the
+                // hull of its vertices (a zero-area polygon's edge functions vanish everywhere).
+                if (0..2).any(|i| p[i] < hull[i].0 || p[i] > hull[i].1) {
+                    return None;
+                }
+                interval_coverage(e, self.ccw, x, y)
+            }
             Edges::Fixed { edges } => fixed_coverage(edges, x, y),
             Edges::Spans { v, rows } => span_coverage(v, driver_row(*rows, y), x),
         }

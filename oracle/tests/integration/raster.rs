@@ -151,3 +151,32 @@ fn culling_discards_the_named_face() {
         assert!(plane.texel(1, 0).admits(&[right; 4], 4), "{cull:?}");
     }
 }
+
+#[test]
+fn a_triangle_of_one_point_covers_no_centre() {
+    // Three vertices at window (2, 2), on the 1/256 grid so snapping cannot move them: the
+    // polygon has no interior and no edge of positive length, so no centre lies in it or on its
+    // boundary (§14.6.1), although its edge functions vanish at every centre.
+    let point = umbra_cases::conformance::kit::vertex(8, 8, 2.0, 2.0, 0.0, vec![]);
+    let mut scene = counted_quad();
+    let Command::Draw(d) = &mut scene.commands[2] else {
+        panic!("counted_quad draws third");
+    };
+    d.vertices = vec![point; 3];
+    let vulkan = Model {
+        api: umbra_oracle::model::Api::Vulkan,
+        ..Model::GL_SPEC
+    };
+    for model in [Model::GL_SPEC, vulkan] {
+        let p = predict(&scene, model);
+        for y in 0..8 {
+            for x in 0..8 {
+                let t = p.readbacks[0].plane.texel(x, y);
+                assert!(
+                    t.is_exact() && t.admits(&[0.0], 1),
+                    "{model:?} ({x}, {y}): {t:?}"
+                );
+            }
+        }
+    }
+}
