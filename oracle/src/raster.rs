@@ -438,7 +438,20 @@ impl Setup {
             return;
         }
         let (a, b) = match &self.edges {
-            Edges::Interval { e } => return interval_runs(e, self.ccw, y, (x0, x1), runs),
+            Edges::Interval { e, hull } => {
+                // Only centres within the hull may be covered (see `coverage`).
+                let cy = y as f64 + 0.5;
+                if cy < hull[1].0 || cy > hull[1].1 {
+                    return;
+                }
+                let (lo, hi) = ((hull[0].0 - 0.5).ceil(), (hull[0].1 - 0.5).floor() + 1.0);
+                let a = if lo > x0 as f64 { lo as i64 } else { x0 };
+                let b = if hi < x1 as f64 { hi as i64 } else { x1 };
+                if a >= b {
+                    return;
+                }
+                return interval_runs(e, self.ccw, y, (a, b), runs);
+            }
             Edges::Fixed { edges } => match fixed_span(edges, y) {
                 Some(span) => span,
                 None => return,
