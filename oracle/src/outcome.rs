@@ -114,15 +114,27 @@ fn texel(memory: &Memory, id: ImageId, aspect: Aspect, x: u32, y: u32) -> Option
     memory.image(id).plane(aspect).map(|p| p.texel(x, y))
 }
 
+/// The pixel's joint record, if it is still valid: made for these targets, none of whose images
+/// has been written other than by a draw since.
+fn valid_record<'a>(
+    memory: &'a Memory,
+    targets: &TargetSet,
+    x: u32,
+    y: u32,
+) -> Option<&'a JointRecord> {
+    memory
+        .joint
+        .get(&(x, y))
+        .filter(|r| r.targets == *targets && r.stamps == stamps(memory, targets))
+}
+
 /// The pixel's outcomes: its joint record if one is valid, else every combination of the
 /// marginals (merged past [`MAX_OUTCOMES`]).
 pub fn read(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
-    if let Some(record) = memory.joint.get(&(x, y)) {
-        if record.targets == *targets && record.stamps == stamps(memory, targets) {
-            return record.outcomes.clone();
-        }
+    match valid_record(memory, targets, x, y) {
+        Some(record) => record.outcomes.clone(),
+        None => product(memory, targets, x, y),
     }
-    product(memory, targets, x, y)
 }
 
 /// The pixel's outcome written into `into` when it holds exactly one (no valid joint record,
@@ -136,10 +148,8 @@ pub fn read_single(
     y: u32,
     into: &mut PixelOutcome,
 ) -> bool {
-    if let Some(record) = memory.joint.get(&(x, y)) {
-        if record.targets == *targets && record.stamps == stamps(memory, targets) {
-            return false;
-        }
+    if valid_record(memory, targets, x, y).is_some() {
+        return false;
     }
     let value = |id: Option<ImageId>, aspect| -> Option<Option<Sample>> {
         match id.and_then(|id| texel(memory, id, aspect, x, y)) {
