@@ -76,8 +76,8 @@ pub(crate) struct Fragment {
 /// The last command of the batch of draws that command `first` begins: the Draw commands
 /// adjacent to it with an identical program (nothing but draws between them, so the state and
 /// framebuffer are the same), whose shared edges pair (GL 4.6 §14.6.1); `None` when `first` is
-/// no Draw. The caller runs the draws after `first` that the batch holds as part of it.
-pub(crate) fn batch_from(commands: &[Command], first: usize) -> Option<usize> {
+/// no Draw. The draws after `first` that the batch holds run as part of it ([`Batches`]).
+fn batch_from(commands: &[Command], first: usize) -> Option<usize> {
     let program = |i: usize| match commands.get(i) {
         Some(Command::Draw(d)) => Some(&d.program),
         _ => None,
@@ -106,6 +106,27 @@ pub(crate) fn batch_from(commands: &[Command], first: usize) -> Option<usize> {
         last += 1;
     }
     Some(last)
+}
+
+/// Where the batches of a scene's draws begin and end, met in command order: every Draw runs in
+/// exactly one batch.
+#[derive(Debug, Default)]
+pub(crate) struct Batches {
+    /// The last Draw of the batch begun last.
+    through: Option<usize>,
+}
+
+impl Batches {
+    /// For the Draw at `i`: the last command of the batch it begins, or `None` when it belongs
+    /// to the batch begun before it.
+    pub(crate) fn at(&mut self, commands: &[Command], i: usize) -> Option<usize> {
+        if self.through.is_some_and(|last| i <= last) {
+            return None;
+        }
+        let batch = batch_from(commands, i);
+        self.through = batch.or(self.through);
+        batch
+    }
 }
 
 impl Executor<'_> {

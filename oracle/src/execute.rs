@@ -11,6 +11,7 @@ use crate::blit;
 use crate::completeness;
 use crate::context::Context;
 use crate::convert;
+use crate::draw::Batches;
 use crate::framebuffer;
 use crate::limits::{self, DeadlineScope, Limits, Refusal};
 use crate::lint::{Lint, LintKind};
@@ -37,8 +38,8 @@ pub(crate) struct Executor<'a> {
     /// softpipe's colour tile cache (profile only).
     pub tile_cache: TileCache,
     pub blend_memo: BlendMemo,
-    /// The last Draw of the batch begun last (draw.rs `batch_from`): the draws up to it ran.
-    pub batch_through: Option<usize>,
+    /// Where the batches of draws begin and end.
+    pub batches: Batches,
 }
 
 /// Predicts every read-back, diagnostic and lint of `scene` under `model`, unbounded.
@@ -124,7 +125,7 @@ fn run(scene: &Scene, model: Model, trace_pixels: Vec<(u32, u32)>) -> (Predictio
         trace_pixels,
         tile_cache: TileCache::default(),
         blend_memo: BlendMemo::default(),
-        batch_through: None,
+        batches: Batches::default(),
     };
     e.prediction.peak_texels = e.memory.texels_held();
     for (i, c) in scene.commands.iter().enumerate() {
@@ -364,13 +365,7 @@ impl Executor<'_> {
             Command::Draw(_) => {
                 let fb = self.ctx.draw_framebuffer;
                 // A batch of adjacent draws runs at its first; the others only check readiness.
-                let batch = match self.batch_through {
-                    Some(last) if i <= last => None,
-                    _ => crate::draw::batch_from(&self.scene.commands, i),
-                };
-                if batch.is_some() {
-                    self.batch_through = batch;
-                }
+                let batch = self.batches.at(&self.scene.commands, i);
                 self.when_ready(i, &[fb], |e| {
                     if let Some(last) = batch {
                         e.draw_batch(i, last);

@@ -14,6 +14,7 @@ use std::mem::size_of;
 
 use umbra_cases::ir::{Command, Format, FramebufferRef, Program, Rect, Scene, Vertex};
 
+use crate::draw::Batches;
 use crate::framebuffer;
 use crate::memory::{level_size, ImageId};
 use crate::range::Rgba;
@@ -94,8 +95,9 @@ pub fn of(scene: &Scene) -> Footprint {
         height: d.height,
     };
     let mut written: HashSet<ImageId> = HashSet::new();
-    // The last Draw of the batch being summed and its fragments' bytes (a batch holds them all).
-    let mut batch: (Option<usize>, u64) = (None, 0);
+    // A batch of draws holds all its fragments at once: the bytes of the batch being summed.
+    let mut batches = Batches::default();
+    let mut batch_bytes = 0u64;
     for (i, c) in scene.commands.iter().enumerate() {
         match c {
             Command::BindDrawFramebuffer(fb) => draw_fb = *fb,
@@ -117,11 +119,11 @@ pub fn of(scene: &Scene) -> Footprint {
                     .sum();
                 // A triangle of unknown facing is rasterized once per face.
                 let bytes = fragments.saturating_mul(2 * per_fragment);
-                batch = match batch {
-                    (Some(last), held) if i <= last => (Some(last), held.saturating_add(bytes)),
-                    _ => (crate::draw::batch_from(&scene.commands, i), bytes),
+                batch_bytes = match batches.at(&scene.commands, i) {
+                    Some(_) => bytes,
+                    None => batch_bytes.saturating_add(bytes),
                 };
-                fp.transient = fp.transient.max(batch.1);
+                fp.transient = fp.transient.max(batch_bytes);
             }
             Command::Blit(_) => {
                 written.extend(framebuffer::all_images(scene, draw_fb));
