@@ -36,12 +36,13 @@ fn counted_quad() -> Scene {
     )
 }
 
-fn coverage(model: Model) -> Vec<Vec<f64>> {
-    let p = predict(&counted_quad(), model);
+/// The stencil read back, row by row (GL rows, bottom first); every texel must be exact.
+pub(crate) fn counts(scene: &Scene, model: Model) -> Vec<Vec<f64>> {
+    let p = predict(scene, model);
     let plane = &p.readbacks[0].plane;
-    (0..8)
+    (0..plane.height)
         .map(|y| {
-            (0..8)
+            (0..plane.width)
                 .map(|x| {
                     let t = plane.texel(x, y);
                     assert!(t.is_exact(), "{model:?} ({x},{y}) {t:?}");
@@ -56,7 +57,7 @@ fn coverage(model: Model) -> Vec<Vec<f64>> {
 fn llvmpipe_owns_left_and_bottom_edges_exactly_once() {
     // Centres 2.5 lie on the left and bottom edges (owned), 5.5 on the right and top (not):
     // pixels 2..=4 in both axes, each exactly once (the diagonal is shared).
-    let c = coverage(Model::profile(Driver::Llvmpipe));
+    let c = counts(&counted_quad(), Model::profile(Driver::Llvmpipe));
     for (y, row) in c.iter().enumerate() {
         for (x, v) in row.iter().enumerate() {
             let inside = (2..=4).contains(&x) && (2..=4).contains(&y);
@@ -68,7 +69,7 @@ fn llvmpipe_owns_left_and_bottom_edges_exactly_once() {
 #[test]
 fn lavapipe_owns_left_and_top_edges() {
     // Top-left in framebuffer rows becomes left-top after wgpu's flip: rows 3..=5.
-    let c = coverage(Model::profile(Driver::Lavapipe));
+    let c = counts(&counted_quad(), Model::profile(Driver::Lavapipe));
     for (y, row) in c.iter().enumerate() {
         for (x, v) in row.iter().enumerate() {
             let inside = (2..=4).contains(&x) && (3..=5).contains(&y);

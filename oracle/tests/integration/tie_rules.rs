@@ -7,9 +7,10 @@
 
 use std::ops::RangeInclusive;
 
+use crate::raster::counts;
 use umbra_cases::conformance::kit::*;
 use umbra_cases::ir::*;
-use umbra_oracle::{predict, Api, Driver, Mode, Model};
+use umbra_oracle::{Api, Driver, Mode, Model};
 
 /// wgpu's GL backend on llvmpipe: the llvmpipe profile under Vulkan rules.
 const WGPU_GL: Model = Model {
@@ -49,23 +50,6 @@ fn kit_fbo() -> Framebuffer {
         (AttachmentPoint::Color(0), tex(0, 0)),
         (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)),
     ])
-}
-
-/// The stencil read back, row by row (GL rows, bottom first); every texel must be exact.
-fn counts(scene: &Scene, model: Model) -> Vec<Vec<f64>> {
-    let p = predict(scene, model);
-    let plane = &p.readbacks[0].plane;
-    (0..plane.height)
-        .map(|y| {
-            (0..plane.width)
-                .map(|x| {
-                    let t = plane.texel(x, y);
-                    assert!(t.is_exact(), "{model:?} ({x},{y}) {t:?}");
-                    t.alternatives[0].value[0].lo
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// The quad [2.5, 5.5]^2 split on its diagonal (corners on pixel centres: its four edges and
