@@ -166,6 +166,50 @@ fn finds_linear_blits_filtering_as_nearest() {
     finds_and_minimizes(Fault::LinearBlitAsNearest);
 }
 
+/// Seeds the faults of issue #15 must be found on, without minimizing (each minimization
+/// costs more than the detection).
+const DETECTION_SEEDS: std::ops::RangeInclusive<u64> = 1..=3;
+
+/// `fault` fails a case of the default budget on every seed of [`DETECTION_SEEDS`], and the
+/// unfaulted profile passes that case (the failure is the fault's).
+fn detects(fault: Fault) {
+    let quick = FuzzOptions {
+        progress: false,
+        minimize: false,
+    };
+    for seed in DETECTION_SEEDS {
+        let summary = fuzz_ids(
+            &mut Backend::Fault(fault),
+            &case_ids(&[], DEFAULT_CASES, seed),
+            seed,
+            quick,
+        );
+        // A failure the unfaulted profile passes is the fault's (the others are findings of
+        // the profile itself).
+        let ours = summary.findings.iter().any(|f| clean_passes(&f.original));
+        assert!(
+            ours,
+            "{} seed {seed}: no failure of the fault's own in {DEFAULT_CASES} cases\n{}",
+            fault.name(),
+            summary.text()
+        );
+    }
+}
+
+/// A driver that clamps the blend colour to [0, 1] on float targets is caught (issue #15: the
+/// generators before float targets with constants above 1 let it pass 200 cases of seed 1).
+#[test]
+fn finds_the_blend_colour_clamped_on_float_targets() {
+    detects(Fault::FloatBlendColorClamped);
+}
+
+/// A driver whose depth EQUAL passes where LEQUAL would is caught (other geometry redrawn under
+/// EQUAL, issue #15).
+#[test]
+fn finds_depth_equal_as_lequal() {
+    detects(Fault::DepthEqualAsLequal);
+}
+
 /// The same seed gives the same findings, and a finding minimizes the same way twice.
 #[test]
 fn fuzzing_is_deterministic() {

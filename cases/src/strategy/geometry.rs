@@ -38,7 +38,15 @@ impl GenVertex {
 pub struct GenDraw {
     pub triangles: Vec<[GenVertex; 3]>,
     pub shading: Shading,
+    /// Reaches past the clip volume: see [`CLIP_CROSSING`].
+    pub crossing: bool,
 }
+
+/// Whether the generators draw geometry crossing the clip volume (GL 4.6 §13.7): a tenth of the
+/// draws are scaled by 2 about the target's centre in x and y (half of each triangle's reach
+/// lies outside the viewport) and their window z mapped to `2z - 0.5` (crossing the near and far
+/// planes). On since the driver profiles clip as Mesa's draw module does (`oracle/src/clip.rs`).
+pub const CLIP_CROSSING: bool = true;
 
 /// The fragment program of a generated draw.
 #[derive(Debug, Clone, PartialEq)]
@@ -169,6 +177,83 @@ fn mirrored() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
     })
 }
 
+/// A triangle with an axis-aligned edge and its mirror image across that edge: the two share
+/// the edge and lie on opposite sides of it, with opposite windings (GL 4.6 §14.6.1: exactly one
+/// of them covers a pixel centre on the edge).
+fn mirrored_across_edge() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    (
+        coordinate(),
+        (coordinate(), coordinate()),
+        coordinate(),
+        1u32..=GRID / 2,
+        depths::<3>(),
+        any::<bool>(),
+    )
+        .prop_map(|(at, (e0, e1), along, reach, z, vertical)| {
+            let at = at.clamp(1, GRID - 1);
+            let e1 = if e0 == e1 {
+                (e0 + GRID / 4) % (GRID + 1)
+            } else {
+                e1
+            };
+            // The apex's distance from the edge's line, within the grid on both sides.
+            let d = reach.min(at).min(GRID - at).max(1);
+            let v = |across: u32, along: u32, z: f32| {
+                if vertical {
+                    GenVertex::new(across, along, z)
+                } else {
+                    GenVertex::new(along, across, z)
+                }
+            };
+            let t = [v(at, e0, z[0]), v(at, e1, z[1]), v(at + d, along, z[2])];
+            let image = [t[0], t[1], v(at - d, along, z[2])];
+            vec![t, image]
+        })
+}
+
+/// Two triangles on one edge that fold over it: both apexes on the same side, so they overlap
+/// near the edge (GL 4.6 §14.6.1 asks exactly one fragment only of triangles on either side).
+/// Two thirds share the winding (the edge traversed the same way), the rest are wound apart.
+fn fold() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
+    (point(), point(), point(), point(), depths::<4>(), 0u32..3).prop_map(
+        |(a, b, c, d, z, kind)| {
+            let v = |p: (u32, u32), k: usize| GenVertex::new(p.0, p.1, z[k]);
+            let side = |p: (u32, u32)| {
+                let (ax, ay, bx, by) = (a.0 as i64, a.1 as i64, b.0 as i64, b.1 as i64);
+                ((bx - ax) * (p.1 as i64 - ay) - (by - ay) * (p.0 as i64 - ax)).signum()
+            };
+            // A second apex on the other side (or on the line) moves halfway from the first
+            // apex towards the edge's midpoint: inside the first triangle, on its side.
+            let d = if side(d) == side(c) {
+                d
+            } else {
+                ((2 * c.0 + a.0 + b.0) / 4, (2 * c.1 + a.1 + b.1) / 4)
+            };
+            let first = [v(a, 0), v(b, 1), v(c, 2)];
+            if kind < 2 {
+                vec![first, [v(a, 0), v(b, 1), v(d, 3)]]
+            } else {
+                vec![first, [v(b, 1), v(a, 0), v(d, 3)]]
+            }
+        },
+    )
+}
+
+/// A triangle whose facing the spec leaves undecidable: a long edge and an apex within 1/64
+/// pixel of its line (the vertex snapping of GL 4.6 §14.6.1, at least 4 subpixel bits, moves
+/// each vertex by up to 1/32 pixel, enough to flip the sign of its area).
+pub fn near_degenerate_triangle() -> impl Strategy<Value = [GenVertex; 3]> {
+    (point(), point(), depths::<3>(), -4i64..=4, -4i64..=4).prop_map(|(a, b, z, dx, dy)| {
+        let b = if a == b { (GRID - a.0, GRID - a.1) } else { b };
+        let m = ((a.0 + b.0) / 2, (a.1 + b.1) / 2);
+        let (dx, dy) = if dx == 0 && dy == 0 { (1, 1) } else { (dx, dy) };
+        let at = |c: u32, d: i64| (c as i64 + d).clamp(0, GRID as i64) as u32;
+        let c = (at(m.0, dx), at(m.1, dy));
+        let v = |p: (u32, u32), k: usize| GenVertex::new(p.0, p.1, z[k]);
+        [v(a, 0), v(b, 1), v(c, 2)]
+    })
+}
+
 /// A zero-area triangle: three collinear grid points (the middle one exactly halfway, in any
 /// order) or a repeated vertex.
 fn degenerate_triangle() -> impl Strategy<Value = [GenVertex; 3]> {
@@ -238,7 +323,9 @@ fn flat_geometry() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
     prop_oneof![
         4 => prop::collection::vec(triangle(), 1..=3).boxed(),
         2 => quad().boxed(),
-        2 => mirrored().boxed(),
+        1 => mirrored().boxed(),
+        1 => mirrored_across_edge().boxed(),
+        1 => fold().boxed(),
         1 => with_degenerates().boxed(),
     ]
 }
@@ -251,29 +338,91 @@ pub fn geometry() -> impl Strategy<Value = Vec<[GenVertex; 3]>> {
     ]
 }
 
+/// The shading of `n` triangles: flat or interpolated.
+fn shading(n: usize) -> impl Strategy<Value = Shading> {
+    prop_oneof![
+        color().prop_map(Shading::Flat),
+        prop::collection::vec([color(), color(), color()], n).prop_map(Shading::Interpolated),
+    ]
+}
+
 /// A draw of `triangles`, flat or interpolated.
 pub fn shaded(triangles: Vec<[GenVertex; 3]>) -> impl Strategy<Value = GenDraw> {
     let n = triangles.len();
-    let shading = prop_oneof![
-        color().prop_map(Shading::Flat),
-        prop::collection::vec([color(), color(), color()], n).prop_map(Shading::Interpolated),
-    ];
-    (Just(triangles), shading).prop_map(|(triangles, shading)| GenDraw { triangles, shading })
+    (Just(triangles), shading(n)).prop_map(|(triangles, shading)| GenDraw {
+        triangles,
+        shading,
+        crossing: false,
+    })
 }
 
-/// A draw of any geometry class, flat or interpolated.
+/// A draw of any geometry class, flat or interpolated; with [`CLIP_CROSSING`], a tenth of them
+/// crossing the clip volume.
 pub fn draw() -> BoxedStrategy<GenDraw> {
-    geometry().prop_flat_map(shaded).boxed()
+    let d = geometry().prop_flat_map(shaded);
+    if CLIP_CROSSING {
+        (d, prop::bool::weighted(0.1))
+            .prop_map(|(d, crossing)| GenDraw { crossing, ..d })
+            .boxed()
+    } else {
+        d.boxed()
+    }
 }
 
-/// A draw whose triangles face both ways: a triangle with its mirror image, perhaps in
-/// perspective.
+/// A draw whose triangles face both ways, or whose facing is undecidable: a triangle with its
+/// mirror image (perhaps in perspective, perhaps sharing an edge), or near-degenerate
+/// triangles beside a real one.
 pub fn two_faced_draw() -> impl Strategy<Value = GenDraw> {
     prop_oneof![
-        3 => mirrored().boxed(),
+        2 => mirrored().boxed(),
+        1 => mirrored_across_edge().boxed(),
         1 => mirrored().prop_flat_map(perspective).boxed(),
+        3 => (
+            prop::collection::vec(near_degenerate_triangle(), 1..=2),
+            triangle(),
+            any::<bool>(),
+        )
+            .prop_map(|(thin, real, first)| {
+                if first {
+                    [thin, vec![real]].concat()
+                } else {
+                    [vec![real], thin].concat()
+                }
+            })
+            .boxed(),
     ]
     .prop_flat_map(shaded)
+}
+
+/// A quad's two halves as two draws of one program: the first half, then the second (GL 4.6
+/// §14.6.1's shared-edge rule holds across draws with the same program and state).
+pub fn split_quad_draws() -> impl Strategy<Value = [GenDraw; 2]> {
+    (quad(), prop::bool::weighted(0.5))
+        .prop_flat_map(|(halves, flat)| {
+            let shading = if flat {
+                color()
+                    .prop_map(|c| [Shading::Flat(c), Shading::Flat(c)])
+                    .boxed()
+            } else {
+                (shading_interpolated(), shading_interpolated())
+                    .prop_map(|(a, b)| [a, b])
+                    .boxed()
+            };
+            (Just(halves), shading)
+        })
+        .prop_map(|(halves, [s0, s1])| {
+            let draw = |t: [GenVertex; 3], shading| GenDraw {
+                triangles: vec![t],
+                shading,
+                crossing: false,
+            };
+            [draw(halves[0], s0), draw(halves[1], s1)]
+        })
+}
+
+/// Interpolated shading of one triangle.
+fn shading_interpolated() -> impl Strategy<Value = Shading> {
+    [color(), color(), color()].prop_map(|c| Shading::Interpolated(vec![c]))
 }
 
 /// The triangles of `d` drawn by another program: flat shading becomes interpolated and back
@@ -291,6 +440,7 @@ pub fn other_program(d: GenDraw) -> impl Strategy<Value = GenDraw> {
     shading.prop_map(move |shading| GenDraw {
         triangles: d.triangles.clone(),
         shading,
+        crossing: d.crossing,
     })
 }
 
@@ -335,8 +485,19 @@ impl GenDraw {
                     Shading::Interpolated(c) => vec![c[t][k]],
                 };
                 let w = v.w;
+                // Crossing: x and y scaled by 2 about the centre, z mapped to 2z - 0.5 (exact).
+                let (reach, z) = if self.crossing {
+                    (2.0, 2.0 * v.z - 0.5)
+                } else {
+                    (1.0, v.z)
+                };
                 vertices.push(Vertex {
-                    position: [clip(v.x, width) * w, clip(v.y, height) * w, v.z * w, w],
+                    position: [
+                        clip(v.x, width) * reach * w,
+                        clip(v.y, height) * reach * w,
+                        z * w,
+                        w,
+                    ],
                     varyings,
                 });
             }

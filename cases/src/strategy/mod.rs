@@ -14,9 +14,11 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 use crate::ir::{
     Attachment, AttachmentPoint, Blit, BlitMask, Clear, ColorBuffer, Command, DefaultFramebuffer,
-    Framebuffer, FramebufferRef, ReadBuffer, Rect, Renderbuffer, Scene, Texture,
+    Draw, Filter, Framebuffer, FramebufferRef, Program, ReadBuffer, Rect, Renderbuffer, Scene,
+    Source, Texture, Vertex,
 };
-use plan::{edge_state, FboSpec, Plan, Step};
+use geometry::{GenDraw, GenVertex, Shading, GRID};
+use plan::{edge_state, FboSpec, Plan, SampledImage, Step};
 
 /// Width and height of the default framebuffer of generated scenes.
 pub const SIZE: u32 = 64;
@@ -110,6 +112,9 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
         commands: vec![],
     };
     let mut target = default;
+    // The bound framebuffer, and the one with no attachments that `TwoErrors` reads from.
+    let mut current = FramebufferRef::Default;
+    let mut broken: Option<u32> = None;
     scene.commands.push(Command::Clear(plan.initial[0]));
     if let Some(fbo) = plan.fbo {
         add_fbo(&mut scene, fbo);
@@ -126,6 +131,7 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
             ]));
         }
         scene.commands.push(Command::Clear(plan.initial[1]));
+        current = FramebufferRef::Fbo(0);
         target = Target {
             width: fbo.size,
             height: fbo.size,
@@ -194,6 +200,69 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
                 c.push(Command::BindFramebuffer(FramebufferRef::Default));
                 c.push(Command::Viewport(full(SIZE, SIZE)));
                 target = default;
+                current = FramebufferRef::Default;
+            }
+            Step::Sample {
+                image,
+                filter,
+                triangles,
+            } => {
+                let Some(fbo) = plan.fbo else { continue };
+                c.push(Command::BindFramebuffer(FramebufferRef::Default));
+                c.push(Command::Viewport(full(SIZE, SIZE)));
+                c.push(Command::Draw(sampling_draw(
+                    triangles,
+                    sampled_texture(fbo, *image),
+                    *filter,
+                )));
+                target = default;
+                current = FramebufferRef::Default;
+            }
+            Step::SelfBlit {
+                src,
+                dst,
+                filter,
+                depth_stencil,
+            } => {
+                let (tw, th) = (target.width as i32, target.height as i32);
+                let scale = |r: [i32; 4]| {
+                    [
+                        r[0] * tw / 16,
+                        r[1] * th / 16,
+                        r[2] * tw / 16,
+                        r[3] * th / 16,
+                    ]
+                };
+                let ds = *depth_stencil && target.depth_stencil;
+                c.push(Command::Blit(Blit {
+                    src: scale(src.map(|v| v as i32)),
+                    dst: scale(*dst),
+                    mask: BlitMask {
+                        color: true,
+                        depth: ds,
+                        stencil: ds,
+                    },
+                    filter: *filter,
+                }));
+            }
+            Step::TwoErrors { dst } => {
+                let index = *broken.get_or_insert_with(|| {
+                    scene.framebuffers.push(Framebuffer::default());
+                    scene.framebuffers.len() as u32 - 1
+                });
+                let c = &mut scene.commands;
+                c.push(Command::BindReadFramebuffer(FramebufferRef::Fbo(index)));
+                c.push(Command::Blit(Blit {
+                    src: [0, 0, 16, 16],
+                    dst: *dst,
+                    mask: BlitMask {
+                        color: true,
+                        depth: true,
+                        stencil: true,
+                    },
+                    filter: Filter::Linear,
+                }));
+                c.push(Command::BindReadFramebuffer(current));
             }
             Step::StencilEdge {
                 clear,
@@ -232,6 +301,49 @@ fn full(width: u32, height: u32) -> Rect {
     }
 }
 
+/// The texture of `image` in a scene assembled with `fbo` ([`add_fbo`]'s order: colour 0, the
+/// second colour texture, the depth texture).
+fn sampled_texture(fbo: FboSpec, image: SampledImage) -> u32 {
+    let second = fbo.color1.is_some() as u32;
+    match image {
+        SampledImage::Color0 => 0,
+        SampledImage::Color1 => 1,
+        SampledImage::Depth => 1 + second,
+    }
+}
+
+/// `triangles` drawn with `textureLod(texture, uv, 0)`, uv mapping the target onto the texture
+/// (varying 0 is the vertex's position on the grid, over [0, 1]).
+fn sampling_draw(triangles: &[[GenVertex; 3]], texture: u32, filter: Filter) -> Draw {
+    let at = GenDraw {
+        triangles: triangles.to_vec(),
+        shading: Shading::Flat([0.0; 4]),
+        crossing: false,
+    }
+    .to_ir(SIZE, SIZE);
+    let uv = triangles.iter().flatten().map(|v| {
+        let g = GRID as f32;
+        [v.x as f32 / g, v.y as f32 / g, 0.0, 1.0]
+    });
+    Draw {
+        vertices: at
+            .vertices
+            .into_iter()
+            .zip(uv)
+            .map(|(v, uv)| Vertex {
+                position: v.position,
+                varyings: vec![uv],
+            })
+            .collect(),
+        program: Program::Outputs(vec![Source::Texture {
+            texture,
+            level: 0,
+            filter,
+            coord: 0,
+        }]),
+    }
+}
+
 fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
     scene.textures.push(Texture {
         format: fbo.color,
@@ -249,8 +361,8 @@ fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
     if let Some(format) = fbo.color1 {
         scene.textures.push(Texture {
             format,
-            width: fbo.size,
-            height: fbo.size,
+            width: fbo.color1_size,
+            height: fbo.color1_size,
             levels: 1,
         });
         attachments.push((
@@ -261,13 +373,29 @@ fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
             },
         ));
     }
-    if let Some(format) = fbo.depth_stencil {
-        scene.renderbuffers.push(Renderbuffer {
-            format,
-            width: fbo.size,
-            height: fbo.size,
-        });
-        attachments.push((AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)));
+    match fbo.depth_stencil {
+        Some(format) if fbo.depth_texture => {
+            scene.textures.push(Texture {
+                format,
+                width: fbo.size,
+                height: fbo.size,
+                levels: 1,
+            });
+            let texture = scene.textures.len() as u32 - 1;
+            attachments.push((
+                AttachmentPoint::DepthStencil,
+                Attachment::Texture { texture, level: 0 },
+            ));
+        }
+        Some(format) => {
+            scene.renderbuffers.push(Renderbuffer {
+                format,
+                width: fbo.size,
+                height: fbo.size,
+            });
+            attachments.push((AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)));
+        }
+        None => {}
     }
     // Its draw and read buffers are COLOR_ATTACHMENT0 by default (GL 4.6 §17.4.1); an MRT
     // FBO's draw buffers are set after it is bound.

@@ -4,7 +4,10 @@
 
 use proptest::prelude::*;
 
-use super::geometry::{covering_draw, draw, other_program, two_faced_draw, GenDraw};
+use super::geometry::{
+    covering_draw, draw, geometry, other_program, split_quad_draws, two_faced_draw, GenDraw,
+    GenVertex,
+};
 use super::state::{
     alpha_apart_blend_color, blend_color, blend_color_beyond_one, blend_state, color, color_mask,
     constant_alpha_blend_state, constant_factor_blend_state, depth_state, raster_state,
@@ -17,14 +20,27 @@ use crate::ir::{
 };
 
 /// A framebuffer object: a `size` x `size` colour texture and an optional depth/stencil
-/// renderbuffer.
+/// renderbuffer or texture.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FboSpec {
     pub size: u32,
     pub color: Format,
     /// A second colour texture at COLOR_ATTACHMENT1, both drawn to (MRT).
     pub color1: Option<Format>,
+    /// Width and height of the second colour texture: `size`, or twice or half of it (GL 4.6
+    /// §9.4.2: rendering is limited to the intersection of the attachments).
+    pub color1_size: u32,
     pub depth_stencil: Option<Format>,
+    /// The depth/stencil image is a texture (which a program can sample), not a renderbuffer.
+    pub depth_texture: bool,
+}
+
+/// An image of the FBO that a program samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SampledImage {
+    Color0,
+    Color1,
+    Depth,
 }
 
 /// One generated step.
@@ -64,6 +80,26 @@ pub enum Step {
         op: StencilOp,
         write_mask: u32,
     },
+    /// Draw `triangles` onto the default framebuffer with a program sampling `image` of the
+    /// FBO (`textureLod` at level 0, the texture mapped onto the target), then draw there.
+    Sample {
+        image: SampledImage,
+        filter: Filter,
+        triangles: Vec<[GenVertex; 3]>,
+    },
+    /// A blit within the bound framebuffer whose destination overlaps its source (GL 4.6
+    /// §18.3.1: undefined where they overlap). Rectangles are in 1/16 of the target.
+    SelfBlit {
+        src: [u32; 4],
+        dst: [i32; 4],
+        filter: Filter,
+        depth_stencil: bool,
+    },
+    /// A LINEAR blit of colour, depth and stencil (INVALID_OPERATION) from a framebuffer with
+    /// no attachments (INVALID_FRAMEBUFFER_OPERATION): two errors, in no specified order.
+    TwoErrors {
+        dst: [i32; 4],
+    },
 }
 
 /// A whole generated scene.
@@ -85,31 +121,90 @@ fn fbo_spec() -> impl Strategy<Value = FboSpec> {
         prop_oneof![
             4 => Just(Format::Rgba8),
             1 => Just(Format::R8),
-            2 => Just(Format::Rgba8Snorm),
-            1 => Just(Format::Rgba16f),
-            1 => Just(Format::Rgba32f),
+            4 => Just(Format::Rgba8Snorm),
+            2 => Just(Format::Rgba16f),
+            2 => Just(Format::Rgba32f),
+            1 => Just(Format::R32f),
         ],
         prop_oneof![
             3 => Just(Some(Format::Depth24Stencil8)),
-            1 => Just(Some(Format::Depth32fStencil8)),
+            2 => Just(Some(Format::Depth32fStencil8)),
             1 => Just(None),
         ],
-        // A second colour attachment (MRT) in a third of the FBOs.
+        // A second colour attachment (MRT) in 2/5 of the FBOs, of any colour format (so that
+        // each is sampled), of another size in half.
         prop::option::weighted(
-            0.35,
-            prop_oneof![
-                2 => Just(Format::Rgba8),
-                1 => Just(Format::Rgba16f),
-                1 => Just(Format::Rgba32f),
-            ],
+            0.4,
+            (
+                prop_oneof![
+                    2 => Just(Format::Rgba8),
+                    1 => Just(Format::R8),
+                    1 => Just(Format::Rgba8Snorm),
+                    1 => Just(Format::Rgba16f),
+                    1 => Just(Format::Rgba32f),
+                    1 => Just(Format::R32f),
+                    2 => Just(Format::Rgb32f),
+                ],
+                prop_oneof![2 => Just(1u32), 1 => Just(2u32), 1 => Just(0u32)],
+            ),
         ),
+        prop::bool::weighted(0.75),
     )
-        .prop_map(|(size, color, depth_stencil, color1)| FboSpec {
-            size,
-            color,
-            color1,
-            depth_stencil,
+        .prop_map(|(size, color, depth_stencil, second, depth_texture)| {
+            // Size code: 1 the same, 2 twice, 0 half.
+            let color1_size = match second {
+                Some((_, 2)) => 2 * size,
+                Some((_, 0)) => size / 2,
+                _ => size,
+            };
+            FboSpec {
+                size,
+                color,
+                color1: second.map(|(f, _)| f),
+                color1_size,
+                depth_stencil,
+                depth_texture,
+            }
         })
+}
+
+/// Every colour format a generated FBO holds, each chosen as often as a program's input.
+const COLOR_FORMATS: [Format; 7] = [
+    Format::Rgba8,
+    Format::R8,
+    Format::Rgba8Snorm,
+    Format::Rgba16f,
+    Format::Rgba32f,
+    Format::R32f,
+    Format::Rgb32f,
+];
+
+/// An FBO built around the image a program will sample: the image first (each colour format
+/// equally often, the depth texture twice as often), then an FBO holding it: a colour format
+/// as colour 0, RGB32F as the second attachment, depth as a D24S8 or D32FS8 texture.
+fn sampling_fbo() -> impl Strategy<Value = (FboSpec, SampledImage)> {
+    let image = prop_oneof![
+        7 => proptest::sample::select(&COLOR_FORMATS[..]).prop_map(Some),
+        2 => Just(None),
+    ];
+    (image, fbo_spec()).prop_map(|(format, mut fbo)| match format {
+        Some(Format::Rgb32f) => {
+            if fbo.color1.is_none() {
+                fbo.color1_size = fbo.size;
+            }
+            fbo.color1 = Some(Format::Rgb32f);
+            (fbo, SampledImage::Color1)
+        }
+        Some(format) => {
+            fbo.color = format;
+            (fbo, SampledImage::Color0)
+        }
+        None => {
+            fbo.depth_texture = true;
+            fbo.depth_stencil.get_or_insert(Format::Depth24Stencil8);
+            (fbo, SampledImage::Depth)
+        }
+    })
 }
 
 /// A clear of colour, depth and stencil.
@@ -413,7 +508,7 @@ fn signed_or_float(fbo: Option<FboSpec>) -> bool {
 
 fn invariance_weight(fbo: Option<FboSpec>) -> u32 {
     if signed_or_float(fbo) {
-        3
+        4
     } else {
         1
     }
@@ -431,7 +526,118 @@ fn invariance_and_constant_recipe(fbo: Option<FboSpec>) -> impl Strategy<Value =
         ),
     ];
     if let Some(f) = fbo.filter(|f| f.depth_stencil.is_some()) {
-        arms.push((3, depth_blit_equal(f.size).boxed()));
+        arms.push((5, depth_blit_equal(f.size).boxed()));
+    }
+    proptest::strategy::Union::new_weighted(arms)
+}
+
+/// A program sampling an image of the FBO after a draw into it: the depth texture with NEAREST
+/// (a D24 or D32F value read as binary32, GL 4.6 §8.23) or a colour attachment of any format.
+fn sample(fbo: FboSpec) -> impl Strategy<Value = Vec<Step>> {
+    let mut images = vec![(1, Just(SampledImage::Color0).boxed())];
+    // RGB32F is only ever a second attachment: sampled whenever it is there.
+    match fbo.color1 {
+        Some(Format::Rgb32f) => images = vec![(1, Just(SampledImage::Color1).boxed())],
+        Some(_) => images.push((2, Just(SampledImage::Color1).boxed())),
+        None => {}
+    }
+    if fbo.depth_texture && fbo.depth_stencil.is_some() {
+        images.push((4, Just(SampledImage::Depth).boxed()));
+    }
+    proptest::strategy::Union::new_weighted(images).prop_flat_map(sample_of)
+}
+
+/// A draw into the FBO, then a program sampling `image` of it (depth with NEAREST, colour with
+/// either filter).
+fn sample_of(image: SampledImage) -> impl Strategy<Value = Vec<Step>> {
+    (
+        Just(image),
+        prop_oneof![Just(Filter::Nearest), Just(Filter::Linear)],
+        covering_draw(),
+        prop_oneof![
+            1 => covering_draw().prop_map(|d| d.triangles).boxed(),
+            1 => geometry().boxed(),
+        ],
+    )
+        .prop_map(|(image, filter, first, triangles)| {
+            vec![
+                depth_with(CompareFunc::Less, true),
+                Step::Draw(first),
+                Step::Sample {
+                    image,
+                    // Depth is read with NEAREST (the class GL 4.6 §8.23's conversion shows).
+                    filter: if image == SampledImage::Depth {
+                        Filter::Nearest
+                    } else {
+                        filter
+                    },
+                    triangles,
+                },
+            ]
+        })
+}
+
+/// A blit of the bound framebuffer onto itself, the destination overlapping the source: offset
+/// by up to 3/16 of the target, scaled by 2 on one axis or reversed.
+fn self_blit() -> impl Strategy<Value = Step> {
+    (
+        (0u32..=10, 0u32..=10, 4u32..=6, 4u32..=6),
+        (-3i32..=3, -3i32..=3),
+        0u32..4,
+        prop_oneof![Just(Filter::Nearest), Just(Filter::Linear)],
+        prop::bool::weighted(0.3),
+    )
+        .prop_map(|((x, y, w, h), (dx, dy), shape, filter, depth_stencil)| {
+            let src = [x, y, x + w, y + h];
+            let (dx, dy) = if (dx, dy) == (0, 0) { (1, 1) } else { (dx, dy) };
+            let (x0, y0) = (x as i32 + dx, y as i32 + dy);
+            let (w, h) = (w as i32, h as i32);
+            let dst = match shape {
+                0 => [x0 + w, y0, x0, y0 + h],
+                1 => [x0, y0, x0 + 2 * w, y0 + h],
+                _ => [x0, y0, x0 + w, y0 + h],
+            };
+            Step::SelfBlit {
+                src,
+                dst,
+                filter: if depth_stencil {
+                    Filter::Nearest
+                } else {
+                    filter
+                },
+                depth_stencil,
+            }
+        })
+}
+
+fn two_errors() -> impl Strategy<Value = Step> {
+    (blit_span(16, false), blit_span(16, false)).prop_map(|((x0, x1), (y0, y1))| Step::TwoErrors {
+        dst: [x0, y0, x1, y1],
+    })
+}
+
+/// The classes of the second review of issue #15 and the rasterization rules: a quad split
+/// over two draws of one program, near-degenerate or mirrored triangles under two-sided stencil,
+/// a self-overlapping blit, a command with two errors, and (with an FBO) a program sampling
+/// one of its images.
+fn spec_edge_recipe(fbo: Option<FboSpec>) -> impl Strategy<Value = Vec<Step>> {
+    let two_faced = (two_faced_stencil_state(), no_culling(), two_faced_draw())
+        .prop_map(|(st, raster, d)| vec![Step::Stencil(st), raster, Step::Draw(d)])
+        .boxed();
+    let split = split_quad_draws()
+        .prop_map(|[a, b]| vec![Step::Draw(a), Step::Draw(b)])
+        .boxed();
+    let blit = (draw(), self_blit())
+        .prop_map(|(d, b)| vec![Step::Draw(d), b])
+        .boxed();
+    let mut arms = vec![
+        (2, split),
+        (2, two_faced),
+        (2, blit),
+        (2, two_errors().prop_map(|s| vec![s]).boxed()),
+    ];
+    if let Some(f) = fbo {
+        arms.push((8, sample(f).boxed()));
     }
     proptest::strategy::Union::new_weighted(arms)
 }
@@ -439,33 +645,58 @@ fn invariance_and_constant_recipe(fbo: Option<FboSpec>) -> impl Strategy<Value =
 /// Most steps a plan holds.
 pub const MAX_STEPS: usize = 10;
 
-/// A plan: a quarter of the scenes draw into a small FBO first; 3 to 6 single steps or recipes,
-/// at most [`MAX_STEPS`] steps.
+/// A plan: 3 in 10 scenes draw into a small FBO first, two of those built around the colour
+/// format a program samples at the end; 3 to 6 single steps or recipes, at most [`MAX_STEPS`]
+/// steps.
 pub fn plan() -> impl Strategy<Value = Plan> {
-    prop::option::weighted(0.25, fbo_spec()).prop_flat_map(|fbo| {
+    prop_oneof![
+        7 => Just((None, None)).boxed(),
+        1 => fbo_spec().prop_map(|f| (Some(f), None)).boxed(),
+        2 => sampling_fbo().prop_map(|(f, image)| (Some(f), Some(image))).boxed(),
+    ]
+    .prop_flat_map(|(fbo, sampled)| {
         let chunk = prop_oneof![
             10 => step(fbo).prop_map(|s| vec![s]).boxed(),
-            2 => recipe(fbo).boxed(),
+            3 => recipe(fbo).boxed(),
             invariance_weight(fbo) => invariance_and_constant_recipe(fbo).boxed(),
+            if fbo.is_some() { 4 } else { 2 } => spec_edge_recipe(fbo).boxed(),
         ];
+        // A float or SNORM FBO opens with a blend constant beyond [-1, 1] more often than not,
+        // before a blit or a sampling draw moves drawing to the default framebuffer.
+        let opening = if signed_or_float(fbo) {
+            prop::option::weighted(0.6, constant_beyond_one()).boxed()
+        } else {
+            Just(None).boxed()
+        };
+        // A program samples the FBO's format chosen for it last, after every other step.
+        let last = match sampled {
+            Some(image) => sample_of(image).boxed(),
+            None => Just(Vec::new()).boxed(),
+        };
         (
             Just(fbo),
             [full_clear(), full_clear()],
-            prop::collection::vec(chunk, 3..=6),
+            opening,
+            prop::collection::vec(chunk, 3..=5),
+            last,
             prop::bool::weighted(0.7),
             prop::bool::weighted(0.8),
         )
-            .prop_map(|(fbo, initial, chunks, read_depth, read_stencil)| {
-                let mut steps: Vec<Step> = chunks.into_iter().flatten().collect();
-                steps.truncate(MAX_STEPS);
-                Plan {
-                    fbo,
-                    initial,
-                    steps,
-                    read_depth,
-                    read_stencil,
-                }
-            })
+            .prop_map(
+                |(fbo, initial, opening, chunks, last, read_depth, read_stencil)| {
+                    let mut steps: Vec<Step> =
+                        opening.into_iter().chain(chunks).flatten().collect();
+                    steps.truncate(MAX_STEPS - last.len());
+                    steps.extend(last);
+                    Plan {
+                        fbo,
+                        initial,
+                        steps,
+                        read_depth,
+                        read_stencil,
+                    }
+                },
+            )
     })
 }
 

@@ -74,7 +74,8 @@ fn scenes_have_the_promised_shape() {
             )
         };
         assert!(full(&s.commands[0]), "{}: {:?}", s.name, s.commands[0]);
-        let opening = if s.framebuffers.is_empty() {
+        // (A framebuffer with no images is the one a command with two errors reads from.)
+        let opening = if s.textures.is_empty() {
             1
         } else {
             assert_eq!(
@@ -543,10 +544,14 @@ fn mrt_with_per_buffer_state_occurs() {
             .iter()
             .position(|c| matches!(c, Command::DrawBuffers(_)))
             .expect("DrawBuffers");
-        for c in s.commands[start..]
-            .iter()
-            .take_while(|c| !matches!(c, Command::BindReadFramebuffer(_) | Command::ReadBack(_)))
-        {
+        for c in s.commands[start..].iter().take_while(|c| {
+            !matches!(
+                c,
+                Command::BindReadFramebuffer(_)
+                    | Command::BindFramebuffer(_)
+                    | Command::ReadBack(_)
+            )
+        }) {
             if let Command::Draw(d) = c {
                 let Program::Outputs(o) = &d.program else {
                     panic!("{}: {:?}", s.name, d.program)
