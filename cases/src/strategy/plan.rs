@@ -303,32 +303,53 @@ fn blit_span(size: u32, scaled: bool) -> impl Strategy<Value = (i32, i32)> {
         })
 }
 
-fn blit(size: u32) -> impl Strategy<Value = Step> {
+/// Whether a LINEAR blit may read an FBO whose second colour attachment is smaller than the
+/// first (GL 4.6 §9.4.2: the framebuffer is their intersection). Off: the oracle clamps the
+/// LINEAR footprint at the intersection's edge (§18.3.1, as though CLAMP_TO_EDGE), while Mesa
+/// reads the image's texels beyond it (gen-1-326); whether §18.3.1's "bounds of a source
+/// buffer" are the image's or the intersection's is the open question. Such blits are NEAREST.
+pub const LINEAR_BLIT_PAST_INTERSECTION: bool = false;
+
+/// `filter`, or NEAREST for a blit [`LINEAR_BLIT_PAST_INTERSECTION`] rules out.
+fn blit_filter(fbo: FboSpec, filter: Filter) -> Filter {
+    let past_intersection = fbo.color1.is_some() && fbo.color1_size < fbo.size;
+    if past_intersection && !LINEAR_BLIT_PAST_INTERSECTION {
+        Filter::Nearest
+    } else {
+        filter
+    }
+}
+
+fn blit(fbo: FboSpec) -> impl Strategy<Value = Step> {
+    let size = fbo.size;
     (
         blit_span(size, false),
         blit_span(size, false),
         prop_oneof![Just(Filter::Nearest), Just(Filter::Linear)],
         prop::bool::weighted(0.2),
     )
-        .prop_map(|((x0, x1), (y0, y1), filter, depth_stencil)| Step::Blit {
-            dst: [x0, y0, x1, y1],
-            // Depth and stencil blits must use NEAREST (LINEAR is INVALID_OPERATION).
-            filter: if depth_stencil {
-                Filter::Nearest
-            } else {
-                filter
+        .prop_map(
+            move |((x0, x1), (y0, y1), filter, depth_stencil)| Step::Blit {
+                dst: [x0, y0, x1, y1],
+                // Depth and stencil blits must use NEAREST (LINEAR is INVALID_OPERATION).
+                filter: if depth_stencil {
+                    Filter::Nearest
+                } else {
+                    blit_filter(fbo, filter)
+                },
+                depth_stencil,
             },
-            depth_stencil,
-        })
+        )
 }
 
 /// A LINEAR colour blit scaled on at least one axis (where LINEAR and NEAREST differ).
-fn scaled_linear_blit(size: u32) -> impl Strategy<Value = Step> {
-    (blit_span(size, true), blit_span(size, false), any::<bool>()).prop_map(|(a, b, swap)| {
+fn scaled_linear_blit(fbo: FboSpec) -> impl Strategy<Value = Step> {
+    let size = fbo.size;
+    (blit_span(size, true), blit_span(size, false), any::<bool>()).prop_map(move |(a, b, swap)| {
         let ((x0, x1), (y0, y1)) = if swap { (b, a) } else { (a, b) };
         Step::Blit {
             dst: [x0, y0, x1, y1],
-            filter: Filter::Linear,
+            filter: blit_filter(fbo, Filter::Linear),
             depth_stencil: false,
         }
     })
@@ -337,7 +358,7 @@ fn scaled_linear_blit(size: u32) -> impl Strategy<Value = Step> {
 fn step(fbo: Option<FboSpec>) -> impl Strategy<Value = Step> {
     // Without an FBO there is nothing to blit from: the blit's share goes to draws.
     let blit_or_draw = match fbo {
-        Some(f) => blit(f.size).boxed(),
+        Some(f) => blit(f).boxed(),
         None => draw().prop_map(Step::Draw).boxed(),
     };
     let mut arms = vec![
@@ -483,7 +504,7 @@ fn recipe(fbo: Option<FboSpec>) -> impl Strategy<Value = Vec<Step>> {
     // Blits happen only with an FBO (a quarter of the plans): those plans favour them.
     let blit_weight = if fbo.is_some() { 3 } else { 1 };
     let blit = match fbo {
-        Some(f) => (draw(), scaled_linear_blit(f.size))
+        Some(f) => (draw(), scaled_linear_blit(f))
             .prop_map(|(d, b)| vec![Step::Draw(d), b])
             .boxed(),
         None => draw().prop_map(|d| vec![Step::Draw(d)]).boxed(),
