@@ -666,6 +666,33 @@ fn spec_edge_recipe(fbo: Option<FboSpec>) -> impl Strategy<Value = Vec<Step>> {
 /// Most steps a plan holds.
 pub const MAX_STEPS: usize = 10;
 
+/// Fewest steps a plan holds.
+const MIN_STEPS: usize = 3;
+
+/// An MRT FBO's plan with no image to sample draws in the FBO to the end, so that both of its
+/// colour buffers are read back (after a blit or a sampling draw, drawing is on the default
+/// framebuffer, whose one buffer is all that is read): `steps` without the steps that leave the
+/// FBO (blits to the default framebuffer, sampling draws), topped up with `fillers` (draws) to
+/// [`MIN_STEPS`]; unchanged when they blit depth (the depth-blit recipe is there for what
+/// follows its blit on the default framebuffer).
+fn stay_in_fbo(steps: &mut Vec<Step>, fillers: Vec<GenDraw>) {
+    let depth_blit = |s: &Step| {
+        matches!(
+            s,
+            Step::Blit {
+                depth_stencil: true,
+                ..
+            }
+        )
+    };
+    if steps.iter().any(depth_blit) {
+        return;
+    }
+    steps.retain(|s| !matches!(s, Step::Blit { .. } | Step::Sample { .. }));
+    let missing = MIN_STEPS.saturating_sub(steps.len());
+    steps.extend(fillers.into_iter().take(missing).map(Step::Draw));
+}
+
 /// A plan: 3 in 10 scenes draw into a small FBO first, two of those built around the colour
 /// format a program samples at the end; 3 to 6 single steps or recipes, at most [`MAX_STEPS`]
 /// steps.
@@ -702,12 +729,17 @@ pub fn plan() -> impl Strategy<Value = Plan> {
             last,
             prop::bool::weighted(0.7),
             prop::bool::weighted(0.8),
+            // (Drawn last, so that every other value of a scene is what it was without them.)
+            prop::collection::vec(draw(), MIN_STEPS),
         )
             .prop_map(
-                |(fbo, initial, opening, chunks, last, read_depth, read_stencil)| {
+                |(fbo, initial, opening, chunks, last, read_depth, read_stencil, fillers)| {
                     let mut steps: Vec<Step> =
                         opening.into_iter().chain(chunks).flatten().collect();
                     steps.truncate(MAX_STEPS - last.len());
+                    if last.is_empty() && fbo.is_some_and(|f| f.color1.is_some()) {
+                        stay_in_fbo(&mut steps, fillers);
+                    }
                     steps.extend(last);
                     Plan {
                         fbo,

@@ -4,7 +4,7 @@
 
 use proptest::prelude::*;
 use umbra_cases::ir::*;
-use umbra_cases::strategy::geometry::PERSPECTIVE_W;
+use umbra_cases::strategy::geometry::{CLIP_CROSSING, PERSPECTIVE_W};
 use umbra_cases::strategy::plan::MAX_STEPS;
 use umbra_cases::strategy::{generate, scene, SIZE};
 use umbra_cases::validate::validate;
@@ -57,6 +57,7 @@ fn is_state_or_draw(c: &Command) -> bool {
 
 #[test]
 fn scenes_have_the_promised_shape() {
+    let (mut draws, mut crossing) = (0, 0);
     for s in generate(3, 300) {
         assert_eq!(
             (s.default_framebuffer.width, s.default_framebuffer.height),
@@ -128,27 +129,58 @@ fn scenes_have_the_promised_shape() {
         )));
         for c in &s.commands {
             if let Command::Draw(d) = c {
-                for v in &d.vertices {
-                    let [x, y, z, w] = v.position;
-                    // w > 0 (the oracle does not clip), one of the perspective values.
-                    assert!(PERSPECTIVE_W.contains(&w), "{}: w = {w}", s.name);
-                    let z = z / w;
-                    assert!((0.0..=1.0).contains(&z), "{}: z / w = {z}", s.name);
-                    // Clip x is `x_ndc * w` rounded once, where x_ndc is on the 1/256 grid of a
-                    // 64, 32 or 16 pixel target: (x_ndc + 1) * size * 128 is an integer for the
-                    // target's size; 16 is the coarsest, so the 64 grid (which every coarser
-                    // grid is part of) holds it. Recover the grid point k from x / w (within
-                    // an ulp of it) and check that k's x_ndc times w is x exactly.
-                    for p in [x, y] {
-                        let k = ((p / w + 1.0) * 64.0 * 128.0).round();
-                        let ndc = k / 8192.0 - 1.0;
-                        assert_eq!(ndc * w, p, "{}: {p} (w {w}) is off the grid", s.name);
-                        assert!((-1.0..=1.0).contains(&ndc));
+                // A draw is generated inside the clip volume, or (with CLIP_CROSSING) crossing
+                // it: the same kind of draw with x and y scaled by 2 and z mapped to 2z - 0.5.
+                let inside = d.vertices.iter().all(|v| on_grid(v.position, 1.0).is_ok());
+                if !inside {
+                    if !CLIP_CROSSING {
+                        panic!("{}: a draw leaves the clip volume", s.name);
                     }
+                    for v in &d.vertices {
+                        if let Err(e) = on_grid(v.position, 2.0) {
+                            panic!("{}: neither inside nor crossing: {e}", s.name);
+                        }
+                    }
+                    crossing += 1;
                 }
+                draws += 1;
             }
         }
     }
+    // A tenth of the generated draws cross (fewer are seen: a crossing draw near the centre
+    // stays inside, and covering, sampling and stencil-edge draws never cross).
+    if CLIP_CROSSING {
+        assert!(crossing * 40 >= draws, "{crossing} of {draws} draws cross");
+    } else {
+        assert_eq!(crossing, 0);
+    }
+}
+
+/// Whether clip position `[x, y, z, w]` is a generated vertex scaled by `reach` (1 inside the
+/// clip volume, 2 crossing it): w > 0 one of the perspective values (the oracle clips only
+/// what crosses); window z, mapped back by `(z + (reach - 1) / 2) / reach`, in [0, 1]; and
+/// `x / reach` (likewise y) on the subpixel grid.
+fn on_grid([x, y, z, w]: [f32; 4], reach: f32) -> Result<(), String> {
+    if !PERSPECTIVE_W.contains(&w) {
+        return Err(format!("w = {w}"));
+    }
+    let z = (z / w + (reach - 1.0) / 2.0) / reach;
+    if !(0.0..=1.0).contains(&z) {
+        return Err(format!("z / w maps back to {z}"));
+    }
+    // Clip x is `x_ndc * reach * w` rounded once, where x_ndc is on the 1/256 grid of a 64, 32
+    // or 16 pixel target: (x_ndc + 1) * size * 128 is an integer for the target's size; 16 is
+    // the coarsest, so the 64 grid (which every coarser grid is part of) holds it. Recover the
+    // grid point k from x / w (within an ulp of it) and check that k's x_ndc times w is x
+    // exactly (reach is a power of two, so it changes no rounding).
+    for p in [x, y] {
+        let k = ((p / w / reach + 1.0) * 64.0 * 128.0).round();
+        let ndc = k / 8192.0 - 1.0;
+        if ndc * reach * w != p || !(-1.0..=1.0).contains(&ndc) {
+            return Err(format!("{p} (w {w}) is off the grid"));
+        }
+    }
+    Ok(())
 }
 
 /// The edges the generators are biased towards appear in a thousand scenes (each has a weight
@@ -561,12 +593,13 @@ fn mrt_with_per_buffer_state_occurs() {
             }
         }
     }
-    // A quarter of the scenes have an FBO, a third of those two attachments: about 25 in 300.
+    // 3 in 10 scenes have an FBO, 2 in 5 of those two attachments: 38 in 300. Both buffers are
+    // read where no program samples an image and no depth blit leaves the FBO: 5 of them.
     assert!(mrt >= 10, "{mrt} MRT scenes");
     assert!(indexed >= 5, "{indexed} MRT scenes with per-buffer state");
     assert!(
         read_both >= 5,
-        "{read_both} MRT scenes reading both buffers"
+        "{read_both} of {mrt} MRT scenes reading both buffers"
     );
 }
 
