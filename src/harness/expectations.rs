@@ -116,10 +116,18 @@ impl Expectations {
     }
 
     /// The known entries that together explain every part of `signature`, a failure of
-    /// `scene`: each part by an entry that has it (any scene), or the whole failure by an entry
-    /// of this scene without a signature. Empty when some part is explained by none: a failure
-    /// that is not (only) a known bug.
+    /// `scene`: the whole failure by an entry of this scene without a signature (it names the
+    /// scene, so it is the scene's own bug, even where another bug's signature would cover the
+    /// parts), else each part by an entry that has it (any scene). Empty when some part is
+    /// explained by none: a failure that is not (only) a known bug.
     pub fn excusing(&self, scene: &str, signature: &Signature) -> Vec<&KnownFailure> {
+        let own = self
+            .known_failures
+            .iter()
+            .find(|k| k.scene == scene && k.signature.is_empty());
+        if let Some(k) = own {
+            return vec![k];
+        }
         let mut by: Vec<&KnownFailure> = Vec::new();
         for observed in &signature.parts {
             match self.bug_explaining(observed) {
@@ -130,13 +138,6 @@ impl Expectations {
                     break;
                 }
             }
-        }
-        if by.is_empty() {
-            let legacy = self
-                .known_failures
-                .iter()
-                .find(|k| k.scene == scene && k.signature.is_empty());
-            by.extend(legacy);
         }
         by
     }
