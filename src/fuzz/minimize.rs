@@ -2,7 +2,13 @@
 //! fields to GL's defaults, snap vertices to coarser grids, shrink framebuffers) applied until
 //! no single reduction keeps the scene failing. Deterministic: candidates are tried in a fixed
 //! order and each that still fails is kept; the caller's predicate holds a candidate to the
-//! original failure ([`Same`]).
+//! original failure ([`Same`]). A scene is tried at most once: two reductions that undo each
+//! other (a stencil face reset, then copied back) would otherwise be kept in turn until the
+//! tries run out.
+
+use std::collections::hash_map::DefaultHasher;
+use std::collections::HashSet;
+use std::hash::{Hash, Hasher};
 
 use umbra_cases::ir::{
     BlendComponent, BlendState, Clear, Command, DepthState, Draw, RasterState, Rect, Scene,
@@ -66,6 +72,7 @@ impl Same {
 pub fn minimize(scene: &Scene, still_fails: &mut dyn FnMut(&Scene) -> bool) -> Scene {
     let mut current = scene.clone();
     let mut tries = 0;
+    let mut seen = HashSet::from([digest(&current)]);
     // Passes over the reductions; after a kept one the pass goes on from the same position in
     // the new list (not from the start), and the passes end when one keeps nothing: then no
     // single reduction keeps the scene failing.
@@ -74,7 +81,7 @@ pub fn minimize(scene: &Scene, still_fails: &mut dyn FnMut(&Scene) -> bool) -> S
         let mut i = 0;
         while let Some(candidate) = candidates(&current).into_iter().nth(i) {
             i += 1;
-            if candidate == current || !acceptable(&candidate) {
+            if candidate == current || !acceptable(&candidate) || !seen.insert(digest(&candidate)) {
                 continue;
             }
             if tries >= MAX_TRIES {
@@ -92,6 +99,13 @@ pub fn minimize(scene: &Scene, still_fails: &mut dyn FnMut(&Scene) -> bool) -> S
         }
     }
     current
+}
+
+/// A scene's identity for the tried set: a hash of its full debug form.
+fn digest(scene: &Scene) -> u64 {
+    let mut h = DefaultHasher::new();
+    format!("{scene:?}").hash(&mut h);
+    h.finish()
 }
 
 /// Valid IR with at least one read-back.
@@ -521,5 +535,46 @@ mod viewport_tests {
             (p[0] - 0.0).abs() < 1e-6 && (p[1] - 0.5).abs() < 1e-6,
             "{p:?}"
         );
+    }
+}
+
+#[cfg(test)]
+mod tried_once_tests {
+    use super::*;
+    use umbra_cases::conformance::kit;
+
+    #[test]
+    fn no_scene_is_tried_twice() {
+        // A failure that needs a stencil state and a draw: every pass after the first would
+        // offer again the reductions the earlier passes tried and refused.
+        let face = StencilFace {
+            dppass: umbra_cases::ir::StencilOp::Invert,
+            write_mask: 16,
+            ..StencilFace::default()
+        };
+        let scene = kit::scene_with(
+            "t",
+            "t",
+            8,
+            8,
+            vec![
+                kit::clear(Some([0.5; 4]), Some(1.0), Some(0)),
+                kit::stencil_both(face),
+                kit::flat(kit::full_viewport(0.5), [1.0; 4]),
+                kit::flat(kit::full_viewport(0.25), [0.5; 4]),
+                Command::ReadBack(umbra_cases::ir::ReadBuffer::Stencil),
+            ],
+        );
+        let mut tried = HashSet::new();
+        let mut twice = 0;
+        let minimized = minimize(&scene, &mut |s: &Scene| {
+            twice += !tried.insert(format!("{s:?}")) as usize;
+            s.commands
+                .iter()
+                .any(|c| matches!(c, Command::Stencil(st) if st.front.write_mask == 16))
+                && s.commands.iter().any(|c| matches!(c, Command::Draw(_)))
+        });
+        assert_eq!(twice, 0, "scenes tried more than once");
+        assert_eq!(minimized.commands.len(), 3, "{minimized:?}");
     }
 }
