@@ -17,6 +17,7 @@ use crate::memory::ImageId;
 use crate::model::{Api, Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::Rules;
+use crate::stage::Rejected;
 use crate::stencil;
 use crate::store::{Aspect, Texel};
 
@@ -67,6 +68,11 @@ pub struct Access {
     pub stage: Stage,
     /// A blit's source texel (the one NEAREST reads; LINEAR's first cell).
     pub from: Option<Source>,
+    /// A fragment the tests rejected for every stored value: the hull of what it would have
+    /// written had it passed (colour as blended and masked; depth: the incoming value first).
+    /// What it leaves is the stored value, so a stack holding something else that this does
+    /// not admit did not write it here.
+    pub would_write: Option<Rgba>,
 }
 
 /// Where a blit read the value it wrote.
@@ -302,8 +308,7 @@ impl Executor<'_> {
 
     /// Records one fragment at the traced pixel: its coverage and face, the scissor, the
     /// stencil and depth lines in `notes` (and the colour lines `write_color` added), and the
-    /// texels it decided. `stencil_fails`, `depth_fails`: the test rejects the fragment for
-    /// some stored value; `writes_color`: it passes for some.
+    /// texels it decided, with what the tests decided (`rejected`).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn trace_fragment(
         &mut self,
@@ -315,8 +320,14 @@ impl Executor<'_> {
         color: &[Option<ImageId>],
         (depth, stencil): (Option<ImageId>, Option<ImageId>),
         notes: Vec<String>,
-        (stencil_fails, depth_fails, writes_color): (bool, bool, bool),
+        rejected: Rejected,
     ) {
+        let Rejected {
+            stencil_fails,
+            depth_fails,
+            writes_color,
+            ..
+        } = rejected;
         let coverage = if maybe.is_empty() {
             "covered".to_string()
         } else {
@@ -344,6 +355,7 @@ impl Executor<'_> {
                     channels: first(written),
                     stage: Stage::Stencil,
                     from: None,
+                    would_write: None,
                 });
             }
         }
@@ -368,6 +380,12 @@ impl Executor<'_> {
                     Stage::Depth
                 },
                 from: None,
+                would_write: (!writes_color).then_some([
+                    rejected.incoming,
+                    Range::ANY,
+                    Range::ANY,
+                    Range::ANY,
+                ]),
             }),
         }
         let (depth_notes, color_notes): (Vec<String>, Vec<String>) = depth_notes
@@ -401,6 +419,7 @@ impl Executor<'_> {
                     Stage::Output
                 },
                 from: None,
+                would_write: rejected.would_write[i].filter(|_| !writes_color),
             });
         }
         self.push_event(command, (x, y), lines, accesses);
@@ -447,6 +466,7 @@ impl Executor<'_> {
                 channels,
                 stage: Stage::Clear,
                 from: None,
+                would_write: None,
             });
             stored.map(|t| alternatives(aspect, t)).unwrap_or_default()
         };
@@ -592,6 +612,7 @@ impl Executor<'_> {
             channels,
             stage: Stage::Blit,
             from,
+            would_write: None,
         };
         self.push_event(command, (x, y), lines, vec![access]);
     }
@@ -626,6 +647,7 @@ impl Executor<'_> {
                 channels: [true; 4],
                 stage: Stage::Mipmap,
                 from: None,
+                would_write: None,
             };
             self.push_event(command, (x, y), vec![line], vec![access]);
         }
@@ -673,6 +695,7 @@ impl Executor<'_> {
             channels: [false; 4],
             stage: Stage::Read,
             from: None,
+            would_write: None,
         };
         self.push_event(command, (x, y), vec![line], vec![access]);
     }

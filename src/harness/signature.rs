@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
-use umbra_cases::ir::{Command, RunOutput, Scene};
+use umbra_cases::ir::{Command, Format, RunOutput, Scene};
 use umbra_oracle::prediction::ExpectedReadback;
 use umbra_oracle::store::{Aspect, Plane};
 use umbra_oracle::trace::{self, Access, Source, Stage, TraceEvent};
@@ -313,7 +313,8 @@ struct Decision {
 /// What decided texel `(x, y)` of the read-back at `readback` (whose differing channels are
 /// `channels`), from the explain traces: the last command before it that wrote that texel of
 /// the image read (a clear or draw of another image, or one whose masks leave the differing
-/// channels alone, does not count; a draw whose fragment a test rejected does). A same-size
+/// channels alone, does not count; a draw whose fragment a test may reject does, and one whose
+/// fragment every outcome rejects only when the stack holds what it would have written). A same-size
 /// blit copies the value (GL 4.6 §18.3.1 applies no filtering): the value is followed to the
 /// source texel and the command that wrote it there, unless a read-back of that source texel,
 /// as the blit read it, shows it right (then the blit decided). A scaled blit filters, so it
@@ -346,15 +347,25 @@ fn deciding(
     };
     let (mut image, aspect, mut format) = (read.image, read.aspect, read.format);
     let (mut at, mut before) = ((x, y), readback);
+    // What the stack holds in the texel followed, while it is known: read back as stored, and
+    // carried through copies that keep the format.
+    let mut held = stack_value(ctx, readback, (x, y), format);
     for _ in 0..MAX_HOPS {
         let Some(p) = traces.at(at.0, at.1) else {
             return read_back(format!("{format:?}"));
+        };
+        // A fragment every outcome rejected wrote nothing; it decided only when the stack
+        // holds what it would have written in every channel it writes (the stack passed it).
+        let rejected_elsewhere = |a: &Access| match (a.would_write, held) {
+            (Some(would), Some(got)) => (0..4).any(|c| a.channels[c] && !would[c].contains(got[c])),
+            _ => false,
         };
         let wrote = |a: &&Access| {
             a.image == image
                 && a.aspect == aspect
                 && a.stage != Stage::Read
                 && (0..4).any(|c| a.channels[c] && channels[c])
+                && !rejected_elsewhere(a)
         };
         let Some((command, access)) = p
             .iter()
@@ -366,6 +377,7 @@ fn deciding(
         };
         if let (Stage::Blit, Some(src)) = (access.stage, access.from) {
             if src.copy && !source_seen_right(ctx, traces, &access, src, command) {
+                held = held.filter(|_| src.format == format);
                 (image, format) = (src.image, src.format);
                 (at, before) = ((src.x, src.y), command);
                 continue;
@@ -462,6 +474,32 @@ fn source_seen_right(
         })
         .filter(|e| last_write(e.command) == input)
         .any(|e| readback_admits(ctx, e.command, src.x, src.y) == Some(true))
+}
+
+/// What the stack's read-back at `command` holds at `(x, y)`, when it is read as the image
+/// of format `format` stores it (not converted on reading, as sampled depth is).
+fn stack_value(
+    ctx: &Judged<'_>,
+    command: usize,
+    (x, y): (u32, u32),
+    format: Format,
+) -> Option<[f64; 4]> {
+    let e = ctx.spec.readbacks.iter().find(|r| r.command == command)?;
+    let a = ctx.out.readbacks.iter().find(|r| r.command == command)?;
+    let plane = &e.observed(ctx.spec.model, a.observed).plane;
+    let values = texel_values(&a.image.texels);
+    let channels = plane.channels();
+    if plane.format != format
+        || x >= plane.width
+        || y >= plane.height
+        || values.len() != plane.pixels() * channels
+    {
+        return None;
+    }
+    let i = (y * plane.width + x) as usize * channels;
+    let mut got = [0.0; 4];
+    got[..channels].copy_from_slice(&values[i..i + channels]);
+    Some(got)
 }
 
 /// Whether the spec allows what the stack's read-back at `command` holds at `(x, y)` (none

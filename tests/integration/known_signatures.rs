@@ -207,37 +207,75 @@ fn a_clear_that_does_not_touch_the_differing_texels_never_decides() {
     assert_eq!(nothing, direct);
 }
 
+/// A red column in a 2x1 texture scaled by a LINEAR blit to the 4x1 default framebuffer, then
+/// `after`, then the colour read back.
+fn scaled_blit_then(after: Vec<Command>) -> Scene {
+    let mut commands = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        kit::viewport(2, 1),
+        kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+        kit::flat(kit::column(2, 1, 0, 0.5), [1.0, 0.0, 0.0, 1.0]),
+        Command::BindDrawFramebuffer(FramebufferRef::Default),
+        kit::color_blit([0, 0, 2, 1], [0, 0, 4, 1], Filter::Linear),
+        Command::BindFramebuffer(FramebufferRef::Default),
+    ];
+    commands.extend(after);
+    commands.push(Command::ReadBack(ReadBuffer::Color));
+    let mut scene = kit::test_scene(4, 1, commands);
+    scene.textures = vec![kit::texture(Format::Rgba8, 2, 1, 1)];
+    scene.framebuffers = vec![kit::texture_fbo(0, 0)];
+    scene
+}
+
+/// The texts of `fault`'s signature on `scene` (which it fails).
+fn fault_signature(fault: Fault, scene: &Scene) -> Vec<String> {
+    let r = fault.run(scene);
+    let signature = r
+        .signature
+        .unwrap_or_else(|| panic!("{} fails: {:?} {}", fault.name(), r.status, r.detail));
+    let texts = signature.texts();
+    assert!(!texts.is_empty(), "{}", r.detail);
+    texts
+}
+
+fn all_start_with(texts: &[String], head: &str) -> bool {
+    texts.iter().all(|t| t.starts_with(head))
+}
+
 /// A scaled blit computes its values (GL 4.6 §18.3.1 filters): a LINEAR blit filtering as
 /// NEAREST is the blit's failure, not its source's.
 #[test]
 fn a_scaled_blit_that_filters_wrongly_is_the_blits_failure() {
-    let mut scene = kit::test_scene(
-        4,
-        1,
-        vec![
-            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-            kit::viewport(2, 1),
-            kit::clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
-            kit::flat(kit::column(2, 1, 0, 0.5), [1.0, 0.0, 0.0, 1.0]),
-            Command::BindDrawFramebuffer(FramebufferRef::Default),
-            kit::color_blit([0, 0, 2, 1], [0, 0, 4, 1], Filter::Linear),
-            Command::BindReadFramebuffer(FramebufferRef::Default),
-            Command::ReadBack(ReadBuffer::Color),
-        ],
-    );
-    scene.textures = vec![kit::texture(Format::Rgba8, 2, 1, 1)];
-    scene.framebuffers = vec![kit::texture_fbo(0, 0)];
-    let r = Fault::LinearBlitAsNearest.run(&scene);
-    let signature = r
-        .signature
-        .unwrap_or_else(|| panic!("the faulty blit fails: {}", r.detail));
-    let texts = signature.texts();
-    assert!(!texts.is_empty(), "{}", r.detail);
+    let texts = fault_signature(Fault::LinearBlitAsNearest, &scaled_blit_then(vec![]));
     assert!(
-        texts
-            .iter()
-            .all(|t| t.starts_with("Blit/blit/§18.3.1 Color Rgba8 [")),
+        all_start_with(&texts, "Blit/blit/§18.3.1 Color Rgba8 ["),
         "{texts:?}"
+    );
+}
+
+/// A draw whose fragments the depth test rejects for every stored value (EQUAL to 1.0 at depth
+/// 0) leaves the texels as they were: it decides a differing texel only when the stack holds
+/// what the fragment would have written. After the faulty LINEAR blit the texels are the
+/// blit's failure; a stack whose EQUAL passes as LEQUAL writes the draw's green, the draw's
+/// depth test failure.
+#[test]
+fn a_certainly_rejected_fragment_decides_only_what_it_would_have_written() {
+    let rejected = vec![
+        kit::viewport(4, 1),
+        kit::clear(None, Some(1.0), None),
+        kit::depth_test(umbra_cases::ir::CompareFunc::Equal, false),
+        kit::flat(kit::full_viewport(0.0), [0.0, 1.0, 0.0, 1.0]),
+    ];
+    let scene = scaled_blit_then(rejected);
+    let blit = fault_signature(Fault::LinearBlitAsNearest, &scene);
+    assert!(
+        all_start_with(&blit, "Blit/blit/§18.3.1 Color Rgba8 ["),
+        "{blit:?}"
+    );
+    let passed = fault_signature(Fault::DepthEqualAsLequal, &scene);
+    assert!(
+        all_start_with(&passed, "Draw/depth/§17.3.4 Color Rgba8 ["),
+        "{passed:?}"
     );
 }
 

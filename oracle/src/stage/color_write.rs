@@ -66,6 +66,9 @@ impl Executor<'_> {
                 });
             }
             rec.color_rules[i] = rules;
+            if rec.notes.is_some() && !lanes.iter().any(|l| l.passes()) {
+                rec.would_write[i] = self.would_write(&state, mask, src, format, lanes, i);
+            }
             if let Some(notes) = rec.notes.as_mut() {
                 if !written.is_empty() {
                     let stored = self
@@ -86,6 +89,37 @@ impl Executor<'_> {
                 }
             }
         }
+    }
+
+    /// A traced fragment every outcome rejected: the hull of what it would have written into
+    /// draw buffer `buffer` had it passed (§17.3.6 and §17.4.2 as for a passing one), so that a
+    /// signature can tell a stack that wrongly passed it from one whose value came from before.
+    fn would_write(
+        &mut self,
+        state: &umbra_cases::ir::BlendState,
+        mask: [bool; 4],
+        src: Rgba,
+        format: umbra_cases::ir::Format,
+        lanes: &Lanes,
+        buffer: usize,
+    ) -> Option<Rgba> {
+        let mut hull: Option<Rgba> = None;
+        for old in lanes.iter().filter_map(|l| l.outcome.colors[buffer]) {
+            let (blended, _) = self.blend_memo.output(
+                self.model,
+                format,
+                state,
+                src,
+                old.value,
+                self.ctx.blend_color,
+            );
+            let value = [0, 1, 2, 3].map(|c| if mask[c] { blended[c] } else { old.value[c] });
+            hull = Some(match hull {
+                Some(h) => [0, 1, 2, 3].map(|c| h[c].hull(value[c])),
+                None => value,
+            });
+        }
+        hull
     }
 
     /// The profile's hook on a colour write: softpipe's tile cache (tile_cache.rs) holds what

@@ -18,7 +18,7 @@ use crate::draw::{Fragment, Targets};
 use crate::execute::Executor;
 use crate::memory::ImageId;
 use crate::outcome::{self, PixelOutcome};
-use crate::range::Range;
+use crate::range::{Range, Rgba};
 use crate::rule::Rules;
 use crate::shared_edge::PairRole;
 
@@ -57,6 +57,20 @@ impl Lane {
     }
 }
 
+/// What the tests decided for a traced fragment, for its trace.
+pub(crate) struct Rejected {
+    /// The stencil test rejects the fragment for some stored value.
+    pub stencil_fails: bool,
+    /// The depth test rejects it for some stored value.
+    pub depth_fails: bool,
+    /// It passes both for some stored value.
+    pub writes_color: bool,
+    /// By draw buffer, when no outcome passed: what it would have written had it passed.
+    pub would_write: SmallVec<[Option<Rgba>; 1]>,
+    /// The incoming depth, in the depth buffer's format.
+    pub incoming: Range,
+}
+
 /// What the stages know of one fragment and the state it meets.
 pub(crate) struct FragmentRecord<'f> {
     pub fragment: &'f Fragment,
@@ -71,6 +85,9 @@ pub(crate) struct FragmentRecord<'f> {
     pub incoming_rules: Rules,
     /// By draw buffer: the rules that leave the written colour open.
     pub color_rules: SmallVec<[Rules; 1]>,
+    /// By draw buffer, when the fragment is traced and every outcome rejected it: the hull of
+    /// what it would have written had it passed.
+    pub would_write: SmallVec<[Option<Rgba>; 1]>,
     /// A depth EQUAL/NOTEQUAL test compared against other geometry.
     pub equal_other_geometry: bool,
     /// The trace's lines, when the pixel is traced.
@@ -102,6 +119,7 @@ impl Executor<'_> {
             incoming,
             incoming_rules,
             color_rules: SmallVec::from_elem(Rules::NONE, targets.color.len()),
+            would_write: SmallVec::from_elem(None, targets.color.len()),
             equal_other_geometry: false,
             notes: self.traced(f.x as u32, f.y as u32).then(Vec::new),
         }
@@ -163,6 +181,13 @@ impl Executor<'_> {
             outcome::store(&mut self.memory, &targets.set, x, y, &after);
         }
         if let Some(notes) = record.notes {
+            let rejected = Rejected {
+                stencil_fails,
+                depth_fails,
+                writes_color,
+                would_write: record.would_write,
+                incoming: record.incoming,
+            };
             self.trace_fragment(
                 index,
                 tri,
@@ -172,7 +197,7 @@ impl Executor<'_> {
                 &targets.color,
                 (targets.depth, targets.stencil),
                 notes,
-                (stencil_fails, depth_fails, writes_color),
+                rejected,
             );
         }
         record.equal_other_geometry
