@@ -11,8 +11,8 @@ use std::collections::HashSet;
 use std::hash::{Hash, Hasher};
 
 use umbra_cases::ir::{
-    BlendComponent, BlendState, Clear, Command, DepthState, Draw, RasterState, Rect, Scene,
-    StencilFace, StencilState, Vertex,
+    BlendComponent, BlendState, Clear, Command, DepthState, Draw, FramebufferRef, Program,
+    RasterState, Rect, Scene, Source, StencilFace, StencilState, Vertex,
 };
 use umbra_cases::validate::validate;
 
@@ -127,6 +127,7 @@ pub fn candidates(scene: &Scene) -> Vec<Scene> {
         out.push(s);
     }
     out.extend(drop_objects(scene));
+    out.extend((0..scene.framebuffers.len() as u32).filter_map(|k| inlined(scene, k)));
     out.extend(shrink(scene));
     for (i, c) in scene.commands.iter().enumerate() {
         let Command::Draw(d) = c else { continue };
@@ -149,6 +150,14 @@ pub fn candidates(scene: &Scene) -> Vec<Scene> {
         if covering != *d {
             let mut s = scene.clone();
             s.commands[i] = Command::Draw(covering);
+            out.push(s);
+        }
+    }
+    for (i, c) in scene.commands.iter().enumerate() {
+        let Command::Draw(d) = c else { continue };
+        for zeroed in zeroed_channels(d) {
+            let mut s = scene.clone();
+            s.commands[i] = Command::Draw(zeroed);
             out.push(s);
         }
     }
@@ -230,6 +239,52 @@ fn covering(d: &Draw) -> Draw {
     }
 }
 
+/// `d` with one channel of one of its colours set to 0, for each that is not: a channel of a
+/// constant output, or of a varying at every vertex. A channel the failing target does not
+/// store differs once the target is one that does (an inlined framebuffer object); zeroed, it
+/// does not.
+fn zeroed_channels(d: &Draw) -> Vec<Draw> {
+    let mut out = Vec::new();
+    if let Program::Outputs(sources) = &d.program {
+        for (k, source) in sources.iter().enumerate() {
+            let Source::Constant(color) = source else {
+                continue;
+            };
+            for c in (0..4).filter(|&c| color[c] != 0.0) {
+                let mut zeroed = d.clone();
+                if let Program::Outputs(sources) = &mut zeroed.program {
+                    let mut color = *color;
+                    color[c] = 0.0;
+                    sources[k] = Source::Constant(color);
+                }
+                out.push(zeroed);
+            }
+        }
+    }
+    let varyings = d
+        .vertices
+        .iter()
+        .map(|v| v.varyings.len())
+        .max()
+        .unwrap_or(0);
+    for k in 0..varyings {
+        for c in 0..4 {
+            let set = |v: &Vertex| v.varyings.get(k).is_some_and(|x| x[c] != 0.0);
+            if !d.vertices.iter().any(set) {
+                continue;
+            }
+            let mut zeroed = d.clone();
+            for v in &mut zeroed.vertices {
+                if let Some(x) = v.varyings.get_mut(k) {
+                    x[c] = 0.0;
+                }
+            }
+            out.push(zeroed);
+        }
+    }
+    out
+}
+
 /// The vertices of `d` with x, y and z rounded to multiples of `2^-bits` (of w, as w is kept).
 fn snap(d: &Draw, bits: u32) -> Draw {
     let grid = (1u32 << bits) as f32;
@@ -240,6 +295,26 @@ fn snap(d: &Draw, bits: u32) -> Draw {
         }
     }
     d
+}
+
+/// Framebuffer object `k` replaced by the default framebuffer in every binding (none when the
+/// scene binds it nowhere): what was drawn into it and blitted out of it is drawn into the
+/// default framebuffer and blitted within it, so that the bindings to it and back can go.
+fn inlined(scene: &Scene, k: u32) -> Option<Scene> {
+    let mut s = scene.clone();
+    let mut bound = false;
+    for c in &mut s.commands {
+        if let Command::BindFramebuffer(f)
+        | Command::BindDrawFramebuffer(f)
+        | Command::BindReadFramebuffer(f) = c
+        {
+            if *f == FramebufferRef::Fbo(k) {
+                *f = FramebufferRef::Default;
+                bound = true;
+            }
+        }
+    }
+    bound.then_some(s)
 }
 
 /// The scene without its last framebuffer, renderbuffer or texture (`validate` rejects the
@@ -576,5 +651,89 @@ mod tried_once_tests {
         });
         assert_eq!(twice, 0, "scenes tried more than once");
         assert_eq!(minimized.commands.len(), 3, "{minimized:?}");
+    }
+}
+
+#[cfg(test)]
+mod structure_tests {
+    use super::*;
+    use umbra_cases::conformance::kit;
+    use umbra_cases::ir::{Filter, ReadBuffer};
+
+    /// A draw into framebuffer object 0, blitted out of it into the default framebuffer.
+    fn through_an_fbo() -> Scene {
+        let mut scene = kit::scene_with(
+            "f",
+            "t",
+            8,
+            8,
+            vec![
+                Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+                kit::flat(kit::full_viewport(0.5), [0.5, 0.25, 0.0, 1.0]),
+                Command::BindDrawFramebuffer(FramebufferRef::Default),
+                kit::color_blit([0, 0, 2, 2], [4, 4, 8, 8], Filter::Linear),
+                Command::BindReadFramebuffer(FramebufferRef::Default),
+                Command::ReadBack(ReadBuffer::Color),
+            ],
+        );
+        scene.textures = vec![kit::texture(umbra_cases::ir::Format::Rgba8, 2, 2, 1)];
+        scene.framebuffers = vec![kit::texture_fbo(0, 0)];
+        scene
+    }
+
+    #[test]
+    fn an_inlined_framebuffer_object_is_bound_nowhere() {
+        let scene = through_an_fbo();
+        let inlined = inlined(&scene, 0).expect("framebuffer 0 is bound");
+        let binds = |s: &Scene, f: FramebufferRef| {
+            s.commands
+                .iter()
+                .filter(|c| {
+                    matches!(c, Command::BindFramebuffer(g) | Command::BindDrawFramebuffer(g)
+                        | Command::BindReadFramebuffer(g) if *g == f)
+                })
+                .count()
+        };
+        assert_eq!(binds(&inlined, FramebufferRef::Fbo(0)), 0);
+        assert_eq!(binds(&inlined, FramebufferRef::Default), 3);
+        assert_eq!(inlined.commands.len(), scene.commands.len());
+        // One it binds nowhere gives no candidate.
+        assert!(super::inlined(&scene, 1).is_none());
+        assert!(candidates(&scene).contains(&inlined));
+    }
+
+    #[test]
+    fn each_set_channel_of_a_colour_is_zeroed_alone() {
+        let Command::Draw(flat) = &through_an_fbo().commands[1] else {
+            panic!("a draw")
+        };
+        // The constant (0.5, 0.25, 0, 1): three channels set.
+        let zeroed: Vec<[f32; 4]> = zeroed_channels(flat)
+            .iter()
+            .map(|d| match &d.program {
+                Program::Outputs(s) => match s[0] {
+                    Source::Constant(c) => c,
+                    _ => panic!("{s:?}"),
+                },
+                p => panic!("{p:?}"),
+            })
+            .collect();
+        assert_eq!(
+            zeroed,
+            [
+                [0.0, 0.25, 0.0, 1.0],
+                [0.5, 0.0, 0.0, 1.0],
+                [0.5, 0.25, 0.0, 0.0]
+            ]
+        );
+        // A varying: its channel at every vertex.
+        let mut d = flat.clone();
+        d.program = Program::Outputs(vec![Source::Varying(0)]);
+        for (n, v) in d.vertices.iter_mut().enumerate() {
+            v.varyings = vec![[0.0, n as f32, 0.0, 0.0]];
+        }
+        let zeroed = zeroed_channels(&d);
+        assert_eq!(zeroed.len(), 1);
+        assert!(zeroed[0].vertices.iter().all(|v| v.varyings[0] == [0.0; 4]));
     }
 }
