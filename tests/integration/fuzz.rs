@@ -68,10 +68,13 @@ fn finds_and_minimizes_on(fault: Fault, seed: u64) {
         fault.name(),
         summary.text()
     );
-    // The first few failures, minimized as `umbra fuzz` does; the smallest replaces its case.
+    // The first few failures of the fault's own (the unfaulted profile passes them; the others
+    // are the profile's modelled bugs), minimized as `umbra fuzz` does; the smallest replaces
+    // its case.
     let mut minimized: Vec<Finding> = summary
         .findings
         .iter()
+        .filter(|f| clean_passes(&f.original))
         .take(MINIMIZED)
         .map(|first| {
             let id = CaseId {
