@@ -303,23 +303,6 @@ fn blit_span(size: u32, scaled: bool) -> impl Strategy<Value = (i32, i32)> {
         })
 }
 
-/// Whether a LINEAR blit may read an FBO whose second colour attachment is smaller than the
-/// first (GL 4.6 §9.4.2: the framebuffer is their intersection). Off: the oracle clamps the
-/// LINEAR footprint at the intersection's edge (§18.3.1, as though CLAMP_TO_EDGE), while Mesa
-/// reads the image's texels beyond it (gen-1-326); whether §18.3.1's "bounds of a source
-/// buffer" are the image's or the intersection's is the open question. Such blits are NEAREST.
-pub const LINEAR_BLIT_PAST_INTERSECTION: bool = false;
-
-/// `filter`, or NEAREST for a blit [`LINEAR_BLIT_PAST_INTERSECTION`] rules out.
-fn blit_filter(fbo: FboSpec, filter: Filter) -> Filter {
-    let past_intersection = fbo.color1.is_some() && fbo.color1_size < fbo.size;
-    if past_intersection && !LINEAR_BLIT_PAST_INTERSECTION {
-        Filter::Nearest
-    } else {
-        filter
-    }
-}
-
 fn blit(fbo: FboSpec) -> impl Strategy<Value = Step> {
     let size = fbo.size;
     (
@@ -335,7 +318,7 @@ fn blit(fbo: FboSpec) -> impl Strategy<Value = Step> {
                 filter: if depth_stencil {
                     Filter::Nearest
                 } else {
-                    blit_filter(fbo, filter)
+                    filter
                 },
                 depth_stencil,
             },
@@ -349,7 +332,7 @@ fn scaled_linear_blit(fbo: FboSpec) -> impl Strategy<Value = Step> {
         let ((x0, x1), (y0, y1)) = if swap { (b, a) } else { (a, b) };
         Step::Blit {
             dst: [x0, y0, x1, y1],
-            filter: blit_filter(fbo, Filter::Linear),
+            filter: Filter::Linear,
             depth_stencil: false,
         }
     })
