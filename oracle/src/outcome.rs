@@ -287,11 +287,70 @@ fn product(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
 
 /// Adds `o` unless an equal outcome is there (their reasons joined).
 pub fn push_unique(set: &mut Outcomes, o: PixelOutcome) {
-    match set.iter_mut().find(|p| {
-        (&p.colors, p.depth, p.stencil, &p.tags) == (&o.colors, o.depth, o.stencil, &o.tags)
-    }) {
+    match set.iter_mut().find(|p| same_outcome(p, &o)) {
         Some(p) => p.why = p.why.union(o.why),
         None => set.push(o),
+    }
+}
+
+/// Outcomes up to which [`extend_unique`] compares each new one with every other; past it,
+/// only with those whose values hash alike (a pixel's lanes reach the hundreds).
+const LINEAR_DEDUPE: usize = 8;
+
+/// [`push_unique`] of every outcome of `items`, in order: the same set, in the same order.
+pub fn extend_unique(set: &mut Outcomes, items: impl ExactSizeIterator<Item = PixelOutcome>) {
+    if set.len() + items.len() <= LINEAR_DEDUPE {
+        items.for_each(|o| push_unique(set, o));
+        return;
+    }
+    let mut index: HashMap<u64, SmallVec<[usize; 1]>, BuildHasherDefault<PixelHasher>> =
+        HashMap::default();
+    for (i, o) in set.iter().enumerate() {
+        index.entry(value_hash(o)).or_default().push(i);
+    }
+    for o in items {
+        let slot = index.entry(value_hash(&o)).or_default();
+        match slot.iter().copied().find(|&i| same_outcome(&set[i], &o)) {
+            Some(i) => set[i].why = set[i].why.union(o.why),
+            None => {
+                slot.push(set.len());
+                set.push(o);
+            }
+        }
+    }
+}
+
+/// Equal values and tags (what [`push_unique`] merges).
+fn same_outcome(p: &PixelOutcome, o: &PixelOutcome) -> bool {
+    (&p.colors, p.depth, p.stencil, &p.tags) == (&o.colors, o.depth, o.stencil, &o.tags)
+}
+
+/// A hash of an outcome's values that equal outcomes share: zeros of either sign hash alike,
+/// as they compare equal.
+fn value_hash(o: &PixelOutcome) -> u64 {
+    let mut h = PixelHasher::default();
+    let mut sample = |s: &Option<Sample>| match s {
+        None => h.add(0),
+        Some(s) => {
+            h.add(1);
+            for r in &s.value {
+                h.add(bits(r.lo));
+                h.add(bits(r.hi));
+            }
+            h.add(s.origin.0);
+        }
+    };
+    o.colors.iter().for_each(&mut sample);
+    sample(&o.depth);
+    sample(&o.stencil);
+    h.finish()
+}
+
+fn bits(v: f64) -> u64 {
+    if v == 0.0 {
+        0
+    } else {
+        v.to_bits()
     }
 }
 
@@ -345,5 +404,49 @@ pub fn stencil_sample(index: u32) -> Sample {
             Range::exact(0.0),
         ],
         origin: Origin::default(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_depth(z: f64, why: Rule) -> PixelOutcome {
+        PixelOutcome {
+            depth: Some(Sample {
+                value: [Range::exact(z); 4],
+                origin: Origin::default(),
+            }),
+            why: Rules::one(why),
+            ..PixelOutcome::default()
+        }
+    }
+
+    #[test]
+    fn extending_by_hash_gives_what_pushing_one_by_one_gives() {
+        // Past the linear bound, with repeats and both signs of zero (equal outcomes).
+        let items: Vec<PixelOutcome> = (0..40)
+            .map(|k| match k % 5 {
+                0 => with_depth(0.0, Rule::FillRuleTie),
+                1 => with_depth(-0.0, Rule::FloatPrecision),
+                _ => with_depth((k % 7) as f64, Rule::ClippedVertex),
+            })
+            .collect();
+        let mut pushed = Outcomes::new();
+        for o in items.clone() {
+            push_unique(&mut pushed, o);
+        }
+        let mut extended = Outcomes::new();
+        extend_unique(&mut extended, items.into_iter());
+        assert_eq!(extended, pushed);
+        // One zero outcome, with the reasons of both signs joined.
+        let zeros = extended
+            .iter()
+            .filter(|o| o.depth.unwrap().value[0].lo == 0.0);
+        let zeros: Vec<&PixelOutcome> = zeros.collect();
+        assert_eq!(zeros.len(), 1);
+        assert!(
+            zeros[0].why.contains(Rule::FillRuleTie) && zeros[0].why.contains(Rule::FloatPrecision)
+        );
     }
 }

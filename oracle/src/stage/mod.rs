@@ -85,8 +85,8 @@ pub(crate) struct FragmentRecord<'f> {
     pub incoming_rules: Rules,
     /// By draw buffer: the rules that leave the written colour open.
     pub color_rules: SmallVec<[Rules; 1]>,
-    /// By draw buffer, when the fragment is traced and every outcome rejected it: the hull of
-    /// what it would have written had it passed.
+    /// By draw buffer when the fragment is traced (else empty), where every outcome rejected
+    /// it: the hull of what it would have written had it passed.
     pub would_write: SmallVec<[Option<Rgba>; 1]>,
     /// A depth EQUAL/NOTEQUAL test compared against other geometry.
     pub equal_other_geometry: bool,
@@ -101,6 +101,7 @@ impl Executor<'_> {
             .filter(|_| self.ctx.stencil.enabled)
             .map(|id| (id, self.memory.image(id).format.stencil_bits()));
         let depth = targets.depth.filter(|_| self.ctx.depth.enabled);
+        let traced = self.traced(f.x as u32, f.y as u32);
         let (incoming, incoming_rules) = match depth {
             Some(id) => {
                 let format = self.memory.image(id).format;
@@ -113,15 +114,22 @@ impl Executor<'_> {
         };
         FragmentRecord {
             fragment: f,
-            faces: std::iter::once(f.face).chain(f.other_face).collect(),
+            faces: match f.other_face {
+                None => SmallVec::from_buf_and_len([f.face, f.face], 1),
+                Some(other) => SmallVec::from_buf([f.face, other]),
+            },
             stencil,
             depth,
             incoming,
             incoming_rules,
             color_rules: SmallVec::from_elem(Rules::NONE, targets.color.len()),
-            would_write: SmallVec::from_elem(None, targets.color.len()),
+            would_write: if traced {
+                SmallVec::from_elem(None, targets.color.len())
+            } else {
+                SmallVec::new()
+            },
             equal_other_geometry: false,
-            notes: self.traced(f.x as u32, f.y as u32).then(Vec::new),
+            notes: traced.then(Vec::new),
         }
     }
 
@@ -171,9 +179,7 @@ impl Executor<'_> {
             self.write_back(targets, (x, y), after, &record, writes_color);
             outcome::store(&mut self.memory, &targets.set, x, y, after);
         } else {
-            for lane in lanes.drain(..) {
-                outcome::push_unique(&mut after, lane.outcome);
-            }
+            outcome::extend_unique(&mut after, lanes.drain(..).map(|lane| lane.outcome));
             if let Some(role) = pair.filter(|r| !r.first) {
                 outcome::settle(&mut after, role.pair);
             }
