@@ -17,7 +17,7 @@ use crate::memory::ImageId;
 use crate::model::{Api, Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::Rules;
-use crate::stage::Rejected;
+use crate::stage::Tested;
 use crate::stencil;
 use crate::store::{Aspect, Texel};
 
@@ -308,7 +308,7 @@ impl Executor<'_> {
 
     /// Records one fragment at the traced pixel: its coverage and face, the scissor, the
     /// stencil and depth lines in `notes` (and the colour lines `write_color` added), and the
-    /// texels it decided, with what the tests decided (`rejected`).
+    /// texels it decided, with what the tests decided (`tested`).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn trace_fragment(
         &mut self,
@@ -320,14 +320,14 @@ impl Executor<'_> {
         color: &[Option<ImageId>],
         (depth, stencil): (Option<ImageId>, Option<ImageId>),
         notes: Vec<String>,
-        rejected: Rejected,
+        tested: Tested,
     ) {
-        let Rejected {
+        let Tested {
             stencil_fails,
             depth_fails,
             writes_color,
             ..
-        } = rejected;
+        } = tested;
         let coverage = if maybe.is_empty() {
             "covered".to_string()
         } else {
@@ -381,7 +381,7 @@ impl Executor<'_> {
                 },
                 from: None,
                 would_write: (!writes_color).then_some([
-                    rejected.incoming,
+                    tested.incoming,
                     Range::ANY,
                     Range::ANY,
                     Range::ANY,
@@ -419,7 +419,7 @@ impl Executor<'_> {
                     Stage::Output
                 },
                 from: None,
-                would_write: rejected.would_write[i].filter(|_| !writes_color),
+                would_write: tested.would_write[i].filter(|_| !writes_color),
             });
         }
         self.push_event(command, (x, y), lines, accesses);

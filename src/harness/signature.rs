@@ -484,36 +484,41 @@ fn stack_value(
     (x, y): (u32, u32),
     format: Format,
 ) -> Option<[f64; 4]> {
-    let e = ctx.spec.readbacks.iter().find(|r| r.command == command)?;
-    let a = ctx.out.readbacks.iter().find(|r| r.command == command)?;
-    let plane = &e.observed(ctx.spec.model, a.observed).plane;
-    let values = texel_values(&a.image.texels);
-    let channels = plane.channels();
-    if plane.format != format
-        || x >= plane.width
-        || y >= plane.height
-        || values.len() != plane.pixels() * channels
-    {
-        return None;
-    }
-    let i = (y * plane.width + x) as usize * channels;
-    let mut got = [0.0; 4];
-    got[..channels].copy_from_slice(&values[i..i + channels]);
-    Some(got)
+    with_readback(ctx, command, (x, y), |plane, values| {
+        let channels = plane.channels();
+        let i = (y * plane.width + x) as usize * channels;
+        let mut got = [0.0; 4];
+        got[..channels].copy_from_slice(&values[i..i + channels]);
+        (plane.format == format).then_some(got)
+    })
+    .flatten()
 }
 
 /// Whether the spec allows what the stack's read-back at `command` holds at `(x, y)` (none
 /// when either is missing or misshapen).
 fn readback_admits(ctx: &Judged<'_>, command: usize, x: u32, y: u32) -> Option<bool> {
+    with_readback(ctx, command, (x, y), |plane, values| {
+        admits(plane, x, y, values, plane.channels())
+    })
+}
+
+/// `f` of the spec's read-back at `command` (as the stack's was observed) and the stack's
+/// values, when both are there, their shapes agree and `(x, y)` is inside.
+fn with_readback<R>(
+    ctx: &Judged<'_>,
+    command: usize,
+    (x, y): (u32, u32),
+    f: impl FnOnce(&Plane, &[f64]) -> R,
+) -> Option<R> {
     let e = ctx.spec.readbacks.iter().find(|r| r.command == command)?;
     let a = ctx.out.readbacks.iter().find(|r| r.command == command)?;
     let e = e.observed(ctx.spec.model, a.observed);
     let values = texel_values(&a.image.texels);
-    let channels = e.plane.channels();
-    if x >= e.plane.width || y >= e.plane.height || values.len() != e.plane.pixels() * channels {
+    let plane = &e.plane;
+    if x >= plane.width || y >= plane.height || values.len() != plane.pixels() * plane.channels() {
         return None;
     }
-    Some(admits(&e.plane, x, y, &values, channels))
+    Some(f(plane, &values))
 }
 
 /// The pipeline stage and the section of the spec that decides it.

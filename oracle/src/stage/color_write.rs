@@ -2,6 +2,7 @@
 //! outcomes that passed the tests; a profile's driver quirk hooks in at [`Executor::held_by_driver`].
 
 use smallvec::SmallVec;
+use umbra_cases::ir::{BlendState, Format};
 
 use super::{FragmentRecord, Lanes};
 use crate::draw::Targets;
@@ -53,9 +54,7 @@ impl Executor<'_> {
                     self.ctx.blend_color,
                 );
                 rules = rules.union(r);
-                // GL 4.6 §17.4.2: masked channels keep their value.
-                let mut value =
-                    [0, 1, 2, 3].map(|c| if mask[c] { blended[c] } else { old.value[c] });
+                let mut value = masked(mask, blended, old.value);
                 self.held_by_driver(id, i, (x, y), single, src, &mut value);
                 if rec.notes.is_some() && !written.contains(&value) {
                     written.push(value);
@@ -96,10 +95,10 @@ impl Executor<'_> {
     /// signature can tell a stack that wrongly passed it from one whose value came from before.
     fn would_write(
         &mut self,
-        state: &umbra_cases::ir::BlendState,
+        state: &BlendState,
         mask: [bool; 4],
         src: Rgba,
-        format: umbra_cases::ir::Format,
+        format: Format,
         lanes: &Lanes,
         buffer: usize,
     ) -> Option<Rgba> {
@@ -113,7 +112,7 @@ impl Executor<'_> {
                 old.value,
                 self.ctx.blend_color,
             );
-            let value = [0, 1, 2, 3].map(|c| if mask[c] { blended[c] } else { old.value[c] });
+            let value = masked(mask, blended, old.value);
             hull = Some(match hull {
                 Some(h) => [0, 1, 2, 3].map(|c| h[c].hull(value[c])),
                 None => value,
@@ -145,4 +144,9 @@ impl Executor<'_> {
             *value = held;
         }
     }
+}
+
+/// GL 4.6 §17.4.2: the channels the write mask leaves off keep their value.
+fn masked(mask: [bool; 4], written: Rgba, old: Rgba) -> Rgba {
+    [0, 1, 2, 3].map(|c| if mask[c] { written[c] } else { old[c] })
 }

@@ -58,7 +58,7 @@ impl Lane {
 }
 
 /// What the tests decided for a traced fragment, for its trace.
-pub(crate) struct Rejected {
+pub(crate) struct Tested {
     /// The stencil test rejects the fragment for some stored value.
     pub stencil_fails: bool,
     /// The depth test rejects it for some stored value.
@@ -187,7 +187,7 @@ impl Executor<'_> {
             outcome::store(&mut self.memory, &targets.set, x, y, &after);
         }
         if let Some(notes) = record.notes {
-            let rejected = Rejected {
+            let tested = Tested {
                 stencil_fails,
                 depth_fails,
                 writes_color,
@@ -203,7 +203,7 @@ impl Executor<'_> {
                 &targets.color,
                 (targets.depth, targets.stencil),
                 notes,
-                rejected,
+                tested,
             );
         }
         record.equal_other_geometry
