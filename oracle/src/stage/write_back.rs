@@ -9,7 +9,7 @@ use crate::execute::Executor;
 use crate::memory::ImageId;
 use crate::outcome::PixelOutcome;
 use crate::rule::Rules;
-use crate::store::{Aspect, Plane, Sample};
+use crate::store::{Aspect, Sample};
 
 impl Executor<'_> {
     /// Writes each aspect's marginal of `after` where it differs from what the texel holds;
@@ -62,16 +62,17 @@ impl Executor<'_> {
         let Some(plane) = self.memory.image_mut_by_draw(id).plane_mut(aspect) else {
             return;
         };
-        if others.is_empty() {
-            write_one(plane, (x, y), first, written);
-            return;
-        }
         let old = plane.texel(x, y);
         let distinct = || std::iter::once(&first).chain(&others);
         let same = old.alternatives.len() == 1 + others.len()
             && distinct().all(|v| old.alternatives.iter().any(|o| same_bits(o, v)));
         // The values' own rules, and where they are several the splits' and the old ones.
-        let rules = written.unwrap_or(Rules::NONE).union(why.union(old.rules));
+        let several = !others.is_empty();
+        let rules = written.unwrap_or(Rules::NONE).union(if several {
+            why.union(old.rules)
+        } else {
+            Rules::NONE
+        });
         if same {
             // Written again with the values it held: what leaves the new ones open counts too.
             if written.is_some() && !old.is_exact() && old.rules.union(rules) != old.rules {
@@ -91,26 +92,6 @@ impl Executor<'_> {
             next.rules = next.rules.union(rules);
         }
     }
-}
-
-/// A texel's one value after a fragment, with the rules that leave it open (`written`: those
-/// of a value the fragment wrote; none when it kept the old one).
-fn write_one(plane: &mut Plane, (x, y): (u32, u32), value: Sample, written: Option<Rules>) {
-    let rules = written.unwrap_or(Rules::NONE);
-    let old = plane.texel(x, y);
-    if let [held] = old.alternatives.as_slice() {
-        if same_bits(held, &value) {
-            // Written again with the value it held: what leaves the new one open counts too.
-            if written.is_some() && !old.is_exact() && old.rules.union(rules) != old.rules {
-                plane.texel_mut(x, y).rules = old.rules.union(rules);
-            }
-            return;
-        }
-    }
-    let next = plane.texel_mut(x, y);
-    next.alternatives.clear();
-    next.alternatives.push(value);
-    next.rules = if next.is_exact() { Rules::NONE } else { rules };
 }
 
 /// Equal to the bit (a stored -0 is not the stored +0 it compares equal to).
