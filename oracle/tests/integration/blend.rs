@@ -650,3 +650,31 @@ fn snorm8_spec_clamps_the_source_before_adding() {
     );
     assert_eq!(got[0], Range::exact(-63.0));
 }
+
+/// A profile is exact, but its blend is a monotone function of each input, so an input
+/// interval (a destination left open by an earlier rule) is blended at both ends: ONE, ONE ADD
+/// of 0.2 (51) onto red 10..20 gives 61..71, whichever input is the open one.
+#[test]
+fn a_profile_blends_an_open_input_at_both_ends() {
+    let m = Model::profile(Driver::Llvmpipe);
+    let st = state(Add, One, One);
+    let open = [
+        Range::new(10.0, 20.0),
+        Range::exact(0.0),
+        Range::exact(0.0),
+        Range::exact(0.0),
+    ];
+    let src = rgba_exact([0.2, 0.0, 0.0, 0.0]);
+    let (out, _) = output(m, Format::Rgba8, &st, src, open, [0.0; 4]);
+    assert_eq!((out[0].lo, out[0].hi), (61.0, 71.0), "{out:?}");
+    // The source open instead: 10/255..20/255 quantize to 10..20.
+    let src = [
+        Range::new(10.0 / 255.0, 20.0 / 255.0),
+        Range::exact(0.0),
+        Range::exact(0.0),
+        Range::exact(0.0),
+    ];
+    let dst = [51.0, 0.0, 0.0, 0.0].map(Range::exact);
+    let (out, _) = output(m, Format::Rgba8, &st, src, dst, [0.0; 4]);
+    assert_eq!((out[0].lo, out[0].hi), (61.0, 71.0), "{out:?}");
+}

@@ -208,3 +208,46 @@ fn profiles_copy_an_overlapping_blit_first() {
         }
     }
 }
+
+/// GL 4.6 §18.3.1, §14.9.2: an overlapping blit whose destination the scissor leaves empty, in
+/// x or in y, writes no pixel, so nothing it leaves is undefined and no rule is reported.
+#[test]
+fn an_overlapping_blit_the_scissor_empties_leaves_nothing_open() {
+    let frame = Frame {
+        read: (4, 1),
+        source: (4, 1),
+        draw: (4, 1),
+        overlap: true,
+    };
+    // The destination is x 1..4, y 0..1: the first scissor keeps x 0..1 only, the second y 1..2.
+    let scissors = [
+        umbra_cases::ir::Rect {
+            x: 0,
+            y: 0,
+            width: 1,
+            height: 1,
+        },
+        umbra_cases::ir::Rect {
+            x: 0,
+            y: 1,
+            width: 4,
+            height: 1,
+        },
+    ];
+    for scissor in scissors {
+        let mut p = ramp();
+        let src = p.clone();
+        let rules = blit_framed(
+            Model::GL_SPEC,
+            &src,
+            [0, 0, 3, 1],
+            &mut p,
+            [1, 0, 4, 1],
+            Filter::Nearest,
+            Some(scissor),
+            frame,
+        );
+        assert!(rules.is_empty(), "{scissor:?}: {rules:?}");
+        assert_eq!(p, ramp(), "{scissor:?}");
+    }
+}

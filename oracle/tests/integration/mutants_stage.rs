@@ -299,3 +299,42 @@ fn an_additive_blend_that_saturates_is_exact() {
     assert!(t.is_exact() && t.admits(&[255.0; 4], 4), "{t:?}");
     assert!(t.rules.is_empty(), "{t:?}");
 }
+
+/// The colour accesses' `would_write` at `(0, 0)`, by draw command.
+fn would_write_by_draw(s: &Scene) -> Vec<(usize, Option<[f64; 4]>)> {
+    let p = explain(s, Model::GL_SPEC, 0, 0);
+    p.trace
+        .iter()
+        .flat_map(|e| e.accesses.iter().map(move |a| (e.command, a)))
+        .filter(|(_, a)| a.aspect == Aspect::Color && a.stage != Stage::Clear)
+        .map(|(c, a)| (c, a.would_write.map(|v| v.map(|r| r.lo))))
+        .collect()
+}
+
+/// GL 4.6 §17.3.4, §17.4.2: a fragment the depth test rejects for every stored value records
+/// what it would have written had it passed, through the write mask (red and blue of magenta,
+/// green and alpha kept from the clear to (0, 0, 0, 0)); one that passes records nothing.
+#[test]
+fn a_rejected_fragment_records_what_it_would_have_written_masked() {
+    let s = test_scene(
+        4,
+        1,
+        vec![
+            clear(Some([0.0; 4]), Some(0.25), None),
+            Command::ColorMask {
+                draw_buffer: None,
+                mask: [true, true, true, false],
+            },
+            // 0.5 LESS 0.25: rejected.
+            depth_test(CompareFunc::Less, false),
+            flat(full_viewport(0.5), [1.0, 0.0, 1.0, 1.0]),
+            // 0.5 ALWAYS: written.
+            depth_test(CompareFunc::Always, false),
+            flat(full_viewport(0.5), [1.0, 0.0, 1.0, 1.0]),
+        ],
+    );
+    assert_eq!(
+        would_write_by_draw(&s),
+        vec![(3, Some([255.0, 0.0, 255.0, 0.0])), (5, None)]
+    );
+}
