@@ -104,28 +104,36 @@ pub fn judge(expected: &Prediction, actual: &RunOutput) -> Verdict {
         }
         let mut first: Option<PixelMismatch> = None;
         let mut count = 0;
-        for y in 0..h {
-            for x in 0..w {
-                let i = (y * w + x) as usize * channels;
-                let got = &values[i..i + channels];
-                let texel = e.plane.texel(x, y);
-                v.compared += 1;
-                if !texel.is_exact() {
-                    v.open += 1;
-                    v.open_rules = v.open_rules.union(texel.rules);
-                }
-                if !texel.admits(got, channels) {
-                    count += 1;
-                    if first.is_none() {
-                        first = Some(PixelMismatch {
-                            command: e.command,
-                            x,
-                            y,
-                            expected: describe_allowed(&e.plane, x, y),
-                            actual: got.to_vec(),
-                            count: 0,
-                        });
-                    }
+        // The plane's texels run row-major from the bottom row, as the read-back's values do.
+        let (texels, uniform) = (&e.plane.texels, e.plane.is_uniform());
+        for i in 0..e.plane.pixels() {
+            let texel = &texels[if uniform { 0 } else { i }];
+            let got = &values[i * channels..(i + 1) * channels];
+            v.compared += 1;
+            let exact = texel.is_exact();
+            if !exact {
+                v.open += 1;
+                v.open_rules = v.open_rules.union(texel.rules);
+            }
+            // An exact texel admits its one value (`lo <= v <= hi` with lo == hi is `lo == v`).
+            let admitted = if exact {
+                let value = &texel.alternatives[0].value;
+                got.iter().zip(value).all(|(g, r)| *g == r.lo)
+            } else {
+                texel.admits(got, channels)
+            };
+            if !admitted {
+                count += 1;
+                if first.is_none() {
+                    let (x, y) = (i as u32 % w, i as u32 / w);
+                    first = Some(PixelMismatch {
+                        command: e.command,
+                        x,
+                        y,
+                        expected: describe_allowed(&e.plane, x, y),
+                        actual: got.to_vec(),
+                        count: 0,
+                    });
                 }
             }
         }
