@@ -158,28 +158,35 @@ fn predict_both(
     spec: Model,
     profile: Model,
 ) -> Result<(Arc<Prediction>, Prediction), Refusal> {
-    let (spec, profile) = predict_with(scene, spec, Some(profile))?;
+    let (spec, profile, ()) = predict_with(scene, spec, Some(profile), |_| ())?;
     Ok((
         spec,
         profile.unwrap_or_else(|| unreachable!("a profile was given")),
     ))
 }
 
-/// [`predict_both`] where the stack may have no profile.
-fn predict_with(
+/// [`predict_both`] where the stack may have no profile. `alongside` runs on the profile's
+/// thread once the profile is predicted (given it, when there is one), so that work which needs
+/// only the profile overlaps the spec prediction.
+fn predict_with<T: Send>(
     scene: &Scene,
     spec: Model,
     profile: Option<Model>,
-) -> Result<(Arc<Prediction>, Option<Prediction>), Refusal> {
+    alongside: impl FnOnce(Option<&Prediction>) -> T + Send,
+) -> Result<(Arc<Prediction>, Option<Prediction>, T), Refusal> {
     let limits = oracle_limits();
     umbra_oracle::limits::check_memory(scene, limits)?;
     std::thread::scope(|s| {
-        let other = s.spawn(|| profile.map(|m| predict_within(scene, m, limits)));
+        let other = s.spawn(|| {
+            let profile = profile.map(|m| predict_within(scene, m, limits));
+            let done = alongside(profile.as_ref().and_then(|p| p.as_ref().ok()));
+            (profile, done)
+        });
         let spec = spec_cache::spec_prediction(scene, spec, limits);
-        let profile = other
+        let (profile, done) = other
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        Ok((spec?, profile.transpose()?))
+        Ok((spec?, profile.transpose()?, done))
     })
 }
 
@@ -192,12 +199,17 @@ pub fn judge_output(
     known: &Expectations,
 ) -> CaseReport {
     let spec_model = judging.spec;
-    let (spec, profile) = match predict_with(scene, spec_model, judging.profile) {
-        Ok(both) => both,
-        Err(r) => return refused(scene, &judging.column, &r),
+    // The profile's verdict and the output's digest are made on the profile's thread.
+    let alongside = |p: Option<&Prediction>| {
+        let digest = crate::report::digest::digest(out);
+        (p.map(|p| judge(p, out)), digest)
     };
+    let (spec, profile, (verdict_of_profile, digest)) =
+        match predict_with(scene, spec_model, judging.profile, alongside) {
+            Ok(all) => all,
+            Err(r) => return refused(scene, &judging.column, &r),
+        };
     let conformance = judge(&spec, out);
-    let verdict_of_profile = profile.as_ref().map(|p| judge(p, out));
     // The signature's first traced prediction also traces the pixel the explain lines show.
     let explain_at = conformance.mismatches.first();
     let explained: RefCell<Option<Result<Vec<TraceEvent>, Refusal>>> = RefCell::new(None);
@@ -297,7 +309,7 @@ pub fn judge_output(
         open: conformance.open,
         signature,
         duration_s: None,
-        digest: Some(crate::report::digest::digest(out)),
+        digest: Some(digest),
     }
 }
 

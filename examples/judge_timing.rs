@@ -1,0 +1,48 @@
+//! Judging's time per case without a GPU: each generated scene's llvmpipe-profile prediction
+//! stands in for the stack's output and is judged as gl-llvmpipe's would be, first with the
+//! spec prediction cache empty, then with it filled.
+//!
+//! `cargo run --release --example judge_timing -- [--cases N]`
+
+use std::time::Instant;
+
+use umbra::harness::expectations::Expectations;
+use umbra::harness::judge::judge_output;
+use umbra::harness::spec_cache;
+use umbra::harness::stacks::Judging;
+use umbra_oracle::{predict, Driver, Model};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mut cases = 200;
+    while let Some(a) = args.next() {
+        if a == "--cases" {
+            cases = args.next().and_then(|n| n.parse().ok()).unwrap_or(cases);
+        }
+    }
+    let profile = Model::profile(Driver::Llvmpipe);
+    let scenes = umbra_cases::strategy::generate(1, cases);
+    let outputs: Vec<_> = scenes
+        .iter()
+        .map(|s| predict(s, profile).as_run_output())
+        .collect();
+    let judging = Judging {
+        column: "gl-llvmpipe".into(),
+        spec: Model::GL_SPEC,
+        profile: Some(profile),
+    };
+    let known = Expectations::default();
+    spec_cache::reset(spec_cache::DEFAULT_CAP_BYTES);
+    for pass in ["uncached", "spec cached"] {
+        let start = Instant::now();
+        let mut judged = 0;
+        for (s, out) in scenes.iter().zip(&outputs) {
+            if let Some(out) = out {
+                std::hint::black_box(judge_output(s, &judging, out, &known));
+                judged += 1;
+            }
+        }
+        let ms = start.elapsed().as_secs_f64() * 1e3 / judged as f64;
+        println!("{pass:12} {ms:.4} ms per judged case ({judged})");
+    }
+}
