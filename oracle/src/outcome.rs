@@ -303,6 +303,8 @@ pub fn extend_unique(set: &mut Outcomes, items: impl ExactSizeIterator<Item = Pi
         items.for_each(|o| push_unique(set, o));
         return;
     }
+    // Room for every item at once: growing by doubling copies each ~300-byte outcome again.
+    set.reserve(items.len());
     let mut index: HashMap<u64, SmallVec<[usize; 1]>, BuildHasherDefault<PixelHasher>> =
         HashMap::default();
     for (i, o) in set.iter().enumerate() {
@@ -329,7 +331,15 @@ fn same_outcome(p: &PixelOutcome, o: &PixelOutcome) -> bool {
 /// as they compare equal.
 fn value_hash(o: &PixelOutcome) -> u64 {
     let mut h = PixelHasher::default();
-    let mut sample = |s: &Option<Sample>| match s {
+    o.colors.iter().for_each(|s| hash_sample(&mut h, s));
+    hash_sample(&mut h, &o.depth);
+    hash_sample(&mut h, &o.stencil);
+    h.finish()
+}
+
+/// Adds a sample, or its absence, to `h`: equal samples (zeros of either sign) add alike.
+fn hash_sample(h: &mut PixelHasher, s: &Option<Sample>) {
+    match s {
         None => h.add(0),
         Some(s) => {
             h.add(1);
@@ -339,11 +349,43 @@ fn value_hash(o: &PixelOutcome) -> u64 {
             }
             h.add(s.origin.0);
         }
+    }
+}
+
+/// Distinct values up to which a texel's values are compared each with every other kept one
+/// (`write_back`); past it, [`distinct_hashed`] goes on.
+pub const LINEAR_DISTINCT: usize = 8;
+
+/// `kept` (distinct values, none equal to `first`) and the values of `values` other than
+/// `first` that it does not hold, each once, in the order met: what comparing each with
+/// `first` and every kept one gives, though a value is compared only with the kept ones whose
+/// hash it shares.
+pub fn distinct_hashed(
+    first: &Sample,
+    mut kept: SmallVec<[Sample; 1]>,
+    values: impl Iterator<Item = Sample>,
+) -> SmallVec<[Sample; 1]> {
+    let hash = |v: &Sample| {
+        let mut h = PixelHasher::default();
+        hash_sample(&mut h, &Some(*v));
+        h.finish()
     };
-    o.colors.iter().for_each(&mut sample);
-    sample(&o.depth);
-    sample(&o.stencil);
-    h.finish()
+    let mut index: HashMap<u64, SmallVec<[usize; 1]>, BuildHasherDefault<PixelHasher>> =
+        HashMap::default();
+    for (i, k) in kept.iter().enumerate() {
+        index.entry(hash(k)).or_default().push(i);
+    }
+    for v in values {
+        if v == *first {
+            continue;
+        }
+        let slot = index.entry(hash(&v)).or_default();
+        if !slot.iter().any(|&i| kept[i] == v) {
+            slot.push(kept.len());
+            kept.push(v);
+        }
+    }
+    kept
 }
 
 fn bits(v: f64) -> u64 {
@@ -448,5 +490,63 @@ mod tests {
         assert!(
             zeros[0].why.contains(Rule::FillRuleTie) && zeros[0].why.contains(Rule::FloatPrecision)
         );
+    }
+
+    fn sample(v: f64, origin: u64) -> Sample {
+        Sample {
+            value: [Range::exact(v); 4],
+            origin: Origin(origin),
+        }
+    }
+
+    #[test]
+    fn distinct_by_hash_gives_what_comparing_with_every_kept_one_gives() {
+        // Past the linear bound: repeats, both signs of zero (equal), NaN (equal to nothing),
+        // the same value from other geometry (not equal), and the first value again.
+        let first = sample(1.0, 0);
+        let values: Vec<Sample> = (0..60)
+            .map(|k| match k % 6 {
+                0 => sample(0.0, 0),
+                1 => sample(-0.0, 0),
+                2 => sample(f64::NAN, 0),
+                3 => sample((k % 13) as f64, 1),
+                4 => first,
+                _ => sample((k % 11) as f64, 0),
+            })
+            .collect();
+        let mut naive: Vec<Sample> = Vec::new();
+        for v in &values {
+            if *v != first && !naive.contains(v) {
+                naive.push(*v);
+            }
+        }
+        // As write_back does: compared with every kept one up to the bound, then by hash.
+        let (mut rest, mut hashed) = (values.iter().copied(), SmallVec::<[Sample; 1]>::new());
+        while let Some(v) = rest.next() {
+            if v != first && !hashed.contains(&v) {
+                hashed.push(v);
+                if hashed.len() == LINEAR_DISTINCT {
+                    hashed = distinct_hashed(&first, hashed, &mut rest);
+                }
+            }
+        }
+        let same = |a: &Sample, b: &Sample| {
+            a.origin == b.origin
+                && a.value
+                    .iter()
+                    .zip(&b.value)
+                    .all(|(p, q)| p.lo.to_bits() == q.lo.to_bits())
+        };
+        assert_eq!(hashed.len(), naive.len(), "{hashed:?}");
+        assert!(
+            hashed.iter().zip(&naive).all(|(a, b)| same(a, b)),
+            "{hashed:?}"
+        );
+        // One zero of either sign from the same geometry, and a NaN each time one is met.
+        let zeros = hashed
+            .iter()
+            .filter(|s| s.value[0].lo == 0.0 && s.origin == Origin(0));
+        assert_eq!(zeros.count(), 1);
+        assert_eq!(hashed.iter().filter(|s| s.value[0].lo.is_nan()).count(), 10);
     }
 }

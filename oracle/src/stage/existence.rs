@@ -21,6 +21,9 @@ pub(super) fn split(
         applied.extend(before.into_iter().map(Lane::new));
         return skipped;
     }
+    // Each outcome gives at most one applied lane and one skipped outcome.
+    applied.reserve(before.len());
+    skipped.reserve(before.len());
     for o in before {
         match pair {
             // GL 4.6 §14.6.1: the fragment may or may not be produced.

@@ -7,7 +7,7 @@ use super::FragmentRecord;
 use crate::draw::Targets;
 use crate::execute::Executor;
 use crate::memory::ImageId;
-use crate::outcome::PixelOutcome;
+use crate::outcome::{self, PixelOutcome};
 use crate::rule::Rules;
 use crate::store::{Aspect, Sample};
 
@@ -53,10 +53,16 @@ impl Executor<'_> {
         let Some(first) = values.next() else {
             return;
         };
+        // The distinct values after the first, in the order met.
         let mut others: SmallVec<[Sample; 1]> = SmallVec::new();
-        for v in values {
-            if v != first && !others.contains(&v) {
-                others.push(v);
+        while let Some(v) = values.next() {
+            if v == first || others.contains(&v) {
+                continue;
+            }
+            others.push(v);
+            if others.len() == outcome::LINEAR_DISTINCT {
+                // A pixel's outcomes reach the hundreds: the rest found through a hash.
+                others = outcome::distinct_hashed(&first, others, &mut values);
             }
         }
         let Some(plane) = self.memory.image_mut_by_draw(id).plane_mut(aspect) else {
