@@ -42,4 +42,5 @@ mod sweep;
 mod tie_rules;
 mod tile_cache;
 mod undecided_facing;
+mod verdict;
 mod vertex_boxes;
