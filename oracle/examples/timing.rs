@@ -1,8 +1,10 @@
 //! The oracle's time per case over the benchmark's scenes (1000 generated 64x64 scenes of seed
 //! 1), per model, best of a few rounds: a quick look at what `umbra bench` reports as "oracle
-//! ms", without building the GPU backends.
+//! ms", without building the GPU backends. `--effects`: the lecture's effect scenes at 64x64
+//! instead, with each scene's time.
 //!
-//! `cargo run --release -p umbra-oracle --example timing -- [--cases N] [--rounds R] [MODEL...]`
+//! `cargo run --release -p umbra-oracle --example timing -- [--cases N] [--rounds R] [--effects]
+//! [MODEL...]`
 
 use std::time::Instant;
 
@@ -20,6 +22,7 @@ fn model(name: &str) -> Option<Model> {
 
 fn main() -> Result<(), String> {
     let (mut cases, mut rounds, mut names) = (1000, 3, Vec::new());
+    let mut effects = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut number = |what: &str| -> Result<usize, String> {
@@ -30,13 +33,18 @@ fn main() -> Result<(), String> {
         match a.as_str() {
             "--cases" => cases = number("--cases")?,
             "--rounds" => rounds = number("--rounds")?,
+            "--effects" => effects = true,
             _ => names.push(a),
         }
     }
     if names.is_empty() {
         names = vec!["spec".into(), "llvmpipe".into()];
     }
-    let scenes = umbra_cases::strategy::generate(1, cases);
+    let scenes = if effects {
+        umbra_cases::scenes::effects::all(64)
+    } else {
+        umbra_cases::strategy::generate(1, cases)
+    };
     let mut total = 0.0;
     for name in &names {
         let m = model(name).ok_or(format!("unknown model {name}"))?;
@@ -51,6 +59,14 @@ fn main() -> Result<(), String> {
         let ms = best * 1e3 / scenes.len() as f64;
         total += ms;
         println!("{name:12} {ms:.4} ms per case");
+        if effects {
+            for s in &scenes {
+                let start = Instant::now();
+                std::hint::black_box(predict(s, m));
+                let ms = start.elapsed().as_secs_f64() * 1e3;
+                println!("  {:48} {ms:.2} ms", s.name);
+            }
+        }
     }
     println!("{:12} {total:.4} ms per case", "total");
     Ok(())

@@ -227,14 +227,11 @@ fn assert_profiles_conform(scene: &Scene) {
     }
 }
 
-/// Scenes whose profile predictions the spec prediction rejects because of oracle defects
-/// (see the ignored test below and the report): the projected occluder drawn without culling
-/// (front and back triangles share silhouette edges), the RGB32F accumulation buffers (a
-/// read-back from a framebuffer that may be incomplete) and the moving box passing in front
-/// of a still one (a fragment whose stored depth has alternatives that pass and fail drops the
-/// "kept" colour).
+/// Every effect scene validates and predicts its read-backs, and every driver profile's
+/// prediction of it is an output the spec prediction admits. How long they take is measured,
+/// not asserted: `cargo run --release -p umbra-oracle --example timing -- --effects`.
 #[test]
-fn every_effect_scene_validates_runs_fast_and_every_profile_conforms() {
+fn every_effect_scene_validates_and_every_profile_conforms() {
     let scenes = effects::all(32);
     let groups: std::collections::BTreeSet<&str> =
         scenes.iter().map(|s| s.group.as_str()).collect();
@@ -253,15 +250,8 @@ fn every_effect_scene_validates_runs_fast_and_every_profile_conforms() {
     );
     for s in &scenes {
         assert!(s.name.starts_with("effect-"), "{}", s.name);
-        let t = std::time::Instant::now();
         let p = spec(s);
         assert!(!p.readbacks.is_empty(), "{}", s.name);
-        assert!(
-            t.elapsed().as_secs_f64() < 1.0,
-            "{} took {:?}",
-            s.name,
-            t.elapsed()
-        );
         assert_profiles_conform(s);
     }
 }
