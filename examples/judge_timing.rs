@@ -1,6 +1,6 @@
 //! Judging's time per case without a GPU: each generated scene's llvmpipe-profile prediction
 //! stands in for the stack's output and is judged as gl-llvmpipe's would be, first with the
-//! spec prediction cache empty, then with it filled.
+//! prediction cache empty, then with both predictions of every scene in it.
 //!
 //! `cargo run --release --example judge_timing -- [--cases N]`
 
@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use umbra::harness::expectations::Expectations;
 use umbra::harness::judge::judge_output;
-use umbra::harness::spec_cache;
+use umbra::harness::prediction_cache;
 use umbra::harness::stacks::Judging;
 use umbra_oracle::{predict, Driver, Model};
 
@@ -32,17 +32,18 @@ fn main() {
         profile: Some(profile),
     };
     let known = Expectations::default();
-    spec_cache::reset(spec_cache::DEFAULT_CAP_BYTES);
-    for pass in ["uncached", "spec cached"] {
+    prediction_cache::reset(4 << 30);
+    for pass in ["uncached", "cached"] {
         let start = Instant::now();
-        let mut judged = 0;
+        let (mut judged, mut failed) = (0, 0);
         for (s, out) in scenes.iter().zip(&outputs) {
             if let Some(out) = out {
-                std::hint::black_box(judge_output(s, &judging, out, &known));
+                let report = judge_output(s, &judging, out, &known);
+                failed += usize::from(report.signature.is_some());
                 judged += 1;
             }
         }
         let ms = start.elapsed().as_secs_f64() * 1e3 / judged as f64;
-        println!("{pass:12} {ms:.4} ms per judged case ({judged})");
+        println!("{pass:12} {ms:.4} ms per judged case ({judged}, {failed} failing)");
     }
 }

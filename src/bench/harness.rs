@@ -13,7 +13,7 @@ use umbra_oracle::predict;
 use super::progress;
 use crate::harness::expectations::Expectations;
 use crate::harness::judge::judge_worker;
-use crate::harness::spec_cache;
+use crate::harness::prediction_cache;
 use crate::harness::stacks::{self, Judging};
 use crate::report::case::Status;
 
@@ -28,8 +28,9 @@ pub struct HarnessTimes {
     /// Judging the warm round's results (two oracle predictions and the comparisons), the
     /// spec prediction cache emptied first: every prediction made.
     pub judge_s: f64,
-    /// Judging them again, each spec prediction now in the cache: what a stack costs whose
-    /// spec predictions another stack of its API made (`umbra run`, spec_cache.rs).
+    /// Judging them again, both predictions of each case now in the cache: what a stack costs
+    /// in `umbra run`, where another stack of its API made the spec prediction and its
+    /// profile's self-check column the profile's (prediction_cache.rs).
     pub judge_cached_s: f64,
     /// Verdicts of the warm round: pass, fail (or crash, timeout), unsupported.
     pub pass: usize,
@@ -38,6 +39,9 @@ pub struct HarnessTimes {
     /// The first failing scene and why, for the report.
     pub first_failure: Option<String>,
 }
+
+/// The prediction cache's bound while the benchmark judges.
+const BENCH_CACHE_BYTES: usize = 4 << 30;
 
 /// Runs the scenes through a worker for `stack`: once cold, then `rounds` warm rounds.
 pub fn worker(
@@ -80,8 +84,13 @@ pub fn worker(
     }
     bar.finish_and_clear();
     let known = Expectations::default();
-    spec_cache::reset(spec_cache::DEFAULT_CAP_BYTES);
-    let bar = progress::bar(2 * scenes.len(), "judging, then judging with spec cached");
+    // Room for both predictions of every scene, so that the second pass finds them all (the
+    // benchmark's 1000 64x64 scenes take about 2 GiB; `umbra run`'s suite about 100 MiB).
+    prediction_cache::reset(BENCH_CACHE_BYTES);
+    let bar = progress::bar(
+        2 * scenes.len(),
+        "judging, then judging with predictions cached",
+    );
     let mut reports = Vec::with_capacity(scenes.len());
     for pass in 0..2 {
         reports.clear();
@@ -102,7 +111,7 @@ pub fn worker(
             t.judge_cached_s = s;
         }
     }
-    spec_cache::reset(spec_cache::DEFAULT_CAP_BYTES);
+    prediction_cache::reset(prediction_cache::DEFAULT_CAP_BYTES);
     bar.finish_and_clear();
     for r in &reports {
         match r.status {

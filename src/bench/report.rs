@@ -56,8 +56,8 @@ pub struct Derived {
     pub worker_cold_cps: Option<f64>,
     pub worker_warm_cps: Option<f64>,
     pub judged_cps: Option<f64>,
-    /// Warm and judged with every spec prediction already cached (another stack of the API
-    /// made it).
+    /// Warm and judged with both predictions already cached (as `umbra run` judges a stack:
+    /// another stack of the API made the spec prediction, the self-check column the profile's).
     pub judged_cached_cps: Option<f64>,
     /// Milliseconds per case in process, warm: backend, bare replay, bare with queries.
     pub backend_ms: Option<f64>,
@@ -124,7 +124,7 @@ impl Report {
             "worker c/s cold",
             "warm",
             "judged",
-            "judged, spec cached",
+            "judged, cached",
             "backend ms",
             "bare ms",
             "bare+q ms",
@@ -233,7 +233,7 @@ impl Report {
                 let _ = writeln!(
                     out,
                     "{name}: judged cases per second {:.0}% of the warm worker's (target >= \
-                     {:.0}%): {}; with the spec predictions cached {:.0}%: {}",
+                     {:.0}%): {}; with both predictions cached (as in umbra run) {:.0}%: {}",
                     100.0 * j / w,
                     100.0 * MIN_JUDGED_SHARE,
                     verdict(j / w),
@@ -290,7 +290,7 @@ impl Report {
                     "worker_cold_cases_per_s": num(d.worker_cold_cps),
                     "worker_warm_cases_per_s": num(d.worker_warm_cps),
                     "judged_cases_per_s": num(d.judged_cps),
-                    "judged_spec_cached_cases_per_s": num(d.judged_cached_cps),
+                    "judged_cached_cases_per_s": num(d.judged_cached_cps),
                     "backend_ms_per_case": num(d.backend_ms),
                     "bare_ms_per_case": num(d.bare_ms),
                     "bare_with_queries_ms_per_case": num(d.bare_queries_ms),

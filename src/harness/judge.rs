@@ -14,8 +14,8 @@ use umbra_oracle::{
 };
 
 use super::expectations::Expectations;
+use super::prediction_cache;
 use super::signature;
-use super::spec_cache;
 use super::stacks::Judging;
 use crate::report::case::{CaseReport, Status};
 
@@ -151,13 +151,14 @@ fn trace_lines(events: Result<Vec<TraceEvent>, Refusal>, m: &PixelMismatch) -> V
 }
 
 /// The spec and profile predictions of a scene, the profile's on a second thread: judging is
-/// most of a case's time (README, Benchmarks), and the worker process idles meanwhile. The spec
-/// prediction comes from [`spec_cache`] when another stack of the same API needed it already.
+/// most of a case's time (README, Benchmarks), and the worker process idles meanwhile. Each
+/// comes from [`prediction_cache`] when it was made before in this process: the spec prediction
+/// by another stack of the same API, the profile's by its self-check column.
 fn predict_both(
     scene: &Scene,
     spec: Model,
     profile: Model,
-) -> Result<(Arc<Prediction>, Prediction), Refusal> {
+) -> Result<(Arc<Prediction>, Arc<Prediction>), Refusal> {
     let (spec, profile, ()) = predict_with(scene, spec, Some(profile), |_| ())?;
     Ok((
         spec,
@@ -173,16 +174,16 @@ fn predict_with<T: Send>(
     spec: Model,
     profile: Option<Model>,
     alongside: impl FnOnce(Option<&Prediction>) -> T + Send,
-) -> Result<(Arc<Prediction>, Option<Prediction>, T), Refusal> {
+) -> Result<(Arc<Prediction>, Option<Arc<Prediction>>, T), Refusal> {
     let limits = oracle_limits();
     umbra_oracle::limits::check_memory(scene, limits)?;
     std::thread::scope(|s| {
         let other = s.spawn(|| {
-            let profile = profile.map(|m| predict_within(scene, m, limits));
-            let done = alongside(profile.as_ref().and_then(|p| p.as_ref().ok()));
+            let profile = profile.map(|m| prediction_cache::prediction(scene, m, limits));
+            let done = alongside(profile.as_ref().and_then(|p| p.as_deref().ok()));
             (profile, done)
         });
-        let spec = spec_cache::spec_prediction(scene, spec, limits);
+        let spec = prediction_cache::prediction(scene, spec, limits);
         let (profile, done) = other
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
@@ -232,7 +233,7 @@ pub fn judge_output(
         signature::compute(
             scene,
             &spec,
-            profile.as_ref(),
+            profile.as_deref(),
             out,
             &conformance.problems,
             &trace,
@@ -406,5 +407,30 @@ pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
         signature: None,
         duration_s: None,
         digest,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use umbra_oracle::Driver;
+
+    /// `umbra run` judges a stack after its profile's self-check column: both are given the one
+    /// profile prediction (and the one spec prediction), not one each.
+    #[test]
+    fn a_stack_is_judged_against_the_predictions_its_self_check_made() {
+        let scene = umbra_cases::strategy::generate(23, 1).remove(0);
+        let profile = Model::profile(Driver::Llvmpipe);
+        let (spec, first) =
+            predict_both(&scene, Model::GL_SPEC, profile).unwrap_or_else(|r| panic!("{r}"));
+        let (spec_again, again, digest) =
+            predict_with(&scene, Model::GL_SPEC, Some(profile), |p| p.is_some())
+                .unwrap_or_else(|r| panic!("{r}"));
+        let again = again.expect("a profile was given");
+        assert!(Arc::ptr_eq(&first, &again) && Arc::ptr_eq(&spec, &spec_again));
+        assert!(
+            digest,
+            "the profile's thread was given the profile prediction"
+        );
     }
 }

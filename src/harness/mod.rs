@@ -3,8 +3,8 @@
 
 pub mod expectations;
 pub mod judge;
+pub mod prediction_cache;
 pub mod signature;
-pub mod spec_cache;
 pub mod stack_defs;
 pub mod stacks;
 pub mod suite;

@@ -11,7 +11,7 @@ use umbra_cases::ir::Scene;
 
 use super::case::{CaseReport, Status};
 use crate::harness::judge::oracle_limits;
-use crate::harness::spec_cache;
+use crate::harness::prediction_cache;
 
 /// Writes `contents` to `path` atomically; an error names the file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
@@ -111,7 +111,7 @@ pub fn write_case_images(
     let case_dir = case_dir(dir, r);
     // The prediction the case was judged against, from the spec cache; one of its own only for
     // a scene the oracle's limits refuse.
-    let prediction = match spec_cache::spec_prediction(scene, spec, oracle_limits()) {
+    let prediction = match prediction_cache::prediction(scene, spec, oracle_limits()) {
         Ok(p) => p,
         Err(_) => std::sync::Arc::new(umbra_oracle::predict(scene, spec)),
     };

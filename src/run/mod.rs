@@ -26,7 +26,7 @@ use crate::fuzz::backend::broken_on_stack;
 use crate::fuzz::decide::{self, Judged};
 use crate::harness::expectations::{self, Expectations};
 use crate::harness::judge::{judge_profile, judge_worker, oracle_limits};
-use crate::harness::spec_cache;
+use crate::harness::prediction_cache;
 use crate::harness::stacks::{self, Judging};
 use crate::harness::suite;
 use crate::report::case::{CaseReport, Status};
@@ -227,7 +227,7 @@ impl RunState<'_> {
         for &(index, scene) in &cases {
             // The GL spec prediction the GL stacks are judged against, made once (a refused
             // scene has no lints: its cases say why it was refused).
-            let Ok(spec) = spec_cache::spec_prediction(scene, Model::GL_SPEC, oracle_limits())
+            let Ok(spec) = prediction_cache::prediction(scene, Model::GL_SPEC, oracle_limits())
             else {
                 continue;
             };

@@ -1,8 +1,9 @@
-//! Spec predictions shared between the stacks of a run: every GL stack is judged against the same
-//! GL spec prediction of a scene, every Vulkan stack against the same Vulkan one, so a scene is
-//! predicted in spec mode once per API, not once per stack. Keyed by the scene's serialized form
-//! (its hash, then the text itself, so two scenes never share an entry), the model and the
-//! limits; memory-bounded, the oldest entries dropped first.
+//! Predictions shared within a run, so that a scene is predicted once per model: every GL stack
+//! is judged against the same GL spec prediction of a scene, every Vulkan stack against the
+//! same Vulkan one, and a stack with a driver profile against the profile prediction its
+//! self-check column made. Keyed by the scene's serialized form (its hash, then the text
+//! itself, so two scenes never share an entry), the model and the limits; memory-bounded, the
+//! oldest entries dropped first.
 
 use std::collections::hash_map::DefaultHasher;
 use std::collections::{HashMap, VecDeque};
@@ -34,7 +35,7 @@ struct Entry {
 }
 
 /// The cache: entries, their age order and their bytes.
-pub struct SpecCache {
+pub struct PredictionCache {
     cap: usize,
     bytes: usize,
     entries: HashMap<Key, Entry>,
@@ -45,7 +46,7 @@ pub struct SpecCache {
 pub static HITS: AtomicUsize = AtomicUsize::new(0);
 pub static MISSES: AtomicUsize = AtomicUsize::new(0);
 
-static CACHE: Mutex<Option<SpecCache>> = Mutex::new(None);
+static CACHE: Mutex<Option<PredictionCache>> = Mutex::new(None);
 
 /// What a prediction holds, roughly: its read-back texels and its scene text.
 fn size_of(p: &Prediction, text: &str) -> usize {
@@ -53,9 +54,9 @@ fn size_of(p: &Prediction, text: &str) -> usize {
     texels * std::mem::size_of::<Texel>() + text.len() + std::mem::size_of::<Prediction>()
 }
 
-impl SpecCache {
-    pub fn new(cap: usize) -> SpecCache {
-        SpecCache {
+impl PredictionCache {
+    pub fn new(cap: usize) -> PredictionCache {
+        PredictionCache {
             cap,
             bytes: 0,
             entries: HashMap::new(),
@@ -117,18 +118,14 @@ impl SpecCache {
 /// Sets the process's cache to hold at most `cap` bytes, emptying it (0: no caching).
 pub fn reset(cap: usize) {
     if let Ok(mut c) = CACHE.lock() {
-        *c = Some(SpecCache::new(cap));
+        *c = Some(PredictionCache::new(cap));
     }
 }
 
-/// The spec prediction of `scene` under `model` within `limits`: the one made before for the
-/// same scene text, model and limits, or a new one (kept unless it was refused). The lock is
-/// not held while predicting.
-pub fn spec_prediction(
-    scene: &Scene,
-    model: Model,
-    limits: Limits,
-) -> Result<Arc<Prediction>, Refusal> {
+/// The prediction of `scene` under `model` within `limits`: the one made before for the same
+/// scene text, model and limits, or a new one (kept unless it was refused). The lock is not
+/// held while predicting.
+pub fn prediction(scene: &Scene, model: Model, limits: Limits) -> Result<Arc<Prediction>, Refusal> {
     let text = umbra_cases::to_ron(scene);
     let mut h = DefaultHasher::new();
     text.hash(&mut h);
@@ -139,7 +136,7 @@ pub fn spec_prediction(
         timeout: limits.timeout,
     };
     let cached = CACHE.lock().ok().and_then(|mut c| {
-        c.get_or_insert_with(|| SpecCache::new(DEFAULT_CAP_BYTES))
+        c.get_or_insert_with(|| PredictionCache::new(DEFAULT_CAP_BYTES))
             .get(&key, &text)
     });
     if let Some(p) = cached {
@@ -149,7 +146,7 @@ pub fn spec_prediction(
     MISSES.fetch_add(1, Ordering::Relaxed);
     let p = Arc::new(predict_within(scene, model, limits)?);
     if let Ok(mut c) = CACHE.lock() {
-        c.get_or_insert_with(|| SpecCache::new(DEFAULT_CAP_BYTES))
+        c.get_or_insert_with(|| PredictionCache::new(DEFAULT_CAP_BYTES))
             .insert(key, text, p.clone());
     }
     Ok(p)
@@ -177,14 +174,14 @@ mod tests {
         }
     }
 
-    fn prediction() -> Arc<Prediction> {
+    fn empty() -> Arc<Prediction> {
         Arc::new(Prediction::default())
     }
 
     #[test]
     fn an_entry_is_found_only_with_its_own_text() {
-        let mut c = SpecCache::new(1 << 20);
-        c.insert(key(1), "a".into(), prediction());
+        let mut c = PredictionCache::new(1 << 20);
+        c.insert(key(1), "a".into(), empty());
         assert!(c.get(&key(1), "a").is_some());
         assert!(c.get(&key(1), "b").is_none(), "same hash, other scene");
         assert!(c.get(&key(2), "a").is_none());
@@ -197,7 +194,7 @@ mod tests {
             mode: umbra_oracle::Mode::Spec,
             api: umbra_oracle::Api::Vulkan,
         };
-        let get = |m, l| spec_prediction(&scene, m, l).unwrap_or_else(|r| panic!("{r}"));
+        let get = |m, l| prediction(&scene, m, l).unwrap_or_else(|r| panic!("{r}"));
         let first = get(Model::GL_SPEC, Limits::NONE);
         assert!(Arc::ptr_eq(&first, &get(Model::GL_SPEC, Limits::NONE)));
         let other_limits = Limits {
@@ -216,9 +213,9 @@ mod tests {
     #[test]
     fn the_oldest_entries_go_first_when_over_the_cap() {
         let one = size_of(&Prediction::default(), "a");
-        let mut c = SpecCache::new(4 * one);
+        let mut c = PredictionCache::new(4 * one);
         for k in 0..6 {
-            c.insert(key(k), "a".into(), prediction());
+            c.insert(key(k), "a".into(), empty());
         }
         assert_eq!(c.len(), 4);
         assert!(c.bytes() <= 4 * one);
