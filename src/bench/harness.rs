@@ -12,7 +12,7 @@ use umbra_oracle::predict;
 
 use super::progress;
 use crate::harness::expectations::Expectations;
-use crate::harness::judge::judge_worker;
+use crate::harness::judge::{judge_worker, oracle_limits};
 use crate::harness::prediction_cache;
 use crate::harness::stacks::{self, Judging};
 use crate::report::case::Status;
@@ -84,9 +84,6 @@ pub fn worker(
     }
     bar.finish_and_clear();
     let known = Expectations::default();
-    // Room for both predictions of every scene, so that the second pass finds them all (the
-    // benchmark's 1000 64x64 scenes take about 2 GiB; `umbra run`'s suite about 100 MiB).
-    prediction_cache::reset(BENCH_CACHE_BYTES);
     let bar = progress::bar(
         2 * scenes.len(),
         "judging, then judging with predictions cached",
@@ -95,8 +92,20 @@ pub fn worker(
     for pass in 0..2 {
         reports.clear();
         let inputs = if pass == 0 {
+            // Nothing cached, nothing kept: every prediction made, as for a scene no column
+            // of the run has predicted.
+            prediction_cache::reset(0);
             results.clone()
         } else {
+            // Both predictions of every scene made first, untimed (the benchmark's 1000 64x64
+            // scenes take about 2 GiB; `umbra run`'s suite about 100 MiB).
+            prediction_cache::reset(BENCH_CACHE_BYTES);
+            for s in scenes {
+                let _ = prediction_cache::prediction(s, judging.spec, oracle_limits());
+                if let Some(profile) = judging.profile {
+                    let _ = prediction_cache::prediction(s, profile, oracle_limits());
+                }
+            }
             std::mem::take(&mut results)
         };
         let start = Instant::now();

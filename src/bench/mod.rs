@@ -104,12 +104,17 @@ pub fn run(options: &BenchOptions) -> Result<Report, String> {
             Ok(p) => row.in_process = Some(p),
             Err(e) => row.missing.push(format!("in process: {e}")),
         }
+        // The oracle's time is taken before judging, whose cached predictions (about 2 GiB,
+        // freed after) would leave it a heap to fill again.
+        if row.in_process.is_some() {
+            row.oracle_s = Some(harness::oracle(stack, &scenes, options.rounds));
+        }
         let cache = fresh_cache(&format!("{}-worker", stack.name()))?;
         match harness::worker(&options.exe, stack.clone(), &scenes, options.rounds, &cache) {
             Ok(h) => row.harness = Some(h),
             Err(e) => row.missing.push(format!("worker: {e}")),
         }
-        if row.in_process.is_some() || row.harness.is_some() {
+        if row.oracle_s.is_none() && row.harness.is_some() {
             row.oracle_s = Some(harness::oracle(stack, &scenes, options.rounds));
         }
         report.stacks.push(row);
