@@ -159,11 +159,19 @@ fn predict_both(
     spec: Model,
     profile: Model,
 ) -> Result<(Arc<Prediction>, Arc<Prediction>), Refusal> {
-    let (spec, profile, ()) = predict_with(scene, spec, Some(profile), |_| ())?;
+    let p = predict_with(scene, spec, Some(profile), |_| ())?;
     Ok((
-        spec,
-        profile.unwrap_or_else(|| unreachable!("a profile was given")),
+        p.spec,
+        p.profile
+            .unwrap_or_else(|| unreachable!("a profile was given")),
     ))
+}
+
+/// A scene's predictions for judging, and what ran on the profile's thread after it.
+struct Predicted<T> {
+    spec: Arc<Prediction>,
+    profile: Option<Arc<Prediction>>,
+    alongside: T,
 }
 
 /// [`predict_both`] where the stack may have no profile. `alongside` runs on the profile's
@@ -174,7 +182,7 @@ fn predict_with<T: Send>(
     spec: Model,
     profile: Option<Model>,
     alongside: impl FnOnce(Option<&Prediction>) -> T + Send,
-) -> Result<(Arc<Prediction>, Option<Arc<Prediction>>, T), Refusal> {
+) -> Result<Predicted<T>, Refusal> {
     let limits = oracle_limits();
     umbra_oracle::limits::check_memory(scene, limits)?;
     std::thread::scope(|s| {
@@ -187,7 +195,11 @@ fn predict_with<T: Send>(
         let (profile, done) = other
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        Ok((spec?, profile.transpose()?, done))
+        Ok(Predicted {
+            spec: spec?,
+            profile: profile.transpose()?,
+            alongside: done,
+        })
     })
 }
 
@@ -205,11 +217,14 @@ pub fn judge_output(
         let digest = crate::report::digest::digest(out);
         (p.map(|p| judge(p, out)), digest)
     };
-    let (spec, profile, (verdict_of_profile, digest)) =
-        match predict_with(scene, spec_model, judging.profile, alongside) {
-            Ok(all) => all,
-            Err(r) => return refused(scene, &judging.column, &r),
-        };
+    let Predicted {
+        spec,
+        profile,
+        alongside: (verdict_of_profile, digest),
+    } = match predict_with(scene, spec_model, judging.profile, alongside) {
+        Ok(all) => all,
+        Err(r) => return refused(scene, &judging.column, &r),
+    };
     let conformance = judge(&spec, out);
     // The signature's first traced prediction also traces the pixel the explain lines show.
     let explain_at = conformance.mismatches.first();
@@ -423,13 +438,12 @@ mod tests {
         let profile = Model::profile(Driver::Llvmpipe);
         let (spec, first) =
             predict_both(&scene, Model::GL_SPEC, profile).unwrap_or_else(|r| panic!("{r}"));
-        let (spec_again, again, digest) =
-            predict_with(&scene, Model::GL_SPEC, Some(profile), |p| p.is_some())
-                .unwrap_or_else(|r| panic!("{r}"));
-        let again = again.expect("a profile was given");
-        assert!(Arc::ptr_eq(&first, &again) && Arc::ptr_eq(&spec, &spec_again));
+        let again = predict_with(&scene, Model::GL_SPEC, Some(profile), |p| p.is_some())
+            .unwrap_or_else(|r| panic!("{r}"));
+        let profile_again = again.profile.expect("a profile was given");
+        assert!(Arc::ptr_eq(&first, &profile_again) && Arc::ptr_eq(&spec, &again.spec));
         assert!(
-            digest,
+            again.alongside,
             "the profile's thread was given the profile prediction"
         );
     }
