@@ -3,7 +3,7 @@
 //! undefined result). Planes are 4x1 ramps, red 10, 20, 30, 40; untouched texels hold 238.
 
 use umbra_cases::conformance::blit_frames;
-use umbra_cases::ir::{Filter, Format};
+use umbra_cases::ir::{Filter, Format, Rect};
 use umbra_oracle::blit::{blit_framed, rects_overlap, Frame};
 use umbra_oracle::lint::LintKind;
 use umbra_oracle::range::{Range, Rgba};
@@ -90,8 +90,9 @@ fn a_smaller_draw_framebuffer_bounds_what_a_blit_writes() {
     assert_eq!(red(&p, 3), Some(40.0));
 }
 
-#[test]
-fn an_overlapping_blit_within_one_buffer_writes_anything_in_spec_mode() {
+/// The ramp blitted onto itself one texel to the right in spec mode, x 0..3 to x 1..4 (the
+/// rectangles overlap), under `scissor`.
+fn overlapping_blit(scissor: Option<Rect>) -> (Plane, umbra_oracle::rule::Rules) {
     let frame = Frame {
         read: (4, 1),
         source: (4, 1),
@@ -107,9 +108,15 @@ fn an_overlapping_blit_within_one_buffer_writes_anything_in_spec_mode() {
         &mut p,
         [1, 0, 4, 1],
         Filter::Nearest,
-        None,
+        scissor,
         frame,
     );
+    (p, rules)
+}
+
+#[test]
+fn an_overlapping_blit_within_one_buffer_writes_anything_in_spec_mode() {
+    let (p, rules) = overlapping_blit(None);
     assert!(rules.contains(Rule::BlitOverlap));
     assert_eq!(red(&p, 0), Some(10.0), "outside the destination");
     for x in 1..4 {
@@ -213,21 +220,15 @@ fn profiles_copy_an_overlapping_blit_first() {
 /// x or in y, writes no pixel, so nothing it leaves is undefined and no rule is reported.
 #[test]
 fn an_overlapping_blit_the_scissor_empties_leaves_nothing_open() {
-    let frame = Frame {
-        read: (4, 1),
-        source: (4, 1),
-        draw: (4, 1),
-        overlap: true,
-    };
     // The destination is x 1..4, y 0..1: the first scissor keeps x 0..1 only, the second y 1..2.
     let scissors = [
-        umbra_cases::ir::Rect {
+        Rect {
             x: 0,
             y: 0,
             width: 1,
             height: 1,
         },
-        umbra_cases::ir::Rect {
+        Rect {
             x: 0,
             y: 1,
             width: 4,
@@ -235,18 +236,7 @@ fn an_overlapping_blit_the_scissor_empties_leaves_nothing_open() {
         },
     ];
     for scissor in scissors {
-        let mut p = ramp();
-        let src = p.clone();
-        let rules = blit_framed(
-            Model::GL_SPEC,
-            &src,
-            [0, 0, 3, 1],
-            &mut p,
-            [1, 0, 4, 1],
-            Filter::Nearest,
-            Some(scissor),
-            frame,
-        );
+        let (p, rules) = overlapping_blit(Some(scissor));
         assert!(rules.is_empty(), "{scissor:?}: {rules:?}");
         assert_eq!(p, ramp(), "{scissor:?}");
     }
