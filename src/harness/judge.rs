@@ -185,13 +185,16 @@ fn predict_with<T: Send>(
 ) -> Result<Predicted<T>, Refusal> {
     let limits = oracle_limits();
     umbra_oracle::limits::check_memory(scene, limits)?;
+    // The scene's text keys both lookups: made once.
+    let text = prediction_cache::SceneText::of(scene);
+    let text = &text;
     std::thread::scope(|s| {
-        let other = s.spawn(|| {
-            let profile = profile.map(|m| prediction_cache::prediction(scene, m, limits));
+        let other = s.spawn(move || {
+            let profile = profile.map(|m| prediction_cache::prediction_of(scene, text, m, limits));
             let done = alongside(profile.as_ref().and_then(|p| p.as_deref().ok()));
             (profile, done)
         });
-        let spec = prediction_cache::prediction(scene, spec, limits);
+        let spec = prediction_cache::prediction_of(scene, text, spec, limits);
         let (profile, done) = other
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));

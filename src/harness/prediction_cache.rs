@@ -122,22 +122,48 @@ pub fn reset(cap: usize) {
     }
 }
 
+/// A scene as the cache knows it: its serialized form and that text's hash, made once for
+/// each lookup of the scene's predictions.
+pub struct SceneText {
+    text: String,
+    hash: u64,
+}
+
+impl SceneText {
+    pub fn of(scene: &Scene) -> SceneText {
+        let text = umbra_cases::to_ron(scene);
+        let mut h = DefaultHasher::new();
+        text.hash(&mut h);
+        SceneText {
+            hash: h.finish(),
+            text,
+        }
+    }
+}
+
 /// The prediction of `scene` under `model` within `limits`: the one made before for the same
 /// scene text, model and limits, or a new one (kept unless it was refused). The lock is not
 /// held while predicting.
 pub fn prediction(scene: &Scene, model: Model, limits: Limits) -> Result<Arc<Prediction>, Refusal> {
-    let text = umbra_cases::to_ron(scene);
-    let mut h = DefaultHasher::new();
-    text.hash(&mut h);
+    prediction_of(scene, &SceneText::of(scene), model, limits)
+}
+
+/// [`prediction`] with the scene's text made by the caller (`text` must be `scene`'s).
+pub fn prediction_of(
+    scene: &Scene,
+    text: &SceneText,
+    model: Model,
+    limits: Limits,
+) -> Result<Arc<Prediction>, Refusal> {
     let key = Key {
-        scene: h.finish(),
+        scene: text.hash,
         model,
         max_memory: limits.max_memory,
         timeout: limits.timeout,
     };
     let cached = CACHE.lock().ok().and_then(|mut c| {
         c.get_or_insert_with(|| PredictionCache::new(DEFAULT_CAP_BYTES))
-            .get(&key, &text)
+            .get(&key, &text.text)
     });
     if let Some(p) = cached {
         HITS.fetch_add(1, Ordering::Relaxed);
@@ -147,7 +173,7 @@ pub fn prediction(scene: &Scene, model: Model, limits: Limits) -> Result<Arc<Pre
     let p = Arc::new(predict_within(scene, model, limits)?);
     if let Ok(mut c) = CACHE.lock() {
         c.get_or_insert_with(|| PredictionCache::new(DEFAULT_CAP_BYTES))
-            .insert(key, text, p.clone());
+            .insert(key, text.text.clone(), p.clone());
     }
     Ok(p)
 }
