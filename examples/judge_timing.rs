@@ -12,12 +12,18 @@ use umbra::harness::prediction_cache;
 use umbra::harness::stacks::Judging;
 use umbra_oracle::{predict, Driver, Model};
 
-fn main() {
+fn main() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     let mut cases = 200;
     while let Some(a) = args.next() {
-        if a == "--cases" {
-            cases = args.next().and_then(|n| n.parse().ok()).unwrap_or(cases);
+        match a.as_str() {
+            "--cases" => {
+                cases = args
+                    .next()
+                    .and_then(|n| n.parse().ok())
+                    .ok_or("--cases needs a count")?
+            }
+            other => return Err(format!("unknown argument {other}")),
         }
     }
     let profile = Model::profile(Driver::Llvmpipe);
@@ -46,4 +52,5 @@ fn main() {
         let ms = start.elapsed().as_secs_f64() * 1e3 / judged as f64;
         println!("{pass:12} {ms:.4} ms per judged case ({judged}, {failed} failing)");
     }
+    Ok(())
 }
