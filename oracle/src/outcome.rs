@@ -293,30 +293,66 @@ pub fn push_unique(set: &mut Outcomes, o: PixelOutcome) {
     }
 }
 
-/// Outcomes up to which [`extend_unique`] compares each new one with every other; past it,
-/// only with those whose values hash alike (a pixel's lanes reach the hundreds).
-const LINEAR_DEDUPE: usize = 8;
+/// Values up to which a set is kept distinct by comparing each new one with every kept one;
+/// past it, only with the kept ones whose values hash alike (a pixel's outcomes reach the
+/// hundreds): [`extend_unique`] and, for a texel's values, `write_back` with
+/// [`distinct_hashed`].
+pub const LINEAR_DISTINCT: usize = 8;
 
 /// [`push_unique`] of every outcome of `items`, in order: the same set, in the same order.
 pub fn extend_unique(set: &mut Outcomes, items: impl ExactSizeIterator<Item = PixelOutcome>) {
-    if set.len() + items.len() <= LINEAR_DEDUPE {
+    if set.len() + items.len() <= LINEAR_DISTINCT {
         items.for_each(|o| push_unique(set, o));
         return;
     }
     // Room for every item at once: growing by doubling copies each ~300-byte outcome again.
     set.reserve(items.len());
+    extend_hashed(set, items, value_hash, same_outcome, |kept, o| {
+        kept.why = kept.why.union(o.why)
+    });
+}
+
+/// `kept` (distinct values, none equal to `first`) and the values of `values` other than
+/// `first` that it does not hold, each once, in the order met: what comparing each with
+/// `first` and every kept one gives.
+pub fn distinct_hashed(
+    first: &Sample,
+    mut kept: SmallVec<[Sample; 1]>,
+    values: impl Iterator<Item = Sample>,
+) -> SmallVec<[Sample; 1]> {
+    let hash = |v: &Sample| {
+        let mut h = PixelHasher::default();
+        hash_sample(&mut h, &Some(*v));
+        h.finish()
+    };
+    let others = values.filter(|v| v != first);
+    extend_hashed(&mut kept, others, hash, |a, b| a == b, |_, _| {});
+    kept
+}
+
+/// Adds each item of `items` to `set` unless `same` finds it there, in order, comparing it only
+/// with the items whose `hash` it shares (equal items must hash alike); `merge` is given each
+/// item found, with the one it equals. The same set, in the same order, as comparing each item
+/// with every one kept.
+fn extend_hashed<T>(
+    set: &mut SmallVec<[T; 1]>,
+    items: impl Iterator<Item = T>,
+    hash: impl Fn(&T) -> u64,
+    same: impl Fn(&T, &T) -> bool,
+    mut merge: impl FnMut(&mut T, T),
+) {
     let mut index: HashMap<u64, SmallVec<[usize; 1]>, BuildHasherDefault<PixelHasher>> =
         HashMap::default();
-    for (i, o) in set.iter().enumerate() {
-        index.entry(value_hash(o)).or_default().push(i);
+    for (i, kept) in set.iter().enumerate() {
+        index.entry(hash(kept)).or_default().push(i);
     }
-    for o in items {
-        let slot = index.entry(value_hash(&o)).or_default();
-        match slot.iter().copied().find(|&i| same_outcome(&set[i], &o)) {
-            Some(i) => set[i].why = set[i].why.union(o.why),
+    for item in items {
+        let slot = index.entry(hash(&item)).or_default();
+        match slot.iter().copied().find(|&i| same(&set[i], &item)) {
+            Some(i) => merge(&mut set[i], item),
             None => {
                 slot.push(set.len());
-                set.push(o);
+                set.push(item);
             }
         }
     }
@@ -350,42 +386,6 @@ fn hash_sample(h: &mut PixelHasher, s: &Option<Sample>) {
             h.add(s.origin.0);
         }
     }
-}
-
-/// Distinct values up to which a texel's values are compared each with every other kept one
-/// (`write_back`); past it, [`distinct_hashed`] goes on.
-pub const LINEAR_DISTINCT: usize = 8;
-
-/// `kept` (distinct values, none equal to `first`) and the values of `values` other than
-/// `first` that it does not hold, each once, in the order met: what comparing each with
-/// `first` and every kept one gives, though a value is compared only with the kept ones whose
-/// hash it shares.
-pub fn distinct_hashed(
-    first: &Sample,
-    mut kept: SmallVec<[Sample; 1]>,
-    values: impl Iterator<Item = Sample>,
-) -> SmallVec<[Sample; 1]> {
-    let hash = |v: &Sample| {
-        let mut h = PixelHasher::default();
-        hash_sample(&mut h, &Some(*v));
-        h.finish()
-    };
-    let mut index: HashMap<u64, SmallVec<[usize; 1]>, BuildHasherDefault<PixelHasher>> =
-        HashMap::default();
-    for (i, k) in kept.iter().enumerate() {
-        index.entry(hash(k)).or_default().push(i);
-    }
-    for v in values {
-        if v == *first {
-            continue;
-        }
-        let slot = index.entry(hash(&v)).or_default();
-        if !slot.iter().any(|&i| kept[i] == v) {
-            slot.push(kept.len());
-            kept.push(v);
-        }
-    }
-    kept
 }
 
 fn bits(v: f64) -> u64 {

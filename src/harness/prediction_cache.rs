@@ -8,7 +8,6 @@
 use std::collections::hash_map::DefaultHasher;
 use std::collections::{HashMap, VecDeque};
 use std::hash::{Hash, Hasher};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use umbra_cases::ir::Scene;
@@ -41,10 +40,6 @@ pub struct PredictionCache {
     entries: HashMap<Key, Entry>,
     order: VecDeque<Key>,
 }
-
-/// Lookups that found their prediction, and those that predicted.
-pub static HITS: AtomicUsize = AtomicUsize::new(0);
-pub static MISSES: AtomicUsize = AtomicUsize::new(0);
 
 static CACHE: Mutex<Option<PredictionCache>> = Mutex::new(None);
 
@@ -166,25 +161,14 @@ pub fn prediction_of(
             .get(&key, &text.text)
     });
     if let Some(p) = cached {
-        HITS.fetch_add(1, Ordering::Relaxed);
         return Ok(p);
     }
-    MISSES.fetch_add(1, Ordering::Relaxed);
     let p = Arc::new(predict_within(scene, model, limits)?);
     if let Ok(mut c) = CACHE.lock() {
         c.get_or_insert_with(|| PredictionCache::new(DEFAULT_CAP_BYTES))
             .insert(key, text.text.clone(), p.clone());
     }
     Ok(p)
-}
-
-/// (entries, bytes) of the process's cache.
-pub fn held() -> (usize, usize) {
-    CACHE
-        .lock()
-        .ok()
-        .and_then(|c| c.as_ref().map(|c| (c.len(), c.bytes())))
-        .unwrap_or((0, 0))
 }
 
 #[cfg(test)]
