@@ -1,10 +1,11 @@
 //! The oracle's time per case over the benchmark's scenes (1000 generated 64x64 scenes of seed
 //! 1), per model, best of a few rounds: a quick look at what `umbra bench` reports as "oracle
 //! ms", without building the GPU backends. `--effects`: the lecture's effect scenes at 64x64
-//! instead, with each scene's time.
+//! instead, with each scene's time; `--each`: each scene's time whatever the scenes (the slow
+//! ones are where the time goes).
 //!
 //! `cargo run --release -p umbra-oracle --example timing -- [--cases N] [--rounds R] [--effects]
-//! [MODEL...]`
+//! [--each] [MODEL...]`
 
 use std::time::Instant;
 
@@ -22,7 +23,7 @@ fn model(name: &str) -> Option<Model> {
 
 fn main() -> Result<(), String> {
     let (mut cases, mut rounds, mut names) = (1000, 3, Vec::new());
-    let mut effects = false;
+    let (mut effects, mut each) = (false, false);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut number = |what: &str| -> Result<usize, String> {
@@ -34,6 +35,7 @@ fn main() -> Result<(), String> {
             "--cases" => cases = number("--cases")?,
             "--rounds" => rounds = number("--rounds")?,
             "--effects" => effects = true,
+            "--each" => each = true,
             _ => names.push(a),
         }
     }
@@ -59,7 +61,7 @@ fn main() -> Result<(), String> {
         let ms = best * 1e3 / scenes.len() as f64;
         total += ms;
         println!("{name:12} {ms:.4} ms per case");
-        if effects {
+        if effects || each {
             for s in &scenes {
                 let start = Instant::now();
                 std::hint::black_box(predict(s, m));

@@ -436,6 +436,13 @@ pub fn store(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32, outcomes:
     }
 }
 
+/// The stencil indices `lo..=hi` as one sample (their hull).
+pub fn stencil_range_sample(lo: u32, hi: u32) -> Sample {
+    let mut s = stencil_sample(lo);
+    s.value[0] = Range::new(lo as f64, hi as f64);
+    s
+}
+
 /// A stencil index as the sample a plane stores.
 pub fn stencil_sample(index: u32) -> Sample {
     Sample {

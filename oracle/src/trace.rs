@@ -131,11 +131,19 @@ pub fn stencil_line(
     face: &StencilFace,
     which: &str,
     reference: u32,
-    stored: u32,
+    stored: (u32, u32),
     pass: bool,
     depth_pass: bool,
-    written: u32,
+    written: (u32, u32),
 ) -> String {
+    let indices = |(lo, hi): (u32, u32)| {
+        if lo == hi {
+            lo.to_string()
+        } else {
+            format!("{lo}..={hi}")
+        }
+    };
+    let (stored, written) = (indices(stored), indices(written));
     let (op_name, op) = if !pass {
         ("sfail", face.sfail)
     } else if !depth_pass {

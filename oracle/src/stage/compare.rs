@@ -5,18 +5,22 @@ use smallvec::SmallVec;
 use super::{FragmentRecord, Lane, Lanes};
 use crate::depth::{self, Outcome};
 use crate::execute::Executor;
-use crate::outcome::stencil_sample;
-use crate::rule::Rule;
+use crate::outcome::{stencil_range_sample, stencil_sample, MAX_OUTCOMES};
+use crate::rule::{Rule, Rules};
 use crate::stencil;
-use crate::store::{Origin, Sample};
+use crate::store::{Aspect, Origin, Sample};
 use umbra_cases::ir::CompareFunc;
 
-/// Every stencil index a stored sample may be (each index of an open range).
-fn indices(s: &Sample, bits: u8) -> SmallVec<[u32; 1]> {
+/// The least and greatest stencil index a stored sample may be.
+fn index_bounds(s: &Sample, bits: u8) -> (u32, u32) {
     let max = ((1u32 << bits) - 1) as f64;
-    let (lo, hi) = (s.value[0].lo.max(0.0) as u32, s.value[0].hi.min(max) as u32);
-    (lo..=hi).collect()
+    (s.value[0].lo.max(0.0) as u32, s.value[0].hi.min(max) as u32)
 }
+
+/// Past this many indices an open stored stencil value is tested as two classes, the indices
+/// that pass and those that fail, each kept as its hull (Rule::MergedAlternatives): one lane
+/// per index would be merged past [`MAX_OUTCOMES`] when stored anyway.
+const ENUMERATED_INDICES: u32 = MAX_OUTCOMES as u32;
 
 impl Executor<'_> {
     /// GL 4.6 §17.3.3: `(ref & mask) func (stored & mask)`, per face of an undecidable facing
@@ -38,7 +42,7 @@ impl Executor<'_> {
                 let Some(stored) = l.outcome.stencil.as_mut() else {
                     continue;
                 };
-                let index = indices(stored, bits)[0];
+                let index = index_bounds(stored, bits).0;
                 *stored = stencil_sample(index);
                 l.stencil_pass = stencil::compare(face.func, reference, index, face.value_mask);
             }
@@ -50,19 +54,54 @@ impl Executor<'_> {
                 out.push(lane);
                 continue;
             };
-            for index in indices(&stored, bits) {
-                for (k, face) in rec.faces.iter().enumerate() {
-                    let reference =
-                        stencil::effective_reference(self.model.api, face.reference, bits);
-                    let mut l = lane.clone();
-                    l.face = k;
-                    if rec.faces.len() > 1 {
-                        // GL 4.6 §14.6.1: the facing is either.
-                        l.outcome.why = l.outcome.why.with(Rule::FillRuleTie);
+            let (lo, hi) = index_bounds(&stored, bits);
+            let faces = rec.faces.iter().enumerate().map(|(k, face)| {
+                let reference = stencil::effective_reference(self.model.api, face.reference, bits);
+                (k, face, reference)
+            });
+            let faces: SmallVec<[_; 2]> = faces.collect();
+            let mut split = |k: usize, stencil: Sample, pass: bool, why: Rules| {
+                let mut l = lane.clone();
+                l.face = k;
+                l.outcome.why = l.outcome.why.union(why);
+                l.outcome.stencil = Some(stencil);
+                l.stencil_pass = pass;
+                out.push(l);
+            };
+            // GL 4.6 §14.6.1: the facing is either.
+            let either_face = if faces.len() > 1 {
+                Rules::one(Rule::FillRuleTie)
+            } else {
+                Rules::NONE
+            };
+            if hi - lo < ENUMERATED_INDICES {
+                for index in lo..=hi {
+                    for &(k, face, reference) in &faces {
+                        let pass = stencil::compare(face.func, reference, index, face.value_mask);
+                        split(k, stencil_sample(index), pass, either_face);
                     }
-                    l.outcome.stencil = Some(stencil_sample(index));
-                    l.stencil_pass = stencil::compare(face.func, reference, index, face.value_mask);
-                    out.push(l);
+                }
+                continue;
+            }
+            let merged = either_face.with(Rule::MergedAlternatives);
+            // The hulls stay open for what left the stored value open, and for the merge.
+            let (id, (x, y)) = (rec.stencil.map(|s| s.0), (rec.fragment.x, rec.fragment.y));
+            let stored_rules = id
+                .and_then(|id| self.memory.image(id).plane(Aspect::Stencil))
+                .map_or(Rules::NONE, |p| p.texel(x as u32, y as u32).rules);
+            rec.stencil_rules = rec
+                .stencil_rules
+                .union(stored_rules)
+                .with(Rule::MergedAlternatives);
+            for &(k, face, reference) in &faces {
+                for pass in [true, false] {
+                    let mut class = (lo..=hi).filter(|&i| {
+                        stencil::compare(face.func, reference, i, face.value_mask) == pass
+                    });
+                    if let Some(first) = class.next() {
+                        let last = class.next_back().unwrap_or(first);
+                        split(k, stencil_range_sample(first, last), pass, merged);
+                    }
                 }
             }
         }

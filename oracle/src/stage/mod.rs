@@ -83,6 +83,9 @@ pub(crate) struct FragmentRecord<'f> {
     /// The incoming depth in the depth buffer's format, and the rules that leave it open.
     pub incoming: Range,
     pub incoming_rules: Rules,
+    /// The rules that leave the written stencil value open (an open stored value tested as
+    /// classes, compare.rs).
+    pub stencil_rules: Rules,
     /// By draw buffer: the rules that leave the written colour open.
     pub color_rules: SmallVec<[Rules; 1]>,
     /// By draw buffer when the fragment is traced (else empty), where every outcome rejected
@@ -122,6 +125,7 @@ impl Executor<'_> {
             depth,
             incoming,
             incoming_rules,
+            stencil_rules: Rules::NONE,
             color_rules: SmallVec::from_elem(Rules::NONE, targets.color.len()),
             would_write: if traced {
                 SmallVec::from_elem(None, targets.color.len())

@@ -2,7 +2,7 @@
 
 use super::{FragmentRecord, Lanes};
 use crate::execute::Executor;
-use crate::outcome::stencil_sample;
+use crate::outcome::stencil_range_sample;
 use crate::range::Range;
 use crate::stencil;
 use crate::store::Sample;
@@ -18,12 +18,18 @@ impl Executor<'_> {
             let Some(stored) = lane.outcome.stencil else {
                 continue;
             };
-            let stored = stored.value[0].lo as u32;
+            // An index, or the hull of a class of indices (compare.rs): every index's result.
+            let stored = (stored.value[0].lo as u32, stored.value[0].hi as u32);
             let face = &rec.faces[lane.face];
             let reference = stencil::effective_reference(self.model.api, face.reference, bits);
             let op = stencil::op_for(face, lane.stencil_pass, lane.depth_pass);
-            let new = stencil::apply_op(op, stored, reference, bits);
-            let written = stencil::write(stored, new, face.write_mask, bits);
+            let write = |old| {
+                let new = stencil::apply_op(op, old, reference, bits);
+                stencil::write(old, new, face.write_mask, bits)
+            };
+            let written = (stored.0..=stored.1)
+                .map(write)
+                .fold((u32::MAX, 0), |(lo, hi), w| (lo.min(w), hi.max(w)));
             if let Some(notes) = rec.notes.as_mut() {
                 let which = crate::trace::face_name(&state.front, &state.back, face);
                 notes.push(crate::trace::stencil_line(
@@ -36,7 +42,7 @@ impl Executor<'_> {
                     written,
                 ));
             }
-            lane.outcome.stencil = Some(stencil_sample(written));
+            lane.outcome.stencil = Some(stencil_range_sample(written.0, written.1));
         }
     }
 

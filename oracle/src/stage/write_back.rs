@@ -37,7 +37,7 @@ impl Executor<'_> {
         }
         if let Some(id) = targets.set.stencil {
             let values = after.iter().filter_map(|o| o.stencil);
-            let rules = rec.stencil.is_some().then_some(Rules::NONE);
+            let rules = rec.stencil.is_some().then_some(rec.stencil_rules);
             self.write_marginal(id, Aspect::Stencil, (x, y), values, (why, rules));
         }
     }

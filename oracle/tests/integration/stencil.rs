@@ -2,6 +2,7 @@
 
 use umbra_cases::conformance::kit::{flat, quad, test_scene, Winding};
 use umbra_cases::ir::*;
+use umbra_oracle::rule::Rule;
 use umbra_oracle::stencil::{apply_op, compare, effective_reference, op_for, write};
 use umbra_oracle::{predict, Api, Driver, Model};
 
@@ -339,4 +340,82 @@ fn op_for_picks_by_outcome() {
     assert_eq!(op_for(&f, false, true), StencilOp::Zero);
     assert_eq!(op_for(&f, true, false), StencilOp::Invert);
     assert_eq!(op_for(&f, true, true), StencilOp::Replace);
+}
+
+/// A pixel whose stored stencil may be any index (a stencil blit overlapping itself, §18.3.1)
+/// meets EQUAL ref 1 mask 1 with REPLACE on pass: by hand, the odd indices pass and store 1,
+/// the even ones fail and keep their index; the colour is the draw's where it passed and the
+/// clear's where it failed. The 256 indices are tested as the two classes (pass, fail), each
+/// kept as its hull under Rule::MergedAlternatives, and every index's result stays admitted.
+#[test]
+fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
+    let s = test_scene(
+        4,
+        2,
+        vec![
+            Command::Clear(Clear {
+                color: Some([0.0; 4]),
+                stencil: Some(0),
+                ..Clear::default()
+            }),
+            Command::Blit(Blit {
+                src: [0, 0, 2, 2],
+                dst: [1, 0, 3, 2],
+                mask: BlitMask {
+                    color: false,
+                    depth: false,
+                    stencil: true,
+                },
+                filter: Filter::Nearest,
+            }),
+            Command::Stencil(StencilState {
+                enabled: true,
+                front: StencilFace {
+                    func: CompareFunc::Equal,
+                    reference: 1,
+                    value_mask: 1,
+                    write_mask: 0xFF,
+                    sfail: StencilOp::Keep,
+                    dpfail: StencilOp::Keep,
+                    dppass: StencilOp::Replace,
+                },
+                back: StencilFace::default(),
+            }),
+            flat(
+                quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw),
+                [1.0; 4],
+            ),
+            Command::ReadBack(ReadBuffer::Stencil),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let (stencil, color) = (&p.readbacks[0].plane, &p.readbacks[1].plane);
+    // Outside the blit: stored 0 fails, keeps 0 and the clear colour.
+    let t = stencil.texel(0, 0);
+    assert!(
+        t.is_exact() && t.alternatives[0].value[0].lo == 0.0,
+        "{t:?}"
+    );
+    assert!(color.texel(0, 0).is_exact() && color.texel(0, 0).admits(&[0.0; 4], 4));
+    let t = stencil.texel(1, 0);
+    for index in 0..=255u32 {
+        let written = if index % 2 == 1 { 1 } else { index };
+        assert!(
+            t.admits(&[written as f64], 1),
+            "{index} -> {written}: {t:?}"
+        );
+    }
+    assert!(t.rules.contains(Rule::MergedAlternatives), "{t:?}");
+    assert!(t.rules.contains(Rule::BlitOverlap), "{t:?}");
+    // The blit left the old 0 or any index: 0 (which fails and stays), the pass class's 1 and
+    // the fail class's hull, not one value per index.
+    assert!(t.alternatives.len() <= 3, "{t:?}");
+    let c = color.texel(1, 0);
+    assert_eq!(c.alternatives.len(), 2, "{c:?}");
+    assert!(c.admits(&[0.0; 4], 4) && c.admits(&[255.0; 4], 4), "{c:?}");
+    assert!(c
+        .alternatives
+        .iter()
+        .all(|a| a.value.iter().all(|r| r.is_exact())));
 }
