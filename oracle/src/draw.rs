@@ -12,6 +12,7 @@ use umbra_cases::limits::MAX_VERTICES_PER_DRAW;
 
 use crate::clip;
 use crate::execute::Executor;
+use crate::footprint;
 use crate::fragment::{self, Outputs};
 use crate::framebuffer;
 use crate::interpolate::Interpolator;
@@ -158,7 +159,18 @@ impl Executor<'_> {
             stencil,
             default_framebuffer: fb == umbra_cases::ir::FramebufferRef::Default,
         };
-        let mut candidates: Vec<Candidate> = Vec::new();
+        // Room for a fragment per pixel of every triangle's bounding box at once: grown by
+        // doubling, the batch's candidates were copied again and again.
+        let bound: u64 = scene.commands[first..=last]
+            .iter()
+            .filter_map(|c| match c {
+                Command::Draw(d) => Some(d),
+                _ => None,
+            })
+            .flat_map(|d| d.vertices.chunks_exact(3))
+            .map(|t| footprint::covered(t, self.ctx.viewport, (width, height)))
+            .sum();
+        let mut candidates: Vec<Candidate> = Vec::with_capacity(bound as usize);
         for index in first..=last {
             let Command::Draw(draw) = &scene.commands[index] else {
                 continue;
@@ -340,9 +352,6 @@ impl Executor<'_> {
         let y0 = by0.max(vp.y as i64).max(0);
         let x1 = bx1.min(vp.x as i64 + vp.width as i64).min(width as i64);
         let y1 = by1.min(vp.y as i64 + vp.height as i64).min(height as i64);
-        // About half the bounding box is covered; growing by doubling copies every candidate.
-        let area = ((x1 - x0).max(0) * (y1 - y0).max(0)) as usize;
-        out.reserve(area * faces.len() / 2);
         let mut runs = Vec::new();
         for y in y0..y1 {
             if crate::limits::out_of_time() {

@@ -259,7 +259,7 @@ fn outputs(program: &Program) -> u64 {
 
 /// Pixels a triangle may cover: its window-space bounding box (a pixel of slack on each side)
 /// inside the viewport and the framebuffer; none with a vertex at w <= 0 (not rasterized).
-fn covered(tri: &[Vertex], vp: Rect, (width, height): (u32, u32)) -> u64 {
+pub(crate) fn covered(tri: &[Vertex], vp: Rect, (width, height): (u32, u32)) -> u64 {
     if tri.iter().any(|v| v.position[3] <= 0.0) {
         return 0;
     }
