@@ -18,6 +18,7 @@ use crate::framebuffer;
 use crate::interpolate::Interpolator;
 use crate::lint::LintKind;
 use crate::memory::ImageId;
+use crate::model::Driver;
 use crate::outcome::TargetSet;
 use crate::range::{Range, Rgba};
 use crate::raster::{self, Coverage, Facing};
@@ -135,6 +136,11 @@ impl Executor<'_> {
     /// framebuffer: every triangle rasterized, shared edges paired, each fragment applied in
     /// command order.
     pub(crate) fn draw_batch(&mut self, first: usize, last: usize) {
+        if self.model.driver() == Some(Driver::Zink) {
+            let ctx = &self.ctx;
+            self.constant_latch
+                .draw(&ctx.blend, &ctx.color_mask, ctx.blend_color);
+        }
         let fb = self.ctx.draw_framebuffer;
         let scene = self.scene;
         let (width, height) = framebuffer::size(scene, &self.memory, fb);

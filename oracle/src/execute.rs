@@ -9,6 +9,7 @@ use umbra_cases::ir::{
 use crate::blend_memo::BlendMemo;
 use crate::blit;
 use crate::completeness;
+use crate::constant_latch::ConstantLatch;
 use crate::context::Context;
 use crate::convert;
 use crate::draw::Batches;
@@ -17,7 +18,7 @@ use crate::limits::{self, DeadlineScope, Limits, Refusal};
 use crate::lint::{Lint, LintKind};
 use crate::memory::{ImageId, Memory};
 use crate::mipmap;
-use crate::model::Model;
+use crate::model::{Driver, Model};
 use crate::prediction::{ExpectedDiagnostics, ExpectedReadback, Prediction};
 use crate::range::Range;
 use crate::rule::{Rule, Rules};
@@ -37,6 +38,8 @@ pub(crate) struct Executor<'a> {
     pub trace_pixels: Vec<(u32, u32)>,
     /// softpipe's colour tile cache (profile only).
     pub tile_cache: TileCache,
+    /// The blend constant zink last passed to Vulkan (profile only).
+    pub constant_latch: ConstantLatch,
     pub blend_memo: BlendMemo,
     /// Where the batches of draws begin and end.
     pub batches: Batches,
@@ -124,6 +127,7 @@ fn run(scene: &Scene, model: Model, trace_pixels: Vec<(u32, u32)>) -> (Predictio
         },
         trace_pixels,
         tile_cache: TileCache::default(),
+        constant_latch: ConstantLatch::default(),
         blend_memo: BlendMemo::default(),
         batches: Batches::default(),
     };
@@ -157,6 +161,15 @@ impl Executor<'_> {
         let lint = Lint { command, kind };
         if !self.prediction.lints.contains(&lint) {
             self.prediction.lints.push(lint);
+        }
+    }
+
+    /// The blend constant a draw blends with: the GL blend colour (GL 4.6 §17.3.6.2), or under
+    /// the zink profile the one zink last passed (constant_latch.rs).
+    pub(crate) fn blend_constant(&self) -> [f32; 4] {
+        match self.model.driver() {
+            Some(Driver::Zink) => self.constant_latch.constant(self.ctx.blend_color),
+            _ => self.ctx.blend_color,
         }
     }
 
@@ -673,6 +686,8 @@ impl Executor<'_> {
 
     /// glReadPixels of a whole buffer (GL 4.6 §18.2).
     fn read_back(&mut self, i: usize, buffer: ReadBuffer) {
+        // A read-back flushes zink's batch: the next draw passes the blend constant.
+        self.constant_latch.flush();
         let fb = self.ctx.read_framebuffer;
         let scene = self.scene;
         if !self.read_buffer_exists(fb, buffer) {

@@ -17,6 +17,7 @@ pub mod mipmap;
 pub mod sampling;
 
 pub mod completeness;
+pub mod constant_latch;
 pub mod context;
 pub mod depth;
 pub mod draw;

@@ -306,7 +306,7 @@ impl Executor<'_> {
         format!(
             "draw buffer {buffer} = {} ({format:?}): {}; write mask {}: source {}, stored {} -> {}",
             image_name(id),
-            blend_text(self.model, format, state, self.ctx.blend_color),
+            blend_text(self.model, format, state, self.blend_constant()),
             mask4(mask),
             show4(src),
             show4(stored),

@@ -62,7 +62,7 @@ impl Executor<'_> {
                     &state,
                     src,
                     old.value,
-                    self.ctx.blend_color,
+                    self.blend_constant(),
                 );
                 rules = rules.union(r);
                 let mut value = masked(mask, blended, old.value);
@@ -121,7 +121,7 @@ impl Executor<'_> {
                 state,
                 src,
                 old.value,
-                self.ctx.blend_color,
+                self.blend_constant(),
             );
             let value = masked(mask, blended, old.value);
             hull = Some(match hull {

@@ -13,6 +13,7 @@ mod blit_linear_edges;
 mod blit_origins;
 mod clipping;
 mod completeness;
+mod constant_latch;
 mod convert;
 mod convert_edges;
 mod convert_half;
