@@ -9,7 +9,7 @@ pub mod snorm;
 pub mod softpipe;
 pub mod spec;
 
-use umbra_cases::ir::{BlendState, ChannelType, Format};
+use umbra_cases::ir::{BlendFactor, BlendState, ChannelType, Format};
 
 use crate::convert::encode_color;
 use crate::model::{Driver, Model};
@@ -39,6 +39,7 @@ pub fn output(
         return spec::output(format, ty, state, src, dst_raw, constant);
     };
     let n = format.color_channels();
+    let state = &rgbx_saturate_fixup(driver, n, state);
     let at = |pick: fn(Range) -> f64| {
         let (s, d) = (src.map(pick), dst_raw.map(pick));
         match (driver, ty) {
@@ -61,4 +62,22 @@ pub fn output(
         std::array::from_fn(|c| Range::new(lo[c], hi[c])),
         Rules::NONE,
     )
+}
+
+/// softpipe and zink (Mesa 22.3.6) blend a three-channel destination (RGB32F) as RGBX, with
+/// SRC_ALPHA_SATURATE's RGB factor taken as ZERO: min(As, 1 - Ad) with Ad = 1 is 0 only for
+/// a source alpha of at least 0, so a negative one on a float target gets 0 where GL 4.6
+/// §17.3.6 gives As (measured as source and as destination factor: corpus
+/// src-alpha-saturate-negative-alpha; R32F, RGBA16F and RGBA32F are blended as GL says, and
+/// llvmpipe gets RGB32F right).
+fn rgbx_saturate_fixup(driver: Driver, channels: usize, state: &BlendState) -> BlendState {
+    let mut state = *state;
+    if channels == 3 && matches!(driver, Driver::Softpipe | Driver::Zink) {
+        for f in [&mut state.color.src, &mut state.color.dst] {
+            if *f == BlendFactor::SrcAlphaSaturate {
+                *f = BlendFactor::Zero;
+            }
+        }
+    }
+    state
 }

@@ -678,3 +678,42 @@ fn a_profile_blends_an_open_input_at_both_ends() {
     let (out, _) = output(m, Format::Rgba8, &st, src, dst, [0.0; 4]);
     assert_eq!((out[0].lo, out[0].hi), (61.0, 71.0), "{out:?}");
 }
+
+#[test]
+fn softpipe_and_zink_take_src_alpha_saturate_as_zero_on_rgb32f() {
+    // GL 4.6 §17.3.6: SRC_ALPHA_SATURATE's RGB factor is min(As, 1 - Ad), Ad = 1 without an
+    // alpha channel: min(-0.5, 0) = -0.5. Source (1, 1, 1, -0.5) with factor SAS over 0.25 with
+    // ONE: 1 * -0.5 + 0.25 = -0.25; as the destination factor, 0.5 + 0.25 * -0.5 = 0.375.
+    // softpipe and zink blend RGB32F as RGBX with the factor taken as 0 (measured): 0.25 and 0.5.
+    let with = |src: BlendFactor, dst: BlendFactor| BlendState {
+        enabled: true,
+        color: BlendComponent {
+            equation: Add,
+            src,
+            dst,
+        },
+        alpha: BlendComponent {
+            equation: Add,
+            src: One,
+            dst: Zero,
+        },
+    };
+    let (as_src, as_dst) = (with(SrcAlphaSaturate, One), with(One, SrcAlphaSaturate));
+    let (s, d, k) = ([1.0, 1.0, 1.0, -0.5], [0.25, 0.25, 0.25, 1.0], [0.0; 4]);
+    let half = [0.5, 0.5, 0.5, -0.5];
+    for (driver, fixed) in [
+        (Driver::Llvmpipe, false),
+        (Driver::Softpipe, true),
+        (Driver::Zink, true),
+    ] {
+        let m = Model::profile(driver);
+        let (src_side, dst_side) = if fixed { (0.25, 0.5) } else { (-0.25, 0.375) };
+        let r = values(run(m, Format::Rgb32f, &as_src, s, d, k));
+        assert_eq!(r[..3], [src_side; 3], "{driver:?} SAS as source");
+        let r = values(run(m, Format::Rgb32f, &as_dst, half, d, k));
+        assert_eq!(r[..3], [dst_side; 3], "{driver:?} SAS as destination");
+        // A one-channel float target is blended as GL says.
+        let r = values(run(m, Format::R32f, &as_src, s, d, k));
+        assert_eq!(r[0], -0.25, "{driver:?} R32F");
+    }
+}
