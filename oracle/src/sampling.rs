@@ -108,6 +108,14 @@ pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
             }
             v
         }
+        // softpipe's util_format: `max(raw * fl(1/127), -1)` in binary32.
+        (Aspect::Color, Some(ChannelType::Snorm(8)), _) if driver == Driver::Softpipe => {
+            let mut v = decode(plane, raw);
+            for c in 0..plane.format.color_channels() {
+                v[c] = raw[c].map_monotonic(|x| (x as f32 * (1.0f32 / 127.0)).max(-1.0) as f64);
+            }
+            v
+        }
         _ => decode(plane, raw),
     }
 }

@@ -1,5 +1,5 @@
-//! softpipe's colour tile cache (sp_tile_cache.c), which its profile models: a UNORM colour
-//! buffer's tiles are held as binary32 values while they are drawn to. A clear fills them with
+//! softpipe's colour tile cache (sp_tile_cache.c), which its profile models: a UNORM or SNORM
+//! colour buffer's tiles are held as binary32 values while they are drawn to. A clear fills them with
 //! the clear colour as given (not clamped or converted); a fragment written without blending
 //! is held as the shader wrote it; blending reads and writes the held values. The buffer gets
 //! the converted values when the cache is flushed (a read-back, a blit, a framebuffer or
@@ -12,8 +12,8 @@ use std::collections::HashMap;
 
 use umbra_cases::ir::{BlendState, ChannelType, Command};
 
-use crate::blend::softpipe;
-use crate::convert::{unorm_read_reciprocal, unorm_rne};
+use crate::blend::{snorm, softpipe};
+use crate::convert::{snorm_softpipe, unorm_read_reciprocal, unorm_rne};
 use crate::execute::Executor;
 use crate::memory::{Image, ImageId};
 use crate::model::Driver;
@@ -87,28 +87,33 @@ pub fn writes_back(c: &Command) -> bool {
 
 /// The softpipe profile's use of the cache.
 impl Executor<'_> {
-    /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM colour.
+    /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM or SNORM
+    /// colour.
     pub(crate) fn tile_cached(&self, id: ImageId) -> bool {
-        self.model.driver() == Some(Driver::Softpipe) && unorm_bits(self.memory.image(id)).is_some()
+        self.model.driver() == Some(Driver::Softpipe) && normalized(self.memory.image(id)).is_some()
     }
 
     /// The value softpipe blends with at texel `(x, y)` of `id`: the held one, or the stored
-    /// one as the cache loads it (util_format's ubyte_to_float; missing channels 0, alpha 1).
-    /// `None` when the stored value is not known exactly.
+    /// one as the cache loads it (util_format's ubyte_to_float, or `max(raw / 127, -1)` for
+    /// SNORM; missing channels 0, alpha 1). `None` when the stored value is not known exactly.
     pub(crate) fn held(&self, id: ImageId, x: u32, y: u32) -> Option<[f32; 4]> {
         if let Some(v) = self.tile_cache.get(id, x, y) {
             return Some(v);
         }
         let image = self.memory.image(id);
-        let bits = unorm_bits(image)?;
+        let ty = normalized(image)?;
         let t = image.color.as_ref()?.texel(x, y);
         if !t.is_exact() {
             return None;
         }
         let raw = t.alternatives[0].value;
         let n = image.format.color_channels();
+        let load = |v: f64| match ty {
+            ChannelType::Unorm(bits) => unorm_read_reciprocal(v, bits) as f32,
+            _ => (v as f32 * (1.0 / 127.0)).max(-1.0),
+        };
         Some(std::array::from_fn(|c| match c {
-            _ if c < n => unorm_read_reciprocal(raw[c].lo, bits) as f32,
+            _ if c < n => load(raw[c].lo),
             3 => 1.0,
             _ => 0.0,
         }))
@@ -163,20 +168,26 @@ impl Executor<'_> {
             return None;
         };
         let image = self.memory.image(id);
-        let bits = unorm_bits(image)?;
+        let ty = normalized(image)?;
         let n = image.format.color_channels();
         let src = src.map(|r| r.lo);
-        let new: [f32; 4] = if state.enabled {
-            softpipe::unorm8_held(state, src, old, self.ctx.blend_color)
-        } else {
-            src.map(|v| v as f32)
+        let k = self.ctx.blend_color;
+        let new: [f32; 4] = match (state.enabled, ty) {
+            (false, _) => src.map(|v| v as f32),
+            (true, ChannelType::Unorm(_)) => softpipe::unorm8_held(state, src, old, k),
+            (true, _) => snorm::softpipe_held(state, src, old, k),
         };
         let held = std::array::from_fn(|c| if mask[c] { new[c] } else { old[c] });
         let size = self.size(id);
         self.tile_cache.set(id, size, x, y, held);
+        let store = |v: f32| match ty {
+            ChannelType::Unorm(bits) => unorm_rne(v as f64, bits),
+            ChannelType::Snorm(bits) => snorm_softpipe(v as f64, bits),
+            _ => unreachable!("the cache holds normalized buffers only"),
+        };
         Some(std::array::from_fn(|c| {
             if c < n && mask[c] {
-                Range::exact(unorm_rne(held[c] as f64, bits))
+                Range::exact(store(held[c]))
             } else {
                 stored[c]
             }
@@ -184,9 +195,10 @@ impl Executor<'_> {
     }
 }
 
-fn unorm_bits(image: &Image) -> Option<u8> {
+/// The channel type of a normalized colour image (the ones the cache holds).
+fn normalized(image: &Image) -> Option<ChannelType> {
     match image.format.color_type()? {
-        ChannelType::Unorm(b) if image.color.is_some() => Some(b),
+        ty @ (ChannelType::Unorm(_) | ChannelType::Snorm(_)) if image.color.is_some() => Some(ty),
         _ => None,
     }
 }

@@ -254,6 +254,14 @@ pub fn softpipe_unblended(format: Format, src: Rgba) -> Rgba {
     src.map(|r| r.clamp(0.0, 1.0))
 }
 
+/// softpipe's SNORM8 blend as its tile cache holds it (tile_cache.rs): the blended binary32
+/// value, clamped to [0, 1], from the held destination `dst` (read as is, unclamped).
+pub fn softpipe_held(state: &BlendState, src: [f64; 4], dst: [f32; 4], k: [f32; 4]) -> [f32; 4] {
+    let mut o = operands(0.0, Some((0.0, 1.0)), 0, src, [0.0; 4], k);
+    o.d = dst.map(Binary32);
+    std::array::from_fn(|c| channel(state, c, &o, false).clamp(0.0, 1.0))
+}
+
 /// softpipe.
 pub fn softpipe(
     state: &BlendState,

@@ -46,3 +46,22 @@ fn a_one_aspect_depth_stencil_clear_flushes_the_cache() {
     s.commands.insert(1, stencil_only);
     assert_eq!(first_texel(&s, Model::profile(Driver::Softpipe))[1], 191.0);
 }
+
+#[test]
+fn softpipe_blends_snorm_with_the_clear_colour_it_holds() {
+    // ONE, ONE ADD of G 0.75 over a clear of G -0.25 into RGBA8_SNORM: softpipe holds -0.25
+    // (measured), 0.5 * 127 = 63.5 rounds half away to 64; after a read-back it reads the
+    // stored -32 as -32/127, 0.498 * 127 = 63.25 -> 63. llvmpipe blends the stored -32 both
+    // times, in 8-bit integers: RNE(0.75 * 127) = 95, 95 - 32 = 63.
+    let s = corpus("measured-softpipe-snorm-tile-cache.ron");
+    let green = |m: Model, x: u32| {
+        let p = predict(&s, m);
+        let t = p.readbacks[1].plane.texel(x, 0);
+        assert!(t.is_exact(), "{t:?}");
+        t.alternatives[0].value[1].lo
+    };
+    let softpipe = Model::profile(Driver::Softpipe);
+    assert_eq!((green(softpipe, 0), green(softpipe, 1)), (64.0, 63.0));
+    let llvmpipe = Model::profile(Driver::Llvmpipe);
+    assert_eq!((green(llvmpipe, 0), green(llvmpipe, 1)), (63.0, 63.0));
+}
