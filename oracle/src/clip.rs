@@ -102,6 +102,48 @@ impl Stack {
     }
 }
 
+/// Whether llvmpipe's setup drops a whole Draw (lp_setup_analysis.c, a shortcut for a Windows
+/// compositor's rectangles, shared by lavapipe under zink and wgpu): a draw of exactly three
+/// triangles whose last one has three equal window y, emitted whole (no vertex outside the clip
+/// volume, which would send it through the clipper instead), is taken as a rectangle drawn as two
+/// triangles, and draws nothing unless its first two triangles are that rectangle's (then they
+/// draw as they would). GL 4.6 §14.6.1 requires every covered centre's fragment: a driver bug
+/// (cases/corpus/llvmpipe-zero-area-*.ron). `window_y`: each vertex's window y as the driver
+/// computes it; `window_x` likewise.
+pub fn gallivm_drops_draw(
+    model: Model,
+    vertices: &[Vertex],
+    window_x: impl Fn(&Vertex) -> f32,
+    window_y: impl Fn(&Vertex) -> f32,
+) -> bool {
+    let Some(driver) = model.driver() else {
+        return false;
+    };
+    if driver == Driver::Softpipe || vertices.len() != 9 {
+        return false;
+    }
+    let stack = Stack::of(model, driver);
+    let clipped = vertices.iter().any(|v| {
+        let p = stack.clip_position(v.position.map(transform::flush_denormal));
+        outside_mask(p, stack) != 0
+    });
+    let y: Vec<f32> = vertices.iter().map(&window_y).collect();
+    if clipped || !(y[8] == y[7] && y[8] == y[6]) {
+        return false;
+    }
+    // The rectangle it looks for: (x0, y0) (x0, y1) (x1, y1), then (x1, y0) (x1, y1) (x0, y0).
+    let x: Vec<f32> = vertices.iter().map(&window_x).collect();
+    let rectangle = x[0] == x[1]
+        && x[0] == x[5]
+        && x[2] == x[3]
+        && x[2] == x[4]
+        && y[0] == y[3]
+        && y[0] == y[5]
+        && y[1] == y[2]
+        && y[1] == y[4];
+    !rectangle
+}
+
 /// A vertex of the polygon being clipped: an original one (its index) or one clipping made.
 #[derive(Debug, Clone)]
 struct Node<'a> {

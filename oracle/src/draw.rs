@@ -7,7 +7,7 @@ use std::hash::{Hash, Hasher};
 
 use smallvec::smallvec;
 
-use umbra_cases::ir::{Command, CullFace, Draw, FrontFace, Program, Source, StencilFace};
+use umbra_cases::ir::{Command, CullFace, Draw, FrontFace, Program, Source, StencilFace, Vertex};
 use umbra_cases::limits::MAX_VERTICES_PER_DRAW;
 
 use crate::clip;
@@ -227,6 +227,18 @@ impl Executor<'_> {
         let feedback = self.feedback_loop(index, &draw.program);
         self.lint_stencil_reference(index);
         let origin = self.origin(&draw.vertices);
+        let rows = transform::driver_rows(self.model, targets.default_framebuffer, size.1);
+        let (viewport, range) = (self.ctx.viewport, self.ctx.depth.range);
+        let model = self.model;
+        let x = |v: &Vertex| {
+            transform::Corner::of(model, v, viewport, range, rows)
+                .window
+                .x as f32
+        };
+        let y = |v: &Vertex| transform::Corner::of(model, v, viewport, range, rows).driver_y;
+        if clip::gallivm_drops_draw(model, &draw.vertices, x, y) {
+            return;
+        }
         for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {
             let tri = [&tri[0], &tri[1], &tri[2]];
             // A denormal w may be flushed to 0 (GLSL 4.60 §4.7.1; every Mesa driver does).

@@ -23,6 +23,7 @@ mod depth;
 mod depth_invariance;
 mod depth_of_field_read;
 mod draw_batches;
+mod draw_shortcut;
 mod driver_clipping;
 mod effects;
 mod error_order;
