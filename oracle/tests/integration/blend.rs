@@ -539,6 +539,12 @@ fn spec_contains_every_profile_over_a_sweep() {
             if f == Format::Rgba8Snorm && drv != Driver::Lavapipe {
                 continue;
             }
+            // softpipe and zink take SRC_ALPHA_SATURATE as ZERO on RGB32F (a driver bug their
+            // profiles model): softpipe_and_zink_take_src_alpha_saturate_as_zero_on_rgb32f.
+            let saturate = [st.color.src, st.color.dst].contains(&SrcAlphaSaturate);
+            if f == Format::Rgb32f && saturate && matches!(drv, Driver::Softpipe | Driver::Zink) {
+                continue;
+            }
             let p = values(run(Model::profile(drv), f, &st, s, d, k));
             for c in 0..f.color_channels() {
                 assert!(

@@ -19,6 +19,7 @@ use umbra_oracle::lint::LintKind;
 use umbra_oracle::prediction::Prediction;
 use umbra_oracle::rule::Rule;
 use umbra_oracle::store::Plane;
+use umbra_oracle::Driver;
 use umbra_oracle::{predict, Model};
 
 const MARGIN: f32 = 1.0;
@@ -192,7 +193,16 @@ fn spec(scene: &Scene) -> Prediction {
     predict(scene, Model::GL_SPEC)
 }
 
-/// Every profile's prediction is a run output the spec prediction admits.
+/// Effect scenes where a profile models its driver's bug, and so breaks the spec there.
+const MODELLED_BUGS: [(&str, Driver, &str); 1] = [(
+    "effect-dof-forward",
+    Driver::Zink,
+    "zink passes a glBlendColor to Vulkan only when the blend state changes (constant_latch.rs): \
+     the forward depth of field blends each layer with CONSTANT_ALPHA under one blend state",
+)];
+
+/// Every profile's prediction is a run output the spec prediction admits, except where it
+/// models a driver bug ([`MODELLED_BUGS`]), where it must not.
 fn assert_profiles_conform(scene: &Scene) {
     let spec = spec(scene);
     for d in DRIVERS {
@@ -217,6 +227,17 @@ fn assert_profiles_conform(scene: &Scene) {
             )
         };
         let v = umbra_oracle::verdict::judge(reference, &out);
+        if let Some((_, _, why)) = MODELLED_BUGS
+            .iter()
+            .find(|(name, driver, _)| *name == scene.name && *driver == d)
+        {
+            assert!(
+                !v.passed(),
+                "{} on {d:?} conforms: {why} is gone",
+                scene.name
+            );
+            continue;
+        }
         assert!(
             v.passed(),
             "{} on {d:?}: {:?} {:?}",
