@@ -309,6 +309,7 @@ impl Executor<'_> {
         if tile_cache::writes_back(c) {
             self.tile_cache.flush();
         }
+        let flush_after = tile_cache::writes_back_after(c) && self.depth_stencil_cleared();
         match c {
             Command::BindDrawFramebuffer(fb) => {
                 self.ctx.draw_framebuffer = *fb;
@@ -390,6 +391,21 @@ impl Executor<'_> {
             Command::GenerateMipmap(t) => self.generate_mipmap(i, *t),
             Command::ReadBack(buffer) => self.read_back(i, *buffer),
         }
+        if flush_after {
+            self.tile_cache.flush();
+        }
+    }
+
+    /// Whether the draw framebuffer's depth/stencil image has been cleared or blitted to.
+    fn depth_stencil_cleared(&self) -> bool {
+        let fb = self.ctx.draw_framebuffer;
+        [
+            framebuffer::depth_image(self.scene, fb),
+            framebuffer::stencil_image(self.scene, fb),
+        ]
+        .into_iter()
+        .flatten()
+        .any(|id| self.memory.image(id).writes > 0)
     }
 
     /// glDrawBuffers / glDrawBuffer (GL 4.6 §17.4.1). A one-element list is glDrawBuffer.

@@ -1,5 +1,5 @@
-//! softpipe's colour tile cache (sp_tile_cache.c), which its profile models: a UNORM or SNORM
-//! colour buffer's tiles are held as binary32 values while they are drawn to. A clear fills them with
+//! softpipe's colour tile cache (sp_tile_cache.c), which its profile models: a UNORM, SNORM or
+//! binary16 colour buffer's tiles are held as binary32 values while they are drawn to. A clear fills them with
 //! the clear colour as given (not clamped or converted); a fragment written without blending
 //! is held as the shader wrote it; blending reads and writes the held values. The buffer gets
 //! the converted values when the cache is flushed (a read-back, a blit, a framebuffer or
@@ -13,7 +13,7 @@ use std::collections::HashMap;
 use umbra_cases::ir::{BlendState, ChannelType, Command};
 
 use crate::blend::{snorm, softpipe};
-use crate::convert::{snorm_softpipe, unorm_read_reciprocal, unorm_rne};
+use crate::convert::{half, snorm_softpipe, unorm_read_reciprocal, unorm_rne};
 use crate::execute::Executor;
 use crate::memory::{Image, ImageId};
 use crate::model::Driver;
@@ -72,6 +72,7 @@ impl TileCache {
 /// framebuffer's surfaces change, before a blit or mipmap generation reads images, before a
 /// read-back, and when a clear of one aspect of a depth/stencil image maps it (measured: a
 /// stencil-only clear between a colour clear and a blend makes the blend read the stored colour).
+/// Such a clear also writes back after it: it clears colour first ([`writes_back_after`]).
 pub fn writes_back(c: &Command) -> bool {
     match c {
         Command::BindDrawFramebuffer(_)
@@ -85,23 +86,35 @@ pub fn writes_back(c: &Command) -> bool {
     }
 }
 
+/// Whether softpipe writes its cache back after command `c` when the depth/stencil image was
+/// cleared before: a clear of colour and one aspect of it clears the colour into the cache,
+/// then maps the depth/stencil image to keep the other aspect, which writes the colour back
+/// (measured: colour and stencil cleared in one glClear after a full clear, a blend into
+/// RGBA16F reads the stored, truncated colour; with the depth/stencil image never cleared, the
+/// held one; gen-1-386).
+pub fn writes_back_after(c: &Command) -> bool {
+    matches!(c, Command::Clear(clear)
+        if clear.color.is_some() && clear.depth.is_some() != clear.stencil.is_some())
+}
+
 /// The softpipe profile's use of the cache.
 impl Executor<'_> {
-    /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM or SNORM
-    /// colour.
+    /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM, SNORM or
+    /// binary16 colour (a binary32 buffer holds what it stores).
     pub(crate) fn tile_cached(&self, id: ImageId) -> bool {
-        self.model.driver() == Some(Driver::Softpipe) && normalized(self.memory.image(id)).is_some()
+        self.model.driver() == Some(Driver::Softpipe) && cached(self.memory.image(id)).is_some()
     }
 
     /// The value softpipe blends with at texel `(x, y)` of `id`: the held one, or the stored
-    /// one as the cache loads it (util_format's ubyte_to_float, or `max(raw / 127, -1)` for
-    /// SNORM; missing channels 0, alpha 1). `None` when the stored value is not known exactly.
+    /// one as the cache loads it (util_format's ubyte_to_float, `max(raw / 127, -1)` for SNORM,
+    /// a binary16 value as is; missing channels 0, alpha 1). `None` when the stored value is
+    /// not known exactly.
     pub(crate) fn held(&self, id: ImageId, x: u32, y: u32) -> Option<[f32; 4]> {
         if let Some(v) = self.tile_cache.get(id, x, y) {
             return Some(v);
         }
         let image = self.memory.image(id);
-        let ty = normalized(image)?;
+        let ty = cached(image)?;
         let t = image.color.as_ref()?.texel(x, y);
         if !t.is_exact() {
             return None;
@@ -110,7 +123,8 @@ impl Executor<'_> {
         let n = image.format.color_channels();
         let load = |v: f64| match ty {
             ChannelType::Unorm(bits) => unorm_read_reciprocal(v, bits) as f32,
-            _ => (v as f32 * (1.0 / 127.0)).max(-1.0),
+            ChannelType::Snorm(_) => (v as f32 * (1.0 / 127.0)).max(-1.0),
+            _ => v as f32,
         };
         Some(std::array::from_fn(|c| match c {
             _ if c < n => load(raw[c].lo),
@@ -168,14 +182,19 @@ impl Executor<'_> {
             return None;
         };
         let image = self.memory.image(id);
-        let ty = normalized(image)?;
+        let ty = cached(image)?;
         let n = image.format.color_channels();
         let src = src.map(|r| r.lo);
         let k = self.ctx.blend_color;
         let new: [f32; 4] = match (state.enabled, ty) {
             (false, _) => src.map(|v| v as f32),
             (true, ChannelType::Unorm(_)) => softpipe::unorm8_held(state, src, old, k),
-            (true, _) => snorm::softpipe_held(state, src, old, k),
+            (true, ChannelType::Snorm(_)) => snorm::softpipe_held(state, src, old, k),
+            // binary16: blended in binary32 from the held values, held unrounded.
+            (true, _) => {
+                let dst = old.map(|v| v as f64);
+                softpipe::float(state, ChannelType::Float32, n, src, dst, k).map(|v| v as f32)
+            }
         };
         let held = std::array::from_fn(|c| if mask[c] { new[c] } else { old[c] });
         let size = self.size(id);
@@ -183,7 +202,8 @@ impl Executor<'_> {
         let store = |v: f32| match ty {
             ChannelType::Unorm(bits) => unorm_rne(v as f64, bits),
             ChannelType::Snorm(bits) => snorm_softpipe(v as f64, bits),
-            _ => unreachable!("the cache holds normalized buffers only"),
+            // Measured: binary32 to binary16 truncates (convert.rs).
+            _ => half::round_toward_zero(v as f64),
         };
         Some(std::array::from_fn(|c| {
             if c < n && mask[c] {
@@ -195,10 +215,15 @@ impl Executor<'_> {
     }
 }
 
-/// The channel type of a normalized colour image (the ones the cache holds).
-fn normalized(image: &Image) -> Option<ChannelType> {
+/// The channel type of a colour image the cache holds apart from what it stores: normalized
+/// or binary16.
+fn cached(image: &Image) -> Option<ChannelType> {
     match image.format.color_type()? {
-        ty @ (ChannelType::Unorm(_) | ChannelType::Snorm(_)) if image.color.is_some() => Some(ty),
+        ty @ (ChannelType::Unorm(_) | ChannelType::Snorm(_) | ChannelType::Float16)
+            if image.color.is_some() =>
+        {
+            Some(ty)
+        }
         _ => None,
     }
 }

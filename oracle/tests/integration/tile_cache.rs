@@ -65,3 +65,42 @@ fn softpipe_blends_snorm_with_the_clear_colour_it_holds() {
     let llvmpipe = Model::profile(Driver::Llvmpipe);
     assert_eq!((green(llvmpipe, 0), green(llvmpipe, 1)), (63.0, 63.0));
 }
+
+/// An RGBA16F framebuffer with a D24S8 one, `clear`, then ONE, ONE ADD of 0.00006 in red.
+fn half_float_scene(clear: &str) -> umbra_cases::ir::Scene {
+    let text = format!(
+        "(name: \"half-float-held\", group: \"blend\", default_framebuffer: (width: 1, height: 1),
+          renderbuffers: [(format: Rgba16f, width: 1, height: 1),
+                          (format: Depth24Stencil8, width: 1, height: 1)],
+          framebuffers: [(attachments: [(Color(0), Renderbuffer(0)), (DepthStencil, Renderbuffer(1))])],
+          commands: [BindFramebuffer(Fbo(0)), {clear},
+            Blend(draw_buffer: None, state: (enabled: true,
+              color: (equation: Add, src: One, dst: One), alpha: (equation: Add, src: One, dst: One))),
+            Draw((vertices: [(position: (-1.0, -1.0, 0.5, 1.0)), (position: (3.0, -1.0, 0.5, 1.0)),
+                             (position: (-1.0, 3.0, 0.5, 1.0))],
+                  program: Outputs([Constant((0.00006, 0.0, 0.0, 0.0))]))),
+            ReadBack(Color)])"
+    );
+    umbra_cases::load::parse(&text, "half_float_scene").expect("the scene parses")
+}
+
+#[test]
+fn softpipe_holds_half_float_tiles_in_binary32() {
+    // binary16 near 0.1 steps by 2^-14: 1638 * 2^-14 = 0.0999755859375 is what a clear of 0.1
+    // stores (truncated), 1639 * 2^-14 the next. softpipe holds 0.1 and blends 0.1 + 0.00006 =
+    // 0.10006, 1639.4 steps, stored 1639 (measured); from the stored value, 0.0999756 + 0.00006
+    // is 1638.98 steps, stored 1638 (llvmpipe, and softpipe once the cache is written back: a
+    // glClear of colour and stencil writes it back after clearing the colour when the
+    // depth/stencil image was cleared before, measured; not when it never was).
+    let red = |s: &umbra_cases::ir::Scene, m: Model| first_texel(s, m)[0];
+    let held = half_float_scene("Clear((color: Some((0.1, 0.1, 0.1, 0.1))))");
+    let one_aspect = "Clear((color: Some((0.1, 0.1, 0.1, 0.1)), stencil: Some(0)))";
+    let fresh = half_float_scene(one_aspect);
+    let all = "Clear((color: Some((0.5, 0.5, 0.5, 0.5)), depth: Some(1.0), stencil: Some(0)))";
+    let flushed = half_float_scene(&format!("{all}, {one_aspect}"));
+    let (step, softpipe) = (2f64.powi(-14), Model::profile(Driver::Softpipe));
+    assert_eq!(red(&held, softpipe), 1639.0 * step);
+    assert_eq!(red(&fresh, softpipe), 1639.0 * step);
+    assert_eq!(red(&flushed, softpipe), 1638.0 * step);
+    assert_eq!(red(&held, Model::profile(Driver::Llvmpipe)), 1638.0 * step);
+}
