@@ -9,9 +9,13 @@
 //! current one. GL 4.6 §17.3.6.2 makes every draw blend with the colour current at it.
 
 use umbra_cases::ir::BlendState;
+use umbra_cases::limits::MAX_DRAW_BUFFERS;
 
 /// What makes zink pass the constant again: the blend state and colour mask per draw buffer.
-type BlendKey = (Vec<BlendState>, Vec<[bool; 4]>);
+pub type BlendKey = (
+    [BlendState; MAX_DRAW_BUFFERS],
+    [[bool; 4]; MAX_DRAW_BUFFERS],
+);
 
 /// The constant zink last passed, and the blend state of the draw that passed it.
 #[derive(Debug, Clone, Default)]
@@ -21,15 +25,11 @@ pub struct ConstantLatch {
 }
 
 impl ConstantLatch {
-    /// A draw with `blend` and `mask` while the GL blend colour is `current`.
-    pub fn draw(&mut self, blend: &[BlendState], mask: &[[bool; 4]], current: [f32; 4]) {
-        let changed = self
-            .last_draw
-            .as_ref()
-            .is_none_or(|(b, m)| b.as_slice() != blend || m.as_slice() != mask);
-        if changed || self.passed.is_none() {
+    /// A draw with blend state and colour masks `key` while the GL blend colour is `current`.
+    pub fn draw(&mut self, key: BlendKey, current: [f32; 4]) {
+        if self.last_draw != Some(key) || self.passed.is_none() {
             self.passed = Some(current);
-            self.last_draw = Some((blend.to_vec(), mask.to_vec()));
+            self.last_draw = Some(key);
         }
     }
 

@@ -261,6 +261,13 @@ pub fn unorm_read_reciprocal(raw: f64, bits: u8) -> f64 {
     ((raw as f32) * k) as f64
 }
 
+/// A raw SNORM value as softpipe's util_format and the gallivm blend read it:
+/// `max(fl(raw * fl(1 / (2^(bits-1) - 1))), -1)` in binary32.
+pub fn snorm_read_reciprocal(raw: f64, bits: u8) -> f64 {
+    let k = 1.0f32 / snorm_max(bits) as f32;
+    ((raw as f32) * k).max(-1.0) as f64
+}
+
 /// A raw UNORM depth value as a shader samples it (GL 4.6 §2.3.5.1: `c / (2^b - 1)`), held in
 /// binary32. The spec fixes the conversion only to floating-point accuracy (GL 4.6 §2.3.4.1,
 /// Rule::FloatPrecision); a gallivm driver computes `gallivm_d24_read` for D24 and the others

@@ -138,8 +138,8 @@ impl Executor<'_> {
     pub(crate) fn draw_batch(&mut self, first: usize, last: usize) {
         if self.model.driver() == Some(Driver::Zink) {
             let ctx = &self.ctx;
-            self.constant_latch
-                .draw(&ctx.blend, &ctx.color_mask, ctx.blend_color);
+            let key = (ctx.blend, ctx.color_mask);
+            self.constant_latch.draw(key, ctx.blend_color);
         }
         let fb = self.ctx.draw_framebuffer;
         let scene = self.scene;
@@ -258,8 +258,6 @@ impl Executor<'_> {
                 continue;
             }
             let before = candidates.len();
-            let rows = transform::driver_rows(self.model, targets.default_framebuffer, size.1);
-            let (viewport, range) = (self.ctx.viewport, self.ctx.depth.range);
             // GL 4.6 §13.7: the profiles draw a clipped triangle as the driver's fan.
             for corners in clip::triangles(self.model, tri, viewport, range, rows) {
                 self.rasterize(

@@ -112,7 +112,7 @@ pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
         (Aspect::Color, Some(ChannelType::Snorm(8)), _) if driver == Driver::Softpipe => {
             let mut v = decode(plane, raw);
             for c in 0..plane.format.color_channels() {
-                v[c] = raw[c].map_monotonic(|x| (x as f32 * (1.0f32 / 127.0)).max(-1.0) as f64);
+                v[c] = raw[c].map_monotonic(|x| crate::convert::snorm_read_reciprocal(x, 8));
             }
             v
         }

@@ -13,7 +13,9 @@ use std::collections::HashMap;
 use umbra_cases::ir::{BlendState, ChannelType, Command};
 
 use crate::blend::{snorm, softpipe};
-use crate::convert::{half, snorm_softpipe, unorm_read_reciprocal, unorm_rne};
+use crate::convert::{
+    half, snorm_read_reciprocal, snorm_softpipe, unorm_read_reciprocal, unorm_rne,
+};
 use crate::execute::Executor;
 use crate::memory::{Image, ImageId};
 use crate::model::Driver;
@@ -123,7 +125,7 @@ impl Executor<'_> {
         let n = image.format.color_channels();
         let load = |v: f64| match ty {
             ChannelType::Unorm(bits) => unorm_read_reciprocal(v, bits) as f32,
-            ChannelType::Snorm(_) => (v as f32 * (1.0 / 127.0)).max(-1.0),
+            ChannelType::Snorm(bits) => snorm_read_reciprocal(v, bits) as f32,
             _ => v as f32,
         };
         Some(std::array::from_fn(|c| match c {

@@ -37,6 +37,15 @@ pub fn scene_with(name: &str, group: &str, w: u32, h: u32, commands: Vec<Command
     }
 }
 
+/// The scene of `cases/corpus/<file>`, for tests that replay a measured or minimized scene.
+/// Panics, naming the file, when it does not load: the corpus is part of the repository.
+pub fn corpus_scene(file: &str) -> Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("corpus")
+        .join(file);
+    crate::load::load_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// [`scene_with`] named and grouped "test", for tests that only look at what it produces.
 pub fn test_scene(w: u32, h: u32, commands: Vec<Command>) -> Scene {
     scene_with("test", "test", w, h, commands)

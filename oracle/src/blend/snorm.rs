@@ -24,28 +24,33 @@ use umbra_cases::ir::{BlendEquation, BlendFactor, BlendState, ChannelType, Forma
 
 use super::factor::{component, factor, FactorArith, Operands};
 use super::gallivm::Binary32;
-use crate::convert::{snorm_gallivm, snorm_softpipe};
+use crate::convert::{snorm_gallivm, snorm_read_reciprocal, snorm_softpipe};
 use crate::range::Rgba;
 
-/// Operands: source clamped to `[min, 1]`, destination `max(raw / 127, -1)` in binary32, the
-/// constant clamped to `constant` when set: softpipe clamps it to [0, 1] (a driver bug: GL 4.6
-/// §17.3.6.5 clamps it only for UNORM; measured, blend-constant-beyond-one-rgba8-snorm-fbo);
-/// lavapipe keeps it, as Vulkan 1.3 does.
+/// A raw SNORM8 destination as the blend reads it, `max(raw / 127, -1)` in binary32 (missing
+/// channels 0, alpha 1).
+fn destination(channels: usize, dst: [f64; 4]) -> [f32; 4] {
+    let mut d = [0.0, 0.0, 0.0, 1.0];
+    for c in 0..channels {
+        d[c] = snorm_read_reciprocal(dst[c], 8) as f32;
+    }
+    d
+}
+
+/// Operands: source clamped to `[min, 1]`, the destination `dst` as read, the constant clamped
+/// to `constant` when set: softpipe clamps it to [0, 1] (a driver bug: GL 4.6 §17.3.6.5 clamps
+/// it only for UNORM; measured, blend-constant-beyond-one-rgba8-snorm-fbo); lavapipe keeps it,
+/// as Vulkan 1.3 does.
 fn operands(
     min: f32,
     constant: Option<(f32, f32)>,
-    channels: usize,
     src: [f64; 4],
-    dst: [f64; 4],
+    dst: [f32; 4],
     k: [f32; 4],
 ) -> Operands<Binary32> {
-    let mut d = [Binary32(0.0), Binary32(0.0), Binary32(0.0), Binary32(1.0)];
-    for c in 0..channels {
-        d[c] = Binary32((dst[c] as f32 * (1.0 / 127.0)).max(-1.0));
-    }
     Operands {
         s: src.map(|x| Binary32((x as f32).clamp(min, 1.0))),
-        d,
+        d: dst.map(Binary32),
         c: k.map(|x| Binary32(constant.map_or(x, |(lo, hi)| x.clamp(lo, hi)))),
     }
 }
@@ -233,7 +238,7 @@ pub fn lavapipe(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let o = operands(-1.0, None, channels, src, dst, k);
+    let o = operands(-1.0, None, src, destination(channels, dst), k);
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
         let v = channel(state, c, &o, true).clamp(-1.0, 1.0);
@@ -257,8 +262,7 @@ pub fn softpipe_unblended(format: Format, src: Rgba) -> Rgba {
 /// softpipe's SNORM8 blend as its tile cache holds it (tile_cache.rs): the blended binary32
 /// value, clamped to [0, 1], from the held destination `dst` (read as is, unclamped).
 pub fn softpipe_held(state: &BlendState, src: [f64; 4], dst: [f32; 4], k: [f32; 4]) -> [f32; 4] {
-    let mut o = operands(0.0, Some((0.0, 1.0)), 0, src, [0.0; 4], k);
-    o.d = dst.map(Binary32);
+    let o = operands(0.0, Some((0.0, 1.0)), src, dst, k);
     std::array::from_fn(|c| channel(state, c, &o, false).clamp(0.0, 1.0))
 }
 
@@ -270,11 +274,10 @@ pub fn softpipe(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let o = operands(0.0, Some((0.0, 1.0)), channels, src, dst, k);
+    let held = softpipe_held(state, src, destination(channels, dst), k);
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
-        let v = channel(state, c, &o, false).clamp(0.0, 1.0);
-        *out = snorm_softpipe(v as f64, 8);
+        *out = snorm_softpipe(held[c] as f64, 8);
     }
     out
 }

@@ -48,6 +48,11 @@ impl Executor<'_> {
             }
             return;
         }
+        let faces = rec.faces.iter().enumerate().map(|(k, face)| {
+            let reference = stencil::effective_reference(self.model.api, face.reference, bits);
+            (k, *face, reference)
+        });
+        let faces: SmallVec<[_; 2]> = faces.collect();
         let mut out = Lanes::new();
         for lane in lanes.drain(..) {
             let Some(stored) = lane.outcome.stencil else {
@@ -55,11 +60,6 @@ impl Executor<'_> {
                 continue;
             };
             let (lo, hi) = index_bounds(&stored, bits);
-            let faces = rec.faces.iter().enumerate().map(|(k, face)| {
-                let reference = stencil::effective_reference(self.model.api, face.reference, bits);
-                (k, face, reference)
-            });
-            let faces: SmallVec<[_; 2]> = faces.collect();
             let mut split = |k: usize, stencil: Sample, pass: bool, why: Rules| {
                 let mut l = lane.clone();
                 l.face = k;

@@ -1,18 +1,9 @@
 //! zink's blend constant in its profile (constant_latch.rs): passed to Vulkan at a draw whose
 //! blend state or colour mask differs from the previous draw's, and after a read-back.
 
-use std::path::Path;
-
+use umbra_cases::conformance::kit::corpus_scene;
 use umbra_cases::ir::Scene;
-use umbra_cases::load::load_file;
 use umbra_oracle::{predict, Driver, Model};
-
-fn corpus(name: &str) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../cases/corpus")
-        .join(name);
-    load_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
 
 /// The red channel of columns 0..13 of the last read-back, raw.
 fn reds(scene: &Scene, model: Model) -> Vec<f64> {
@@ -31,7 +22,7 @@ fn reds(scene: &Scene, model: Model) -> Vec<f64> {
 fn zink_blends_with_the_constant_of_the_last_blend_state_change() {
     // Column k is drawn with ZERO * source + CONSTANT_COLOR * 1.0: the constant, stored
     // RNE(c * 255). The GL blend colour at each column's draw, by hand: 0.1, 0.2, ..., 0.75.
-    let s = corpus("measured-zink-blend-constant-latch.ron");
+    let s = corpus_scene("measured-zink-blend-constant-latch.ron");
     let gl = [
         26.0, 51.0, 76.0, 89.0, 102.0, 115.0, 128.0, 140.0, 153.0, 166.0, 178.0,
     ];

@@ -6,11 +6,7 @@ use umbra_oracle::{predict, Model};
 
 #[test]
 fn a_covered_fragment_of_a_zero_area_triangle_takes_a_value_in_the_hull() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../cases/corpus/zero-area-triangle-tie-varying.ron"
-    );
-    let scene = umbra_cases::load_file(std::path::Path::new(path)).expect("corpus scene");
+    let scene = umbra_cases::conformance::kit::corpus_scene("zero-area-triangle-tie-varying.ron");
     let p = predict(&scene, Model::GL_SPEC);
     let t = p.readbacks[0].plane.texel(20, 30);
     // Triangle 0's vertex alphas are 0, 0 and 1 (the colour channels 0): not covered leaves

@@ -119,9 +119,8 @@ fn triangles_wholly_outside_are_dropped_and_wholly_inside_kept() {
 /// reads 1) pixel (0, 0) holds 0 and every other pixel keeps the clear's 255.
 #[test]
 fn wgpu_gl_puts_a_clipped_triangle_in_its_viewport() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../cases/corpus/softpipe-r8-blend-reads-cleared-alpha.ron");
-    let scene = umbra_cases::load::load_file(&path).expect("the corpus scene loads");
+    let scene =
+        umbra_cases::conformance::kit::corpus_scene("softpipe-r8-blend-reads-cleared-alpha.ron");
     let wgpu_gl = Model {
         mode: umbra_oracle::Mode::Profile(Driver::Llvmpipe),
         api: umbra_oracle::Api::Vulkan,

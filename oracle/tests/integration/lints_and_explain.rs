@@ -108,11 +108,8 @@ fn explain_tells_the_story_of_a_pixel_in_words() {
 /// §17.3.6.2); the trace names the factors and the constant of each draw.
 #[test]
 fn explain_names_the_blend_factors_and_constant_of_each_draw() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../cases/corpus/zink-blend-color-change-between-draws.ron"
-    );
-    let s = umbra_cases::load_file(std::path::Path::new(path)).expect("the corpus scene loads");
+    let s =
+        umbra_cases::conformance::kit::corpus_scene("zink-blend-color-change-between-draws.ron");
     let text = trace_at(&s, 1, 0);
     let draw = text
         .iter()
