@@ -557,7 +557,7 @@ fn draw(b: &mut String, i: usize, d: &umbra_cases::ir::Draw) -> Result<(), Unsup
     }
     let _ = writeln!(
         b,
-        "    {{\n        static const char vs[] =\n{}        ;\n        static const char fs[] =\n{}        ;\n        static const float vertices[] = {{\n{data}            0.0f}};\n        GLuint p = program(vs, fs);\n{decl}        glUseProgram(p);\n{uniforms}        draw(vertices, {}, {varyings});\n{unbind}        glUseProgram(0);\n        glDeleteProgram(p);\n    }}",
+        "    {{\n        static const char vs[] =\n{}        ;\n        static const char fs[] =\n{}        ;\n        static const float vertices[] = {{\n{data}            0.0f}};\n        GLuint p = program(vs, fs);\n{decl}        glUseProgram(p);\n{uniforms}        draw(vertices, {}, {varyings});\n{unbind}        glUseProgram(0);\n    }}",
         c_string(&vs),
         c_string(&fs),
         d.vertices.len(),

@@ -122,7 +122,7 @@ UMBRA_HELPER void setup(int width, int height) {
     if (glGetError() != GL_NO_ERROR) die("vertex array and buffer");
 }
 
-UMBRA_HELPER GLuint program(const char *vs, const char *fs) {
+UMBRA_HELPER GLuint link_program(const char *vs, const char *fs) {
     const char *src[2] = {vs, fs};
     GLenum kind[2] = {GL_VERTEX_SHADER, GL_FRAGMENT_SHADER};
     GLuint p = glCreateProgram();
@@ -147,6 +147,27 @@ UMBRA_HELPER GLuint program(const char *vs, const char *fs) {
         glGetProgramInfoLog(p, sizeof log, NULL, log);
         fprintf(stderr, "%s\n", log);
         die("program link");
+    }
+    return p;
+}
+
+/* Each distinct pair of sources is compiled and linked once, then reused, as the harness's
+ * worker keeps its linked programs: building a program between two commands changes what the
+ * driver does in between (a driver bug that needs a warm program may hide otherwise). */
+#define UMBRA_MAX_PROGRAMS 64
+static const char *umbra_program_vs[UMBRA_MAX_PROGRAMS], *umbra_program_fs[UMBRA_MAX_PROGRAMS];
+static GLuint umbra_programs[UMBRA_MAX_PROGRAMS];
+static int umbra_program_count;
+
+UMBRA_HELPER GLuint program(const char *vs, const char *fs) {
+    for (int i = 0; i < umbra_program_count; i++)
+        if (!strcmp(umbra_program_vs[i], vs) && !strcmp(umbra_program_fs[i], fs))
+            return umbra_programs[i];
+    GLuint p = link_program(vs, fs);
+    if (umbra_program_count < UMBRA_MAX_PROGRAMS) {
+        umbra_program_vs[umbra_program_count] = vs;
+        umbra_program_fs[umbra_program_count] = fs;
+        umbra_programs[umbra_program_count++] = p;
     }
     return p;
 }

@@ -269,14 +269,18 @@ unsafe fn blend(gl: &Gl, caps: &Capabilities, draw_buffer: Option<u8>, s: &Blend
 }
 
 /// Binds the program of `d` with its uniforms, textures and samplers, uploads the vertices and
-/// draws them.
+/// draws them, then unbinds the textures: a draw's textures are bound only while it runs, so no
+/// texture stays bound to a unit while a later draw renders into it (GL 4.6 §9.3.1's feedback
+/// loop needs both at once; the oracle's condition is the draw sampling an attached image).
 unsafe fn draw(gl: &Gl, res: &mut Resources, objects: &Objects, d: &Draw) -> Result<(), String> {
     let varyings = d.vertices.first().map_or(0, |v| v.varyings.len());
     let shape = Shape::of(&d.program, varyings);
     let samplers = res.samplers;
     let linked = res.programs.get(gl, &shape)?;
     gl.use_program(Some(linked.program));
+    let bound = std::cell::Cell::new(0u32);
     let bind = |unit: u32, texture: u32, filter: umbra_cases::ir::Filter, name: &str| {
+        bound.set(bound.get() | 1 << unit);
         gl.active_texture(glow::TEXTURE0 + unit);
         gl.bind_texture(glow::TEXTURE_2D, Some(objects.textures[texture as usize]));
         let s = match filter {
@@ -342,5 +346,14 @@ unsafe fn draw(gl: &Gl, res: &mut Resources, objects: &Objects, d: &Draw) -> Res
         }
     }
     gl.draw_arrays(glow::TRIANGLES, 0, d.vertices.len() as i32);
+    let units = bound.get();
+    if units != 0 {
+        for unit in (0..u32::BITS).filter(|u| units & 1 << u != 0) {
+            gl.active_texture(glow::TEXTURE0 + unit);
+            gl.bind_texture(glow::TEXTURE_2D, None);
+            gl.bind_sampler(unit, None);
+        }
+        gl.active_texture(glow::TEXTURE0);
+    }
     Ok(())
 }
