@@ -32,11 +32,16 @@ pub struct KnownFailure {
     pub evidence: String,
     /// The minimized scene, relative to the workspace.
     pub minimized: String,
-    /// The bug shows in `scene` only after certain earlier cases in the same worker (its
-    /// minimized scene shows it alone): there the scene passing, or failing as known, is a
-    /// known flake, not an unexpected pass.
+    /// The bug shows in `scene` only some of the time: after certain earlier cases in the same
+    /// worker, or as the driver's threads happen to run (its minimized scene shows it alone,
+    /// or in a fresh worker): there the scene passing, or failing as known, is a known flake,
+    /// not an unexpected pass.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub state_dependent: bool,
+    pub intermittent: bool,
+    /// The signature is what any fault of its stage would show (the texels simply keep an
+    /// older value), too common to excuse elsewhere: the entry explains it only in `scene`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub scene_only: bool,
 }
 
 /// A scene where the stack's driver profile is known not to match the driver bit for bit yet:
@@ -130,7 +135,7 @@ impl Expectations {
         }
         let mut by: Vec<&KnownFailure> = Vec::new();
         for observed in &signature.parts {
-            match self.bug_explaining(observed) {
+            match self.bug_explaining(scene, observed) {
                 Some(k) if by.iter().any(|b| std::ptr::eq(*b, k)) => {}
                 Some(k) => by.push(k),
                 None => {
@@ -142,15 +147,19 @@ impl Expectations {
         by
     }
 
-    /// The first entry of the known bug that explains `observed`: one bug is every entry of
-    /// its name, and the channels of its parts of one head are those of all its entries; where
-    /// an entry says the bug is modelled, the profile must predict the part's texels.
-    fn bug_explaining(&self, observed: &Observed) -> Option<&KnownFailure> {
+    /// The first entry of the known bug that explains `observed`, a part of a failure of
+    /// `scene`: one bug is every entry of its name that applies to the scene (a `scene_only`
+    /// entry applies to its own), and the channels of its parts of one head are those of all
+    /// its entries; where an entry says the bug is modelled, the profile must predict the
+    /// part's texels.
+    fn bug_explaining(&self, scene: &str, observed: &Observed) -> Option<&KnownFailure> {
         let part = &observed.part;
-        self.known_failures.iter().find(|k| {
+        let applies = |k: &&KnownFailure| !k.scene_only || k.scene == scene;
+        self.known_failures.iter().filter(applies).find(|k| {
             let bug = || {
                 self.known_failures
                     .iter()
+                    .filter(applies)
                     .filter(|o| o.display_name() == k.display_name())
             };
             let listed: Vec<&str> = bug()

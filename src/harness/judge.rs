@@ -292,14 +292,16 @@ pub fn judge_output(
         (true, Some(k)) => format!("listed as failing ({}) but passed", k.rule),
         (true, None) => String::new(),
     };
-    // A known failure that shows only after certain earlier cases in the worker: its scene
-    // passing, or failing as known, is a known flake; any other failure there stays a FAIL.
+    // A known failure that shows only some of the time (after certain earlier cases in the
+    // worker, or by the driver's timing): its scene passing, or failing as known, is a known
+    // flake; any other failure there stays a FAIL.
     let (status, detail) =
-        match listed.filter(|k| k.state_dependent && status != Status::Fail) {
+        match listed.filter(|k| k.intermittent && status != Status::Fail) {
             Some(k) => (
                 Status::KnownFlake,
                 format!(
-                "known flake {}: it fails only after certain earlier cases in the same worker; \
+                "known flake {}: it fails only some of the time (earlier cases in the worker, the \
+                 driver's timing); \
                  this run: {}",
                 k.display_name(),
                 if conformance.passed() { "passed" } else { &detail }
@@ -307,7 +309,11 @@ pub fn judge_output(
             ),
             None => (status, detail),
         };
-    let profile = verdict_of_profile;
+    // A known flake that failed as its bug: the profile, which does not model a bug that comes
+    // and goes with the earlier cases, differs with it; that difference is the bug, not a
+    // profile finding.
+    let profile =
+        verdict_of_profile.filter(|_| status != Status::KnownFlake || conformance.passed());
     let explain = match (&profile, judging.profile) {
         _ if !conformance.passed() => match (explained.into_inner(), explain_at) {
             (Some(events), Some(m)) => trace_lines(events, m),

@@ -20,7 +20,7 @@ pub enum Status {
     /// with every outcome, and (as in deqp-runner) not a failure of the run.
     Flake,
     /// A scene whose known failure depends on the cases run before it in the same worker (its
-    /// entry is `state_dependent`): it passed, or failed only as known. Never a pass, not a
+    /// entry is `intermittent`): it passed, or failed only as known. Never a pass, not a
     /// failure of the run (deqp-runner's KnownFlake); any other failure there is a FAIL.
     KnownFlake,
 }

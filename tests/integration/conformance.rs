@@ -22,7 +22,7 @@ fn run_stack(stack: Stack) {
     for case in &cases {
         let r = judge_worker(&case.scene, &judging, worker.run(&case.scene), &known);
         match r.status {
-            // A known flake passed or failed as its known, state-dependent bug; a different
+            // A known flake passed or failed as its known, intermittent bug; a different
             // failure in its scene is a Fail.
             Status::Pass | Status::ExpectedFail | Status::KnownFlake => {}
             Status::Unsupported => unsupported.push(format!("{}: {}", r.scene, r.detail)),

@@ -1,7 +1,7 @@
-//! Known flakes (issue #14 item 3's zink case): a known failure whose scene shows it only after
-//! certain earlier cases in the worker (`state_dependent`) makes that scene a known flake when
-//! it passes or fails as known, never a pass or an unexpected pass; a different failure there
-//! is still a FAIL, and a state-dependent entry changes nothing in other scenes.
+//! Known flakes (issue #14 item 3's zink case): a known failure whose scene shows it only some
+//! of the time (`intermittent`) makes that scene a known flake when it passes or fails as
+//! known, never a pass or an unexpected pass; a different failure there is still a FAIL, and an
+//! intermittent entry changes nothing in other scenes.
 
 use umbra::harness::expectations::{Expectations, KnownFailure};
 use umbra::harness::judge::judge_output;
@@ -35,15 +35,15 @@ fn green_in_first_texel(out: &RunOutput) -> RunOutput {
     bad
 }
 
-/// Expectations with one entry for the red scene: `signature`, state-dependent or not.
-fn listing(signature: &str, state_dependent: bool) -> Expectations {
+/// Expectations with one entry for the red scene: `signature`, intermittent or not.
+fn listing(signature: &str, intermittent: bool) -> Expectations {
     Expectations {
         known_failures: vec![KnownFailure {
             name: "test-state-bug".into(),
             scene: common::red_scene().name,
             signature: vec![signature.into()],
             rule: "a test bug".into(),
-            state_dependent,
+            intermittent,
             ..KnownFailure::default()
         }],
         ..Expectations::default()
@@ -55,7 +55,7 @@ fn judge(out: &RunOutput, judging: &Judging, known: &Expectations) -> CaseReport
 }
 
 #[test]
-fn a_state_dependent_known_failure_is_a_known_flake_either_way_and_never_a_pass() {
+fn an_intermittent_known_failure_is_a_known_flake_either_way_and_never_a_pass() {
     let Some((good, judging)) = red_on_llvmpipe() else {
         return;
     };
@@ -67,15 +67,20 @@ fn a_state_dependent_known_failure_is_a_known_flake_either_way_and_never_a_pass(
         .expect("a failure has a signature")
         .to_string();
 
-    // Not state-dependent: the scene passing is an unexpected pass, failing as known an xfail.
+    // Not intermittent: the scene passing is an unexpected pass, failing as known an xfail.
     let plain = listing(&signature, false);
     assert_eq!(
         judge(&good, &judging, &plain).status,
         Status::UnexpectedPass
     );
-    assert_eq!(judge(&bad, &judging, &plain).status, Status::ExpectedFail);
+    let expected = judge(&bad, &judging, &plain);
+    assert_eq!(expected.status, Status::ExpectedFail);
+    assert!(
+        expected.profile_finding.is_some(),
+        "an unmodelled known bug is a profile finding too"
+    );
 
-    // State-dependent: both are a known flake, which CI reads as KnownFlake, not a pass.
+    // Intermittent: both are a known flake, which CI reads as KnownFlake, not a pass.
     let flaky = listing(&signature, true);
     for (out, shown) in [
         (&good, "this run: passed"),
@@ -90,6 +95,9 @@ fn a_state_dependent_known_failure_is_a_known_flake_either_way_and_never_a_pass(
             "{}",
             r.detail
         );
+        // Failing as the intermittent bug, the profile differs with the bug: not a finding
+        // that would come and go with the earlier cases.
+        assert!(r.profile_finding.is_none(), "{:?}", r.profile_finding);
     }
 
     // A failure the entry does not explain stays a FAIL.
@@ -101,5 +109,28 @@ fn a_state_dependent_known_failure_is_a_known_flake_either_way_and_never_a_pass(
     let mut elsewhere = common::red_scene();
     elsewhere.name = "red-elsewhere".into();
     let r = judge_output(&elsewhere, &judging, &bad, &flaky);
+    assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
+}
+
+#[test]
+fn a_scene_only_entry_excuses_its_signature_in_its_own_scene_only() {
+    let Some((good, judging)) = red_on_llvmpipe() else {
+        return;
+    };
+    let bad = green_in_first_texel(&good);
+    let signature = judge(&bad, &judging, &Expectations::default())
+        .signature
+        .expect("a failure has a signature")
+        .to_string();
+    let mut own = listing(&signature, false);
+    own.known_failures[0].scene_only = true;
+    assert_eq!(judge(&bad, &judging, &own).status, Status::ExpectedFail);
+    let mut elsewhere = common::red_scene();
+    elsewhere.name = "red-elsewhere".into();
+    let r = judge_output(&elsewhere, &judging, &bad, &own);
+    assert_eq!(r.status, Status::Fail, "{}", r.detail);
+    // Without scene_only the same entry excuses the signature anywhere.
+    let anywhere = listing(&signature, false);
+    let r = judge_output(&elsewhere, &judging, &bad, &anywhere);
     assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
 }

@@ -103,12 +103,11 @@ fn scene(name: &str) -> Scene {
 }
 
 /// What umbra says about a scene on a stack: listed in its expectations file = fails (1).
-/// `None` for a failure listed as needing the cases before it in the same worker ("passes
-/// alone"): a standalone program cannot reproduce it.
+/// `None` for a failure listed as intermittent: a standalone program need not show it.
 fn umbra_exit_on(name: &str, stack: &Stack) -> Option<i32> {
     let known = expectations::load(stack).expect("expectations load");
     match known.is_known(name) {
-        Some(k) if k.rule.contains("passes alone") => None,
+        Some(k) if k.intermittent => None,
         k => Some(i32::from(k.is_some())),
     }
 }
@@ -215,7 +214,7 @@ fn every_supported_scene_agrees_with_umbra_on_gl_stacks() {
     }
     let dir = common::temp_dir("repro-all");
     let stacks = [Stack::gl_llvmpipe(), Stack::gl_softpipe(), Stack::gl_zink()];
-    let (mut agree, mut unsupported, mut state_dependent) = (0, 0, 0);
+    let (mut agree, mut unsupported, mut intermittent) = (0, 0, 0);
     let mut disagree = Vec::new();
     for case in suite::all(suite::TEST_SIZE).expect("the suite loads") {
         let s = case.scene;
@@ -230,7 +229,7 @@ fn every_supported_scene_agrees_with_umbra_on_gl_stacks() {
             };
             let want = umbra_exit_on(&s.name, stack);
             if want.is_none() {
-                state_dependent += 1;
+                intermittent += 1;
             } else if Some(code) == want {
                 agree += 1;
             } else {
@@ -244,7 +243,7 @@ fn every_supported_scene_agrees_with_umbra_on_gl_stacks() {
         }
     }
     eprintln!(
-        "{agree} agree, {unsupported} scenes unsupported, {state_dependent} need prior cases, {} disagree",
+        "{agree} agree, {unsupported} scenes unsupported, {intermittent} intermittent, {} disagree",
         disagree.len()
     );
     assert!(disagree.is_empty(), "{}", disagree.join("\n"));
