@@ -108,8 +108,9 @@ pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
             }
             v
         }
-        // softpipe's util_format: `max(raw * fl(1/127), -1)` in binary32.
-        (Aspect::Color, Some(ChannelType::Snorm(8)), _) if driver == Driver::Softpipe => {
+        // Every profile: `max(fl(raw * fl(1/127)), -1)` in binary32, softpipe's util_format
+        // and gallivm's sampler alike (cases/corpus/measured-sample-snorm8.ron).
+        (Aspect::Color, Some(ChannelType::Snorm(8)), _) => {
             let mut v = decode(plane, raw);
             for c in 0..plane.format.color_channels() {
                 v[c] = raw[c].map_monotonic(|x| crate::convert::snorm_read_reciprocal(x, 8));

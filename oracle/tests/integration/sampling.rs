@@ -241,3 +241,31 @@ fn nearest_d24_lookup_admits_the_float_accuracy_of_the_conversion() {
     );
     assert_eq!(lp[0], Range::exact(gallivm));
 }
+
+#[test]
+fn every_profile_reads_an_snorm8_texel_through_the_binary32_reciprocal() {
+    // Raw 9 is the smallest positive SNORM8 value where fl(9 * fl(1/127)) differs from 9/127
+    // rounded to binary32; raw -128 reads -1 either way. Every Mesa driver multiplies by the
+    // binary32 reciprocal (measured: cases/corpus/measured-sample-snorm8.ron); spec mode admits
+    // both within GL 4.6 §2.3.4.1's accuracy.
+    let p = Plane::filled(
+        Format::Rgba8Snorm,
+        Aspect::Color,
+        1,
+        1,
+        [9.0, -128.0, 0.0, 127.0].map(Range::exact),
+    );
+    let reciprocal = (9.0f32 * (1.0f32 / 127.0)) as f64;
+    assert_ne!(reciprocal, (9.0f64 / 127.0) as f32 as f64);
+    for d in DRIVERS {
+        let (v, _) = sample(Model::profile(d), &p, at(0.5), Filter::Nearest);
+        assert_eq!(v[0], Range::exact(reciprocal), "{d:?}");
+        assert_eq!(v[1], Range::exact(-1.0), "{d:?}");
+    }
+    let (v, _) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Nearest);
+    assert!(
+        v[0].contains(reciprocal) && v[0].contains(9.0 / 127.0),
+        "{:?}",
+        v[0]
+    );
+}
