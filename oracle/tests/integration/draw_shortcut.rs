@@ -118,3 +118,38 @@ fn the_rectangle_it_looks_for_is_drawn() {
         assert_eq!(red(&scene(v.clone()), Model::profile(d)), 255.0, "{d:?}");
     }
 }
+
+#[test]
+fn a_near_rectangle_is_not_the_rectangle_it_looks_for() {
+    // The rectangle of the test above with its sixth vertex at (0, 0.5), not (0, 0): one
+    // equality of the eight fails, so the draw is dropped (as on every gallivm stack).
+    let mut v: Vec<Vertex> = [
+        (0.0, 0.0),
+        (0.0, 4.0),
+        (4.0, 4.0),
+        (4.0, 0.0),
+        (4.0, 4.0),
+        (0.0, 0.5),
+    ]
+    .iter()
+    .map(|&(x, y)| at(x, y, 0.0))
+    .collect();
+    v.extend([at(0.5, 2.5, 0.0), at(1.0, 2.5, 0.0), at(2.0, 2.5, 0.0)]);
+    for d in GALLIVM {
+        assert_eq!(red(&scene(v.clone()), Model::profile(d)), 0.0, "{d:?}");
+    }
+    assert_eq!(red(&scene(v), Model::profile(Driver::Softpipe)), 255.0);
+}
+
+#[test]
+fn a_last_triangle_with_two_equal_y_has_height() {
+    // Window y 0.5, 0.2, 0.2: the last two vertices level, the first not: a triangle, drawn.
+    let s = scene(three([
+        at(3.0, 0.5, 0.0),
+        at(3.5, 0.2, 0.0),
+        at(3.9, 0.2, 0.0),
+    ]));
+    for d in GALLIVM {
+        assert_eq!(red(&s, Model::profile(d)), 255.0, "{d:?}");
+    }
+}
