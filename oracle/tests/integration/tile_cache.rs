@@ -95,3 +95,39 @@ fn softpipe_holds_half_float_tiles_in_binary32() {
     assert_eq!(red(&flushed, softpipe), 1638.0 * step);
     assert_eq!(red(&held, Model::profile(Driver::Llvmpipe)), 1638.0 * step);
 }
+
+#[test]
+fn softpipe_loads_a_missing_alpha_as_one_after_a_flush() {
+    // R8 cleared to (0.5, 0, 0, 0), then DST_ALPHA, ZERO ADD of 1: the red stored is the
+    // destination alpha the blend reads. Held from the clear it is the cleared 0 (softpipe's
+    // R8 bug); after a read-back wrote the tile back, softpipe loads R8 with alpha 1: 255.
+    // Measured on gl-softpipe: 255 after the read-back, 0 without it; llvmpipe 255 both times.
+    let blend = "Blend(draw_buffer: None, state: (enabled: true,
+        color: (equation: Add, src: DstAlpha, dst: Zero), alpha: (equation: Add, src: DstAlpha, dst: Zero)))";
+    let draw =
+        "Draw((vertices: [(position: (-1.0, -1.0, 0.5, 1.0)), (position: (3.0, -1.0, 0.5, 1.0)),
+        (position: (-1.0, 3.0, 0.5, 1.0))], program: Outputs([Constant((1.0, 1.0, 1.0, 1.0))])))";
+    let scene = |flush: &str| {
+        let text = format!(
+            "(name: \"r8-alpha\", group: \"blend\", default_framebuffer: (width: 1, height: 1),
+              textures: [(format: R8, width: 1, height: 1, levels: 1)],
+              framebuffers: [(attachments: [(Color(0), Texture(texture: 0, level: 0))])],
+              commands: [BindFramebuffer(Fbo(0)), Clear((color: Some((0.5, 0.0, 0.0, 0.0)))),
+                {flush} {blend}, {draw}, ReadBack(Color)])"
+        );
+        umbra_cases::load::parse(&text, "r8-alpha").expect("the scene parses")
+    };
+    let last_red = |s: &umbra_cases::ir::Scene, m: Model| {
+        let p = predict(s, m);
+        let t = p.readbacks.last().expect("a read-back").plane.texel(0, 0);
+        assert!(t.is_exact(), "{t:?}");
+        t.alternatives[0].value[0].lo
+    };
+    let (flushed, held) = (scene("ReadBack(Color),"), scene(""));
+    let softpipe = Model::profile(Driver::Softpipe);
+    assert_eq!(last_red(&flushed, softpipe), 255.0);
+    assert_eq!(last_red(&held, softpipe), 0.0);
+    for s in [&flushed, &held] {
+        assert_eq!(last_red(s, Model::profile(Driver::Llvmpipe)), 255.0);
+    }
+}
