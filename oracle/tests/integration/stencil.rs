@@ -419,3 +419,70 @@ fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
         .iter()
         .all(|a| a.value.iter().all(|r| r.is_exact())));
 }
+
+#[test]
+fn each_stencil_class_keeps_its_own_outcome_and_exact_values_are_not_classed() {
+    // Stencil cleared to 100, then any value where a blit overlapped itself; GREATER 200
+    // (passes below 200) with REPLACE on pass and KEEP on failure. Outside the blit the exact
+    // 100 passes and becomes exactly 200, enumerated (no merged class). Inside, the indices
+    // below 200 pass and become 200, those from 200 fail and keep their class's hull: 5 or 199
+    // can no longer be there.
+    let s = test_scene(
+        4,
+        2,
+        vec![
+            Command::Clear(Clear {
+                color: Some([0.0; 4]),
+                stencil: Some(100),
+                ..Clear::default()
+            }),
+            Command::Blit(Blit {
+                src: [0, 0, 2, 2],
+                dst: [1, 0, 3, 2],
+                mask: BlitMask {
+                    color: false,
+                    depth: false,
+                    stencil: true,
+                },
+                filter: Filter::Nearest,
+            }),
+            Command::Stencil(StencilState {
+                enabled: true,
+                front: StencilFace {
+                    func: CompareFunc::Greater,
+                    reference: 200,
+                    value_mask: 0xFF,
+                    write_mask: 0xFF,
+                    sfail: StencilOp::Keep,
+                    dpfail: StencilOp::Keep,
+                    dppass: StencilOp::Replace,
+                },
+                back: StencilFace::default(),
+            }),
+            flat(
+                quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw),
+                [1.0; 4],
+            ),
+            Command::ReadBack(ReadBuffer::Stencil),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let (stencil, color) = (&p.readbacks[0].plane, &p.readbacks[1].plane);
+    let t = stencil.texel(0, 0);
+    assert!(t.is_exact() && t.admits(&[200.0], 1), "{t:?}");
+    assert!(!t.rules.contains(Rule::MergedAlternatives), "{t:?}");
+    let c = color.texel(0, 0);
+    assert!(c.is_exact() && c.admits(&[255.0; 4], 4), "{c:?}");
+    assert!(!c.rules.contains(Rule::MergedAlternatives), "{c:?}");
+    let t = stencil.texel(1, 0);
+    for kept in [200.0, 230.0, 255.0] {
+        assert!(t.admits(&[kept], 1), "{kept}: {t:?}");
+    }
+    for gone in [0.0, 5.0, 199.0] {
+        assert!(!t.admits(&[gone], 1), "{gone}: {t:?}");
+    }
+    assert!(t.rules.contains(Rule::MergedAlternatives), "{t:?}");
+    let c = color.texel(1, 0);
+    assert!(c.admits(&[0.0; 4], 4) && c.admits(&[255.0; 4], 4), "{c:?}");
+}
