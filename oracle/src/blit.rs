@@ -69,8 +69,8 @@ use crate::model::{Api, Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
 use crate::sampling::{
-    bilinear, bilinear8, bilinear_f32, decode, decode_profile, f32_cell, gallivm_cell, quantum,
-    unknown_block, MIN_SUBTEXEL_BITS,
+    as_binary32, bilinear, bilinear8, bilinear_f32, decode, decode_profile, f32_cell, gallivm_cell,
+    quantum, unknown_block, MIN_SUBTEXEL_BITS,
 };
 use crate::store::{Aspect, Origin, Plane, Sample, Texel};
 
@@ -441,11 +441,18 @@ impl Job<'_> {
         if self.src.aspect != Aspect::Color || self.src.format == dst_format {
             return Read::Copy(t.clone());
         }
-        let read = match self.model.driver() {
-            Some(d) => decode_profile(d, self.src, t.hull()),
-            None => decode(self.src, t.hull()),
+        let (read, conversion) = match self.model.driver() {
+            Some(d) => (decode_profile(d, self.src, t.hull()), Rules::NONE),
+            // GL 4.6 §2.3.5.1 converts a normalized texel by a floating-point division,
+            // accurate to about 1 part in 10^5 (§2.3.4.1), as a sampled one is; a float
+            // destination keeps that value.
+            None if is_float(dst_format) => {
+                as_binary32(self.src, decode(self.src, t.hull()), false)
+            }
+            None => (decode(self.src, t.hull()), Rules::NONE),
         };
         let (v, r) = encode_color(self.model, dst_format, read);
+        let r = r.union(conversion);
         Read::Value(
             Sample {
                 value: v,
@@ -480,7 +487,7 @@ impl Job<'_> {
             } else {
                 (0, h as i64 - 1)
             };
-            let (v, mut r, raw) = self.filter_linear(tx, ty, cx, cy);
+            let (v, mut r, raw) = self.filter_linear(tx, ty, cx, cy, is_float(dst_format));
             if rect {
                 r = r.with(Rule::BlitLinearClamp);
             }
@@ -488,8 +495,15 @@ impl Job<'_> {
             let (enc, er) = if raw && self.src.format == dst_format {
                 (v, Rules::NONE)
             } else {
-                let v = if raw { decode(self.src, v) } else { v };
-                encode_color(self.model, dst_format, v)
+                let to_float = self.model.is_spec() && is_float(dst_format);
+                let (v, conversion) = match (raw, to_float) {
+                    // GL 4.6 §2.3.4.1: the conversion (and the filtering) in floating point.
+                    (true, true) => as_binary32(self.src, decode(self.src, v), true),
+                    (true, false) => (decode(self.src, v), Rules::NONE),
+                    (false, _) => (v, Rules::NONE),
+                };
+                let (enc, er) = encode_color(self.model, dst_format, v);
+                (enc, er.union(conversion))
             };
             out.push(Read::Value(
                 Sample {
@@ -509,13 +523,15 @@ impl Job<'_> {
     }
 
     /// The filtered value at cell coordinates `tx`, `ty` with texel indices clamped to `cx`,
-    /// `cy`: raw values of the source format when the flag is set, else reals.
+    /// `cy`: raw values of the source format when the flag is set, else reals. `to_float`: the
+    /// destination is a float format (spec mode keeps the filter's floating-point accuracy).
     fn filter_linear(
         &self,
         tx: Ratio,
         ty: Ratio,
         cx: (i64, i64),
         cy: (i64, i64),
+        to_float: bool,
     ) -> (Rgba, Rules, bool) {
         let src = ClampedPlane {
             plane: self.src,
@@ -535,10 +551,24 @@ impl Job<'_> {
                     [src.get(i0, j0 + 1, raw), src.get(i0 + 1, j0 + 1, raw)],
                 ];
                 let v = bilinear(t, widen(tx.fract()), widen(ty.fract()), raw.then_some(1.0));
-                let rules = if v.iter().all(|r| r.is_exact()) {
+                let mut rules = if v.iter().all(|r| r.is_exact()) {
                     Rules::NONE
                 } else {
                     Rules::one(Rule::TexelSelection)
+                };
+                // GL 4.6 §2.3.4.1: a float format's taps mixed by a fractional weight are mixed
+                // in floating point, accurate to about 1 part in 10^5, even where the real
+                // result is exact (as a sampled one is, sampling::as_binary32).
+                let fractional = tx.fract() != 0.0 || ty.fract() != 0.0;
+                let taps_differ = t.iter().flatten().any(|tap| *tap != t[0][0]);
+                let v = if !raw && to_float && fractional && taps_differ {
+                    rules = rules.with(Rule::FloatPrecision);
+                    v.map(|r| {
+                        let e = crate::interpolate::FLOAT_ACCURACY * r.lo.abs().max(r.hi.abs());
+                        Range::new(r.lo - e, r.hi + e)
+                    })
+                } else {
+                    v
                 };
                 (v, rules.union(src.rules(i0, j0)), raw)
             }
@@ -568,12 +598,21 @@ impl Job<'_> {
                     if let Some((v, rules)) = unknown_block(plane, cx.0, cy.0) {
                         return (v, rules, false);
                     }
-                    bilinear_f32(d, plane, cx, cy)
+                    let gallivm = matches!(d, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
+                    bilinear_f32(d, plane, cx, cy, gallivm && !emulated)
                 };
                 (v, Rules::NONE, false)
             }
         }
     }
+}
+
+/// Whether `format` stores colour in floating point (RGBA16F, RGBA32F, ...).
+fn is_float(format: Format) -> bool {
+    matches!(
+        format.color_type(),
+        Some(ChannelType::Float16 | ChannelType::Float32)
+    )
 }
 
 /// `u` from the cell coordinate `t = u - 1/2`.

@@ -167,7 +167,7 @@ fn spec_nearest(level: &Plane, coord: [Range; 2]) -> (Rgba, Rules) {
 /// multiplies by a rounded reciprocal, so a D24 texel 6291456 reads 0.37500006), all
 /// Rule::FloatPrecision. Read-backs of sampled depth widen the same way
 /// (convert::sample_unorm_depth).
-fn as_binary32(level: &Plane, v: Rgba, filtered: bool) -> (Rgba, Rules) {
+pub(crate) fn as_binary32(level: &Plane, v: Rgba, filtered: bool) -> (Rgba, Rules) {
     let unorm_depth = level.aspect == Aspect::Depth
         && matches!(level.format.depth_type(), Some(ChannelType::Unorm(_)));
     let normalized = quantum(level).is_some() || unorm_depth;
@@ -404,18 +404,27 @@ pub fn bilinear8(plane: &Plane, (i0, wx): (i64, i64), (j0, wy): (i64, i64)) -> [
 }
 
 /// The binary32 bilinear filter at cells `(i0, ax)`, `(j0, ay)` of texels as `driver` decodes
-/// them.
+/// them: each lerp `v0 + a (v1 - v0)`, its multiply-add `fused` (one rounding) in gallivm's
+/// sampler (LLVM fuses it: measured on llvmpipe, zink and lavapipe, sampled and blitted), two
+/// roundings in softpipe and in umbra's emulated blit shader.
 pub fn bilinear_f32(
     driver: Driver,
     plane: &Plane,
     (i0, ax): (i64, f32),
     (j0, ay): (i64, f32),
+    fused: bool,
 ) -> Rgba {
     let v = |x, y| {
         decode_profile(driver, plane, clamped_texel(plane, x, y).hull()).map(|r| r.lo as f32)
     };
     let (t00, t10, t01, t11) = (v(i0, j0), v(i0 + 1, j0), v(i0, j0 + 1), v(i0 + 1, j0 + 1));
-    let lerp = |a: f32, v0: f32, v1: f32| v0 + a * (v1 - v0);
+    let lerp = |a: f32, v0: f32, v1: f32| {
+        if fused {
+            a.mul_add(v1 - v0, v0)
+        } else {
+            v0 + a * (v1 - v0)
+        }
+    };
     std::array::from_fn(|c| {
         let r0 = lerp(ax, t00[c], t10[c]);
         let r1 = lerp(ax, t01[c], t11[c]);
@@ -446,7 +455,8 @@ fn profile_linear(driver: Driver, level: &Plane, coord: [f64; 2]) -> (Rgba, Rule
         if let Some(unknown) = unknown_block(level, cx.0, cy.0) {
             return unknown;
         }
-        (bilinear_f32(driver, level, cx, cy), Rules::NONE)
+        let gallivm = matches!(driver, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
+        (bilinear_f32(driver, level, cx, cy, gallivm), Rules::NONE)
     }
 }
 

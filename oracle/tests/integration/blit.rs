@@ -682,3 +682,59 @@ fn linear_blits_carry_the_rules_of_every_texel_they_filter() {
         }
     }
 }
+
+/// Red of read-back `k`'s texel `(x, 0)` of corpus scene `file` under `model`.
+fn corpus_red(file: &str, k: usize, x: u32, model: Model) -> Range {
+    let s = umbra_cases::conformance::kit::corpus_scene(file);
+    umbra_oracle::predict(&s, model).readbacks[k]
+        .plane
+        .texel(x, 0)
+        .hull()[0]
+}
+
+#[test]
+fn a_float_linear_blit_is_mixed_in_floating_point() {
+    // Taps 0.30126765 and 0.031011751, weight 0.75 on the second: the exact mix rounded once
+    // is the fused result, 0.0985757336; rounding the product first gives 0.0985757411.
+    let (v0, v1) = (0.301_267_65_f32, 0.031_011_75_f32);
+    let fused = 0.75f32.mul_add(v1 - v0, v0) as f64;
+    let twice = (v0 + 0.75 * (v1 - v0)) as f64;
+    assert_ne!(fused, twice);
+    let file = "measured-blit-linear-float-fused.ron";
+    for (d, want) in [
+        (Driver::Llvmpipe, fused),
+        (Driver::Zink, fused),
+        (Driver::Softpipe, twice),
+        // umbra's emulated blit shader on lavapipe (wgpu-vulkan) rounds twice.
+        (Driver::Lavapipe, twice),
+    ] {
+        assert_eq!(
+            corpus_red(file, 1, 2, Model::profile(d)),
+            Range::exact(want),
+            "{d:?}"
+        );
+    }
+    let spec = corpus_red(file, 1, 2, Model::GL_SPEC);
+    assert!(spec.contains(fused) && spec.contains(twice), "{spec:?}");
+    assert!(spec.hi - spec.lo < 3e-6, "about 1 part in 10^5: {spec:?}");
+}
+
+#[test]
+fn a_normalized_texel_blitted_to_float_converts_in_floating_point() {
+    // Raw 9 of RGBA8_SNORM, NEAREST to RGBA32F (pixel 0 of the third read-back): every Mesa
+    // stack stores fl(9 * fl(1/127)), one binary32 step below fl(9/127).
+    let file = "measured-blit-snorm-to-float.ron";
+    let reciprocal = (9.0f32 * (1.0f32 / 127.0)) as f64;
+    let spec = corpus_red(file, 2, 0, Model::GL_SPEC);
+    assert!(
+        spec.contains(reciprocal) && spec.contains((9.0f64 / 127.0) as f32 as f64),
+        "{spec:?}"
+    );
+    for d in DRIVERS {
+        assert_eq!(
+            corpus_red(file, 2, 0, Model::profile(d)),
+            Range::exact(reciprocal),
+            "{d:?}"
+        );
+    }
+}

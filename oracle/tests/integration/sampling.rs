@@ -269,3 +269,25 @@ fn every_profile_reads_an_snorm8_texel_through_the_binary32_reciprocal() {
         v[0]
     );
 }
+
+#[test]
+fn gallivm_fuses_the_linear_lerp_of_float_texels() {
+    // The corpus scene's red: taps 0.30126765 and 0.031011751, weight 0.75 on the second.
+    let s = umbra_cases::conformance::kit::corpus_scene("measured-sample-linear-float-fused.ron");
+    let red = |m: Model| {
+        umbra_oracle::predict(&s, m).readbacks[0]
+            .plane
+            .texel(0, 0)
+            .hull()[0]
+    };
+    let (v0, v1) = (0.301_267_65_f32, 0.031_011_75_f32);
+    let fused = 0.75f32.mul_add(v1 - v0, v0) as f64;
+    let twice = (v0 + 0.75 * (v1 - v0)) as f64;
+    assert_ne!(fused, twice);
+    for d in [Driver::Llvmpipe, Driver::Zink, Driver::Lavapipe] {
+        assert_eq!(red(Model::profile(d)), Range::exact(fused), "{d:?}");
+    }
+    assert_eq!(red(Model::profile(Driver::Softpipe)), Range::exact(twice));
+    let spec = red(Model::GL_SPEC);
+    assert!(spec.contains(fused) && spec.contains(twice), "{spec:?}");
+}
