@@ -738,3 +738,69 @@ fn a_normalized_texel_blitted_to_float_converts_in_floating_point() {
         );
     }
 }
+
+/// A scene: texture 0 (`src`, 2x1) cleared to `a` then its texel 1 to `b`, blitted `filter`
+/// from `[0, 2) x [0, 1)` to `dst` of texture 1 (`dst_format`, 4x2), which is read back.
+fn two_texel_blit(
+    src: &str,
+    dst_format: &str,
+    a: f32,
+    b: f32,
+    filter: &str,
+    dst: &str,
+) -> umbra_cases::ir::Scene {
+    let text = format!(
+        "(name: \"two-texel-blit\", group: \"blit\", default_framebuffer: (width: 4, height: 2),
+          textures: [(format: {src}, width: 2, height: 1, levels: 1),
+                     (format: {dst_format}, width: 4, height: 2, levels: 1)],
+          framebuffers: [(attachments: [(Color(0), Texture(texture: 0, level: 0))]),
+                         (attachments: [(Color(0), Texture(texture: 1, level: 0))])],
+          commands: [BindFramebuffer(Fbo(0)), Viewport((x: 0, y: 0, width: 2, height: 1)),
+            Clear((color: Some(({a}, {a}, {a}, 1.0)))),
+            Scissor(Some((x: 1, y: 0, width: 1, height: 1))), Clear((color: Some(({b}, {b}, {b}, 1.0)))),
+            Scissor(None), BindReadFramebuffer(Fbo(0)), BindDrawFramebuffer(Fbo(1)),
+            Blit((src: (0, 0, 2, 1), dst: {dst}, mask: (color: true), filter: {filter})),
+            BindFramebuffer(Fbo(1)), ReadBack(Color)])"
+    );
+    umbra_cases::load::parse(&text, "two_texel_blit").expect("the scene parses")
+}
+
+#[test]
+fn an_unscaled_float_linear_blit_reads_each_tap_exactly() {
+    // 2x1 onto 2x1 (pixels 0 and 1 of row 0): every cell coordinate is a texel centre, weight
+    // 0, so each pixel is its tap exactly in any floating-point arithmetic.
+    let s = two_texel_blit("Rgba32f", "Rgba32f", 0.3, 0.7, "Linear", "(0, 0, 2, 1)");
+    let p = umbra_oracle::predict(&s, Model::GL_SPEC);
+    for (x, want) in [(0, 0.3f32), (1, 0.7f32)] {
+        let t = p.readbacks[0].plane.texel(x, 0);
+        assert_eq!(t.hull()[0], Range::exact(want as f64), "{x}: {t:?}");
+    }
+}
+
+#[test]
+fn a_normalized_blit_to_another_fixed_point_format_keeps_its_conversion() {
+    // R8 raw 200 (cleared to 200/255) NEAREST into RGBA8: GL 4.6 §2.3.5.2's two nearest
+    // integers of 200/255 * 255 in binary64 (199..201, as blit_linear_edges.rs derives), not
+    // a float destination's extra accuracy slack.
+    let s = two_texel_blit("R8", "Rgba8", 200.0 / 255.0, 0.0, "Nearest", "(0, 0, 2, 1)");
+    let t = umbra_oracle::predict(&s, Model::GL_SPEC).readbacks[0]
+        .plane
+        .texel(0, 0)
+        .clone();
+    for r in [199.0, 200.0, 201.0] {
+        assert!(t.admits(&[r, 0.0, 0.0, 255.0], 4), "{r}: {t:?}");
+    }
+    assert!(!t.admits(&[202.0, 0.0, 0.0, 255.0], 4), "{t:?}");
+}
+
+#[test]
+fn a_float_linear_blit_of_equal_taps_is_exact() {
+    // Both texels 0.3, scaled 2x: every pixel mixes 0.3 with 0.3, exactly 0.3 in any
+    // floating-point arithmetic.
+    let s = two_texel_blit("Rgba32f", "Rgba32f", 0.3, 0.3, "Linear", "(0, 0, 4, 1)");
+    let p = umbra_oracle::predict(&s, Model::GL_SPEC);
+    for x in 0..4 {
+        let t = p.readbacks[0].plane.texel(x, 0);
+        assert_eq!(t.hull()[0], Range::exact(0.3f32 as f64), "{x}: {t:?}");
+    }
+}

@@ -58,6 +58,24 @@ fn three(last: [Vertex; 3]) -> Vec<Vertex> {
     v
 }
 
+/// (0, 0) (0, 4) (4, 4), (4, 0) (4, 4) `sixth`, then a zero-height triangle: with `sixth` at
+/// (0, 0) the rectangle [0, 4] x [0, 4] the shortcut looks for.
+fn rectangle_then_zero_height(sixth: (f32, f32)) -> Vec<Vertex> {
+    let mut v: Vec<Vertex> = [
+        (0.0, 0.0),
+        (0.0, 4.0),
+        (4.0, 4.0),
+        (4.0, 0.0),
+        (4.0, 4.0),
+        sixth,
+    ]
+    .iter()
+    .map(|&(x, y)| at(x, y, 0.0))
+    .collect();
+    v.extend([at(0.5, 2.5, 0.0), at(1.0, 2.5, 0.0), at(2.0, 2.5, 0.0)]);
+    v
+}
+
 const GALLIVM: [Driver; 3] = [Driver::Llvmpipe, Driver::Zink, Driver::Lavapipe];
 
 #[test]
@@ -102,18 +120,7 @@ fn the_shortcut_needs_nine_vertices_zero_height_and_no_clipping() {
 fn the_rectangle_it_looks_for_is_drawn() {
     // (x0, y0) (x0, y1) (x1, y1), (x1, y0) (x1, y1) (x0, y0): the rectangle [0, 4] x [0, 4],
     // then a zero-height triangle: the rectangle is drawn.
-    let mut v: Vec<Vertex> = [
-        (0.0, 0.0),
-        (0.0, 4.0),
-        (4.0, 4.0),
-        (4.0, 0.0),
-        (4.0, 4.0),
-        (0.0, 0.0),
-    ]
-    .iter()
-    .map(|&(x, y)| at(x, y, 0.0))
-    .collect();
-    v.extend([at(0.5, 2.5, 0.0), at(1.0, 2.5, 0.0), at(2.0, 2.5, 0.0)]);
+    let v = rectangle_then_zero_height((0.0, 0.0));
     for d in GALLIVM {
         assert_eq!(red(&scene(v.clone()), Model::profile(d)), 255.0, "{d:?}");
     }
@@ -123,18 +130,7 @@ fn the_rectangle_it_looks_for_is_drawn() {
 fn a_near_rectangle_is_not_the_rectangle_it_looks_for() {
     // The rectangle of the test above with its sixth vertex at (0, 0.5), not (0, 0): one
     // equality of the eight fails, so the draw is dropped (as on every gallivm stack).
-    let mut v: Vec<Vertex> = [
-        (0.0, 0.0),
-        (0.0, 4.0),
-        (4.0, 4.0),
-        (4.0, 0.0),
-        (4.0, 4.0),
-        (0.0, 0.5),
-    ]
-    .iter()
-    .map(|&(x, y)| at(x, y, 0.0))
-    .collect();
-    v.extend([at(0.5, 2.5, 0.0), at(1.0, 2.5, 0.0), at(2.0, 2.5, 0.0)]);
+    let v = rectangle_then_zero_height((0.0, 0.5));
     for d in GALLIVM {
         assert_eq!(red(&scene(v.clone()), Model::profile(d)), 0.0, "{d:?}");
     }

@@ -342,20 +342,18 @@ fn op_for_picks_by_outcome() {
     assert_eq!(op_for(&f, true, true), StencilOp::Replace);
 }
 
-/// A pixel whose stored stencil may be any index (a stencil blit overlapping itself, §18.3.1)
-/// meets EQUAL ref 1 mask 1 with REPLACE on pass: by hand, the odd indices pass and store 1,
-/// the even ones fail and keep their index; the colour is the draw's where it passed and the
-/// clear's where it failed. The 256 indices are tested as the two classes (pass, fail), each
-/// kept as its hull under Rule::MergedAlternatives, and every index's result stays admitted.
-#[test]
-fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
-    let s = test_scene(
+/// A 4x2 scene: colour 0 and stencil `clear`, then a stencil blit of [0, 2) x [0, 2) onto
+/// [1, 3) x [0, 2) of the same buffer (it overlaps itself: any index there, §18.3.1), the
+/// stencil test `face` on front faces, a white quad over everything, and read-backs of stencil
+/// then colour.
+fn open_stencil_scene(clear: i32, face: StencilFace) -> Scene {
+    test_scene(
         4,
         2,
         vec![
             Command::Clear(Clear {
                 color: Some([0.0; 4]),
-                stencil: Some(0),
+                stencil: Some(clear),
                 ..Clear::default()
             }),
             Command::Blit(Blit {
@@ -370,15 +368,7 @@ fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
             }),
             Command::Stencil(StencilState {
                 enabled: true,
-                front: StencilFace {
-                    func: CompareFunc::Equal,
-                    reference: 1,
-                    value_mask: 1,
-                    write_mask: 0xFF,
-                    sfail: StencilOp::Keep,
-                    dpfail: StencilOp::Keep,
-                    dppass: StencilOp::Replace,
-                },
+                front: face,
                 back: StencilFace::default(),
             }),
             flat(
@@ -388,6 +378,27 @@ fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Color),
         ],
+    )
+}
+
+/// A pixel whose stored stencil may be any index (a stencil blit overlapping itself, §18.3.1)
+/// meets EQUAL ref 1 mask 1 with REPLACE on pass: by hand, the odd indices pass and store 1,
+/// the even ones fail and keep their index; the colour is the draw's where it passed and the
+/// clear's where it failed. The 256 indices are tested as the two classes (pass, fail), each
+/// kept as its hull under Rule::MergedAlternatives, and every index's result stays admitted.
+#[test]
+fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
+    let s = open_stencil_scene(
+        0,
+        StencilFace {
+            func: CompareFunc::Equal,
+            reference: 1,
+            value_mask: 1,
+            write_mask: 0xFF,
+            sfail: StencilOp::Keep,
+            dpfail: StencilOp::Keep,
+            dppass: StencilOp::Replace,
+        },
     );
     let p = predict(&s, Model::GL_SPEC);
     let (stencil, color) = (&p.readbacks[0].plane, &p.readbacks[1].plane);
@@ -421,51 +432,23 @@ fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
 }
 
 #[test]
-fn each_stencil_class_keeps_its_own_outcome_and_exact_values_are_not_classed() {
+fn each_stencil_class_keeps_its_own_outcome() {
     // Stencil cleared to 100, then any value where a blit overlapped itself; GREATER 200
     // (passes below 200) with REPLACE on pass and KEEP on failure. Outside the blit the exact
-    // 100 passes and becomes exactly 200, enumerated (no merged class). Inside, the indices
+    // 100 passes and becomes exactly 200, with no merged class. Inside, the indices
     // below 200 pass and become 200, those from 200 fail and keep their class's hull: 5 or 199
     // can no longer be there.
-    let s = test_scene(
-        4,
-        2,
-        vec![
-            Command::Clear(Clear {
-                color: Some([0.0; 4]),
-                stencil: Some(100),
-                ..Clear::default()
-            }),
-            Command::Blit(Blit {
-                src: [0, 0, 2, 2],
-                dst: [1, 0, 3, 2],
-                mask: BlitMask {
-                    color: false,
-                    depth: false,
-                    stencil: true,
-                },
-                filter: Filter::Nearest,
-            }),
-            Command::Stencil(StencilState {
-                enabled: true,
-                front: StencilFace {
-                    func: CompareFunc::Greater,
-                    reference: 200,
-                    value_mask: 0xFF,
-                    write_mask: 0xFF,
-                    sfail: StencilOp::Keep,
-                    dpfail: StencilOp::Keep,
-                    dppass: StencilOp::Replace,
-                },
-                back: StencilFace::default(),
-            }),
-            flat(
-                quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw),
-                [1.0; 4],
-            ),
-            Command::ReadBack(ReadBuffer::Stencil),
-            Command::ReadBack(ReadBuffer::Color),
-        ],
+    let s = open_stencil_scene(
+        100,
+        StencilFace {
+            func: CompareFunc::Greater,
+            reference: 200,
+            value_mask: 0xFF,
+            write_mask: 0xFF,
+            sfail: StencilOp::Keep,
+            dpfail: StencilOp::Keep,
+            dppass: StencilOp::Replace,
+        },
     );
     let p = predict(&s, Model::GL_SPEC);
     let (stencil, color) = (&p.readbacks[0].plane, &p.readbacks[1].plane);
