@@ -598,8 +598,7 @@ impl Job<'_> {
                     if let Some((v, rules)) = unknown_block(plane, cx.0, cy.0) {
                         return (v, rules, false);
                     }
-                    let gallivm = matches!(d, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
-                    bilinear_f32(d, plane, cx, cy, gallivm && !emulated)
+                    bilinear_f32(d, plane, cx, cy, d.is_gallivm() && !emulated)
                 };
                 (v, Rules::NONE, false)
             }

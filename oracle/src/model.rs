@@ -16,6 +16,14 @@ pub enum Driver {
     Lavapipe,
 }
 
+impl Driver {
+    /// Whether the driver runs llvmpipe's JIT (gallivm): llvmpipe, and lavapipe under zink or
+    /// wgpu.
+    pub fn is_gallivm(self) -> bool {
+        matches!(self, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe)
+    }
+}
+
 /// Which API's rules apply where GL and Vulkan differ (the stencil reference, for one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Api {

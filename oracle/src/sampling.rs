@@ -89,7 +89,7 @@ pub fn read(plane: &Plane, x: i64, y: i64, raw: bool) -> (Rgba, Rules) {
 
 /// Raw stored values of `plane` as the reals a driver's shader reads.
 pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
-    let gallivm = matches!(driver, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
+    let gallivm = driver.is_gallivm();
     let read = |bits: u8| move |r: Range| r.map_monotonic(|v| unorm_read_reciprocal(v, bits));
     match (
         plane.aspect,
@@ -455,8 +455,10 @@ fn profile_linear(driver: Driver, level: &Plane, coord: [f64; 2]) -> (Rgba, Rule
         if let Some(unknown) = unknown_block(level, cx.0, cy.0) {
             return unknown;
         }
-        let gallivm = matches!(driver, Driver::Llvmpipe | Driver::Zink | Driver::Lavapipe);
-        (bilinear_f32(driver, level, cx, cy, gallivm), Rules::NONE)
+        (
+            bilinear_f32(driver, level, cx, cy, driver.is_gallivm()),
+            Rules::NONE,
+        )
     }
 }
 
