@@ -564,8 +564,7 @@ impl Job<'_> {
                 let v = if !raw && to_float && fractional && taps_differ {
                     rules = rules.with(Rule::FloatPrecision);
                     v.map(|r| {
-                        let e = crate::interpolate::FLOAT_ACCURACY * r.lo.abs().max(r.hi.abs());
-                        Range::new(r.lo - e, r.hi + e)
+                        r.widen(crate::interpolate::FLOAT_ACCURACY * r.lo.abs().max(r.hi.abs()))
                     })
                 } else {
                     v

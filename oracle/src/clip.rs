@@ -108,13 +108,12 @@ impl Stack {
 /// volume, which would send it through the clipper instead), is taken as a rectangle drawn as two
 /// triangles, and draws nothing unless its first two triangles are that rectangle's (then they
 /// draw as they would). GL 4.6 §14.6.1 requires every covered centre's fragment: a driver bug
-/// (cases/corpus/llvmpipe-zero-area-*.ron). `window_y`: each vertex's window y as the driver
-/// computes it; `window_x` likewise.
+/// (cases/corpus/llvmpipe-zero-area-*.ron). `window`: each vertex's window x and y as the
+/// driver computes them.
 pub fn gallivm_drops_draw(
     model: Model,
     vertices: &[Vertex],
-    window_x: impl Fn(&Vertex) -> f32,
-    window_y: impl Fn(&Vertex) -> f32,
+    window: impl Fn(&Vertex) -> (f32, f32),
 ) -> bool {
     let Some(driver) = model.driver() else {
         return false;
@@ -127,12 +126,11 @@ pub fn gallivm_drops_draw(
         let p = stack.clip_position(v.position.map(transform::flush_denormal));
         outside_mask(p, stack) != 0
     });
-    let y: Vec<f32> = vertices.iter().map(&window_y).collect();
+    let (x, y): (Vec<f32>, Vec<f32>) = vertices.iter().map(window).unzip();
     if clipped || !(y[8] == y[7] && y[8] == y[6]) {
         return false;
     }
     // The rectangle it looks for: (x0, y0) (x0, y1) (x1, y1), then (x1, y0) (x1, y1) (x0, y0).
-    let x: Vec<f32> = vertices.iter().map(&window_x).collect();
     let rectangle = x[0] == x[1]
         && x[0] == x[5]
         && x[2] == x[3]

@@ -261,7 +261,8 @@ pub fn unorm_read_reciprocal(raw: f64, bits: u8) -> f64 {
     ((raw as f32) * k) as f64
 }
 
-/// A raw SNORM value as softpipe's util_format and the gallivm blend read it:
+/// A raw SNORM value as every Mesa driver reads it (softpipe's util_format, gallivm's blend and
+/// sampler):
 /// `max(fl(raw * fl(1 / (2^(bits-1) - 1))), -1)` in binary32.
 pub fn snorm_read_reciprocal(raw: f64, bits: u8) -> f64 {
     let k = 1.0f32 / snorm_max(bits) as f32;

@@ -230,13 +230,11 @@ impl Executor<'_> {
         let rows = transform::driver_rows(self.model, targets.default_framebuffer, size.1);
         let (viewport, range) = (self.ctx.viewport, self.ctx.depth.range);
         let model = self.model;
-        let x = |v: &Vertex| {
-            transform::Corner::of(model, v, viewport, range, rows)
-                .window
-                .x as f32
+        let window = |v: &Vertex| {
+            let c = transform::Corner::of(model, v, viewport, range, rows);
+            (c.window.x as f32, c.driver_y)
         };
-        let y = |v: &Vertex| transform::Corner::of(model, v, viewport, range, rows).driver_y;
-        if clip::gallivm_drops_draw(model, &draw.vertices, x, y) {
+        if clip::gallivm_drops_draw(model, &draw.vertices, window) {
             return;
         }
         for (t, tri) in draw.vertices.chunks_exact(3).enumerate() {

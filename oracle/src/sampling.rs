@@ -18,7 +18,7 @@
 
 use umbra_cases::ir::{ChannelType, Filter, Format};
 
-use crate::convert::{decode_color, decode_depth, unorm_read_reciprocal};
+use crate::convert::{decode_color, decode_depth, snorm_read_reciprocal, unorm_read_reciprocal};
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
@@ -113,7 +113,7 @@ pub fn decode_profile(driver: Driver, plane: &Plane, raw: Rgba) -> Rgba {
         (Aspect::Color, Some(ChannelType::Snorm(8)), _) => {
             let mut v = decode(plane, raw);
             for c in 0..plane.format.color_channels() {
-                v[c] = raw[c].map_monotonic(|x| crate::convert::snorm_read_reciprocal(x, 8));
+                v[c] = raw[c].map_monotonic(|x| snorm_read_reciprocal(x, 8));
             }
             v
         }

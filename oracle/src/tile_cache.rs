@@ -108,8 +108,8 @@ impl Executor<'_> {
     }
 
     /// The value softpipe blends with at texel `(x, y)` of `id`: the held one, or the stored
-    /// one as the cache loads it (util_format's ubyte_to_float, `max(raw / 127, -1)` for SNORM,
-    /// a binary16 value as is; missing channels 0, alpha 1). `None` when the stored value is
+    /// one as the cache loads it (util_format's ubyte_to_float, `max(fl(raw * fl(1/127)), -1)`
+    /// for SNORM, a binary16 value as is; missing channels 0, alpha 1). `None` when the stored value is
     /// not known exactly.
     pub(crate) fn held(&self, id: ImageId, x: u32, y: u32) -> Option<[f32; 4]> {
         if let Some(v) = self.tile_cache.get(id, x, y) {
@@ -218,14 +218,10 @@ impl Executor<'_> {
 }
 
 /// The channel type of a colour image the cache holds apart from what it stores: normalized
-/// or binary16.
+/// or binary16 (a colour format's image always has its colour plane).
 fn cached(image: &Image) -> Option<ChannelType> {
     match image.format.color_type()? {
-        ty @ (ChannelType::Unorm(_) | ChannelType::Snorm(_) | ChannelType::Float16)
-            if image.color.is_some() =>
-        {
-            Some(ty)
-        }
+        ty @ (ChannelType::Unorm(_) | ChannelType::Snorm(_) | ChannelType::Float16) => Some(ty),
         _ => None,
     }
 }

@@ -27,8 +27,8 @@ use super::gallivm::Binary32;
 use crate::convert::{snorm_gallivm, snorm_read_reciprocal, snorm_softpipe};
 use crate::range::Rgba;
 
-/// A raw SNORM8 destination as the blend reads it, `max(raw / 127, -1)` in binary32 (missing
-/// channels 0, alpha 1).
+/// A raw SNORM8 destination as the blend reads it, `max(fl(raw * fl(1/127)), -1)` in binary32
+/// (missing channels 0, alpha 1).
 fn destination(channels: usize, dst: [f64; 4]) -> [f32; 4] {
     let mut d = [0.0, 0.0, 0.0, 1.0];
     for c in 0..channels {

@@ -103,6 +103,15 @@ fn the_shortcut_needs_nine_vertices_zero_height_and_no_clipping() {
         at(2.5, 2.0, 0.0),
     ]));
     assert_eq!(red(&s, llvmpipe), 255.0);
+    // Window y 0.5, 0.2, 0.2: the last two vertices level, the first not: height, drawn.
+    let s = scene(three([
+        at(3.0, 0.5, 0.0),
+        at(3.5, 0.2, 0.0),
+        at(3.9, 0.2, 0.0),
+    ]));
+    for d in GALLIVM {
+        assert_eq!(red(&s, Model::profile(d)), 255.0, "{d:?}");
+    }
     // Two triangles and a zero-height one, then a fourth: twelve vertices, drawn.
     let mut v = three([at(0.5, 2.5, 0.0), at(1.0, 2.5, 0.0), at(2.0, 2.5, 0.0)]);
     v.extend([at(3.0, 0.0, 0.0), at(3.5, 0.0, 0.0), at(3.0, 0.5, 0.0)]);
@@ -135,17 +144,4 @@ fn a_near_rectangle_is_not_the_rectangle_it_looks_for() {
         assert_eq!(red(&scene(v.clone()), Model::profile(d)), 0.0, "{d:?}");
     }
     assert_eq!(red(&scene(v), Model::profile(Driver::Softpipe)), 255.0);
-}
-
-#[test]
-fn a_last_triangle_with_two_equal_y_has_height() {
-    // Window y 0.5, 0.2, 0.2: the last two vertices level, the first not: a triangle, drawn.
-    let s = scene(three([
-        at(3.0, 0.5, 0.0),
-        at(3.5, 0.2, 0.0),
-        at(3.9, 0.2, 0.0),
-    ]));
-    for d in GALLIVM {
-        assert_eq!(red(&s, Model::profile(d)), 255.0, "{d:?}");
-    }
 }

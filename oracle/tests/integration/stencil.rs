@@ -344,9 +344,18 @@ fn op_for_picks_by_outcome() {
 
 /// A 4x2 scene: colour 0 and stencil `clear`, then a stencil blit of [0, 2) x [0, 2) onto
 /// [1, 3) x [0, 2) of the same buffer (it overlaps itself: any index there, §18.3.1), the
-/// stencil test `face` on front faces, a white quad over everything, and read-backs of stencil
-/// then colour.
-fn open_stencil_scene(clear: i32, face: StencilFace) -> Scene {
+/// stencil test `func` against `reference` through `value_mask` on front faces with REPLACE on
+/// pass and KEEP otherwise, a white quad over everything, and read-backs of stencil then colour.
+fn open_stencil_scene(clear: i32, func: CompareFunc, reference: i32, value_mask: u32) -> Scene {
+    let face = StencilFace {
+        func,
+        reference,
+        value_mask,
+        write_mask: 0xFF,
+        sfail: StencilOp::Keep,
+        dpfail: StencilOp::Keep,
+        dppass: StencilOp::Replace,
+    };
     test_scene(
         4,
         2,
@@ -388,18 +397,7 @@ fn open_stencil_scene(clear: i32, face: StencilFace) -> Scene {
 /// kept as its hull under Rule::MergedAlternatives, and every index's result stays admitted.
 #[test]
 fn an_open_stored_stencil_is_tested_as_pass_and_fail_classes() {
-    let s = open_stencil_scene(
-        0,
-        StencilFace {
-            func: CompareFunc::Equal,
-            reference: 1,
-            value_mask: 1,
-            write_mask: 0xFF,
-            sfail: StencilOp::Keep,
-            dpfail: StencilOp::Keep,
-            dppass: StencilOp::Replace,
-        },
-    );
+    let s = open_stencil_scene(0, CompareFunc::Equal, 1, 1);
     let p = predict(&s, Model::GL_SPEC);
     let (stencil, color) = (&p.readbacks[0].plane, &p.readbacks[1].plane);
     // Outside the blit: stored 0 fails, keeps 0 and the clear colour.
@@ -438,18 +436,7 @@ fn each_stencil_class_keeps_its_own_outcome() {
     // 100 passes and becomes exactly 200, with no merged class. Inside, the indices
     // below 200 pass and become 200, those from 200 fail and keep their class's hull: 5 or 199
     // can no longer be there.
-    let s = open_stencil_scene(
-        100,
-        StencilFace {
-            func: CompareFunc::Greater,
-            reference: 200,
-            value_mask: 0xFF,
-            write_mask: 0xFF,
-            sfail: StencilOp::Keep,
-            dpfail: StencilOp::Keep,
-            dppass: StencilOp::Replace,
-        },
-    );
+    let s = open_stencil_scene(100, CompareFunc::Greater, 200, 0xFF);
     let p = predict(&s, Model::GL_SPEC);
     let (stencil, color) = (&p.readbacks[0].plane, &p.readbacks[1].plane);
     let t = stencil.texel(0, 0);
