@@ -323,3 +323,387 @@ fn fan<'a>(stack: Stack, polygon: &[Corner<'a>]) -> SmallVec<[[Corner<'a>; 3]; 1
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GL: Stack = Stack {
+        wgpu_gl: false,
+        first_vertex: false,
+    };
+    const WGPU_GL: Stack = Stack {
+        wgpu_gl: true,
+        first_vertex: false,
+    };
+    /// An 8x8 viewport at the origin: x_w = 4 x_d + 4, y_w = 4 y_d + 4.
+    const VIEWPORT: Rect = Rect {
+        x: 0,
+        y: 0,
+        width: 8,
+        height: 8,
+    };
+
+    fn vertex(position: [f32; 4]) -> Vertex {
+        Vertex {
+            position,
+            varyings: vec![],
+        }
+    }
+
+    /// Window (x, y, z) of each corner of each triangle.
+    fn windows(tris: &[[Corner<'_>; 3]]) -> Vec<[[f64; 3]; 3]> {
+        tris.iter()
+            .map(|t| t.clone().map(|c| [c.window.x, c.window.y, c.window.z]))
+            .collect()
+    }
+
+    fn clipped(model: Model, tri: [[f32; 4]; 3], rows: Rows) -> Vec<[[f64; 3]; 3]> {
+        let tri = tri.map(vertex);
+        let corners = triangles(
+            model,
+            [&tri[0], &tri[1], &tri[2]],
+            VIEWPORT,
+            [0.0, 1.0],
+            rows,
+        );
+        windows(&corners)
+    }
+
+    #[test]
+    fn each_plane_has_its_own_bit_and_a_point_on_a_plane_is_inside() {
+        let cases = [
+            ([2.0, 0.0, 0.5, 1.0], 1 << 0),
+            ([-2.0, 0.0, 0.5, 1.0], 1 << 1),
+            ([0.0, 2.0, 0.5, 1.0], 1 << 2),
+            ([0.0, -2.0, 0.5, 1.0], 1 << 3),
+            ([0.0, 0.0, -0.5, 1.0], 1 << 4),
+            ([0.0, 0.0, 2.0, 1.0], 1 << 5),
+            ([2.0, -2.0, 2.0, 1.0], (1 << 0) | (1 << 3) | (1 << 5)),
+            // On every plane at once: w - x = x + w = ... = 0 is inside.
+            ([1.0, -1.0, 0.0, 1.0], 0),
+            ([-1.0, 1.0, 1.0, 1.0], 0),
+        ];
+        for (p, mask) in cases {
+            assert_eq!(outside_mask(p, GL), mask, "{p:?}");
+        }
+    }
+
+    /// dot4 of (x, y, z, w) = (0.25, 0.5, 0.75, 2) with each plane: w - x, x + w, w - y,
+    /// y + w, z (GL's near plane; z + w under wgpu's GL backend), w - z.
+    #[test]
+    fn each_plane_distance_is_its_dot_product() {
+        let p = [0.25, 0.5, 0.75, 2.0];
+        let gl = (0..6).map(|k| distance(p, k, GL)).collect::<Vec<_>>();
+        assert_eq!(gl, [1.75, 2.25, 1.5, 2.5, 0.75, 1.25]);
+        let wgpu_gl = (0..6).map(|k| distance(p, k, WGPU_GL)).collect::<Vec<_>>();
+        assert_eq!(wgpu_gl, [1.75, 2.25, 1.5, 2.5, 2.75, 1.25]);
+    }
+
+    #[test]
+    fn wgpu_gl_clips_against_the_gl_volume_of_its_own_z() {
+        // The draw module sees (x, -y, 2 z - w, w).
+        assert_eq!(
+            WGPU_GL.clip_position([1.0, 0.5, 0.75, 1.0]),
+            [1.0, -0.5, 0.5, 1.0]
+        );
+        assert_eq!(
+            GL.clip_position([1.0, 0.5, 0.75, 1.0]),
+            [1.0, 0.5, 0.75, 1.0]
+        );
+        // Near plane z >= -w there: z = -0.5 is inside, -1.5 outside; GL's is z >= 0.
+        assert_eq!(outside_mask([0.0, 0.0, -0.5, 1.0], WGPU_GL), 0);
+        assert_eq!(outside_mask([0.0, 0.0, -1.5, 1.0], WGPU_GL), 1 << 4);
+        assert_eq!(distance([0.0, 0.0, -0.5, 1.0], 4, WGPU_GL), 0.5);
+        assert_eq!(distance([0.0, 0.0, -0.5, 1.0], 4, GL), -0.5);
+        // The other planes are GL's: w - z for the far plane.
+        assert_eq!(distance([0.0, 0.0, 0.25, 1.0], 5, WGPU_GL), 0.75);
+    }
+
+    #[test]
+    fn the_stacks_that_take_the_first_vertex_and_flip_y() {
+        let of = |model: Model| Stack::of(model, model.driver().unwrap());
+        let llvmpipe = Model::profile(Driver::Llvmpipe);
+        let wgpu_gl = Model {
+            api: Api::Vulkan,
+            ..llvmpipe
+        };
+        assert!(!of(llvmpipe).wgpu_gl && !of(llvmpipe).first_vertex);
+        assert!(of(wgpu_gl).wgpu_gl && !of(wgpu_gl).first_vertex);
+        let lavapipe = of(Model::profile(Driver::Lavapipe));
+        assert!(!lavapipe.wgpu_gl && lavapipe.first_vertex);
+        for d in [Driver::Zink, Driver::Softpipe] {
+            let s = of(Model::profile(d));
+            assert!(!s.wgpu_gl && !s.first_vertex, "{d:?}");
+        }
+    }
+
+    /// v0 inside, v1 and v2 beyond x = w: the polygon left is v0 and the two points where its
+    /// edges reach x_c = 1 (x_w = 8), at t = 1/3 from v0 (d = 1 at v0, -2 at the others).
+    #[test]
+    fn two_vertices_beyond_one_plane_leave_one_triangle_of_new_vertices() {
+        let llvmpipe = Model::profile(Driver::Llvmpipe);
+        let tri = [
+            [0.0, -0.5, 0.5, 1.0],
+            [3.0, -0.5, 0.5, 1.0],
+            [3.0, 0.5, 0.5, 1.0],
+        ];
+        let t = 1.0f32 / 3.0;
+        let y2 = -0.5 + t * 1.0;
+        // GL's provoking vertex last: the fan triangle (p1, p2, p0) of polygon (v0, a, b).
+        let expected = vec![[
+            [8.0, 2.0, 0.5],
+            [8.0, (y2 * 4.0 + 4.0) as f64, 0.5],
+            [4.0, 2.0, 0.5],
+        ]];
+        assert_eq!(clipped(llvmpipe, tri, Rows::BottomUp), expected);
+        // The same triangle from each vertex: the same three corners, in the fan's order.
+        for turn in 1..3 {
+            let turned: [[f32; 4]; 3] = std::array::from_fn(|k| tri[(k + turn) % 3]);
+            let tris = clipped(llvmpipe, turned, Rows::BottomUp);
+            assert_eq!(tris.len(), 1, "turned by {turn}");
+            let mut corners = tris[0].to_vec();
+            let mut want = expected[0].to_vec();
+            corners.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            want.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            assert_eq!(corners, want, "turned by {turn}");
+        }
+    }
+
+    /// v0 beyond x = w, the others inside: a quadrilateral, drawn as a fan of two triangles
+    /// from its first vertex, ordered for the provoking vertex.
+    #[test]
+    fn one_vertex_beyond_a_plane_leaves_a_fan_of_two() {
+        let tri = [
+            [3.0, -0.5, 0.5, 1.0],
+            [0.0, 0.5, 0.5, 1.0],
+            [0.0, -0.5, 0.5, 1.0],
+        ];
+        // d = -2, 1, 1: the edge v0 -> v1 comes in at t = 2/3 from v0 taken from v1's end
+        // (1 <= 2): v1 + (1/3)(v0 - v1); the edge v2 -> v0 goes out at 1/3 from v2.
+        let t = 1.0f32 / 3.0;
+        let a = [0.0 + t * 3.0, 0.5 + t * -1.0];
+        let b = [0.0 + t * 3.0, -0.5 + t * 0.0];
+        let w = |p: [f32; 2]| [(p[0] * 4.0 + 4.0) as f64, (p[1] * 4.0 + 4.0) as f64, 0.5];
+        let (a, v1, v2, b) = (w(a), [4.0, 6.0, 0.5], [4.0, 2.0, 0.5], w(b));
+        // The polygon is (a, v1, v2, b): the first vertex made where the loop came back in.
+        let gl = clipped(Model::profile(Driver::Llvmpipe), tri, Rows::BottomUp);
+        assert_eq!(gl, vec![[v1, v2, a], [v2, b, a]]);
+        // lavapipe (Vulkan rows, top down: window y as GL numbers the rows is the same).
+        let vk = clipped(
+            Model::profile(Driver::Lavapipe),
+            tri,
+            Rows::TopDown { height: 8 },
+        );
+        assert_eq!(vk, vec![[a, v1, v2], [a, v2, b]]);
+    }
+
+    #[test]
+    fn triangles_inside_are_kept_whole_and_outside_one_plane_dropped() {
+        let llvmpipe = Model::profile(Driver::Llvmpipe);
+        let inside = [
+            [0.0, 0.0, 0.5, 1.0],
+            [1.0, 0.0, 0.5, 1.0],
+            [0.0, 1.0, 0.5, 1.0],
+        ];
+        assert_eq!(
+            clipped(llvmpipe, inside, Rows::BottomUp),
+            vec![[[4.0, 4.0, 0.5], [8.0, 4.0, 0.5], [4.0, 8.0, 0.5]]]
+        );
+        // Beyond the far plane at every vertex, though inside x and y.
+        let beyond = inside.map(|[x, y, _, w]| [x, y, 1.5, w]);
+        assert!(clipped(llvmpipe, beyond, Rows::BottomUp).is_empty());
+        // Each vertex outside a different plane, the triangle around the volume: cut, not
+        // dropped, into the whole viewport (corners at x_w, y_w = 0 or 8).
+        let around = [
+            [3.0, 0.0, 0.5, 1.0],
+            [0.0, 3.0, 0.5, 1.0],
+            [-3.0, -3.0, 0.5, 1.0],
+        ];
+        let cut = clipped(llvmpipe, around, Rows::BottomUp);
+        assert!(!cut.is_empty());
+        for corner in cut.iter().flatten() {
+            assert!((0.0..=8.0).contains(&corner[0]) && (0.0..=8.0).contains(&corner[1]));
+        }
+        // Outside different planes but beside the volume (x + y >= 3 > 2): nothing is left.
+        let beside = [
+            [3.0, 0.0, 0.5, 1.0],
+            [0.0, 3.0, 0.5, 1.0],
+            [3.0, 3.0, 0.5, 1.0],
+        ];
+        assert!(clipped(llvmpipe, beside, Rows::BottomUp).is_empty());
+        // Spec mode keeps every triangle whole.
+        let spec = clipped(Model::GL_SPEC, beyond, Rows::BottomUp);
+        assert_eq!(spec.len(), 1);
+    }
+
+    /// The far plane under wgpu's GL backend: z = 1.5 becomes 2 z - w = 2 > w and is cut where
+    /// 2 z - w = w, i.e. z_w = 1 through GL's depth transformation (f - n)/2 z_d + (n + f)/2.
+    #[test]
+    fn wgpu_gl_cuts_its_far_plane_and_maps_the_new_depth_back() {
+        let wgpu_gl = Model {
+            api: Api::Vulkan,
+            ..Model::profile(Driver::Llvmpipe)
+        };
+        let tri = [
+            [0.0, 0.0, 1.5, 1.0],
+            [1.0, 0.0, 0.5, 1.0],
+            [0.0, 1.0, 0.5, 1.0],
+        ];
+        let tris = clipped(wgpu_gl, tri, Rows::TopDown { height: 8 });
+        assert_eq!(tris.len(), 2);
+        let depths: Vec<f64> = tris.iter().flatten().map(|c| c[2]).collect();
+        assert!(depths.iter().all(|&z| z == 1.0 || z == 0.5), "{depths:?}");
+        assert_eq!(depths.iter().filter(|&&z| z == 1.0).count(), 3);
+        // Under GL rules the same triangle is cut at z_c = w too, z_w = z_c.
+        let gl = clipped(Model::profile(Driver::Llvmpipe), tri, Rows::BottomUp);
+        assert_eq!(gl.len(), 2);
+    }
+
+    /// A new vertex through the clipper's own viewport transformation, in each row order:
+    /// clip (2, 0.5, 1, 2) is (1, 0.25, 0.5) after the division, at x_w = 4 + 4 = 8; depth
+    /// range [0.25, 0.75].
+    #[test]
+    fn a_new_vertex_goes_through_the_rows_and_depth_of_its_driver() {
+        let n = Node {
+            position: [2.0, 0.5, 1.0, 2.0],
+            varyings: Cow::Owned(vec![]),
+            original: None,
+        };
+        let at = |rows: Rows, stack: Stack| {
+            let c = new_corner(&n, VIEWPORT, [0.25, 0.75], rows, stack);
+            (
+                c.window.x,
+                c.window.y,
+                c.driver_y,
+                c.window.z,
+                c.window.inv_w,
+            )
+        };
+        // GL rows: y_w = 4 * 0.25 + 4 = 5; z_w = (f - n) z_d + n = 0.5 * 0.5 + 0.25.
+        assert_eq!(at(Rows::BottomUp, GL), (8.0, 5.0, 5.0, 0.5, 0.5));
+        // Top-down rows: the viewport inverted, driver y = 0.25 * -4 + (8 - 4) = 3, GL's 8 - 3.
+        assert_eq!(
+            at(Rows::TopDown { height: 8 }, GL),
+            (8.0, 5.0, 3.0, 0.5, 0.5)
+        );
+        // wgpu's GL backend flipped clip y itself: driver y = 0.25 * 4 + 4 = 5, GL's 8 - 5;
+        // its z_d = 0.5 is GL's, taken to (f - n) / 2 * 0.5 + (n + f) / 2 = 0.625.
+        assert_eq!(
+            at(Rows::TopDown { height: 8 }, WGPU_GL),
+            (8.0, 3.0, 5.0, 0.625, 0.5)
+        );
+    }
+
+    /// `cut` of a triangle against the planes of `mask`: each vertex's clip position and
+    /// which original vertex it is.
+    fn cut_of(tri: [[f32; 4]; 3], mask: u32) -> Option<Vec<([f32; 4], Option<usize>)>> {
+        let nodes = (0..3)
+            .map(|k| Node {
+                position: tri[k],
+                varyings: Cow::Owned(vec![]),
+                original: Some(k),
+            })
+            .collect();
+        let polygon = cut(nodes, mask, GL)?;
+        Some(polygon.iter().map(|n| (n.position, n.original)).collect())
+    }
+
+    /// Where an edge's ends are as far from the plane (x = w) as each other, the new vertex is
+    /// interpolated from the inside end going out and from the inside end coming back in:
+    /// v0 = (0, 0.1) inside (d = 1), v1 = (2, 0.3) and v2 = (2, 0.7) outside (d = -1), t = 1/2.
+    /// In binary32 0.1 + (0.3 - 0.1) / 2 = 0.20000002 and 0.1 + (0.7 - 0.1) / 2 = 0.39999998;
+    /// from the outside ends they would be 0.20000000 and 0.40000001.
+    #[test]
+    fn an_edge_cut_halfway_is_interpolated_from_its_inside_end() {
+        let tri = [
+            [0.0, 0.1, 0.5, 1.0],
+            [2.0, 0.3, 0.5, 1.0],
+            [2.0, 0.7, 0.5, 1.0],
+        ];
+        let expected = vec![
+            (tri[0], Some(0)),
+            ([1.0, 0.200_000_02, 0.5, 1.0], None),
+            ([1.0, 0.399_999_98, 0.5, 1.0], None),
+        ];
+        assert_eq!(cut_of(tri, 1), Some(expected));
+    }
+
+    /// Otherwise from the end nearer the plane: v0 = (-1, 0.1) at d = 2, v1 = (1.5, -0.3) and
+    /// v2 = (1.5, -0.7) at d = -0.5, t = 0.2 from the outside end both ways:
+    /// -0.3 + 0.2 (0.1 + 0.3) = -0.22 and -0.7 + 0.2 (0.1 + 0.7) = -0.53999996 in binary32
+    /// (from v0: -0.22000003 and -0.54000002).
+    #[test]
+    fn an_edge_is_interpolated_from_the_end_nearer_the_plane() {
+        let tri = [
+            [-1.0, 0.1, 0.5, 1.0],
+            [1.5, -0.3, 0.5, 1.0],
+            [1.5, -0.7, 0.5, 1.0],
+        ];
+        let expected = vec![
+            (tri[0], Some(0)),
+            ([1.0, -0.22, 0.5, 1.0], None),
+            ([1.0, -0.539_999_96, 0.5, 1.0], None),
+        ];
+        assert_eq!(cut_of(tri, 1), Some(expected));
+    }
+
+    /// A vertex on the plane (d = 0) is kept, and where the edge next to it crosses the plane
+    /// the cut point is the vertex itself (t = 0 from it), whichever side the edge comes from:
+    /// the polygon has four vertices, two of them at the vertex on the plane.
+    #[test]
+    fn a_vertex_on_the_plane_is_kept_and_is_its_edges_cut_point() {
+        let (inside, on, outside) = (
+            [0.0, -0.5, 0.5, 1.0],
+            [1.0, 0.1, 0.5, 1.0],
+            [3.0, 0.7, 0.5, 1.0],
+        );
+        // The other cut: t = 1/3 from `inside` towards `outside`, -0.5 + 1.2 / 3 in binary32.
+        let third = [1.0, -0.099_999_964, 0.5, 1.0];
+        // Inside, on the plane, outside: the cut point after the kept vertex.
+        assert_eq!(
+            cut_of([inside, on, outside], 1),
+            Some(vec![
+                (inside, Some(0)),
+                (on, Some(1)),
+                (on, None),
+                (third, None)
+            ])
+        );
+        // Outside, on the plane, inside: the cut point first (from the vertex on the plane,
+        // not 0.7 + (0.1 - 0.7) = 0.10000002 from the outside end).
+        assert_eq!(
+            cut_of([outside, on, inside], 1),
+            Some(vec![
+                (on, None),
+                (on, Some(1)),
+                (inside, Some(2)),
+                (third, None)
+            ])
+        );
+    }
+
+    /// A distance that is not a finite number discards the triangle (draw_pipe_clip.c).
+    #[test]
+    fn a_vertex_at_infinity_or_nan_being_clipped_discards_the_triangle() {
+        let llvmpipe = Model::profile(Driver::Llvmpipe);
+        let tri = [
+            [f32::INFINITY, 0.0, 0.5, 1.0],
+            [0.0, 0.5, 0.5, 1.0],
+            [0.0, -0.5, 0.5, 1.0],
+        ];
+        assert!(clipped(llvmpipe, tri, Rows::BottomUp).is_empty());
+        // NaN is outside no plane (every comparison is false), so a NaN vertex alone leaves
+        // the triangle whole; with another vertex outside, its distance discards the triangle
+        // (here after an outside vertex and before an inside one, where a cut point would
+        // otherwise be interpolated from it).
+        let nan = [f32::NAN, 0.0, 0.5, 1.0];
+        assert_eq!(outside_mask(nan, GL), 0);
+        assert_eq!(
+            clipped(llvmpipe, [tri[1], tri[2], nan], Rows::BottomUp).len(),
+            1
+        );
+        let through = [[3.0, 0.5, 0.5, 1.0], nan, [0.0, -0.5, 0.5, 1.0]];
+        assert!(clipped(llvmpipe, through, Rows::BottomUp).is_empty());
+    }
+}
