@@ -43,6 +43,7 @@ mod stencil;
 mod sweep;
 mod tie_rules;
 mod tile_cache;
+mod transform;
 mod undecided_facing;
 mod verdict;
 mod vertex_boxes;
