@@ -237,9 +237,10 @@ fn imul(a: Iv, b: Iv) -> Iv {
     )
 }
 
-/// Twice the signed area over the vertex boxes: its exact range. The area is multilinear in
-/// the six coordinates (the p0x p0y terms cancel), so its extremes lie at the boxes' corners;
-/// the interval bound decides most triangles first.
+/// Twice the signed area over the vertex boxes: a range holding every value it takes there,
+/// exact where the interval bound leaves its sign open (only the sign is read). The area is
+/// multilinear in the six coordinates (the p0x p0y terms cancel), so its extremes lie at the
+/// boxes' corners; the interval bound decides most triangles first.
 fn interval_area(b: &[[Iv; 2]; 3]) -> Iv {
     let area = |[p0x, p0y, p1x, p1y, p2x, p2y]: [f64; 6]| {
         (p1x - p0x) * (p2y - p0y) - (p2x - p0x) * (p1y - p0y)
@@ -431,4 +432,110 @@ fn edge_bound(edge: &IntervalEdge, px: Iv, py: Iv) -> Iv {
         imul(edge.delta[0], isub(py, edge.a[1])),
         imul(edge.delta[1], isub(px, edge.a[0])),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn window(p: [(f64, f64); 3]) -> [WindowVertex; 3] {
+        p.map(|(x, y)| WindowVertex {
+            x,
+            y,
+            z: 0.5,
+            inv_w: 1.0,
+        })
+    }
+
+    fn spec_setup(p: [(f64, f64); 3]) -> Option<Setup> {
+        let v = window(p);
+        setup(
+            Model::GL_SPEC,
+            &v,
+            DriverView::framebuffer_object(&v),
+            &[None; 3],
+        )
+    }
+
+    #[test]
+    fn snapping_moves_only_coordinates_off_the_sixteenth_grid() {
+        for c in [0.0, 0.5, 0.0625, -3.5625, 100.0] {
+            assert_eq!(snap_slack(c), 0.0, "{c}");
+        }
+        // Off the grid: a 1/32 step, a tenth; and on it in reals but not a binary32 value
+        // (2^30 + 1/16 is 2^30 in binary32, which the driver's snap starts from).
+        for c in [1.0 / 32.0, 0.1, -0.03, 1_073_741_824.062_5] {
+            assert_eq!(snap_slack(c), MIN_SUBPIXEL_HALF_STEP, "{c}");
+        }
+    }
+
+    #[test]
+    fn interval_arithmetic_bounds_every_combination() {
+        assert_eq!(isub((1.0, 2.0), (0.5, 3.0)), (-2.0, 1.5));
+        assert_eq!(imul((2.0, 3.0), (-1.0, 4.0)), (-3.0, 12.0));
+        assert_eq!(imul((-2.0, -1.0), (-3.0, 5.0)), (-10.0, 6.0));
+    }
+
+    /// A thin triangle off the grid: the interval bound of its area, (1/32 boxes)
+    /// [-0.328, 2.728], leaves the sign open, but its exact range over the boxes' corners is
+    /// [0.178, 2.222]: counter-clockwise whatever the snapping.
+    #[test]
+    fn the_exact_area_range_decides_what_the_interval_bound_leaves_open() {
+        let p = [(0.1, 0.1), (8.1, 0.2), (16.1, 0.45)];
+        let e = MIN_SUBPIXEL_HALF_STEP;
+        let b = p.map(|(x, y)| [(x - e, x + e), (y - e, y + e)]);
+        let (lo, hi) = interval_area(&b);
+        assert!((lo - 0.178125).abs() < 1e-12 && (hi - 2.221875).abs() < 1e-12);
+        assert_eq!(spec_setup(p).unwrap().ccw, Some(true));
+        // Drawn the other way round: clockwise.
+        assert_eq!(spec_setup([p[0], p[2], p[1]]).unwrap().ccw, Some(false));
+        // A bound that ends exactly at zero (box ends on the 1/16 grid, exact arithmetic),
+        // [0, 0.0547], where the exact range is [0.0078, 0.0469]: still decided.
+        let tiny = [
+            (1.0 / 32.0, 1.0 / 32.0),
+            (5.0 / 32.0, 3.0 / 32.0),
+            (1.0 / 32.0, 7.0 / 32.0),
+        ];
+        let b = tiny.map(|(x, y)| [(x - e, x + e), (y - e, y + e)]);
+        assert_eq!(interval_area(&b), (0.0078125, 0.046875));
+        assert_eq!(spec_setup(tiny).unwrap().ccw, Some(true));
+        assert_eq!(
+            spec_setup([tiny[0], tiny[2], tiny[1]]).unwrap().ccw,
+            Some(false)
+        );
+        // With the third vertex lower the exact range holds zero: the facing is open.
+        let open = [(0.1, 0.1), (8.1, 0.2), (16.1, 0.4)];
+        assert_eq!(spec_setup(open).unwrap().ccw, None);
+    }
+
+    /// Vertices on the grid with zero area: the area is exactly 0, neither sign.
+    #[test]
+    fn a_zero_area_triangle_on_the_grid_has_no_facing_in_spec_mode() {
+        let s = spec_setup([(0.5, 0.5), (2.5, 1.5), (4.5, 2.5)]).unwrap();
+        assert_eq!(s.ccw, None);
+        assert_eq!(s.facing(true), Facing::Either);
+    }
+
+    /// sp_setup.c takes the facing from calc_det's sign (`det < 0`) and the spans from its own
+    /// area over the vertices sorted by y: for this sliver the first is exactly 0 in binary32
+    /// and the second 7.6e-6, so softpipe rasterizes it with det 0 taken as not negative
+    /// (counter-clockwise in a framebuffer object's rows).
+    #[test]
+    fn softpipe_takes_a_zero_determinant_as_not_negative() {
+        let p = [
+            [1.934_239_4_f32, 12.640_464],
+            [5.323_123, 22.733_833],
+            [11.543_751, 41.261_2],
+        ];
+        assert_eq!(softpipe_det(&p), 0.0);
+        let v = window(p.map(|[x, y]| (x as f64, y as f64)));
+        let s = setup(
+            Model::profile(Driver::Softpipe),
+            &v,
+            DriverView::framebuffer_object(&v),
+            &[None; 3],
+        )
+        .unwrap();
+        assert_eq!(s.ccw, Some(true));
+    }
 }
