@@ -212,6 +212,73 @@ mod row_runs_tests {
         m
     }
 
+    /// What a run may hold beyond the covered pixels: for the integer edge functions only
+    /// pixel centres on an edge (every function at least 0), for softpipe nothing, in spec
+    /// mode only centres within the vertices' hull.
+    fn assert_runs_are_tight(setup: &Setup, y: i64, runs: &[(i64, i64)]) {
+        let pixels = runs.iter().flat_map(|&(a, b)| a..b);
+        match &setup.edges {
+            Edges::Fixed { edges } => {
+                for x in pixels {
+                    let (px, py) = (x * 256, y * 256);
+                    let on_or_inside = edges
+                        .iter()
+                        .all(|e| e.dx * (py - e.a[1]) - e.dy * (px - e.a[0]) >= 0);
+                    assert!(on_or_inside, "pixel ({x}, {y}) outside an edge in {runs:?}");
+                }
+            }
+            Edges::Spans { .. } => {
+                for x in pixels {
+                    assert!(setup.coverage(x, y).is_some(), "({x}, {y}) in {runs:?}");
+                }
+            }
+            Edges::Interval { hull, .. } => {
+                let cy = y as f64 + 0.5;
+                assert!(runs.is_empty() || (hull[1].0 <= cy && cy <= hull[1].1));
+                for x in pixels {
+                    let cx = x as f64 + 0.5;
+                    assert!(
+                        hull[0].0 <= cx && cx <= hull[0].1,
+                        "({x}, {y}) off the hull"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Edges reaching past the culling limit, or to infinity, are not culled by blocks (their
+    /// interval products could overflow to NaN, which `min` and `max` would drop): the runs
+    /// still hold every covered pixel.
+    #[test]
+    fn runs_of_edges_past_the_culling_limit_hold_every_covered_pixel() {
+        let mut runs = Vec::new();
+        for far in [1e99, 1e101, 1e200, f64::INFINITY, -1e200] {
+            for v in [
+                [vertex(2.5, 2.5), vertex(60.3, 5.5), vertex(far, 60.1)],
+                [vertex(2.5, 2.5), vertex(30.2, far), vertex(60.3, 5.5)],
+            ] {
+                for ccw_first in [true, false] {
+                    let v = if ccw_first { v } else { [v[0], v[2], v[1]] };
+                    let view = DriverView::framebuffer_object(&v);
+                    let Some(setup) = setup(Model::GL_SPEC, &v, view, &[None; 3]) else {
+                        continue;
+                    };
+                    for y in -4..68 {
+                        setup.row_runs(y, -4, 68, &mut runs);
+                        for x in -4..68 {
+                            if setup.coverage(x, y).is_some() {
+                                assert!(
+                                    runs.iter().any(|r| r.0 <= x && x < r.1),
+                                    "{far}: ({x}, {y}) covered, not in {runs:?}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// Every pixel that `coverage` covers lies in a run of its row, under every model, for
     /// several thousand triangles (spec mode with and without a clipped edge); and the runs
     /// leave pixels out, so the test sees them drop something.
@@ -247,6 +314,7 @@ mod row_runs_tests {
                         assert!(runs.iter().all(|r| x0 <= r.0 && r.0 < r.1 && r.1 <= x1));
                         boxed += (x1 - x0) as usize;
                         queried += runs.iter().map(|r| (r.1 - r.0) as usize).sum::<usize>();
+                        assert_runs_are_tight(&setup, y, &runs);
                         for x in x0..x1 {
                             if setup.coverage(x, y).is_some() {
                                 covered += 1;
