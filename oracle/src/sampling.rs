@@ -245,10 +245,8 @@ pub struct Cell {
 pub fn linear_cells(r: Range, size: u32) -> Vec<Cell> {
     let t = Range::new(r.lo * size as f64 - 0.5, r.hi * size as f64 - 0.5);
     let last = size as i64 - 1;
-    let (first_k, last_k) = (t.lo.floor(), t.hi.floor());
-    if !(first_k >= -2.0 && last_k <= last as f64 + 1.0) {
-        // Beyond the edges every cell reads the clamped edge texels: cells -1 ..= last with
-        // any weight cover them all (and an unbounded or NaN coordinate).
+    if t.lo.is_nan() || t.hi.is_nan() {
+        // A NaN coordinate: any cell, any weight.
         return (-1..=last)
             .map(|i0| Cell {
                 i0,
@@ -256,6 +254,12 @@ pub fn linear_cells(r: Range, size: u32) -> Vec<Cell> {
             })
             .collect();
     }
+    // GL 4.6 §8.14.2 with CLAMP_TO_EDGE: both texels of a cell left of -1 clamp to texel 0,
+    // which cell -1 reads at weight 0; right of `last`, both are texel `last`, as at cell
+    // `last`. So the coordinate is clamped to [-1, last] in texels, at most `size + 1` cells.
+    let edge = |v: f64| v.clamp(-1.0, last as f64);
+    let t = Range::new(edge(t.lo), edge(t.hi));
+    let (first_k, last_k) = (t.lo.floor(), t.hi.floor());
     let grid = (1u32 << MIN_SUBTEXEL_BITS) as f64;
     (first_k as i64..=last_k as i64)
         .map(|k| {
@@ -474,4 +478,22 @@ pub fn unknown_block(plane: &Plane, i0: i64, j0: i64) -> Option<(Rgba, Rules)> {
         rules = rules.union(t.rules);
     }
     (!known).then_some(([Range::ANY; 4], rules))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binary32_bounds_enclose_a_real_by_its_neighbours() {
+        // 0.7 rounds down to 0.69999999 in binary32, 0.1 up to 0.10000000149.
+        assert_eq!(f32_down(0.7), 0.7f32 as f64);
+        assert_eq!(f32_up(0.7), 0.7f32.next_up() as f64);
+        assert_eq!(f32_down(0.1), 0.1f32.next_down() as f64);
+        assert_eq!(f32_up(0.1), 0.1f32 as f64);
+        // A binary32 value is its own bound both ways.
+        for x in [0.5, -0.75, 0.0] {
+            assert_eq!((f32_down(x), f32_up(x)), (x, x));
+        }
+    }
 }

@@ -291,3 +291,130 @@ fn gallivm_fuses_the_linear_lerp_of_float_texels() {
     let spec = red(Model::GL_SPEC);
     assert!(spec.contains(fused) && spec.contains(twice), "{spec:?}");
 }
+
+#[test]
+fn every_profile_reads_a_unorm8_texel_through_the_binary32_reciprocal() {
+    // Raw 214: fl(214 * fl(1/255)) is one binary32 step off 214/255 rounded (measured:
+    // RGBA8 214 and 15 filtered half-way store 115 on lavapipe). Every Mesa driver multiplies
+    // by the reciprocal, NEAREST and LINEAR alike; spec mode admits both.
+    let p = Plane::filled(
+        Format::Rgba8,
+        Aspect::Color,
+        1,
+        1,
+        [214.0, 15.0, 0.0, 255.0].map(Range::exact),
+    );
+    let reciprocal = (214.0f32 * (1.0f32 / 255.0)) as f64;
+    assert_ne!(reciprocal, (214.0f64 / 255.0) as f32 as f64);
+    for d in DRIVERS {
+        let (v, _) = sample(Model::profile(d), &p, at(0.5), Filter::Nearest);
+        assert_eq!(v[0], Range::exact(reciprocal), "{d:?}");
+        assert_eq!(v[3], Range::exact(1.0), "{d:?}");
+    }
+    // GL 4.6 §2.3.5.1 divides in floating point, to 1 part in 10^5 (§2.3.4.1).
+    let (v, r) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Nearest);
+    let want = 214.0 / 255.0;
+    assert!(
+        v[0].lo <= want * (1.0 - 1e-5) && v[0].hi >= want * (1.0 + 1e-5),
+        "{v:?}"
+    );
+    assert!(v[0].contains(reciprocal) && r.contains(Rule::FloatPrecision));
+}
+
+#[test]
+fn nearest_keeps_an_open_float_texel_as_it_is_stored() {
+    // An RGBA32F texel that may hold anything in [0.25, 0.5] (binary32 ends): NEAREST reads it
+    // as stored, without the floating-point accuracy that filtering (LINEAR) adds; LINEAR at
+    // the texel's centre widens it by GL's 1 part in 10^5.
+    let open = [
+        Range::new(0.25, 0.5),
+        Range::exact(0.0),
+        Range::exact(0.0),
+        Range::exact(1.0),
+    ];
+    let p = Plane::filled(Format::Rgba32f, Aspect::Color, 1, 1, open);
+    let (v, r) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Nearest);
+    assert_eq!(v[0], Range::new(0.25, 0.5));
+    assert!(!r.contains(Rule::FloatPrecision));
+    let (v, r) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Linear);
+    assert!(
+        v[0].lo < 0.25 && v[0].hi > 0.5 && v[0].hi < 0.5 + 1e-5,
+        "{v:?}"
+    );
+    assert!(r.contains(Rule::FloatPrecision));
+    // One cell at weight 0 on each axis: no texel was chosen among others.
+    assert!(!r.contains(Rule::TexelSelection));
+}
+
+#[test]
+fn nearest_inside_one_texel_names_no_texel_selection() {
+    // u = 3/8 (texel 1's centre) and a range inside texel 2: one texel, no choice to name.
+    let p = row4();
+    for u in [Range::exact(0.375), Range::new(0.55, 0.7)] {
+        let (_, r) = sample(Model::GL_SPEC, &p, [u, Range::exact(0.5)], Filter::Nearest);
+        assert!(!r.contains(Rule::TexelSelection), "{u:?}: {r:?}");
+    }
+    // A range reaching into texel 3 may select either.
+    let (_, r) = sample(
+        Model::GL_SPEC,
+        &p,
+        [Range::new(0.55, 0.8), Range::exact(0.5)],
+        Filter::Nearest,
+    );
+    assert!(r.contains(Rule::TexelSelection));
+}
+
+#[test]
+fn linear_far_beyond_an_edge_reads_the_edge_texel_alone() {
+    // GL 4.6 §8.14.2, CLAMP_TO_EDGE: left of the first centre both taps clamp to texel 0, right
+    // of the last to texel 3, at any distance and any weight.
+    let p = row4();
+    for m in all_models() {
+        for (u, raw) in [(-3.0, 0.0), (-0.3, 0.0), (1.2, 30.0), (5.0, 30.0)] {
+            let (v, _) = sample(m, &p, at(u), Filter::Linear);
+            assert!(same(m, v[0], raw), "{m:?} u = {u}: {v:?}");
+        }
+    }
+    let spec = |u: Range| sample(Model::GL_SPEC, &p, [u, Range::exact(0.5)], Filter::Linear).0[0];
+    // A range wholly beyond one edge reads that edge's texel; one across the whole row, or
+    // unbounded, any mix of them; NaN anything.
+    assert!(same(Model::GL_SPEC, spec(Range::new(-9.0, -2.0)), 0.0));
+    assert!(same(Model::GL_SPEC, spec(Range::new(1.5, 1e30)), 30.0));
+    for u in [Range::new(-9.0, 9.0), Range::ANY] {
+        let v = spec(u);
+        assert!(
+            v.contains(0.0) && v.contains(30.0 / 255.0) && v.hi < 30.001 / 255.0,
+            "{v:?}"
+        );
+    }
+    assert!(spec(Range::exact(f64::NAN)).contains(15.0 / 255.0));
+}
+
+#[test]
+fn linear_names_texel_selection_where_a_weight_is_open_on_either_axis() {
+    // RGBA32F texels 0, 0.25, 0.5, 0.75 along x (a row) and along y (a column): at a centre
+    // one cell and weight 0 (exact, no rule); a quarter of the way (t = 0.7) the weight is
+    // [11/16, 12/16] on the 1/16 grid, on whichever axis runs along the texels.
+    let values = [0.0, 0.25, 0.5, 0.75];
+    let texel = |v: f64| Texel::exact([v, 0.0, 0.0, 1.0].map(Range::exact));
+    let zero = [Range::exact(0.0); 4];
+    let mut row = Plane::filled(Format::Rgba32f, Aspect::Color, 4, 1, zero);
+    let mut column = Plane::filled(Format::Rgba32f, Aspect::Color, 1, 4, zero);
+    for (k, v) in values.into_iter().enumerate() {
+        *row.texel_mut(k as u32, 0) = texel(v);
+        *column.texel_mut(0, k as u32) = texel(v);
+    }
+    let along = |plane: &Plane, t: f64, on_x: bool| {
+        let (u, c) = (Range::exact(t), Range::exact(0.5));
+        let coord = if on_x { [u, c] } else { [c, u] };
+        sample(Model::GL_SPEC, plane, coord, Filter::Linear)
+    };
+    for (plane, on_x) in [(&row, true), (&column, false)] {
+        let (v, r) = along(plane, 1.5 / 4.0, on_x);
+        assert_eq!(v[0], Range::exact(0.25));
+        assert!(r.is_empty(), "{r:?}");
+        let (v, r) = along(plane, 0.3, on_x);
+        assert!(v[0].contains(0.25 * 11.0 / 16.0) && v[0].contains(0.25 * 12.0 / 16.0));
+        assert!(r.contains(Rule::TexelSelection), "on x: {on_x}");
+    }
+}
