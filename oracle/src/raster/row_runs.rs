@@ -95,7 +95,8 @@ fn interval_runs(
     let cullable = e[0]
         .iter()
         .all(|edge| edge.a.iter().chain(&edge.b).all(|c| within(*c)));
-    if !cullable || (x1 as f64).abs() > CULL_LIMIT || (x0 as f64).abs() > CULL_LIMIT {
+    // (Pixel bounds are i64: at most 2^63, far inside the limit.)
+    if !cullable {
         runs.push((x0, x1));
         return;
     }
