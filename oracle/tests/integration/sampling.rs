@@ -418,3 +418,39 @@ fn linear_names_texel_selection_where_a_weight_is_open_on_either_axis() {
         assert!(r.contains(Rule::TexelSelection), "on x: {on_x}");
     }
 }
+
+#[test]
+fn a_profile_filter_is_open_only_where_its_2x2_block_meets_an_unknown_texel() {
+    // Texel 2 of a 4-texel row (and column) may hold anything. At u = 3/8 the cell is (1, 2),
+    // which holds it: every value. At u = 1/4 the cell is (0, 1), all known: one value.
+    let known = |v: f64| Texel::exact([v, 0.0, 0.0, 255.0].map(Range::exact));
+    let unknown = Texel::exact([
+        Range::new(0.0, 255.0),
+        Range::exact(0.0),
+        Range::exact(0.0),
+        Range::exact(255.0),
+    ]);
+    let zero = [Range::exact(0.0); 4];
+    let mut row = Plane::filled(Format::Rgba8, Aspect::Color, 4, 1, zero);
+    let mut column = Plane::filled(Format::Rgba8, Aspect::Color, 1, 4, zero);
+    for k in 0..4u32 {
+        let t = if k == 2 {
+            unknown.clone()
+        } else {
+            known(10.0 * k as f64)
+        };
+        *row.texel_mut(k, 0) = t.clone();
+        *column.texel_mut(0, k) = t;
+    }
+    for d in [Driver::Llvmpipe, Driver::Softpipe] {
+        for (plane, on_x) in [(&row, true), (&column, false)] {
+            let at = |u: f64| {
+                let (u, c) = (Range::exact(u), Range::exact(0.5));
+                let coord = if on_x { [u, c] } else { [c, u] };
+                sample(Model::profile(d), plane, coord, Filter::Linear).0[0]
+            };
+            assert_eq!(at(0.375), Range::ANY, "{d:?} on x: {on_x}");
+            assert!(at(0.25).is_exact(), "{d:?} on x: {on_x}");
+        }
+    }
+}
