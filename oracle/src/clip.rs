@@ -380,7 +380,8 @@ mod tests {
             ([0.0, 0.0, -0.5, 1.0], 1 << 4),
             ([0.0, 0.0, 2.0, 1.0], 1 << 5),
             ([2.0, -2.0, 2.0, 1.0], (1 << 0) | (1 << 3) | (1 << 5)),
-            // On every plane at once: w - x = x + w = ... = 0 is inside.
+            // On three planes at once (x = w, y = -w, z = 0; then x = -w, y = w, z = w):
+            // a distance of 0 is inside.
             ([1.0, -1.0, 0.0, 1.0], 0),
             ([-1.0, 1.0, 1.0, 1.0], 0),
         ];

@@ -319,6 +319,16 @@ fn every_profile_reads_a_unorm8_texel_through_the_binary32_reciprocal() {
         "{v:?}"
     );
     assert!(v[0].contains(reciprocal) && r.contains(Rule::FloatPrecision));
+    // An open texel, raw 0 or 214: the end binary32 does not hold is widened too.
+    let open = [
+        Range::new(0.0, 214.0),
+        Range::exact(0.0),
+        Range::exact(0.0),
+        Range::exact(255.0),
+    ];
+    let p = Plane::filled(Format::Rgba8, Aspect::Color, 1, 1, open);
+    let (v, _) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Nearest);
+    assert!(v[0].lo <= 0.0 && v[0].hi >= want * (1.0 + 1e-5), "{v:?}");
 }
 
 #[test]
