@@ -397,7 +397,8 @@ fn linear_far_beyond_an_edge_reads_the_edge_texel_alone() {
             "{v:?}"
         );
     }
-    assert!(spec(Range::exact(f64::NAN)).contains(15.0 / 255.0));
+    let nan = spec(Range::exact(f64::NAN));
+    assert!(nan.contains(0.0) && nan.contains(30.0 / 255.0), "{nan:?}");
 }
 
 #[test]
