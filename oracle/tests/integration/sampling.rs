@@ -432,36 +432,34 @@ fn linear_names_texel_selection_where_a_weight_is_open_on_either_axis() {
 
 #[test]
 fn a_profile_filter_is_open_only_where_its_2x2_block_meets_an_unknown_texel() {
-    // Texel 2 of a 4-texel row (and column) may hold anything. At u = 3/8 the cell is (1, 2),
-    // which holds it: every value. At u = 1/4 the cell is (0, 1), all known: one value.
-    let known = |v: f64| Texel::exact([v, 0.0, 0.0, 255.0].map(Range::exact));
-    let unknown = Texel::exact([
+    // Texel (2, 2) of a 4x4 RGBA8 image may hold anything. LINEAR at texel centre (i + 1/2,
+    // j + 1/2) filters cell (i, j) at weight 0: its block holds (i..=i+1, j..=j+1), so cells
+    // (1..=2, 1..=2) meet the open texel, each at another corner of the block, and give every
+    // value; the cells around them give one value.
+    let unknown = [
         Range::new(0.0, 255.0),
         Range::exact(0.0),
         Range::exact(0.0),
         Range::exact(255.0),
-    ]);
-    let zero = [Range::exact(0.0); 4];
-    let mut row = Plane::filled(Format::Rgba8, Aspect::Color, 4, 1, zero);
-    let mut column = Plane::filled(Format::Rgba8, Aspect::Color, 1, 4, zero);
-    for k in 0..4u32 {
-        let t = if k == 2 {
-            unknown.clone()
-        } else {
-            known(10.0 * k as f64)
-        };
-        *row.texel_mut(k, 0) = t.clone();
-        *column.texel_mut(0, k) = t;
-    }
+    ];
+    let mut p = Plane::filled(Format::Rgba8, Aspect::Color, 4, 4, [Range::exact(0.0); 4]);
+    *p.texel_mut(2, 2) = Texel::exact(unknown);
     for d in [Driver::Llvmpipe, Driver::Softpipe] {
-        for (plane, on_x) in [(&row, true), (&column, false)] {
-            let at = |u: f64| {
-                let (u, c) = (Range::exact(u), Range::exact(0.5));
-                let coord = if on_x { [u, c] } else { [c, u] };
-                sample(Model::profile(d), plane, coord, Filter::Linear).0[0]
-            };
-            assert_eq!(at(0.375), Range::ANY, "{d:?} on x: {on_x}");
-            assert!(at(0.25).is_exact(), "{d:?} on x: {on_x}");
+        for (i, j) in [
+            (0, 0),
+            (0, 2),
+            (2, 0),
+            (1, 1),
+            (1, 2),
+            (2, 1),
+            (2, 2),
+            (3, 3),
+        ] {
+            let coord = [i, j].map(|k| Range::exact((k as f64 + 0.5) / 4.0));
+            let v = sample(Model::profile(d), &p, coord, Filter::Linear).0[0];
+            let meets = (1..=2).contains(&i) && (1..=2).contains(&j);
+            assert_eq!(v == Range::ANY, meets, "{d:?} cell ({i}, {j}): {v:?}");
+            assert_eq!(v.is_exact(), !meets, "{d:?} cell ({i}, {j}): {v:?}");
         }
     }
 }
