@@ -17,6 +17,16 @@ fn row4() -> Plane {
     p
 }
 
+/// A texel whose red may be anything in `[lo, hi]`, green and blue 0, alpha `alpha`.
+fn open_red(lo: f64, hi: f64, alpha: f64) -> [Range; 4] {
+    [
+        Range::new(lo, hi),
+        Range::exact(0.0),
+        Range::exact(0.0),
+        Range::exact(alpha),
+    ]
+}
+
 fn at(u: f64) -> [Range; 2] {
     [Range::exact(u), Range::exact(0.5)]
 }
@@ -320,12 +330,7 @@ fn every_profile_reads_a_unorm8_texel_through_the_binary32_reciprocal() {
     );
     assert!(v[0].contains(reciprocal) && r.contains(Rule::FloatPrecision));
     // An open texel, raw 0 or 214: the end binary32 does not hold is widened too.
-    let open = [
-        Range::new(0.0, 214.0),
-        Range::exact(0.0),
-        Range::exact(0.0),
-        Range::exact(255.0),
-    ];
+    let open = open_red(0.0, 214.0, 255.0);
     let p = Plane::filled(Format::Rgba8, Aspect::Color, 1, 1, open);
     let (v, _) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Nearest);
     assert!(v[0].lo <= 0.0 && v[0].hi >= want * (1.0 + 1e-5), "{v:?}");
@@ -336,12 +341,7 @@ fn nearest_keeps_an_open_float_texel_as_it_is_stored() {
     // An RGBA32F texel that may hold anything in [0.25, 0.5] (binary32 ends): NEAREST reads it
     // as stored, without the floating-point accuracy that filtering (LINEAR) adds; LINEAR at
     // the texel's centre widens it by GL's 1 part in 10^5.
-    let open = [
-        Range::new(0.25, 0.5),
-        Range::exact(0.0),
-        Range::exact(0.0),
-        Range::exact(1.0),
-    ];
+    let open = open_red(0.25, 0.5, 1.0);
     let p = Plane::filled(Format::Rgba32f, Aspect::Color, 1, 1, open);
     let (v, r) = sample(Model::GL_SPEC, &p, at(0.5), Filter::Nearest);
     assert_eq!(v[0], Range::new(0.25, 0.5));
@@ -436,12 +436,7 @@ fn a_profile_filter_is_open_only_where_its_2x2_block_meets_an_unknown_texel() {
     // j + 1/2) filters cell (i, j) at weight 0: its block holds (i..=i+1, j..=j+1), so cells
     // (1..=2, 1..=2) meet the open texel, each at another corner of the block, and give every
     // value; the cells around them give one value.
-    let unknown = [
-        Range::new(0.0, 255.0),
-        Range::exact(0.0),
-        Range::exact(0.0),
-        Range::exact(255.0),
-    ];
+    let unknown = open_red(0.0, 255.0, 255.0);
     let mut p = Plane::filled(Format::Rgba8, Aspect::Color, 4, 4, [Range::exact(0.0); 4]);
     *p.texel_mut(2, 2) = Texel::exact(unknown);
     for d in [Driver::Llvmpipe, Driver::Softpipe] {
