@@ -483,8 +483,8 @@ mod tests {
         // d = -2, 1, 1: the edge v0 -> v1 comes in at t = 2/3 from v0 taken from v1's end
         // (1 <= 2): v1 + (1/3)(v0 - v1); the edge v2 -> v0 goes out at 1/3 from v2.
         let t = 1.0f32 / 3.0;
-        let a = [0.0 + t * 3.0, 0.5 - t];
-        let b = [0.0 + t * 3.0, -0.5 + t * 0.0];
+        let a = [t * 3.0, 0.5 - t];
+        let b = [t * 3.0, -0.5];
         let w = |p: [f32; 2]| [(p[0] * 4.0 + 4.0) as f64, (p[1] * 4.0 + 4.0) as f64, 0.5];
         let (a, v1, v2, b) = (w(a), [4.0, 6.0, 0.5], [4.0, 2.0, 0.5], w(b));
         // The polygon is (a, v1, v2, b): the first vertex made where the loop came back in.

@@ -247,19 +247,20 @@ mod row_runs_tests {
         }
     }
 
-    /// Edges reaching past the culling limit, or to infinity, are not culled by blocks (their
-    /// interval products could overflow to NaN, which `min` and `max` would drop): the runs
-    /// still hold every covered pixel.
+    /// Triangles with a vertex near, past or at infinity (past the culling limit their edges
+    /// are not culled by blocks, whose interval products could overflow): the runs still hold
+    /// every covered pixel. (These triangles do not show the limit is needed: they pass with it
+    /// removed too.)
     #[test]
-    fn runs_of_edges_past_the_culling_limit_hold_every_covered_pixel() {
+    fn runs_of_triangles_reaching_far_hold_every_covered_pixel() {
         let mut runs = Vec::new();
         for far in [1e99, 1e101, 1e200, f64::INFINITY, -1e200] {
             for v in [
                 [vertex(2.5, 2.5), vertex(60.3, 5.5), vertex(far, 60.1)],
                 [vertex(2.5, 2.5), vertex(30.2, far), vertex(60.3, 5.5)],
             ] {
-                for ccw_first in [true, false] {
-                    let v = if ccw_first { v } else { [v[0], v[2], v[1]] };
+                for reversed in [false, true] {
+                    let v = if reversed { [v[0], v[2], v[1]] } else { v };
                     let view = DriverView::framebuffer_object(&v);
                     let Some(setup) = setup(Model::GL_SPEC, &v, view, &[None; 3]) else {
                         continue;

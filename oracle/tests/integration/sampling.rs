@@ -305,8 +305,9 @@ fn gallivm_fuses_the_linear_lerp_of_float_texels() {
 #[test]
 fn every_profile_reads_a_unorm8_texel_through_the_binary32_reciprocal() {
     // Raw 214: fl(214 * fl(1/255)) is one binary32 step off 214/255 rounded (measured:
-    // RGBA8 214 and 15 filtered half-way store 115 on lavapipe). Every Mesa driver multiplies
-    // by the reciprocal, NEAREST and LINEAR alike; spec mode admits both.
+    // RGBA8 214 and 15 filtered half-way store 115 on lavapipe). Every Mesa driver's NEAREST
+    // read multiplies by the reciprocal (gallivm's 8-bit LINEAR filters the raw integers);
+    // spec mode admits both.
     let p = Plane::filled(
         Format::Rgba8,
         Aspect::Color,
