@@ -118,3 +118,212 @@ pub fn pair(fragments: &[TieFragment]) -> Vec<Option<PairRole>> {
     }
     roles
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vertex(x: f32, y: f32) -> Vertex {
+        Vertex {
+            position: [x, y, 0.5, 1.0],
+            varyings: vec![],
+        }
+    }
+
+    /// Twice the signed area of `(p, q, r)` in x and y: positive when they turn
+    /// counter-clockwise.
+    fn turn(p: [f32; 4], q: [f32; 4], r: [f32; 4]) -> f32 {
+        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    }
+
+    /// Whether `r` lies left of the key's edge, directed from its first endpoint to its second,
+    /// computed from the positions alone.
+    fn left_of_key(key: EdgeKey, r: [f32; 4]) -> bool {
+        let [p, q] = key.map(|e| e.map(f32::from_bits));
+        turn(p, q, r) > 0.0
+    }
+
+    #[test]
+    fn a_tied_edge_knows_which_side_its_triangle_lies_on() {
+        // Both windings of two triangles, every edge in both directions: the side is where the
+        // third vertex lies, whichever endpoint the key puts first.
+        let triangles = [
+            [vertex(-0.5, -0.5), vertex(0.5, -0.25), vertex(0.0, 0.75)],
+            [vertex(0.25, 0.5), vertex(-0.75, 0.0), vertex(0.5, -0.5)],
+        ];
+        for vertices in triangles {
+            for order in [[0, 1, 2], [0, 2, 1]] {
+                let tri = order.map(|i| &vertices[i]);
+                let ccw = turn(tri[0].position, tri[1].position, tri[2].position) > 0.0;
+                for (a, b) in [(0, 1), (1, 0), (1, 2), (2, 1), (2, 0), (0, 2)] {
+                    let third = tri[3 - a - b].position;
+                    let edge = tie_edge(tri, (a, b), Some(ccw));
+                    let expected = left_of_key(edge.key, third);
+                    assert_eq!(edge.left, Some(expected), "{order:?} edge ({a}, {b})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_edge_has_one_key_whichever_way_it_is_walked() {
+        let tri = [vertex(-0.5, -0.5), vertex(0.5, -0.25), vertex(0.0, 0.75)];
+        let there = tie_edge([&tri[0], &tri[1], &tri[2]], (0, 1), Some(true));
+        let back = tie_edge([&tri[1], &tri[0], &tri[2]], (0, 1), Some(false));
+        assert_eq!(there.key, back.key);
+        assert_eq!(
+            there.left, back.left,
+            "the same triangle, walked the other way"
+        );
+    }
+
+    #[test]
+    fn a_side_is_unknown_for_an_undecided_winding_or_a_point_edge() {
+        let tri = [vertex(-0.5, -0.5), vertex(0.5, -0.25), vertex(0.0, 0.75)];
+        assert_eq!(
+            tie_edge([&tri[0], &tri[1], &tri[2]], (0, 1), None).left,
+            None
+        );
+        let point = [vertex(0.5, 0.5), vertex(0.5, 0.5), vertex(0.0, 0.75)];
+        let edge = tie_edge([&point[0], &point[1], &point[2]], (0, 1), Some(true));
+        assert_eq!(edge.left, None);
+    }
+
+    #[test]
+    fn clipped_edges_of_two_triangles_never_share_a_key() {
+        assert_ne!(unshared_edge(0, (0, 1)).key, unshared_edge(1, (0, 1)).key);
+        assert_ne!(unshared_edge(0, (0, 1)).key, unshared_edge(0, (1, 2)).key);
+        assert_eq!(unshared_edge(3, (1, 2)).left, None);
+    }
+
+    const EDGE: EdgeKey = [[1, 2, 3, 4], [5, 6, 7, 8]];
+    const OTHER_EDGE: EdgeKey = [[1, 2, 3, 4], [9, 9, 9, 9]];
+
+    fn side(key: EdgeKey, left: bool) -> TieEdge {
+        TieEdge {
+            key,
+            left: Some(left),
+        }
+    }
+
+    fn tie<'a>(triangle: usize, geometry: u64, edges: &'a [TieEdge]) -> TieFragment<'a> {
+        TieFragment {
+            triangle,
+            geometry,
+            x: 3,
+            y: 4,
+            edges,
+            only_tie: true,
+        }
+    }
+
+    #[test]
+    fn two_triangles_on_either_side_of_an_edge_make_one_exact_pair() {
+        let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
+        let roles = pair(&[tie(0, 10, &left), tie(1, 11, &right)]);
+        let (Some(a), Some(b)) = (roles[0], roles[1]) else {
+            panic!("not paired: {roles:?}");
+        };
+        assert!(a.first && !b.first, "the earlier fragment is applied first");
+        assert!(a.exactly_one && b.exactly_one);
+        assert_eq!(a.pair, b.pair);
+    }
+
+    #[test]
+    fn the_earlier_fragment_is_first_whichever_side_it_lies_on() {
+        let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
+        let roles = pair(&[tie(0, 10, &right), tie(1, 11, &left)]);
+        let firsts: Vec<_> = roles.iter().map(|r| r.map(|r| r.first)).collect();
+        assert_eq!(firsts, [Some(true), Some(false)]);
+    }
+
+    #[test]
+    fn a_fold_an_unknown_side_or_another_doubt_makes_no_pair() {
+        let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
+        let unknown = [TieEdge {
+            key: EDGE,
+            left: None,
+        }];
+        // GL 4.6 §14.6.1 requires exactly one only of polygons "on either side".
+        assert_eq!(pair(&[tie(0, 10, &left), tie(1, 11, &left)]), [None, None]);
+        assert_eq!(
+            pair(&[tie(0, 10, &right), tie(1, 11, &right)]),
+            [None, None]
+        );
+        assert_eq!(
+            pair(&[tie(0, 10, &left), tie(1, 11, &unknown)]),
+            [None, None]
+        );
+        assert_eq!(
+            pair(&[tie(0, 10, &unknown), tie(1, 11, &right)]),
+            [None, None]
+        );
+        // One triangle's two fragments at one pixel are no pair of polygons.
+        assert_eq!(pair(&[tie(0, 10, &left), tie(0, 10, &right)]), [None, None]);
+        // A fragment that may not exist for another reason (depth clipping, say).
+        for doubtful in [0, 1] {
+            let mut ties = [tie(0, 10, &left), tie(1, 11, &right)];
+            ties[doubtful].only_tie = false;
+            assert_eq!(pair(&ties), [None, None], "fragment {doubtful} doubtful");
+        }
+    }
+
+    #[test]
+    fn only_fragments_at_one_pixel_pair() {
+        let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
+        let mut there = tie(1, 11, &right);
+        there.x += 1;
+        assert_eq!(pair(&[tie(0, 10, &left), there]), [None, None]);
+        let mut there = tie(1, 11, &right);
+        there.y += 1;
+        assert_eq!(pair(&[tie(0, 10, &left), there]), [None, None]);
+    }
+
+    #[test]
+    fn three_fragments_on_one_edge_make_no_pair() {
+        let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
+        let roles = pair(&[tie(0, 10, &left), tie(1, 11, &right), tie(2, 12, &right)]);
+        assert_eq!(roles, [None, None, None]);
+    }
+
+    #[test]
+    fn a_fragment_at_a_shared_vertex_is_in_one_pair_at_most_of_which_at_most_one_exists() {
+        // Fragment 0 ties on two edges; 1 and 2 each lie across one of them.
+        let both = [side(EDGE, true), side(OTHER_EDGE, true)];
+        let (across, across_other) = ([side(EDGE, false)], [side(OTHER_EDGE, false)]);
+        let roles = pair(&[
+            tie(0, 10, &both),
+            tie(1, 11, &across),
+            tie(2, 12, &across_other),
+        ]);
+        let paired = roles.iter().filter(|r| r.is_some()).count();
+        assert_eq!(paired, 2, "{roles:?}");
+        let corner = roles[0].expect("the corner fragment is paired");
+        assert!(
+            !corner.exactly_one,
+            "two tied edges: at most one, not exactly one"
+        );
+        // EDGE sorts first, so the corner pairs with fragment 1.
+        assert_eq!(roles[1].map(|r| r.pair), Some(corner.pair));
+        assert_eq!(roles[2], None);
+    }
+
+    #[test]
+    fn the_same_geometry_makes_the_same_pair_and_other_geometry_another() {
+        let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
+        let id = |g: u64, h: u64| {
+            pair(&[tie(0, g, &left), tie(1, h, &right)])[0]
+                .unwrap()
+                .pair
+        };
+        assert_eq!(id(10, 11), id(10, 11));
+        assert_ne!(
+            id(10, 11),
+            id(11, 10),
+            "the order of the two geometries counts"
+        );
+        assert_ne!(id(10, 11), id(10, 12));
+        // Two pairs that a bitwise OR of the two would confuse.
+        assert_ne!(id(0, 3), id(3u64.rotate_right(17), 1));
+    }
+}

@@ -140,3 +140,70 @@ fn invalid_draw_and_read_buffers_raise_errors() {
     assert_eq!(p.diagnostics_of(6), vec![vec![]]);
     assert_eq!(p.diagnostics_of(7), vec![op]);
 }
+
+#[test]
+fn a_profile_refuses_only_the_optional_formats_its_driver_does_not_render() {
+    let fbo = FramebufferRef::Fbo(0);
+    // docs/drivers.md, "Completeness": lavapipe has no RGB32F attachment; the GL drivers do.
+    let rgb32f = with_fbo(vec![Format::Rgb32f], vec![(Color(0), 0)]);
+    let lavapipe = Model::profile(Driver::Lavapipe);
+    assert_eq!(status(lavapipe, &rgb32f, fbo), vec![IncompleteAttachment]);
+    for d in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink] {
+        assert_eq!(
+            status(Model::profile(d), &rgb32f, fbo),
+            vec![Complete],
+            "{d:?}"
+        );
+    }
+    // RGBA8_SNORM is optional too (Table 8.12) and every modelled driver renders to it.
+    let snorm = with_fbo(vec![Format::Rgba8Snorm], vec![(Color(0), 0)]);
+    assert_eq!(
+        status(Model::GL_SPEC, &snorm, fbo),
+        vec![Complete, IncompleteAttachment, Unsupported]
+    );
+    for d in [
+        Driver::Llvmpipe,
+        Driver::Softpipe,
+        Driver::Zink,
+        Driver::Lavapipe,
+    ] {
+        assert_eq!(
+            status(Model::profile(d), &snorm, fbo),
+            vec![Complete],
+            "{d:?}"
+        );
+    }
+}
+
+#[test]
+fn unsupported_by_driver_names_the_framebuffers_the_spec_allows_and_the_driver_refuses() {
+    use umbra_oracle::completeness::unsupported_by_driver;
+    let llvmpipe = Model::profile(Driver::Llvmpipe);
+    let separate = with_fbo(
+        vec![Format::Depth32f, Format::Stencil8],
+        vec![(Depth, 0), (Stencil, 1)],
+    );
+    assert_eq!(unsupported_by_driver(llvmpipe, &separate), vec![0]);
+    // Spec mode refuses nothing it allows.
+    assert_eq!(
+        unsupported_by_driver(Model::GL_SPEC, &separate),
+        Vec::<u32>::new()
+    );
+    let rgb32f = with_fbo(vec![Format::Rgb32f], vec![(Color(0), 0)]);
+    assert_eq!(
+        unsupported_by_driver(Model::profile(Driver::Lavapipe), &rgb32f),
+        vec![0]
+    );
+    assert_eq!(unsupported_by_driver(llvmpipe, &rgb32f), Vec::<u32>::new());
+    // Complete on the driver, or incomplete under the spec too: not the driver's limit.
+    let complete = with_fbo(vec![Format::Rgba8], vec![(Color(0), 0)]);
+    assert_eq!(
+        unsupported_by_driver(llvmpipe, &complete),
+        Vec::<u32>::new()
+    );
+    let wrong_point = with_fbo(vec![Format::Rgba8], vec![(Depth, 0)]);
+    assert_eq!(
+        unsupported_by_driver(llvmpipe, &wrong_point),
+        Vec::<u32>::new()
+    );
+}
