@@ -40,12 +40,13 @@ pub fn generate(model: Model, levels: &mut [Plane]) -> Rules {
     rules
 }
 
-/// Parent texels `[lo, hi]` under child texel `i` on an axis (module docs).
+/// Parent texels `[lo, hi]` under child texel `i < child` on an axis (module docs); `hi` is at
+/// most `parent - 1` as `(i + 1) * parent / child <= parent`.
 pub fn footprint(i: u32, parent: u32, child: u32) -> (u32, u32) {
     let (i, p, c) = (i as u64, parent as u64, child as u64);
     let lo = i * p / c;
     let hi = ((i + 1) * p).div_ceil(c) - 1;
-    (lo as u32, hi.min(p - 1) as u32)
+    (lo as u32, hi as u32)
 }
 
 /// One level in spec mode: the hull of each footprint. Parent and child share a format and

@@ -158,6 +158,7 @@ mod tests {
                 for (a, b) in [(0, 1), (1, 0), (1, 2), (2, 1), (2, 0), (0, 2)] {
                     let third = tri[3 - a - b].position;
                     let edge = tie_edge(tri, (a, b), Some(ccw));
+                    assert!(edge.key[0] <= edge.key[1], "lower endpoint first");
                     let expected = left_of_key(edge.key, third);
                     assert_eq!(edge.left, Some(expected), "{order:?} edge ({a}, {b})");
                 }

@@ -58,6 +58,14 @@ fn statuses_by_rule() {
         status(Model::profile(Driver::Llvmpipe), &s, fbo),
         vec![Unsupported]
     );
+    // Either alone is enough: separate images that both have depth, a stencil-only image.
+    let s = with_fbo(
+        vec![Format::Depth32f, Format::Depth24Stencil8],
+        vec![(Depth, 0), (Stencil, 1)],
+    );
+    assert_eq!(status(spec, &s, fbo), vec![Complete, Unsupported]);
+    let s = with_fbo(vec![Format::Stencil8], vec![(Stencil, 0)]);
+    assert_eq!(status(spec, &s, fbo), vec![Complete, Unsupported]);
     // RGB32F is not a required colour-renderable format (GL 4.6 Table 8.12).
     let s = with_fbo(vec![Format::Rgb32f], vec![(Color(0), 0)]);
     assert_eq!(

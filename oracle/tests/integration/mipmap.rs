@@ -5,7 +5,7 @@ use umbra_cases::ir::Format;
 use umbra_oracle::mipmap::{footprint, generate};
 use umbra_oracle::model::{Driver, Model};
 use umbra_oracle::range::Range;
-use umbra_oracle::rule::Rule;
+use umbra_oracle::rule::{Rule, Rules};
 use umbra_oracle::store::{Aspect, Plane, Texel};
 
 /// Levels of an RGBA8 texture whose level 0 red channel is `f(x, y)` (g = b = 0, a = 255).
@@ -42,6 +42,26 @@ fn footprints() {
     assert_eq!((footprint(0, 4, 2), footprint(1, 4, 2)), ((0, 1), (2, 3)));
     assert_eq!((footprint(0, 5, 2), footprint(1, 5, 2)), ((0, 2), (2, 4)));
     assert_eq!((footprint(0, 3, 1), footprint(0, 1, 1)), ((0, 2), (0, 0)));
+    // Every level size: the footprints cover the parent without a gap, in order, 2 or 3
+    // texels each (1 under a 1-wide parent), none past its last texel.
+    for parent in 1..=67u32 {
+        let child = (parent / 2).max(1);
+        let mut covered_to = 0;
+        for i in 0..child {
+            let (lo, hi) = footprint(i, parent, child);
+            assert!(
+                lo <= covered_to && hi < parent,
+                "{parent} -> {child}, texel {i}: {lo}..={hi}"
+            );
+            let width = hi - lo + 1;
+            assert!(
+                width == 2 || width == 3 || parent == 1,
+                "{parent}, texel {i}: {width}"
+            );
+            covered_to = hi + 1;
+        }
+        assert_eq!(footprint(child - 1, parent, child).1, parent - 1);
+    }
 }
 
 #[test]
@@ -75,6 +95,11 @@ fn mipmap_4x4() {
     let mut spec = chain(4, 4, f);
     let rules = generate(Model::GL_SPEC, &mut spec);
     assert!(rules.contains(Rule::MipmapFilter));
+    // The rule is named where a footprint holds different values, not where it is uniform.
+    assert!(spec[1].texel(0, 0).rules.contains(Rule::MipmapFilter));
+    assert!(!spec[1].texel(1, 1).rules.contains(Rule::MipmapFilter));
+    let mut uniform = chain(4, 4, |_, _| 200.0);
+    assert_eq!(generate(Model::GL_SPEC, &mut uniform), Rules::NONE);
     let t = spec[1].texel(0, 0);
     assert!(t.admits(&[0.0], 1) && t.admits(&[100.0], 1) && !t.admits(&[101.0], 1));
     assert_eq!(red(&spec[1], 1, 1), 200.0);
