@@ -309,11 +309,13 @@ impl Executor<'_> {
         };
         let facing = setup.facing(self.ctx.raster.front_face == FrontFace::Ccw);
         // GL 4.6 §14.6.1: culling discards front, back or both faces.
-        let culled = |f: Facing| match (self.ctx.raster.cull, f) {
-            (None, _) => false,
-            (Some(CullFace::FrontAndBack), _) => true,
-            (Some(CullFace::Front), Facing::Front) | (Some(CullFace::Back), Facing::Back) => true,
-            _ => false,
+        let culled = |f: Facing| {
+            matches!(
+                (self.ctx.raster.cull, f),
+                (Some(CullFace::FrontAndBack), _)
+                    | (Some(CullFace::Front), Facing::Front)
+                    | (Some(CullFace::Back), Facing::Back)
+            )
         };
         let faces: Vec<(StencilFace, Rules)> = match facing {
             Facing::Either => [Facing::Front, Facing::Back]
@@ -619,10 +621,91 @@ impl ZClip {
                 Rule::FloatPrecision
             });
         };
+        // The flushed depths hold z, so where they decide, they decide as z does.
         let flushed = z.widen(self.flush * (hi - lo));
         match decide(flushed) {
-            Some(d) if d == inside => Ok(inside),
-            _ => Err(Rule::FloatConversion),
+            Some(_) => Ok(inside),
+            None => Err(Rule::FloatConversion),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(z: f32, w: f32) -> Vertex {
+        Vertex {
+            position: [0.0, 0.0, z, w],
+            varyings: vec![],
+        }
+    }
+
+    fn clip_of(z: [f32; 3], w: f32) -> Option<ZClip> {
+        let v = z.map(|z| at(z, w));
+        z_clipping([&v[0], &v[1], &v[2]], false)
+    }
+
+    #[test]
+    fn only_a_vertex_outside_0_to_w_asks_for_z_clipping() {
+        // On the near or far plane is inside (GL 4.6 §13.7: 0 <= z_c <= w_c).
+        assert!(clip_of([0.0, 0.5, 2.0], 2.0).is_none());
+        assert!(clip_of([-0.0, 1.0, 1.0], 1.0).is_none());
+        assert!(clip_of([-1e-30, 0.5, 0.5], 1.0).is_some());
+        assert!(clip_of([0.5, 2.0 + 2.0 * f32::EPSILON, 0.5], 2.0).is_some());
+    }
+
+    #[test]
+    fn a_denormal_z_may_move_the_depth_by_its_ndc_value() {
+        // Flushing z_c = -1e-45 at w_c = 0.25 to zero moves z_ndc by |z_c / w_c| (4x |z_c|).
+        let denormal = -1e-45f32;
+        let clip = clip_of([denormal, 0.1, 0.1], 0.25).expect("outside");
+        assert_eq!(clip.flush, (denormal as f64 / 0.25).abs());
+        // Normal values flush nothing.
+        assert_eq!(
+            clip_of([-1e-30, 0.1, 0.1], 0.25).expect("outside").flush,
+            0.0
+        );
+    }
+
+    fn test(flush: f64, cut: bool, z: [f64; 2], range: [f32; 2]) -> Result<bool, Rule> {
+        ZClip { flush, cut }.test(Range::new(z[0], z[1]), range)
+    }
+
+    #[test]
+    fn a_depth_range_inside_outside_or_touching_the_depth_range() {
+        let full = [0.0, 1.0];
+        assert_eq!(test(0.0, false, [0.0, 1.0], full), Ok(true));
+        assert_eq!(test(0.0, false, [-0.5, -0.1], full), Ok(false));
+        assert_eq!(test(0.0, false, [1.1, 1.5], full), Ok(false));
+        // A range that reaches an end of the depth range may be inside: open, by the rule of
+        // what made it open (interpolation, or clipping's new vertices).
+        assert_eq!(
+            test(0.0, false, [-0.5, 0.0], full),
+            Err(Rule::FloatPrecision)
+        );
+        assert_eq!(
+            test(0.0, false, [1.0, 1.5], full),
+            Err(Rule::FloatPrecision)
+        );
+        assert_eq!(test(0.0, true, [-0.5, 0.0], full), Err(Rule::ClippedVertex));
+        // A reversed depth range clips the same.
+        assert_eq!(test(0.0, false, [0.2, 0.3], [1.0, 0.0]), Ok(true));
+    }
+
+    #[test]
+    fn a_flushed_denormal_opens_only_depths_within_its_move_scaled_by_the_depth_range() {
+        // Depth range [0.25, 0.5]; a flush of 0.2 in z_ndc moves the window depth by 0.05.
+        let range = [0.25, 0.5];
+        assert_eq!(test(0.2, false, [0.6, 0.7], range), Ok(false));
+        assert_eq!(
+            test(0.2, false, [0.54, 0.7], range),
+            Err(Rule::FloatConversion)
+        );
+        assert_eq!(test(0.2, false, [0.31, 0.44], range), Ok(true));
+        assert_eq!(
+            test(0.2, false, [0.31, 0.45001], range),
+            Err(Rule::FloatConversion)
+        );
     }
 }

@@ -116,3 +116,77 @@ fn clip_family_names_the_rule() {
         assert!(open > 0, "{}: no pixel opened by clipping", s.name);
     }
 }
+
+/// Colour after clearing black and drawing one white triangle over the 4x4 target.
+fn drawn(triangle: Vec<Vertex>, model: Model) -> umbra_oracle::Prediction {
+    let scene = test_scene(
+        4,
+        4,
+        vec![
+            clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+            flat(triangle, [1.0; 4]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    predict(&scene, model)
+}
+
+#[test]
+fn a_triangle_just_beyond_the_far_plane_is_open_by_precision_not_by_clipping() {
+    // Every vertex at z_c = w_c (1 + 2^-23): no edge is cut (the whole triangle lies beyond
+    // the plane), so an open z test is interpolation's precision (§2.3.4.1), no new vertex.
+    let beyond = 1.0 + f32::EPSILON;
+    let p = drawn(
+        vec![
+            vertex(4, 4, -4.0, -4.0, beyond, vec![]),
+            vertex(4, 4, 12.0, -4.0, beyond, vec![]),
+            vertex(4, 4, -4.0, 12.0, beyond, vec![]),
+        ],
+        Model::GL_SPEC,
+    );
+    let t = p.readbacks[0].plane.texel(1, 1);
+    assert!(
+        t.admits(&[0.0, 0.0, 0.0, 255.0], 4) && t.admits(&[255.0; 4], 4),
+        "{t:?}"
+    );
+    assert!(t.rules.contains(Rule::FloatPrecision), "{t:?}");
+    assert!(!t.rules.contains(Rule::ClippedVertex), "{t:?}");
+}
+
+#[test]
+fn an_exact_colour_names_no_interpolation_or_clipping_rule() {
+    // A flat colour over a triangle that clipping cuts: the colour does not depend on where
+    // the new vertices land, so the covered pixel's value is exact and names no rule.
+    let p = drawn(
+        vec![
+            vertex(4, 4, -4.0, -4.0, 0.5, vec![]),
+            vertex(4, 4, 12.0, -4.0, 0.5, vec![]),
+            vertex(4, 4, -4.0, 12.0, 0.5, vec![]),
+        ],
+        Model::GL_SPEC,
+    );
+    let t = p.readbacks[0].plane.texel(1, 1);
+    assert!(t.is_exact() && t.admits(&[255.0; 4], 4), "{t:?}");
+    assert_eq!(t.rules, umbra_oracle::rule::Rules::NONE, "{t:?}");
+}
+
+#[test]
+fn a_vertex_at_w_below_zero_leaves_every_target_texel_open() {
+    // Homogeneous clipping of w <= 0 is not modelled: every texel may be anything, by
+    // Rule::Unmodelled, in every model.
+    let mut triangle = full_viewport(0.5);
+    triangle.truncate(3);
+    triangle[0].position = [1.0, 1.0, 0.5, -1.0];
+    for model in [
+        Model::GL_SPEC,
+        Model::profile(umbra_oracle::Driver::Llvmpipe),
+    ] {
+        let p = drawn(triangle.clone(), model);
+        for (x, y) in [(0, 0), (3, 3)] {
+            let t = p.readbacks[0].plane.texel(x, y);
+            assert!(t.admits(&[0.0, 0.0, 0.0, 255.0], 4), "{model:?}: {t:?}");
+            assert!(t.admits(&[17.0, 99.0, 201.0, 3.0], 4), "{model:?}: {t:?}");
+            assert!(t.rules.contains(Rule::Unmodelled), "{model:?}: {t:?}");
+        }
+    }
+}

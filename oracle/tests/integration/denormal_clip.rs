@@ -44,3 +44,29 @@ fn mesa_profiles_draw_a_denormal_clip_z() {
         }
     }
 }
+
+#[test]
+fn a_flushed_denormal_clip_z_moves_the_depth_by_z_over_w() {
+    // z_c = -1e-45 at w_c = 1e-30 (x_c, y_c scaled with it): as given, z_ndc = z_c / w_c is
+    // about -1.4e-15, outside; flushed, 0, drawn. The flush moves the depth by |z_c / w_c|,
+    // not by |z_c|, so spec mode admits both.
+    use umbra_cases::conformance::kit::{clear, column, flat, test_scene};
+    use umbra_cases::ir::{Command, ReadBuffer};
+    let mut triangles = column(1, 1, 0, -1e-45);
+    for v in &mut triangles {
+        v.position = [v.position[0] * 1e-30, v.position[1] * 1e-30, -1e-45, 1e-30];
+    }
+    let scene = test_scene(
+        1,
+        1,
+        vec![
+            clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+            flat(triangles, [1.0, 0.0, 0.0, 1.0]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&scene, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(0, 0);
+    assert!(t.admits(&RED, 4) && t.admits(&BLACK, 4), "{t:?}");
+    assert!(t.rules.contains(Rule::FloatConversion), "{t:?}");
+}

@@ -254,3 +254,41 @@ fn explain_names_the_blit_and_its_source() {
     );
     assert!(text.contains("source texel (1,1) holds"), "{text}");
 }
+
+#[test]
+fn a_stencil_reference_outside_the_stencil_bits_is_linted_at_either_end() {
+    // GL 4.6 §17.3.3: the reference is clamped to [0, 2^s - 1]; Vulkan keeps its low s bits.
+    // With 8 bits, 0 and 255 are in range, -1 and 256 are not (either face).
+    let lints = |front: i32, back: i32| {
+        let face = |reference| StencilFace {
+            reference,
+            ..StencilFace::default()
+        };
+        let scene = test_scene(
+            4,
+            4,
+            vec![
+                Command::Stencil(StencilState {
+                    enabled: true,
+                    front: face(front),
+                    back: face(back),
+                }),
+                flat(full_viewport(0.5), [1.0; 4]),
+            ],
+        );
+        predict(&scene, Model::GL_SPEC)
+            .lints
+            .into_iter()
+            .filter_map(|l| match l.kind {
+                LintKind::StencilReferenceOutOfRange { reference, bits } => {
+                    Some((l.command, reference, bits))
+                }
+                _ => None,
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(lints(0, 255), []);
+    assert_eq!(lints(255, 0), []);
+    assert_eq!(lints(-1, 0), [(1, -1, 8)]);
+    assert_eq!(lints(0, 256), [(1, 256, 8)]);
+}

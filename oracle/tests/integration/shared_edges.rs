@@ -100,6 +100,22 @@ fn a_triangle_and_its_mirror_image_cover_the_shared_edge_exactly_once() {
 }
 
 #[test]
+fn a_clipped_triangle_still_shares_its_unclipped_edge() {
+    // P, Q, F = (40, -30): below the diagonal, far outside the viewport, so clipping cuts its
+    // edges Q -> F and F -> P (new vertices, GL 4.6 §13.7) but not P -> Q, the triangle's
+    // first edge: the ties there pair with `above`'s as without clipping.
+    let mut v = vec![v(2.5, 2.5, 0.5), v(5.5, 5.5, 0.5), v(40.0, -30.0, 0.5)];
+    v.extend(above(0.5));
+    let p = predict(
+        &test_scene(N, N, counting(vec![flat(v, WHITE)])),
+        Model::GL_SPEC,
+    );
+    for (x, y) in [(3, 3), (4, 4)] {
+        assert_eq!(counts(stencil_at(&p, x, y)), [1], "({x},{y})");
+    }
+}
+
+#[test]
 fn quad_halves_in_two_consecutive_draws_cover_the_shared_edge_exactly_once() {
     // Two adjacent Draw commands with the same program: the edge is still shared (§14.6.1
     // speaks of polygons, not of one draw call).
