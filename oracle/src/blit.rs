@@ -550,7 +550,7 @@ impl Job<'_> {
                     [src.get(i0, j0, raw), src.get(i0 + 1, j0, raw)],
                     [src.get(i0, j0 + 1, raw), src.get(i0 + 1, j0 + 1, raw)],
                 ];
-                let v = bilinear(t, widen(tx.fract()), widen(ty.fract()), raw.then_some(1.0));
+                let v = bilinear(t, widen(tx.fract()), widen(ty.fract()), raw);
                 let mut rules = if v.iter().all(|r| r.is_exact()) {
                     Rules::NONE
                 } else {

@@ -272,11 +272,11 @@ pub fn linear_cells(r: Range, size: u32) -> Vec<Cell> {
 
 /// Bilinear filter of ranged texels `t[row][col]` (row 0 at `j0`) with ranged weights, x then
 /// y. Each lerp is monotone in its texels and linear in its weight, so its extremes lie at the
-/// weight's bounds with the texels' own bounds. With `quantum` (a fixed-point format's largest
-/// raw value) every stage's result is widened to the enclosing grid points: an implementation
-/// may round each stage to the format's precision.
-pub fn bilinear(t: [[Rgba; 2]; 2], ax: Range, ay: Range, quantum: Option<f64>) -> Rgba {
-    let q = |r: Range| quantum.map_or(r, |m| quantize_outward(r, 1.0 / m));
+/// weight's bounds with the texels' own bounds. With `raw` (the texels are a fixed-point
+/// format's raw integers) every stage's result is widened to the enclosing integers: an
+/// implementation may round each stage to the format's precision.
+pub fn bilinear(t: [[Rgba; 2]; 2], ax: Range, ay: Range, raw: bool) -> Rgba {
+    let q = |r: Range| if raw { outward_to_integers(r) } else { r };
     std::array::from_fn(|c| {
         let r0 = q(lerp_range(ax, t[0][0][c], t[0][1][c]));
         let r1 = q(lerp_range(ax, t[1][0][c], t[1][1][c]));
@@ -320,7 +320,7 @@ fn spec_linear(level: &Plane, coord: [Range; 2]) -> (Rgba, Rules) {
                     *v = val;
                 }
             }
-            let v = bilinear(t, cx.alpha, cy.alpha, raw.then_some(1.0));
+            let v = bilinear(t, cx.alpha, cy.alpha, raw);
             out = Some(out.map_or(v, |h| hull4(h, v)));
         }
     }
@@ -355,14 +355,12 @@ fn fixed_grid(format: Format) -> Option<f64> {
     }
 }
 
-/// Widens `r` to the enclosing multiples of `1 / max`.
-fn quantize_outward(r: Range, max: f64) -> Range {
+/// `r` widened to the integers that enclose it; an unbounded end is kept.
+fn outward_to_integers(r: Range) -> Range {
     if !r.lo.is_finite() || !r.hi.is_finite() {
         return r;
     }
-    let (lo, _) = crate::convert::floor_ceil_product(r.lo, max);
-    let (_, hi) = crate::convert::floor_ceil_product(r.hi, max);
-    Range::new(lo / max, hi / max)
+    Range::new(r.lo.floor(), r.hi.ceil())
 }
 
 /// Per-channel hull.
