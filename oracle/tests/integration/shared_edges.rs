@@ -101,17 +101,23 @@ fn a_triangle_and_its_mirror_image_cover_the_shared_edge_exactly_once() {
 
 #[test]
 fn a_clipped_triangle_still_shares_its_unclipped_edge() {
-    // P, Q, F = (40, -30): below the diagonal, far outside the viewport, so clipping cuts its
-    // edges Q -> F and F -> P (new vertices, GL 4.6 §13.7) but not P -> Q, the triangle's
-    // first edge: the ties there pair with `above`'s as without clipping.
-    let mut v = vec![v(2.5, 2.5, 0.5), v(5.5, 5.5, 0.5), v(40.0, -30.0, 0.5)];
-    v.extend(above(0.5));
-    let p = predict(
-        &test_scene(N, N, counting(vec![flat(v, WHITE)])),
-        Model::GL_SPEC,
-    );
-    for (x, y) in [(3, 3), (4, 4)] {
-        assert_eq!(counts(stencil_at(&p, x, y)), [1], "({x},{y})");
+    // F = (40, -30) lies below the diagonal, far outside the viewport, so clipping cuts the
+    // edges to and from F (new vertices, GL 4.6 §13.7) but not P -> Q: the ties there pair with
+    // `above`'s as without clipping. P, Q, F is clockwise, P, F, Q counter-clockwise (the
+    // rasterizer walks their edges in opposite directions).
+    let (pv, qv, fv) = (v(2.5, 2.5, 0.5), v(5.5, 5.5, 0.5), v(40.0, -30.0, 0.5));
+    for mut vertices in [
+        vec![pv.clone(), qv.clone(), fv.clone()],
+        vec![pv.clone(), fv.clone(), qv.clone()],
+    ] {
+        vertices.extend(above(0.5));
+        let p = predict(
+            &test_scene(N, N, counting(vec![flat(vertices, WHITE)])),
+            Model::GL_SPEC,
+        );
+        for (x, y) in [(3, 3), (4, 4)] {
+            assert_eq!(counts(stencil_at(&p, x, y)), [1], "({x},{y})");
+        }
     }
 }
 
