@@ -4,8 +4,9 @@
 //! pixels. Run it on two builds and compare the lines.
 //!
 //! `cargo run --release -p umbra-oracle --example digest -- [--generated N] [--corpus DIR]
-//! [--per-scene MODEL]`; `--per-scene` prints one scene's prediction digest a line under that
-//! model (a name below), to find the scenes a change moved.
+//! [--per-scene MODEL] [--values-only]`; `--per-scene` prints one scene's prediction digest a
+//! line under that model (a name below), to find the scenes a change moved; `--values-only`
+//! leaves the texels' rules out, to show that a change moved rules and no value.
 
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
@@ -34,9 +35,10 @@ fn models() -> Vec<(&'static str, Model)> {
     ]
 }
 
-/// Hashes what the prediction says: read-backs texel by texel (values, origins, rules),
-/// diagnostics and lints. Not the trace (see [`hash_trace`]) nor the peak texel count.
-fn hash_prediction(p: &Prediction, h: &mut DefaultHasher) {
+/// Hashes what the prediction says: read-backs texel by texel (values, origins, and rules
+/// unless `values_only`), diagnostics and lints. Not the trace (see [`hash_trace`]) nor the
+/// peak texel count.
+fn hash_prediction(p: &Prediction, values_only: bool, h: &mut DefaultHasher) {
     for r in &p.readbacks {
         (
             r.command,
@@ -46,7 +48,9 @@ fn hash_prediction(p: &Prediction, h: &mut DefaultHasher) {
             .hash(h);
         (r.plane.width, r.plane.height, r.plane.held()).hash(h);
         for t in r.plane.iter() {
-            t.rules.0.hash(h);
+            if !values_only {
+                t.rules.0.hash(h);
+            }
             t.alternatives.len().hash(h);
             for s in &t.alternatives {
                 s.origin.0.hash(h);
@@ -86,6 +90,7 @@ fn main() -> Result<(), String> {
     let mut generated = 1000;
     let mut corpus = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../cases/corpus"));
     let mut per_scene = None;
+    let mut values_only = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -101,6 +106,7 @@ fn main() -> Result<(), String> {
                 let model = models().into_iter().find(|(n, _)| *n == name);
                 per_scene = Some(model.ok_or(format!("--per-scene: no model {name}"))?.1);
             }
+            "--values-only" => values_only = true,
             other => return Err(format!("unknown argument {other}")),
         }
     }
@@ -109,7 +115,7 @@ fn main() -> Result<(), String> {
     if let Some(model) = per_scene {
         for s in &scenes {
             let mut h = DefaultHasher::new();
-            hash_prediction(&predict(s, model), &mut h);
+            hash_prediction(&predict(s, model), values_only, &mut h);
             println!("{} {:016x}", s.name, h.finish());
         }
         return Ok(());
@@ -122,11 +128,11 @@ fn main() -> Result<(), String> {
         );
         for s in &scenes {
             let p = predict(s, model);
-            hash_prediction(&p, &mut pred);
+            hash_prediction(&p, values_only, &mut pred);
             p.peak_texels.hash(&mut peak);
             for (x, y) in TRACED {
                 let e = explain(s, model, x, y);
-                hash_prediction(&e, &mut pred);
+                hash_prediction(&e, values_only, &mut pred);
                 hash_trace(&e, &mut trace);
             }
         }

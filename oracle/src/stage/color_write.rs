@@ -46,6 +46,11 @@ impl Executor<'_> {
             };
             let mask = self.ctx.color_mask[i];
             let state = self.ctx.blend[i];
+            // A channel the mask keeps (§17.4.2) or a blend reads (§17.3.6) brings the stored
+            // value's openness, and the rules that name it, into the value written.
+            if state.enabled || mask.contains(&false) {
+                rules = rules.union(plane.texel(x, y).rules);
+            }
             let src = if softpipe_several && !state.enabled {
                 snorm::softpipe_unblended(format, src)
             } else {

@@ -153,18 +153,21 @@ fn a_triangle_just_beyond_the_far_plane_is_open_by_precision_not_by_clipping() {
     assert!(!t.rules.contains(Rule::ClippedVertex), "{t:?}");
 }
 
+/// A triangle with a vertex inside the 4x4 viewport at (0.25, 0.25) whose two edges from it
+/// leave the viewport: clipping cuts them (new vertices), covering pixel (1, 1) well inside.
+fn cut_triangle() -> Vec<Vertex> {
+    vec![
+        vertex(4, 4, 0.25, 0.25, 0.5, vec![]),
+        vertex(4, 4, 12.0, 0.5, 0.5, vec![]),
+        vertex(4, 4, 0.5, 12.0, 0.5, vec![]),
+    ]
+}
+
 #[test]
 fn an_exact_colour_names_no_interpolation_or_clipping_rule() {
     // A flat colour over a triangle that clipping cuts: the colour does not depend on where
     // the new vertices land, so the covered pixel's value is exact and names no rule.
-    let p = drawn(
-        vec![
-            vertex(4, 4, -4.0, -4.0, 0.5, vec![]),
-            vertex(4, 4, 12.0, -4.0, 0.5, vec![]),
-            vertex(4, 4, -4.0, 12.0, 0.5, vec![]),
-        ],
-        Model::GL_SPEC,
-    );
+    let p = drawn(cut_triangle(), Model::GL_SPEC);
     let t = p.readbacks[0].plane.texel(1, 1);
     assert!(t.is_exact() && t.admits(&[255.0; 4], 4), "{t:?}");
     assert_eq!(t.rules, umbra_oracle::rule::Rules::NONE, "{t:?}");
@@ -189,4 +192,40 @@ fn a_vertex_at_w_below_zero_leaves_every_target_texel_open() {
             assert!(t.rules.contains(Rule::Unmodelled), "{model:?}: {t:?}");
         }
     }
+}
+
+#[test]
+fn a_masked_write_keeps_the_kept_channels_rules_and_adds_none_for_an_exact_colour() {
+    // Draw 1 leaves pixel (1, 1) open by interpolation (a varying colour between texel values);
+    // draw 2, red only through the colour mask, writes an exact value from a clipped triangle:
+    // the channels it keeps stay open and keep naming interpolation's rule (GL 4.6 §17.4.2),
+    // and nothing in the new value is clipping's.
+    let varying = |c: f32| vec![[c, 0.3, 0.7, 0.9]];
+    let interpolated = vec![
+        vertex(4, 4, 0.0, 0.0, 0.5, varying(0.1)),
+        vertex(4, 4, 4.0, 0.0, 0.5, varying(0.2)),
+        vertex(4, 4, 0.0, 4.0, 0.5, varying(0.3)),
+    ];
+    let scene = test_scene(
+        4,
+        4,
+        vec![
+            clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+            outputs(interpolated, vec![Source::Varying(0)]),
+            Command::ColorMask {
+                draw_buffer: None,
+                mask: [true, false, false, false],
+            },
+            flat(cut_triangle(), [1.0; 4]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&scene, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(1, 1);
+    assert!(!t.is_exact(), "{t:?}");
+    assert!(
+        t.rules.contains(Rule::FloatPrecision),
+        "the kept channels' rule: {t:?}"
+    );
+    assert!(!t.rules.contains(Rule::ClippedVertex), "{t:?}");
 }
