@@ -96,3 +96,48 @@ fn equal_redraw_by_another_program_passes_where_the_same_program_would() {
     }
     assert!(green > 40, "{green} green pixels");
 }
+
+#[test]
+fn each_triangle_of_a_draw_is_its_own_geometry() {
+    // A draw of three triangles at depth 0.5 covering pixel (0, 0): 0 and 2 (other shapes), 1
+    // elsewhere, written under ALWAYS, so the pixel holds triangle 2's depth. The same draw
+    // again under EQUAL: its triangle 0 meets triangle 2's depth, other geometry (Appendix A
+    // Rule 1 is about the same primitive), so the lint names it and the test is open.
+    use umbra_cases::conformance::kit::{
+        clear, depth_test, flat, pixel_triangle, test_scene, vertex,
+    };
+    use umbra_cases::ir::{Command, CompareFunc, ReadBuffer};
+    use umbra_oracle::lint::LintKind;
+    let mut triangles = pixel_triangle(4, 4, 0, 0, 0.5, &[]);
+    triangles.extend(pixel_triangle(4, 4, 2, 2, 0.5, &[]));
+    triangles.extend([
+        vertex(4, 4, 0.0, 0.0, 0.5, vec![]),
+        vertex(4, 4, 3.0, 0.0, 0.5, vec![]),
+        vertex(4, 4, 0.0, 1.5, 0.5, vec![]),
+    ]);
+    let scene = test_scene(
+        4,
+        4,
+        vec![
+            clear(Some([0.0, 0.0, 0.0, 1.0]), Some(1.0), None),
+            depth_test(CompareFunc::Always, true),
+            flat(triangles.clone(), [0.0, 1.0, 0.0, 1.0]),
+            depth_test(CompareFunc::Equal, false),
+            flat(triangles, [1.0, 0.0, 0.0, 1.0]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&scene, Model::GL_SPEC);
+    assert!(
+        p.lints
+            .iter()
+            .any(|l| l.command == 4 && matches!(l.kind, LintKind::DepthEqualNotInvariant { .. })),
+        "{:?}",
+        p.lints
+    );
+    // Triangle 2 passes at (0, 0) after it (the same primitive): red either way; where only
+    // triangle 1 drew, its redraw is the same primitive too: exactly red.
+    let t = p.readbacks[0].plane.texel(2, 2);
+    assert!(t.is_exact() && t.admits(&RED, 4), "{t:?}");
+    assert!(p.readbacks[0].plane.texel(0, 0).admits(&RED, 4));
+}
