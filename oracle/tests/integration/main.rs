@@ -27,6 +27,7 @@ mod draw_shortcut;
 mod driver_clipping;
 mod effects;
 mod error_order;
+mod footprint;
 mod joint_staleness;
 mod lecture_stencil;
 mod limits;
