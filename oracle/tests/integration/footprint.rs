@@ -123,3 +123,21 @@ fn a_draw_holds_two_candidates_per_covered_pixel_each_with_its_outputs() {
     assert_eq!(small.transient * 4, one);
     assert_eq!(small.written, DEFAULT_WRITTEN);
 }
+
+#[test]
+fn a_small_triangle_holds_its_bounding_box_with_a_pixel_of_slack_at_any_w() {
+    // pixel_triangle at (2, 1) on 8x8 spans x 2..3.75, y 1..2.75: boxes x 1..5 and y 0..4 with
+    // a pixel each side (clamped at 0), 16 pixels, an eighth of a full-viewport quad's 128.
+    let full = parts(
+        test_scene(8, 8, vec![]),
+        vec![flat(full_viewport(0.5), [1.0; 4])],
+    );
+    for w in [1.0f32, 2.0] {
+        let mut small = pixel_triangle(8, 8, 2, 1, 0.5, &[]);
+        for v in &mut small {
+            v.position = v.position.map(|c| c * w);
+        }
+        let fp = parts(test_scene(8, 8, vec![]), vec![flat(small, [1.0; 4])]);
+        assert_eq!(fp.transient * 8, full.transient, "w = {w}");
+    }
+}
