@@ -673,7 +673,7 @@ mod tests {
     }
 
     #[test]
-    fn a_depth_range_inside_outside_or_touching_the_depth_range() {
+    fn depths_inside_or_outside_the_depth_range_are_decided_and_touching_it_open() {
         let full = [0.0, 1.0];
         assert_eq!(test(0.0, false, [0.0, 1.0], full), Ok(true));
         assert_eq!(test(0.0, false, [-0.5, -0.1], full), Ok(false));
