@@ -177,3 +177,21 @@ fn gallivm_gl_blends_snorm8_in_integers() {
         assert_eq!(got, [127.0, 112.0, -2.0, -65.0], "{d:?}");
     }
 }
+
+#[test]
+fn softpipe_clamps_an_unblended_snorm_source_only_with_several_colour_buffers() {
+    // The corpus scene's pixel 2: blending off, an RGBA8_SNORM buffer drawn together with an
+    // RGBA16F one, source (-0.5, -1, 1.5, 0.25). softpipe's blend path clamps the source to
+    // [0, 1] (0, 0, 127, 32); llvmpipe converts it as given (-64, -127, 127, 32). Pixels 0 and 1
+    // (one buffer) go through the blend either way.
+    let scene =
+        umbra_cases::conformance::kit::corpus_scene("softpipe-snorm-blend-clamps-to-unorm.ron");
+    let pixel2 = |d: Driver| {
+        let p = umbra_oracle::predict(&scene, Model::profile(d));
+        let t = p.readbacks[0].plane.texel(2, 0);
+        assert!(t.is_exact(), "{d:?}: {t:?}");
+        t.alternatives[0].value.map(|r| r.lo)
+    };
+    assert_eq!(pixel2(Driver::Softpipe), [0.0, 0.0, 127.0, 32.0]);
+    assert_eq!(pixel2(Driver::Llvmpipe), [-64.0, -127.0, 127.0, 32.0]);
+}
