@@ -68,6 +68,14 @@ fn counts(t: &Texel) -> Vec<u32> {
 
 const WHITE: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
 
+/// Spec mode counts exactly one fragment at both tie pixels of the diagonal under `draws`.
+fn assert_diagonal_counted_once(draws: Vec<Command>) {
+    let p = predict(&test_scene(N, N, counting(draws)), Model::GL_SPEC);
+    for (x, y) in [(3, 3), (4, 4)] {
+        assert_eq!(counts(stencil_at(&p, x, y)), [1], "({x},{y})");
+    }
+}
+
 #[test]
 fn a_fold_over_a_shared_edge_admits_zero_one_or_two_fragments() {
     // Both third vertices lie below the diagonal: §14.6.1's rule does not apply, and each tie
@@ -90,13 +98,7 @@ fn a_triangle_and_its_mirror_image_cover_the_shared_edge_exactly_once() {
     // zero-area bug that drops both or draws both).
     let mut v = below(0.5);
     v.extend(mirrored(0.5));
-    let p = predict(
-        &test_scene(N, N, counting(vec![flat(v, WHITE)])),
-        Model::GL_SPEC,
-    );
-    for (x, y) in [(3, 3), (4, 4)] {
-        assert_eq!(counts(stencil_at(&p, x, y)), [1], "({x},{y})");
-    }
+    assert_diagonal_counted_once(vec![flat(v, WHITE)]);
 }
 
 #[test]
@@ -111,13 +113,7 @@ fn a_clipped_triangle_still_shares_its_unclipped_edge() {
         vec![pv.clone(), fv.clone(), qv.clone()],
     ] {
         vertices.extend(above(0.5));
-        let p = predict(
-            &test_scene(N, N, counting(vec![flat(vertices, WHITE)])),
-            Model::GL_SPEC,
-        );
-        for (x, y) in [(3, 3), (4, 4)] {
-            assert_eq!(counts(stencil_at(&p, x, y)), [1], "({x},{y})");
-        }
+        assert_diagonal_counted_once(vec![flat(vertices, WHITE)]);
     }
 }
 
@@ -125,11 +121,7 @@ fn a_clipped_triangle_still_shares_its_unclipped_edge() {
 fn quad_halves_in_two_consecutive_draws_cover_the_shared_edge_exactly_once() {
     // Two adjacent Draw commands with the same program: the edge is still shared (§14.6.1
     // speaks of polygons, not of one draw call).
-    let draws = vec![flat(below(0.5), WHITE), flat(above(0.5), WHITE)];
-    let p = predict(&test_scene(N, N, counting(draws)), Model::GL_SPEC);
-    for (x, y) in [(3, 3), (4, 4)] {
-        assert_eq!(counts(stencil_at(&p, x, y)), [1], "({x},{y})");
-    }
+    assert_diagonal_counted_once(vec![flat(below(0.5), WHITE), flat(above(0.5), WHITE)]);
 }
 
 /// A triangle covering pixels (3,3) and (4,4) well inside it.
