@@ -99,10 +99,11 @@ fn equal_redraw_by_another_program_passes_where_the_same_program_would() {
 
 #[test]
 fn each_triangle_of_a_draw_is_its_own_geometry() {
-    // A draw of three triangles at depth 0.5 covering pixel (0, 0): 0 and 2 (other shapes), 1
-    // elsewhere, written under ALWAYS, so the pixel holds triangle 2's depth. The same draw
-    // again under EQUAL: its triangle 0 meets triangle 2's depth, other geometry (Appendix A
-    // Rule 1 is about the same primitive), so the lint names it and the test is open.
+    // One draw of three triangles at depth 0.5: triangles 0 and 2 (different shapes) cover
+    // pixel (0, 0), triangle 1 covers (2, 2); under ALWAYS the pixel keeps triangle 2's depth.
+    // The same draw again under EQUAL: its triangle 0 meets triangle 2's depth, other geometry
+    // (Appendix A Rule 1 is about the same primitive), so the lint names it and the test is
+    // open there.
     use umbra_cases::conformance::kit::{
         clear, depth_test, flat, pixel_triangle, test_scene, vertex,
     };
