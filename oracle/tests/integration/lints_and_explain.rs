@@ -292,3 +292,21 @@ fn a_stencil_reference_outside_the_stencil_bits_is_linted_at_either_end() {
     assert_eq!(lints(-1, 0), [(1, -1, 8)]);
     assert_eq!(lints(0, 256), [(1, 256, 8)]);
 }
+
+#[test]
+fn explaining_within_limits_traces_what_explaining_without_them_does() {
+    // The limited forms run the same traced prediction when nothing is over its limit.
+    use umbra_oracle::{explain_pixels, explain_pixels_within, explain_within, Limits};
+    let scene = accumulation_feedback();
+    let model = Model::GL_SPEC;
+    let one = explain(&scene, model, 1, 2);
+    assert!(!one.trace.is_empty());
+    let within = explain_within(&scene, model, 1, 2, Limits::NONE).expect("no limit");
+    assert_eq!(within.trace, one.trace);
+    assert_eq!(within.lints, one.lints);
+    let pixels = [(3, 0), (1, 2), (3, 0)];
+    let several = explain_pixels(&scene, model, &pixels);
+    let within = explain_pixels_within(&scene, model, &pixels, Limits::NONE).expect("no limit");
+    assert!(several.trace.len() > one.trace.len());
+    assert_eq!(within.trace, several.trace);
+}
