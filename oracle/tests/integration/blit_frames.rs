@@ -241,3 +241,47 @@ fn an_overlapping_blit_the_scissor_empties_leaves_nothing_open() {
         assert_eq!(p, ramp(), "{scissor:?}");
     }
 }
+
+#[test]
+fn an_attachment_taller_than_the_intersection_is_undefined_above_it() {
+    // GL 4.6 §9.4.2: colour attachments 4x4 and 4x8 (the same width) make a 4x4 framebuffer;
+    // after a clear through it, the taller image's rows 4..8 are undefined in spec mode and
+    // keep what they held on the drivers.
+    use umbra_cases::conformance::kit::*;
+    use umbra_cases::ir::{AttachmentPoint, ColorBuffer, Command, FramebufferRef};
+    let mut s = test_scene(4, 8, vec![]);
+    s.textures = vec![
+        texture(Format::Rgba8, 4, 4, 1),
+        texture(Format::Rgba8, 4, 8, 1),
+    ];
+    s.framebuffers = vec![
+        fbo(vec![
+            (AttachmentPoint::Color(0), tex(0, 0)),
+            (AttachmentPoint::Color(1), tex(1, 0)),
+        ]),
+        texture_fbo(1, 0),
+    ];
+    let blue = [0.0, 0.0, 1.0, 1.0];
+    s.commands = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(1)),
+        clear(Some(blue), None, None),
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        Command::DrawBuffers(vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)]),
+        clear(Some([1.0; 4]), None, None),
+        Command::BindFramebuffer(FramebufferRef::Fbo(1)),
+    ];
+    s.commands.extend(read_color(ColorBuffer::Attachment(0)));
+    let anything = [17.0, 99.0, 201.0, 3.0];
+    let spec = predict(&s, Model::GL_SPEC);
+    let plane = &spec.readbacks[0].plane;
+    assert!(plane.texel(1, 2).is_exact() && plane.texel(1, 2).admits(&[255.0; 4], 4));
+    let above = plane.texel(1, 6);
+    assert!(above.admits(&anything, 4), "{above:?}");
+    assert!(above.rules.contains(Rule::UndefinedContents), "{above:?}");
+    let llvmpipe = predict(&s, Model::profile(Driver::Llvmpipe));
+    let t = llvmpipe.readbacks[0].plane.texel(1, 6);
+    assert!(
+        t.is_exact() && t.admits(&[0.0, 0.0, 255.0, 255.0], 4),
+        "{t:?}"
+    );
+}
