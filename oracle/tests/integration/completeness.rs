@@ -215,3 +215,30 @@ fn unsupported_by_driver_names_the_framebuffers_the_spec_allows_and_the_driver_r
         Vec::<u32>::new()
     );
 }
+
+#[test]
+fn the_default_framebuffer_takes_back_alone_or_none_as_its_draw_buffers() {
+    // GL 4.6 §17.4.1: BACK or NONE alone (glDrawBuffer), or only NONEs; BACK in a longer list
+    // is an error (INVALID_ENUM for glDrawBuffers, INVALID_OPERATION for glDrawBuffer).
+    let s = test_scene(
+        4,
+        4,
+        vec![
+            Command::DrawBuffers(vec![ColorBuffer::Back]),
+            Command::DrawBuffers(vec![ColorBuffer::None]),
+            Command::DrawBuffers(vec![ColorBuffer::None, ColorBuffer::None]),
+            Command::DrawBuffers(vec![ColorBuffer::Back, ColorBuffer::None]),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    for i in 0..3 {
+        assert_eq!(p.diagnostics_of(i), vec![vec![]], "command {i}");
+    }
+    assert_eq!(
+        p.diagnostics_of(3),
+        vec![
+            vec![Diagnostic::Error(GlError::InvalidOperation)],
+            vec![Diagnostic::Error(GlError::InvalidEnum)]
+        ]
+    );
+}
