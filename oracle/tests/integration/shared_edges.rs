@@ -302,3 +302,34 @@ fn colour_and_stencil_stay_joint_across_draws() {
     assert!(!t.admits(&[255.0, 0.0, 0.0, 255.0], 4), "{t:?}");
     assert_eq!(counts(stencil_at(&p, 3, 4)), [0, 1]);
 }
+
+#[test]
+fn a_masked_clear_keeps_the_rules_of_alternatives_it_leaves_apart_and_none_it_merges() {
+    // A lone triangle's tie pixels hold black (not drawn) or green (drawn) by FillRuleTie.
+    // Clearing red only leaves two values, still by that rule; clearing green only merges them
+    // into one exact value, which names no rule.
+    let green = [0.0, 1.0, 0.0, 1.0];
+    let masked_clear = |mask: [bool; 4]| {
+        let commands = vec![
+            clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+            flat(below(0.5), green),
+            Command::ColorMask {
+                draw_buffer: None,
+                mask,
+            },
+            clear(Some([1.0; 4]), None, None),
+            Command::ReadBack(ReadBuffer::Color),
+        ];
+        let p = predict(&test_scene(N, N, commands), Model::GL_SPEC);
+        p.readbacks[0].plane.texel(3, 3).clone()
+    };
+    let apart = masked_clear([true, false, false, false]);
+    assert_eq!(apart.alternatives.len(), 2, "{apart:?}");
+    assert!(
+        apart.rules.contains(umbra_oracle::rule::Rule::FillRuleTie),
+        "{apart:?}"
+    );
+    let merged = masked_clear([false, true, false, false]);
+    assert!(merged.is_exact(), "{merged:?}");
+    assert_eq!(merged.rules, umbra_oracle::rule::Rules::NONE, "{merged:?}");
+}
