@@ -333,3 +333,44 @@ fn a_masked_clear_keeps_the_rules_of_alternatives_it_leaves_apart_and_none_it_me
     assert!(merged.is_exact(), "{merged:?}");
     assert_eq!(merged.rules, umbra_oracle::rule::Rules::NONE, "{merged:?}");
 }
+
+#[test]
+fn a_stencil_clear_writes_through_the_front_write_mask() {
+    // GL 4.6 §17.4.3: the front write mask applies to the stencil clear. Pixel (3, 3) is a tie
+    // of a lone triangle counted by INCR: stencil 0 or 1 by FillRuleTie; (4, 3) inside: 1.
+    let masked_clear = |write_mask: u32| {
+        let mut commands = counting(vec![flat(below(0.5), WHITE)]);
+        let reads = commands.split_off(commands.len() - 2);
+        commands.extend([
+            stencil_both(StencilFace {
+                write_mask,
+                ..StencilFace::default()
+            }),
+            clear(None, None, Some(0xF6)),
+        ]);
+        commands.extend(reads);
+        predict(&test_scene(N, N, commands), Model::GL_SPEC)
+    };
+    // 0xF0: the clear's high bits over the counted low ones; the tie stays two values.
+    let p = masked_clear(0xF0);
+    assert_eq!(counts_over(stencil_at(&p, 4, 3), 0xF0), [1]);
+    let tie = stencil_at(&p, 3, 3);
+    assert_eq!(counts_over(tie, 0xF0), [0, 1], "{tie:?}");
+    assert!(
+        tie.rules.contains(umbra_oracle::rule::Rule::FillRuleTie),
+        "{tie:?}"
+    );
+    // 0: nothing written; 0xFF: the whole value, the tie merged into it.
+    let p = masked_clear(0);
+    assert_eq!(counts(stencil_at(&p, 4, 3)), [1]);
+    let p = masked_clear(0xFF);
+    let t = stencil_at(&p, 3, 3);
+    assert!(t.is_exact() && t.admits(&[246.0], 1), "{t:?}");
+}
+
+/// The counts of 0..=3 a stencil texel admits on top of the bits `base`.
+fn counts_over(t: &Texel, base: u32) -> Vec<u32> {
+    (0..=3)
+        .filter(|&k| t.admits(&[(base | k) as f64], 1))
+        .collect()
+}
