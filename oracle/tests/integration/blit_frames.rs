@@ -285,3 +285,50 @@ fn an_attachment_taller_than_the_intersection_is_undefined_above_it() {
         "{t:?}"
     );
 }
+
+#[test]
+fn a_depth_or_stencil_blit_between_different_formats_is_invalid_operation() {
+    // GL 4.6 §18.3.1: depth (stencil) formats of the read and draw buffers must match when
+    // the mask names depth (stencil). D24S8 -> D32F_S8 differs in both; D24S8 -> D24S8 not.
+    use umbra_cases::conformance::kit::*;
+    use umbra_cases::ir::{
+        Attachment, AttachmentPoint, Blit, BlitMask, Command, Diagnostic, FramebufferRef, GlError,
+    };
+    let blit_between = |to: Format, depth: bool, stencil: bool| {
+        let mut s = test_scene(4, 4, vec![]);
+        s.renderbuffers = vec![
+            renderbuffer(Format::Depth24Stencil8, 4, 4),
+            renderbuffer(to, 4, 4),
+        ];
+        s.framebuffers = (0..2)
+            .map(|r| {
+                fbo(vec![(
+                    AttachmentPoint::DepthStencil,
+                    Attachment::Renderbuffer(r),
+                )])
+            })
+            .collect();
+        s.commands = vec![
+            Command::BindReadFramebuffer(FramebufferRef::Fbo(0)),
+            Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
+            Command::Blit(Blit {
+                src: [0, 0, 4, 4],
+                dst: [0, 0, 4, 4],
+                mask: BlitMask {
+                    color: false,
+                    depth,
+                    stencil,
+                },
+                filter: Filter::Nearest,
+            }),
+        ];
+        predict(&s, Model::GL_SPEC).diagnostics_of(2)
+    };
+    let invalid = vec![vec![Diagnostic::Error(GlError::InvalidOperation)]];
+    assert_eq!(blit_between(Format::Depth32fStencil8, true, false), invalid);
+    assert_eq!(blit_between(Format::Depth32fStencil8, false, true), invalid);
+    assert_eq!(
+        blit_between(Format::Depth24Stencil8, true, true),
+        vec![vec![]]
+    );
+}
