@@ -470,3 +470,69 @@ fn each_stencil_class_keeps_its_own_outcome() {
     let c = color.texel(1, 0);
     assert!(c.admits(&[0.0; 4], 4) && c.admits(&[255.0; 4], 4), "{c:?}");
 }
+
+/// A pass class of a few indices is a small hull, and a later test takes it one index at a
+/// time. Stencil 0, then any index where a blit overlapped itself; LESS ref 250 with REPLACE on
+/// failure and KEEP on pass leaves 250 or the pass class's hull 251..=255. Then EQUAL ref 253
+/// with INVERT on failure and KEEP on pass: by hand 250 -> 5, 251 -> 4, 252 -> 3, 253 stays,
+/// 254 -> 1, 255 -> 0. 2 is no index's result (253 passes); the hull's five indices, tested
+/// as classes again, would admit it (the enumeration threshold as `==`, or with `+` for `-`).
+#[test]
+fn a_small_stored_hull_is_tested_index_by_index() {
+    let face = |func, reference, sfail| StencilFace {
+        func,
+        reference,
+        value_mask: 0xFF,
+        write_mask: 0xFF,
+        sfail,
+        dpfail: StencilOp::Keep,
+        dppass: StencilOp::Keep,
+    };
+    let test = |front| {
+        Command::Stencil(StencilState {
+            enabled: true,
+            front,
+            back: StencilFace::default(),
+        })
+    };
+    let cover = || {
+        flat(
+            quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw),
+            [1.0; 4],
+        )
+    };
+    let scene = test_scene(
+        4,
+        2,
+        vec![
+            Command::Clear(Clear {
+                color: Some([0.0; 4]),
+                stencil: Some(0),
+                ..Clear::default()
+            }),
+            Command::Blit(Blit {
+                src: [0, 0, 2, 2],
+                dst: [1, 0, 3, 2],
+                mask: BlitMask {
+                    color: false,
+                    depth: false,
+                    stencil: true,
+                },
+                filter: Filter::Nearest,
+            }),
+            test(face(CompareFunc::Less, 250, StencilOp::Replace)),
+            cover(),
+            test(face(CompareFunc::Equal, 253, StencilOp::Invert)),
+            cover(),
+            Command::ReadBack(ReadBuffer::Stencil),
+        ],
+    );
+    let stencil = &predict(&scene, Model::GL_SPEC).readbacks[0].plane;
+    let t = stencil.texel(1, 0);
+    for index in [5.0, 4.0, 3.0, 253.0, 1.0, 0.0] {
+        assert!(t.admits(&[index], 1), "{index}: {t:?}");
+    }
+    for gone in [2.0, 6.0, 250.0, 251.0] {
+        assert!(!t.admits(&[gone], 1), "{gone}: {t:?}");
+    }
+}
