@@ -19,6 +19,7 @@ use crate::lint::{Lint, LintKind};
 use crate::memory::{ImageId, Memory};
 use crate::mipmap;
 use crate::model::{Driver, Model};
+use crate::outcome::stencil_sample;
 use crate::prediction::{ExpectedDiagnostics, ExpectedReadback, Prediction};
 use crate::range::Range;
 use crate::rule::{Rule, Rules};
@@ -554,15 +555,6 @@ impl Executor<'_> {
             return;
         };
         let full = (1u32 << bits) - 1;
-        let stencil_sample = |v: u32| Sample {
-            value: [
-                Range::exact(v as f64),
-                Range::exact(0.0),
-                Range::exact(0.0),
-                Range::exact(0.0),
-            ],
-            origin: Origin::default(),
-        };
         plane.for_each_in(pixels, |t| {
             if mask & full == full {
                 *t = Texel::exact(stencil_sample(value).value);
