@@ -366,6 +366,11 @@ fn a_stencil_clear_writes_through_the_front_write_mask() {
     let p = masked_clear(0xFF);
     let t = stencil_at(&p, 3, 3);
     assert!(t.is_exact() && t.admits(&[246.0], 1), "{t:?}");
+    // 0x01: the clear's 0 over the counted bit merges the tie into one exact 0, by no rule.
+    let p = masked_clear(0x01);
+    let t = stencil_at(&p, 3, 3);
+    assert!(t.is_exact() && t.admits(&[0.0], 1), "{t:?}");
+    assert_eq!(t.rules, umbra_oracle::rule::Rules::NONE, "{t:?}");
 }
 
 /// The counts of 0..=3 a stencil texel admits on top of the bits `base`.
