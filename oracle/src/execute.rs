@@ -681,9 +681,7 @@ impl Executor<'_> {
         let model = self.model;
         let levels = &mut self.memory.textures[t as usize];
         let mut planes: Vec<_> = levels.iter_mut().filter_map(|l| l.color.take()).collect();
-        if planes.len() > 1 {
-            mipmap::generate(model, &mut planes);
-        }
+        mipmap::generate(model, &mut planes);
         for (l, p) in levels.iter_mut().zip(planes) {
             l.color = Some(p);
             // Written other than by a draw: its joint records are stale (outcome.rs).
