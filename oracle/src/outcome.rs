@@ -2,9 +2,9 @@
 //! a depth sample and a stencil value that hold together. The planes keep each aspect's values
 //! (the marginals of the outcomes); [`JointRecord`]s keep the tuples where they are correlated.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+use std::hash::Hasher;
 
+use rustc_hash::{FxHashMap, FxHasher};
 use smallvec::SmallVec;
 
 use crate::memory::{ImageId, Memory};
@@ -77,33 +77,9 @@ pub struct JointRecord {
     pub outcomes: Outcomes,
 }
 
-/// The pixels whose outcomes are correlated, by position.
-pub type JointTable = HashMap<(u32, u32), JointRecord, BuildHasherDefault<PixelHasher>>;
-
-/// FxHash's multiplicative step over a pixel's coordinates: the keys are small integers no
-/// adversary picks, so SipHash's cost buys nothing.
-#[derive(Default)]
-pub struct PixelHasher(u64);
-
-impl PixelHasher {
-    fn add(&mut self, word: u64) {
-        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-}
-
-impl Hasher for PixelHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        bytes.iter().for_each(|b| self.add(*b as u64));
-    }
-
-    fn write_u32(&mut self, n: u32) {
-        self.add(n as u64);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
+/// The pixels whose outcomes are correlated, by position (FxHash: the keys are small integers
+/// no adversary picks, so SipHash's cost buys nothing).
+pub type JointTable = FxHashMap<(u32, u32), JointRecord>;
 
 fn stamps(memory: &Memory, targets: &TargetSet) -> SmallVec<[u64; 3]> {
     targets.images().map(|id| memory.image(id).writes).collect()
@@ -319,7 +295,7 @@ pub fn distinct_hashed(
     values: impl Iterator<Item = Sample>,
 ) -> SmallVec<[Sample; 1]> {
     let hash = |v: &Sample| {
-        let mut h = PixelHasher::default();
+        let mut h = FxHasher::default();
         hash_sample(&mut h, &Some(*v));
         h.finish()
     };
@@ -339,8 +315,7 @@ fn extend_hashed<T>(
     same: impl Fn(&T, &T) -> bool,
     mut merge: impl FnMut(&mut T, T),
 ) {
-    let mut index: HashMap<u64, SmallVec<[usize; 1]>, BuildHasherDefault<PixelHasher>> =
-        HashMap::default();
+    let mut index: FxHashMap<u64, SmallVec<[usize; 1]>> = FxHashMap::default();
     for (i, kept) in set.iter().enumerate() {
         index.entry(hash(kept)).or_default().push(i);
     }
@@ -364,7 +339,7 @@ fn same_outcome(p: &PixelOutcome, o: &PixelOutcome) -> bool {
 /// A hash of an outcome's values that equal outcomes share: zeros of either sign hash alike,
 /// as they compare equal.
 fn value_hash(o: &PixelOutcome) -> u64 {
-    let mut h = PixelHasher::default();
+    let mut h = FxHasher::default();
     o.colors.iter().for_each(|s| hash_sample(&mut h, s));
     hash_sample(&mut h, &o.depth);
     hash_sample(&mut h, &o.stencil);
@@ -372,16 +347,16 @@ fn value_hash(o: &PixelOutcome) -> u64 {
 }
 
 /// Adds a sample, or its absence, to `h`: equal samples (zeros of either sign) add alike.
-fn hash_sample(h: &mut PixelHasher, s: &Option<Sample>) {
+fn hash_sample(h: &mut FxHasher, s: &Option<Sample>) {
     match s {
-        None => h.add(0),
+        None => h.write_u64(0),
         Some(s) => {
-            h.add(1);
+            h.write_u64(1);
             for r in &s.value {
-                h.add(bits(r.lo));
-                h.add(bits(r.hi));
+                h.write_u64(bits(r.lo));
+                h.write_u64(bits(r.hi));
             }
-            h.add(s.origin.0);
+            h.write_u64(s.origin.0);
         }
     }
 }
