@@ -108,13 +108,17 @@ impl Executor<'_> {
         let held = |v: &Sample| old.alternatives.iter().any(|o| same_bits(o, v));
         let same =
             old.alternatives.len() == 1 + others.len() && held(&first) && others.iter().all(held);
-        // The values' own rules, and where they are several the splits' and the old ones.
+        // The values' own rules; where they are several, or carried over from the pixel's
+        // outcomes rather than written (an aspect merged into its hull past MAX_OUTCOMES), the
+        // splits' and the old ones too.
         let several = !others.is_empty();
-        let rules = written.unwrap_or(Rules::NONE).union(if several {
-            why.union(old.rules)
-        } else {
-            Rules::NONE
-        });
+        let rules = written
+            .unwrap_or(Rules::NONE)
+            .union(if several || written.is_none() {
+                why.union(old.rules)
+            } else {
+                Rules::NONE
+            });
         if same {
             // Written again with the values it held: what leaves the new ones open counts too.
             if written.is_some() && !old.is_exact() && old.rules.union(rules) != old.rules {

@@ -536,3 +536,98 @@ fn a_small_stored_hull_is_tested_index_by_index() {
         assert!(!t.admits(&[gone], 1), "{gone}: {t:?}");
     }
 }
+
+/// A pixel whose joint record went stale is read as the product of its aspects' values; past
+/// MAX_OUTCOMES (32) combinations the widest aspect is merged into its hull
+/// (Rule::MergedAlternatives). Stencil 0 and black, then any index where a blit overlapped
+/// itself; a white quad under LESS ref 247 (REPLACE on failure, KEEP on pass) leaves (black,
+/// 247) or (white, 248..=255); a green quad under EQUAL ref 250 with INCR either way leaves
+/// (black, 248), (green, 251) and white with 249, 250 and 252..=255; a blue quad under EQUAL
+/// 253 and a red one under EQUAL 255 (KEEP) recolour those two: 5 colours, 8 indices, 8
+/// tuples. A depth clear rewrites the depth/stencil image other than by a draw, so the next
+/// quad (no tests, colour masked) reads 5 x 8 = 40 combinations: the 8 indices become the one
+/// range 248..=255, every index still admitted, and the colours stay five.
+#[test]
+fn a_stale_pixel_past_max_outcomes_merges_its_widest_aspect() {
+    let face = |func, reference, sfail, dppass| StencilFace {
+        func,
+        reference,
+        value_mask: 0xFF,
+        write_mask: 0xFF,
+        sfail,
+        dpfail: StencilOp::Keep,
+        dppass,
+    };
+    let test = |front| {
+        Command::Stencil(StencilState {
+            enabled: true,
+            front,
+            back: StencilFace::default(),
+        })
+    };
+    let equal = |reference, op| test(face(CompareFunc::Equal, reference, op, op));
+    let cover = |color| flat(quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw), color);
+    let (white, green, blue, red) = (
+        [1.0; 4],
+        [0.0, 1.0, 0.0, 1.0],
+        [0.0, 0.0, 1.0, 1.0],
+        [1.0, 0.0, 0.0, 1.0],
+    );
+    let scene = test_scene(
+        4,
+        2,
+        vec![
+            Command::Clear(Clear {
+                color: Some([0.0, 0.0, 0.0, 1.0]),
+                stencil: Some(0),
+                depth: Some(1.0),
+            }),
+            Command::Blit(Blit {
+                src: [0, 0, 2, 2],
+                dst: [1, 0, 3, 2],
+                mask: BlitMask {
+                    color: false,
+                    depth: false,
+                    stencil: true,
+                },
+                filter: Filter::Nearest,
+            }),
+            test(face(
+                CompareFunc::Less,
+                247,
+                StencilOp::Replace,
+                StencilOp::Keep,
+            )),
+            cover(white),
+            equal(250, StencilOp::Incr),
+            cover(green),
+            equal(253, StencilOp::Keep),
+            cover(blue),
+            equal(255, StencilOp::Keep),
+            cover(red),
+            Command::Clear(Clear {
+                depth: Some(0.5),
+                ..Clear::default()
+            }),
+            Command::Stencil(StencilState::default()),
+            Command::ColorMask {
+                draw_buffer: None,
+                mask: [false; 4],
+            },
+            cover(white),
+            Command::ReadBack(ReadBuffer::Stencil),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&scene, Model::GL_SPEC);
+    let (stencil, color) = (&p.readbacks[0].plane, &p.readbacks[1].plane);
+    let t = stencil.texel(1, 0);
+    assert_eq!(t.alternatives.len(), 1, "{t:?}");
+    for index in 248..=255 {
+        assert!(t.admits(&[index as f64], 1), "{index}: {t:?}");
+    }
+    assert!(!t.admits(&[247.0], 1), "{t:?}");
+    assert!(t.rules.contains(Rule::MergedAlternatives), "{t:?}");
+    let c = color.texel(1, 0);
+    assert_eq!(c.alternatives.len(), 5, "{c:?}");
+}
