@@ -183,27 +183,18 @@ fn product(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
         texel: id.and_then(|id| texel(memory, id, aspect, x, y)),
         merged: None,
     };
-    let colors: SmallVec<[Marginal; 1]> = targets
+    let mut colors: SmallVec<[Marginal; 1]> = targets
         .colors
         .iter()
         .map(|id| plane(*id, Aspect::Color))
         .collect();
     let mut depth = plane(targets.depth, Aspect::Depth);
     let mut stencil = plane(targets.stencil, Aspect::Stencil);
-    let first = |m: &Marginal| m.values().first().copied();
-    let one = PixelOutcome {
-        colors: colors.iter().map(first).collect(),
-        depth: first(&depth),
-        stencil: first(&stencil),
-        why: Rules::NONE,
-        tags: SmallVec::new(),
-    };
     let single = |m: &Marginal| m.values().len() <= 1;
     // Every aspect holds one value: the common case, and every profile's.
     if colors.iter().all(single) && single(&depth) && single(&stencil) {
-        return smallvec::smallvec![one];
+        return smallvec::smallvec![first_values(&colors, &depth, &stencil, Rules::NONE)];
     }
-    let mut colors = colors;
     let count = |c: &[Marginal], d: &Marginal, s: &Marginal| {
         c.iter().map(Marginal::count).product::<usize>() * d.count() * s.count()
     };
@@ -228,18 +219,12 @@ fn product(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
         .fold(why, |r, m| {
             r.union(m.texel.map_or(Rules::NONE, |t| t.rules))
         });
-    let mut out: Outcomes = smallvec::smallvec![PixelOutcome { why, ..one }];
+    // Each aspect of one value (a merged one's hull) as every outcome holds it; then the
+    // outcomes split by each aspect of several.
+    let mut out: Outcomes = smallvec::smallvec![first_values(&colors, &depth, &stencil, why)];
     let buffers = colors.len();
     for (i, m) in colors.iter().chain([&depth, &stencil]).enumerate() {
-        if m.values().len() <= 1 {
-            for o in &mut out {
-                let v = m.values().first().copied();
-                match i {
-                    _ if i < buffers => o.colors[i] = v,
-                    _ if i == buffers => o.depth = v,
-                    _ => o.stencil = v,
-                }
-            }
+        if single(m) {
             continue;
         }
         let mut next = Outcomes::new();
@@ -257,6 +242,23 @@ fn product(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
         out = next;
     }
     out
+}
+
+/// The outcome holding each aspect's first value.
+fn first_values(
+    colors: &[Marginal],
+    depth: &Marginal,
+    stencil: &Marginal,
+    why: Rules,
+) -> PixelOutcome {
+    let first = |m: &Marginal| m.values().first().copied();
+    PixelOutcome {
+        colors: colors.iter().map(first).collect(),
+        depth: first(depth),
+        stencil: first(stencil),
+        why,
+        tags: SmallVec::new(),
+    }
 }
 
 /// Adds `o` unless an equal outcome is there (their reasons joined).
