@@ -379,3 +379,51 @@ fn counts_over(t: &Texel, base: u32) -> Vec<u32> {
         .filter(|&k| t.admits(&[(base | k) as f64], 1))
         .collect()
 }
+
+/// The same quad (halves red and green, each with its colour in a varying) drawn twice with
+/// ONE, ONE blending, `between` the two draws, and read back.
+fn quad_twice(between: Vec<Command>) -> Prediction {
+    let half = |vertices: Vec<Vertex>, c: [f32; 4]| {
+        vertices.into_iter().map(move |mut vtx| {
+            vtx.varyings = vec![c];
+            vtx
+        })
+    };
+    let quad = || {
+        Command::Draw(Draw {
+            vertices: half(below(0.5), [1.0, 0.0, 0.0, 0.0])
+                .chain(half(above(0.5), [0.0, 1.0, 0.0, 0.0]))
+                .collect(),
+            program: Program::Outputs(vec![Source::Varying(0)]),
+        })
+    };
+    let mut commands = vec![
+        clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
+        blend_all(BlendEquation::Add, BlendFactor::One, BlendFactor::One),
+        quad(),
+    ];
+    commands.extend(between);
+    commands.extend([quad(), Command::ReadBack(ReadBuffer::Color)]);
+    predict(&test_scene(N, N, commands), Model::GL_SPEC)
+}
+
+/// GL 4.6 Appendix A Rule 1: a tie pixel of the quad gets the same half both times, red or
+/// green (each saturated twice), never yellow (one of each).
+fn assert_the_same_half_twice(p: &Prediction) {
+    for (x, y) in [(3, 3), (4, 4)] {
+        let t = p.readbacks.last().expect("a read-back").plane.texel(x, y);
+        assert!(t.admits(&[255.0, 0.0, 0.0, 255.0], 4), "({x},{y}): {t:?}");
+        assert!(t.admits(&[0.0, 255.0, 0.0, 255.0], 4), "({x},{y}): {t:?}");
+        assert!(
+            !t.admits(&[255.0, 255.0, 0.0, 255.0], 4),
+            "({x},{y}): {t:?}"
+        );
+    }
+}
+
+#[test]
+fn a_pair_drawn_again_decides_its_shared_edge_the_same_way() {
+    // A read-back between the draws: each outcome of the first keeps its pair tag (the halves'
+    // values differ, so `settle` keeps them apart), and the second draw follows it.
+    assert_the_same_half_twice(&quad_twice(vec![Command::ReadBack(ReadBuffer::Color)]));
+}
