@@ -76,7 +76,10 @@ type Side = (usize, Option<bool>);
 
 /// The pair role of each fragment (by index): two tie fragments of different triangles on one
 /// shared edge whose third vertices lie on opposite sides of it. A fold (both on one side) is
-/// no pair: 0, 1 or 2 fragments are all allowed there. A fragment is in one pair at most.
+/// no pair: 0, 1 or 2 fragments are all allowed there. A fragment is in one pair at most; where
+/// more than two lie on one edge (a quad drawn twice in one batch), each is paired with the
+/// next one after it that may be: GL 4.6 §14.6.1 requires exactly one of every two on either
+/// side, so any of those pairs is a constraint the spec makes.
 pub fn pair(fragments: &[TieFragment]) -> Vec<Option<PairRole>> {
     let mut by_key: HashMap<(i64, i64, EdgeKey), Vec<Side>> = HashMap::new();
     for (i, f) in fragments.iter().enumerate() {
@@ -90,30 +93,31 @@ pub fn pair(fragments: &[TieFragment]) -> Vec<Option<PairRole>> {
     let mut keys: Vec<_> = by_key.into_iter().collect();
     keys.sort_by_key(|(k, _)| *k);
     let mut roles = vec![None; fragments.len()];
-    for (_, ids) in keys {
-        let &[(a, side_a), (b, side_b)] = ids.as_slice() else {
-            continue;
-        };
+    let pairable = |roles: &[Option<PairRole>], (a, side_a): Side, (b, side_b): Side| {
         let (fa, fb) = (&fragments[a], &fragments[b]);
         let opposite = matches!((side_a, side_b), (Some(p), Some(q)) if p != q);
-        if !opposite
-            || fa.triangle == fb.triangle
-            || !fa.only_tie
-            || !fb.only_tie
-            || roles[a].is_some()
-            || roles[b].is_some()
-        {
-            continue;
-        }
-        let exactly_one = fa.edges.len() == 1 && fb.edges.len() == 1;
-        let (first, second) = (a.min(b), a.max(b));
-        let pair = fragments[first].geometry.rotate_left(17) ^ fragments[second].geometry;
-        for (i, first) in [(first, true), (second, false)] {
-            roles[i] = Some(PairRole {
-                pair,
-                first,
-                exactly_one,
-            });
+        opposite
+            && fa.triangle != fb.triangle
+            && fa.only_tie
+            && fb.only_tie
+            && roles[a].is_none()
+            && roles[b].is_none()
+    };
+    for (_, ids) in keys {
+        for (k, &one) in ids.iter().enumerate() {
+            let Some(&other) = ids[k + 1..].iter().find(|&&o| pairable(&roles, one, o)) else {
+                continue;
+            };
+            let (a, b) = (one.0, other.0);
+            let exactly_one = fragments[a].edges.len() == 1 && fragments[b].edges.len() == 1;
+            let pair = fragments[a].geometry.rotate_left(17) ^ fragments[b].geometry;
+            for (i, first) in [(a, true), (b, false)] {
+                roles[i] = Some(PairRole {
+                    pair,
+                    first,
+                    exactly_one,
+                });
+            }
         }
     }
     roles
@@ -281,10 +285,43 @@ mod tests {
     }
 
     #[test]
-    fn three_fragments_on_one_edge_make_no_pair() {
+    fn a_third_fragment_on_a_paired_edge_is_left_unpaired() {
+        // 0 and 1 lie on either side; 2 lies on 1's side (a fold with it) and 0 is taken.
         let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
         let roles = pair(&[tie(0, 10, &left), tie(1, 11, &right), tie(2, 12, &right)]);
-        assert_eq!(roles, [None, None, None]);
+        let (Some(a), Some(b)) = (roles[0], roles[1]) else {
+            panic!("not paired: {roles:?}");
+        };
+        assert!(a.first && !b.first && a.pair == b.pair, "{roles:?}");
+        assert_eq!(roles[2], None);
+    }
+
+    #[test]
+    fn a_quad_drawn_twice_in_one_batch_makes_the_same_pair_twice() {
+        // Each draw's halves pair with each other, in order, under one pair id (the same
+        // geometry), so the second draw follows the first's choice.
+        let (left, right) = ([side(EDGE, true)], [side(EDGE, false)]);
+        let roles = pair(&[
+            tie(0, 10, &left),
+            tie(1, 11, &right),
+            tie(2, 10, &left),
+            tie(3, 11, &right),
+        ]);
+        let roles: Vec<PairRole> = roles.into_iter().map(|r| r.expect("paired")).collect();
+        let firsts: Vec<bool> = roles.iter().map(|r| r.first).collect();
+        assert_eq!(firsts, [true, false, true, false]);
+        assert!(roles
+            .iter()
+            .all(|r| r.pair == roles[0].pair && r.exactly_one));
+        // Sides in the order left, left, right, right: each left with the next right.
+        let roles = pair(&[
+            tie(0, 10, &left),
+            tie(1, 10, &left),
+            tie(2, 11, &right),
+            tie(3, 11, &right),
+        ]);
+        let firsts: Vec<_> = roles.iter().map(|r| r.map(|r| r.first)).collect();
+        assert_eq!(firsts, [Some(true), Some(true), Some(false), Some(false)]);
     }
 
     #[test]

@@ -427,3 +427,10 @@ fn a_pair_drawn_again_decides_its_shared_edge_the_same_way() {
     // values differ, so `settle` keeps them apart), and the second draw follows it.
     assert_the_same_half_twice(&quad_twice(vec![Command::ReadBack(ReadBuffer::Color)]));
 }
+
+#[test]
+fn a_pair_drawn_again_in_the_same_batch_decides_the_same_way() {
+    // No command between the draws: one batch, four fragments on the edge at each tie pixel.
+    // Each draw's halves pair under the same pair id, so the second follows the first.
+    assert_the_same_half_twice(&quad_twice(vec![]));
+}
