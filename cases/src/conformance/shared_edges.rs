@@ -98,6 +98,20 @@ fn two_draws() -> Scene {
     counted("raster-shared-edges-quad-halves-two-draws", draws)
 }
 
+/// The same quad (lower half red, upper half green) in two adjacent draws under ONE, ONE: each
+/// draw gives the diagonal exactly one fragment, and the same one both times (Appendix A
+/// Rule 1): red or green, stencil 2, never yellow.
+fn quad_twice() -> Scene {
+    let (red, green) = ([1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0]);
+    let quad = || varying(joined(below(0.5, red), above(0.5, green)));
+    let draws = vec![
+        blend_all(BlendEquation::Add, BlendFactor::One, BlendFactor::One),
+        quad(),
+        quad(),
+    ];
+    counted("raster-shared-edges-quad-drawn-twice-additive", draws)
+}
+
 /// One draw: lower half (red, near), a quad over everything (blue), upper half (green, far),
 /// depth LESS with writes: red or blue at the diagonal, never green.
 fn between_depth() -> Scene {
@@ -204,6 +218,7 @@ pub fn all() -> Vec<Scene> {
         fold(),
         mirror(),
         two_draws(),
+        quad_twice(),
         between_depth(),
         between_additive(),
         joint_in_a_draw(),
