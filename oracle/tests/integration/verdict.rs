@@ -96,3 +96,62 @@ fn storage_never_written_admits_nan() {
     assert!(!umbra_oracle::range::Range::new(0.0, 1.0).contains(f64::NAN));
     assert!(!umbra_oracle::range::Range::new(f64::NEG_INFINITY, 0.0).contains(f64::NAN));
 }
+
+#[test]
+fn a_missing_read_back_is_a_problem_unless_it_may_fail() {
+    let none = RunOutput::default();
+    let v = judge(&prediction(), &none);
+    assert_eq!(v.problems, ["command 0: no read-back returned"], "{v:?}");
+    let mut optional = prediction();
+    optional.readbacks[0].optional = true;
+    let v = judge(&optional, &none);
+    assert!(v.problems.is_empty() && v.passed(), "{v:?}");
+}
+
+#[test]
+fn a_read_back_of_another_size_or_channel_count_is_a_problem() {
+    // Each dimension on its own: 2 wide, 2 high, 3 channels against 3x3x4.
+    for (width, height, channels) in [(2, 3, 4), (3, 2, 4), (3, 3, 3)] {
+        let mut out = output(&[]);
+        let image = &mut out.readbacks[0].image;
+        (image.width, image.height, image.channels) = (width, height, channels);
+        let v = judge(&prediction(), &out);
+        assert_eq!(
+            v.problems,
+            [format!(
+                "command 0: read back {width}x{height}x{channels}, expected 3x3x4"
+            )],
+            "{v:?}"
+        );
+    }
+}
+
+#[test]
+fn diagnostics_are_judged_command_by_command() {
+    use umbra_cases::ir::{Diagnostic, GlError};
+    use umbra_oracle::prediction::ExpectedDiagnostics;
+    // Command 2 may report INVALID_OPERATION; every other command must report nothing.
+    let mut p = prediction();
+    p.diagnostics = vec![ExpectedDiagnostics {
+        command: 2,
+        alternatives: vec![vec![Diagnostic::Error(GlError::InvalidOperation)]],
+    }];
+    let with = |diagnostics: Vec<(usize, Diagnostic)>| {
+        let mut out = output(&[]);
+        out.diagnostics = diagnostics;
+        judge(&p, &out)
+    };
+    let invalid = Diagnostic::Error(GlError::InvalidOperation);
+    assert!(with(vec![(2, invalid.clone())]).passed());
+    // Reported after command 3 instead: 2 missed it and 3 has one it may not have.
+    let v = with(vec![(3, invalid.clone())]);
+    assert_eq!(v.problems.len(), 2, "{v:?}");
+    assert!(
+        v.problems[0].starts_with("command 2: diagnostics []"),
+        "{v:?}"
+    );
+    assert!(
+        v.problems[1].starts_with("command 3: diagnostics [Error(InvalidOperation)]"),
+        "{v:?}"
+    );
+}
