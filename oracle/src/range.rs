@@ -141,3 +141,17 @@ impl std::ops::Mul for Range {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Range;
+
+    #[test]
+    fn interval_arithmetic_takes_the_extreme_ends() {
+        let (a, b) = (Range::new(1.0, 2.0), Range::new(0.5, 1.0));
+        // [1, 2] - [0.5, 1]: the least is 1 - 1, the most 2 - 0.5.
+        assert_eq!(a - b, Range::new(0.0, 1.5));
+        assert_eq!(a + b, Range::new(1.5, 3.0));
+        assert_eq!(b - a, Range::new(-1.5, 0.0));
+    }
+}
