@@ -153,5 +153,17 @@ mod tests {
         assert_eq!(a - b, Range::new(0.0, 1.5));
         assert_eq!(a + b, Range::new(1.5, 3.0));
         assert_eq!(b - a, Range::new(-1.5, 0.0));
+        // A product's ends are among the four products of ends: [-1, 2] x [3, 4].
+        assert_eq!(
+            Range::new(-1.0, 2.0) * Range::new(3.0, 4.0),
+            Range::new(-4.0, 8.0)
+        );
+    }
+
+    #[test]
+    fn an_unbounded_side_times_an_exact_zero_is_zero() {
+        let zero = Range::exact(0.0);
+        assert_eq!(Range::ANY * zero, zero);
+        assert_eq!(zero * Range::new(f64::NEG_INFINITY, 1.0), zero);
     }
 }
