@@ -343,6 +343,44 @@ fn op_for_picks_by_outcome() {
     assert_eq!(op_for(&f, true, true), StencilOp::Replace);
 }
 
+/// A stencil blit of [0, 2) x [0, 2) onto [1, 3) x [0, 2) of the same buffer: it overlaps
+/// itself, so any index may be there (§18.3.1).
+fn overlapping_stencil_blit() -> Command {
+    Command::Blit(Blit {
+        src: [0, 0, 2, 2],
+        dst: [1, 0, 3, 2],
+        mask: BlitMask {
+            color: false,
+            depth: false,
+            stencil: true,
+        },
+        filter: Filter::Nearest,
+    })
+}
+
+/// The front faces' stencil test `func` against `reference` with full masks, `sfail` and
+/// `dppass` (KEEP where depth fails).
+fn front_test(func: CompareFunc, reference: i32, sfail: StencilOp, dppass: StencilOp) -> Command {
+    Command::Stencil(StencilState {
+        enabled: true,
+        front: StencilFace {
+            func,
+            reference,
+            value_mask: 0xFF,
+            write_mask: 0xFF,
+            sfail,
+            dpfail: StencilOp::Keep,
+            dppass,
+        },
+        back: StencilFace::default(),
+    })
+}
+
+/// A quad over the whole 4x2 target in `color`.
+fn cover(color: [f32; 4]) -> Command {
+    flat(quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw), color)
+}
+
 /// A 4x2 scene: colour 0 and stencil `clear`, then a stencil blit of [0, 2) x [0, 2) onto
 /// [1, 3) x [0, 2) of the same buffer (it overlaps itself: any index there, §18.3.1), the
 /// stencil test `func` against `reference` through `value_mask` on front faces with REPLACE on
@@ -366,25 +404,13 @@ fn open_stencil_scene(clear: i32, func: CompareFunc, reference: i32, value_mask:
                 stencil: Some(clear),
                 ..Clear::default()
             }),
-            Command::Blit(Blit {
-                src: [0, 0, 2, 2],
-                dst: [1, 0, 3, 2],
-                mask: BlitMask {
-                    color: false,
-                    depth: false,
-                    stencil: true,
-                },
-                filter: Filter::Nearest,
-            }),
+            overlapping_stencil_blit(),
             Command::Stencil(StencilState {
                 enabled: true,
                 front: face,
                 back: StencilFace::default(),
             }),
-            flat(
-                quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw),
-                [1.0; 4],
-            ),
+            cover([1.0; 4]),
             Command::ReadBack(ReadBuffer::Stencil),
             Command::ReadBack(ReadBuffer::Color),
         ],
@@ -479,28 +505,6 @@ fn each_stencil_class_keeps_its_own_outcome() {
 /// as classes again, would admit it (the enumeration threshold as `==`, or with `+` for `-`).
 #[test]
 fn a_small_stored_hull_is_tested_index_by_index() {
-    let face = |func, reference, sfail| StencilFace {
-        func,
-        reference,
-        value_mask: 0xFF,
-        write_mask: 0xFF,
-        sfail,
-        dpfail: StencilOp::Keep,
-        dppass: StencilOp::Keep,
-    };
-    let test = |front| {
-        Command::Stencil(StencilState {
-            enabled: true,
-            front,
-            back: StencilFace::default(),
-        })
-    };
-    let cover = || {
-        flat(
-            quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw),
-            [1.0; 4],
-        )
-    };
     let scene = test_scene(
         4,
         2,
@@ -510,20 +514,11 @@ fn a_small_stored_hull_is_tested_index_by_index() {
                 stencil: Some(0),
                 ..Clear::default()
             }),
-            Command::Blit(Blit {
-                src: [0, 0, 2, 2],
-                dst: [1, 0, 3, 2],
-                mask: BlitMask {
-                    color: false,
-                    depth: false,
-                    stencil: true,
-                },
-                filter: Filter::Nearest,
-            }),
-            test(face(CompareFunc::Less, 250, StencilOp::Replace)),
-            cover(),
-            test(face(CompareFunc::Equal, 253, StencilOp::Invert)),
-            cover(),
+            overlapping_stencil_blit(),
+            front_test(CompareFunc::Less, 250, StencilOp::Replace, StencilOp::Keep),
+            cover([1.0; 4]),
+            front_test(CompareFunc::Equal, 253, StencilOp::Invert, StencilOp::Keep),
+            cover([1.0; 4]),
             Command::ReadBack(ReadBuffer::Stencil),
         ],
     );
@@ -549,24 +544,7 @@ fn a_small_stored_hull_is_tested_index_by_index() {
 /// range 248..=255, every index still admitted, and the colours stay five.
 #[test]
 fn a_stale_pixel_past_max_outcomes_merges_its_widest_aspect() {
-    let face = |func, reference, sfail, dppass| StencilFace {
-        func,
-        reference,
-        value_mask: 0xFF,
-        write_mask: 0xFF,
-        sfail,
-        dpfail: StencilOp::Keep,
-        dppass,
-    };
-    let test = |front| {
-        Command::Stencil(StencilState {
-            enabled: true,
-            front,
-            back: StencilFace::default(),
-        })
-    };
-    let equal = |reference, op| test(face(CompareFunc::Equal, reference, op, op));
-    let cover = |color| flat(quad(4, 2, [0.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw), color);
+    let equal = |reference, op| front_test(CompareFunc::Equal, reference, op, op);
     let (white, green, blue, red) = (
         [1.0; 4],
         [0.0, 1.0, 0.0, 1.0],
@@ -582,22 +560,8 @@ fn a_stale_pixel_past_max_outcomes_merges_its_widest_aspect() {
                 stencil: Some(0),
                 depth: Some(1.0),
             }),
-            Command::Blit(Blit {
-                src: [0, 0, 2, 2],
-                dst: [1, 0, 3, 2],
-                mask: BlitMask {
-                    color: false,
-                    depth: false,
-                    stencil: true,
-                },
-                filter: Filter::Nearest,
-            }),
-            test(face(
-                CompareFunc::Less,
-                247,
-                StencilOp::Replace,
-                StencilOp::Keep,
-            )),
+            overlapping_stencil_blit(),
+            front_test(CompareFunc::Less, 247, StencilOp::Replace, StencilOp::Keep),
             cover(white),
             equal(250, StencilOp::Incr),
             cover(green),
