@@ -261,3 +261,32 @@ impl PartialEq for Plane {
 
 /// Zero in every channel, alpha included.
 pub const ZERO: Rgba = [Range::exact(0.0); 4];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::range::Range;
+
+    fn sample(v: f64) -> Sample {
+        Sample {
+            value: [Range::exact(v); 4],
+            origin: Origin::default(),
+        }
+    }
+
+    #[test]
+    fn a_texel_keeps_max_alternatives_apart_and_merges_one_more_into_their_hull() {
+        let mut t = Texel::exact(sample(0.0).value);
+        for v in 1..MAX_ALTERNATIVES {
+            t.push(sample(v as f64));
+        }
+        // A value held already is not pushed again.
+        t.push(sample(0.0));
+        assert_eq!(t.alternatives.len(), MAX_ALTERNATIVES, "{t:?}");
+        assert_eq!(t.rules, Rules::NONE);
+        t.push(sample(20.0));
+        assert_eq!(t.alternatives.len(), 1, "{t:?}");
+        assert_eq!(t.alternatives[0].value, [Range::new(0.0, 20.0); 4]);
+        assert!(t.rules.contains(Rule::MergedAlternatives), "{t:?}");
+    }
+}
