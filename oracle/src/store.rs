@@ -265,7 +265,6 @@ pub const ZERO: Rgba = [Range::exact(0.0); 4];
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::range::Range;
 
     fn sample(v: f64) -> Sample {
         Sample {
@@ -276,7 +275,7 @@ mod tests {
 
     #[test]
     fn a_texel_keeps_max_alternatives_apart_and_merges_one_more_into_their_hull() {
-        let mut t = Texel::exact(sample(0.0).value);
+        let mut t = Texel::exact([Range::exact(0.0); 4]);
         for v in 1..MAX_ALTERNATIVES {
             t.push(sample(v as f64));
         }

@@ -380,44 +380,38 @@ fn counts_over(t: &Texel, base: u32) -> Vec<u32> {
         .collect()
 }
 
-/// The same quad (halves red and green, each with its colour in a varying) drawn twice with
-/// ONE, ONE blending, `between` the two draws, and read back.
+/// The suite's `raster-shared-edges-quad-drawn-twice-additive` (the same quad, lower half red
+/// and upper half green, drawn twice under ONE, ONE with the stencil counting), with `between`
+/// inserted between its two draws.
 fn quad_twice(between: Vec<Command>) -> Prediction {
-    let half = |vertices: Vec<Vertex>, c: [f32; 4]| {
-        vertices.into_iter().map(move |mut vtx| {
-            vtx.varyings = vec![c];
-            vtx
-        })
-    };
-    let quad = || {
-        Command::Draw(Draw {
-            vertices: half(below(0.5), [1.0, 0.0, 0.0, 0.0])
-                .chain(half(above(0.5), [0.0, 1.0, 0.0, 0.0]))
-                .collect(),
-            program: Program::Outputs(vec![Source::Varying(0)]),
-        })
-    };
-    let mut commands = vec![
-        clear(Some([0.0, 0.0, 0.0, 1.0]), None, None),
-        blend_all(BlendEquation::Add, BlendFactor::One, BlendFactor::One),
-        quad(),
-    ];
-    commands.extend(between);
-    commands.extend([quad(), Command::ReadBack(ReadBuffer::Color)]);
-    predict(&test_scene(N, N, commands), Model::GL_SPEC)
+    let mut scene = umbra_cases::conformance::shared_edges::all()
+        .into_iter()
+        .find(|s| s.name == "raster-shared-edges-quad-drawn-twice-additive")
+        .expect("the suite has the scene");
+    let draws: Vec<usize> = (0..scene.commands.len())
+        .filter(|&i| matches!(scene.commands[i], Command::Draw(_)))
+        .collect();
+    assert_eq!(draws.len(), 2, "the scene draws the quad twice");
+    scene.commands.splice(draws[1]..draws[1], between);
+    predict(&scene, Model::GL_SPEC)
 }
 
 /// GL 4.6 Appendix A Rule 1: a tie pixel of the quad gets the same half both times, red or
-/// green (each saturated twice), never yellow (one of each).
+/// green (each saturated twice), never yellow (one of each), and exactly two fragments.
 fn assert_the_same_half_twice(p: &Prediction) {
+    let (stencil, color) = match p.readbacks.as_slice() {
+        [.., color, stencil] => (&stencil.plane, &color.plane),
+        _ => panic!("the scene reads back colour, then stencil"),
+    };
     for (x, y) in [(3, 3), (4, 4)] {
-        let t = p.readbacks.last().expect("a read-back").plane.texel(x, y);
+        let t = color.texel(x, y);
         assert!(t.admits(&[255.0, 0.0, 0.0, 255.0], 4), "({x},{y}): {t:?}");
         assert!(t.admits(&[0.0, 255.0, 0.0, 255.0], 4), "({x},{y}): {t:?}");
         assert!(
             !t.admits(&[255.0, 255.0, 0.0, 255.0], 4),
             "({x},{y}): {t:?}"
         );
+        assert_eq!(counts(stencil.texel(x, y)), [2], "({x},{y})");
     }
 }
 
