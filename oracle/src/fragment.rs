@@ -51,7 +51,11 @@ pub fn shade(
             rules = rules.union(r);
             smallvec::smallvec![v]
         }
-        Program::MotionBlur(m) => smallvec::smallvec![motion_blur(memory, m, x, y)],
+        Program::MotionBlur(m) => {
+            let (v, r) = motion_blur(memory, m, x, y);
+            rules = rules.union(r);
+            smallvec::smallvec![v]
+        }
     };
     (outputs, rules)
 }
@@ -101,7 +105,7 @@ fn rounded_mean(sum: Range, n: u32) -> Range {
 
 /// `DepthOfField` as its IR doc comment defines it. The depth is read as the shader holds it
 /// (sampling::fetch_in_shader): where the spec leaves that binary32 value open, every radius its
-/// bounds floor to is admitted, with the read's rules.
+/// bounds floor to is admitted, with the read's rules. The colour texels read bring theirs.
 fn depth_of_field(
     model: Model,
     memory: &Memory,
@@ -123,13 +127,15 @@ fn depth_of_field(
         (if focal_inside { 0 } else { a.min(b) }, a.max(b))
     };
     let mut out: Option<Rgba> = None;
+    let mut color_rules = Rules::NONE;
     for r in r_lo..=r_hi {
         let r = r as i64;
         let mut sum = [Range::exact(0.0); 4];
         let mut n = 0;
         for j in (y - r).max(0)..=(y + r).min(color.height as i64 - 1) {
             for i in (x - r).max(0)..=(x + r).min(color.width as i64 - 1) {
-                let t = sampling::fetch(color, i, j);
+                let (t, rules) = sampling::fetch_rules(color, i, j);
+                color_rules = color_rules.union(rules);
                 for c in 0..4 {
                     sum[c] = sum[c] + unorm8(t[c]);
                 }
@@ -143,20 +149,20 @@ fn depth_of_field(
         });
     }
     let rules = if r_lo < r_hi {
-        depth_rules
+        depth_rules.union(color_rules)
     } else {
-        Rules::NONE
+        color_rules
     };
     (out.unwrap_or([Range::ANY; 4]), rules)
 }
 
-/// `MotionBlur` as its IR doc comment defines it.
-fn motion_blur(memory: &Memory, m: &MotionBlur, x: i64, y: i64) -> Rgba {
+/// `MotionBlur` as its IR doc comment defines it, with the rules of the texels it reads.
+fn motion_blur(memory: &Memory, m: &MotionBlur, x: i64, y: i64) -> (Rgba, Rules) {
     let color = texture_plane(memory, m.color, 0);
-    let v = sampling::fetch(texture_plane(memory, m.velocity, 0), x, y);
+    let (v, mut rules) = sampling::fetch_rules(texture_plane(memory, m.velocity, 0), x, y);
     let (Some(vx), Some(vy)) = (v[0].value(), v[1].value()) else {
-        // A velocity the spec leaves open blurs anywhere.
-        return [Range::ANY; 4];
+        // A velocity the spec leaves open blurs anywhere, by the velocity's rules.
+        return ([Range::ANY; 4], rules);
     };
     let vx = (vx as f32 + 0.5).floor() as i64;
     let vy = (vy as f32 + 0.5).floor() as i64;
@@ -167,10 +173,11 @@ fn motion_blur(memory: &Memory, m: &MotionBlur, x: i64, y: i64) -> Rgba {
         let t = 2 * k - (n - 1);
         let sx = (x + (vx * t).div_euclid(d)).clamp(0, color.width as i64 - 1);
         let sy = (y + (vy * t).div_euclid(d)).clamp(0, color.height as i64 - 1);
-        let c = sampling::fetch(color, sx, sy);
+        let (c, r) = sampling::fetch_rules(color, sx, sy);
+        rules = rules.union(r);
         for ch in 0..4 {
             sum[ch] = sum[ch] + unorm8(c[ch]);
         }
     }
-    sum.map(|s| rounded_mean(s, m.samples))
+    (sum.map(|s| rounded_mean(s, m.samples)), rules)
 }

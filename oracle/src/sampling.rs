@@ -43,12 +43,8 @@ pub fn sample(model: Model, level: &Plane, coord: [Range; 2], filter: Filter) ->
     }
 }
 
-/// `texelFetch(level, (x, y))` with the coordinates clamped to the plane, as reals.
-pub fn fetch(level: &Plane, x: i64, y: i64) -> Rgba {
-    fetch_rules(level, x, y).0
-}
-
-/// [`fetch`] with the rules of the texel read.
+/// `texelFetch(level, (x, y))` with the coordinates clamped to the plane, as reals, and the
+/// rules of the texel read.
 pub fn fetch_rules(level: &Plane, x: i64, y: i64) -> (Rgba, Rules) {
     let t = clamped_texel(level, x, y);
     (decode(level, t.hull()), t.rules)

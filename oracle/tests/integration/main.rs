@@ -34,6 +34,7 @@ mod limits;
 mod lints_and_explain;
 mod mipmap;
 mod mutants_stage;
+mod named_widening;
 mod program_formats;
 mod raster;
 mod rule_citations;

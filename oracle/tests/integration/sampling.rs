@@ -5,7 +5,7 @@ use umbra_cases::ir::{Filter, Format};
 use umbra_oracle::model::{Driver, Model};
 use umbra_oracle::range::Range;
 use umbra_oracle::rule::Rule;
-use umbra_oracle::sampling::{fetch, sample};
+use umbra_oracle::sampling::{fetch_rules, sample};
 use umbra_oracle::store::{Aspect, Plane, Texel};
 
 /// A 4x1 RGBA8 row with red raw 0, 10, 20, 30.
@@ -155,9 +155,9 @@ fn depth_texture() {
 #[test]
 fn fetch_clamps() {
     let p = row4();
-    assert_eq!(fetch(&p, 2, 0)[0], Range::exact(20.0 / 255.0));
-    assert_eq!(fetch(&p, -5, 3)[0], Range::exact(0.0));
-    assert_eq!(fetch(&p, 9, -1)[0], Range::exact(30.0 / 255.0));
+    assert_eq!(fetch_rules(&p, 2, 0).0[0], Range::exact(20.0 / 255.0));
+    assert_eq!(fetch_rules(&p, -5, 3).0[0], Range::exact(0.0));
+    assert_eq!(fetch_rules(&p, 9, -1).0[0], Range::exact(30.0 / 255.0));
 }
 
 #[test]
