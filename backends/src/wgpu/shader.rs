@@ -72,11 +72,11 @@ struct V {
               @location(3) a2: vec4<f32>, @location(4) a3: vec4<f32>) -> V {
     return V(p, a0, a1, a2, a3);
 }
-// floor(a / b) for b > 0.
+// floor(a / b) for b > 0, with no `%` or `/` of a negative operand: naga writes WGSL's `%` as
+// GLSL's, whose result GLSL 4.60 §5.9 leaves undefined for negative operands.
 fn floor_div(a: i32, b: i32) -> i32 {
-    let q = a / b;
-    if (a % b != 0 && a < 0) { return q - 1; }
-    return q;
+    if (a >= 0) { return a / b; }
+    return -((b - 1 - a) / b);
 }
 // The GL window position (x, y up) of a fragment.
 fn gl_pixel(pos: vec4<f32>) -> vec2<i32> {

@@ -12,6 +12,7 @@ pub mod depth;
 pub mod depth_read;
 pub mod errors;
 pub mod kit;
+pub mod motion_blur;
 pub mod mrt;
 pub mod raster;
 pub mod rtt;
@@ -33,6 +34,7 @@ pub fn all() -> Vec<Scene> {
     out.extend(raster::all());
     out.extend(clip::all());
     out.extend(depth_read::all());
+    out.extend(motion_blur::all());
     out.extend(blit_frames::all());
     out.extend(blit_linear_edges::all());
     out.extend(errors::all());

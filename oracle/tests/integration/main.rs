@@ -33,6 +33,7 @@ mod lecture_stencil;
 mod limits;
 mod lints_and_explain;
 mod mipmap;
+mod motion_blur_offsets;
 mod mutants_stage;
 mod named_widening;
 mod program_formats;
