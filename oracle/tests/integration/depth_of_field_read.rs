@@ -55,3 +55,20 @@ fn llvmpipe_dof_reads_d24_through_gallivm_reciprocal() {
     let t = texel(Model::profile(Driver::Softpipe), 5, 4);
     assert!(t.is_exact() && t.admits(&RADIUS_1, 4), "{t:?}");
 }
+
+#[test]
+fn dof_box_is_clipped_at_the_top_and_right_edges() {
+    // Pixel (1, 7), left half (radius 1): the box x 0..=2, y 6..=7 (row 8 is outside) holds
+    // patterns 3, 4, 5 and 6, 7, 8: r 3, g 3, b 4 of 6 texels, (768 / 6, 768 / 6, 1023 / 6) =
+    // (128, 128, 170). Counting row 7 again instead of clipping gives (113, 127, 170).
+    let top = [128.0, 128.0, 170.0, 255.0];
+    for model in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe)] {
+        let t = texel(model, 1, 7);
+        assert!(t.admits(&top, 4), "{model:?}: {t:?}");
+        assert!(!t.admits(&[113.0, 127.0, 170.0, 255.0], 4), "{model:?}: {t:?}");
+    }
+    // Pixel (7, 4), llvmpipe's radius 2: the box x 5..=7, y 2..=6 holds 7 of 15 in each of
+    // r, g and b: 1792 / 15 = 119. Counting column 7 again gives 128.
+    let t = texel(Model::profile(Driver::Llvmpipe), 7, 4);
+    assert!(t.is_exact() && t.admits(&[119.0, 119.0, 119.0, 255.0], 4), "{t:?}");
+}
