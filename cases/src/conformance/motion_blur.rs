@@ -23,7 +23,7 @@ pub fn pattern(x: u32, y: u32) -> [f32; 4] {
 pub const VELOCITIES: [[f32; 2]; 2] = [[2.0, -2.0], [3.0, -1.0]];
 
 fn offsets() -> Scene {
-    let mut s = scene("post-motion-blur-offsets-divide-by-six", "rtt", W, H);
+    let mut s = scene("rtt-motion-blur-offsets-divide-by-six", "rtt", W, H);
     s.textures.push(texture(Format::Rgba8, W, H, 1));
     s.textures.push(texture(Format::Rgba16f, W, H, 1));
     s.renderbuffers.push(renderbuffer(Format::Rgba8, W, H));
