@@ -5,6 +5,7 @@
 
 pub mod geometry;
 pub mod plan;
+pub mod post;
 pub mod regression;
 pub mod state;
 
@@ -14,8 +15,8 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 use crate::ir::{
     Attachment, AttachmentPoint, Blit, BlitMask, Clear, ColorBuffer, Command, DefaultFramebuffer,
-    Draw, Filter, Framebuffer, FramebufferRef, Program, ReadBuffer, Rect, Renderbuffer, Scene,
-    Source, Texture, Vertex,
+    Draw, Filter, Format, Framebuffer, FramebufferRef, Program, ReadBuffer, Rect, Renderbuffer,
+    Scene, Source, Texture, Vertex,
 };
 use geometry::{GenDraw, GenVertex, Shading, GRID};
 use plan::{edge_state, FboSpec, Plan, SampledImage, Step};
@@ -91,7 +92,7 @@ struct Target {
 
 /// The IR scene of `plan`: the FBO's objects; a clear of the default framebuffer, then the
 /// FBO's bind and clear when there is one; the steps; and a read-back of colour (and of depth
-/// and stencil, when planned and present) at the end.
+/// and stencil, when planned and present) at the end; then the post-processing pass, if any.
 pub fn assemble(plan: &Plan, group: &str) -> Scene {
     let default = Target {
         width: SIZE,
@@ -288,6 +289,14 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
     }
     if target.depth_stencil && plan.read_stencil {
         c.push(Command::ReadBack(ReadBuffer::Stencil));
+    }
+    if let Some(p) = &plan.post {
+        let depth = match (current, plan.fbo) {
+            (FramebufferRef::Default, _) => Some(Format::Depth24Stencil8),
+            (_, Some(fbo)) => fbo.depth_stencil,
+            (_, None) => None,
+        };
+        post::assemble(&mut scene, p, current, (target.width, target.height), depth);
     }
     scene
 }

@@ -8,6 +8,7 @@ use super::geometry::{
     covering_draw, draw, geometry, other_program, split_quad_draws, two_faced_draw, GenDraw,
     GenVertex,
 };
+use super::post::{post, Post};
 use super::state::{
     alpha_apart_blend_color, blend_color, blend_color_beyond_one, blend_state, color, color_mask,
     constant_alpha_blend_state, constant_factor_blend_state, depth_state, raster_state,
@@ -113,6 +114,8 @@ pub struct Plan {
     /// Read back depth and stencil too (colour is always read back).
     pub read_depth: bool,
     pub read_stencil: bool,
+    /// A post-processing pass over what the scene leaves, after its read-backs.
+    pub post: Option<Post>,
 }
 
 fn fbo_spec() -> impl Strategy<Value = FboSpec> {
@@ -714,9 +717,11 @@ pub fn plan() -> impl Strategy<Value = Plan> {
             prop::bool::weighted(0.8),
             // (Drawn last, so that every other value of a scene is what it was without them.)
             prop::collection::vec(draw(), MIN_STEPS),
+            // (After the fillers, for the same reason.)
+            prop::option::weighted(0.12, post()),
         )
             .prop_map(
-                |(fbo, initial, opening, chunks, last, read_depth, read_stencil, fillers)| {
+                |(fbo, initial, opening, chunks, last, read_depth, read_stencil, fillers, post)| {
                     let mut steps: Vec<Step> =
                         opening.into_iter().chain(chunks).flatten().collect();
                     steps.truncate(MAX_STEPS - last.len());
@@ -730,6 +735,7 @@ pub fn plan() -> impl Strategy<Value = Plan> {
                         steps,
                         read_depth,
                         read_stencil,
+                        post,
                     }
                 },
             )

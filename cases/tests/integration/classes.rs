@@ -167,6 +167,9 @@ struct Classes {
     self_overlapping_blit: bool,
     several_errors: bool,
     sampled_color: Vec<Format>,
+    /// A post-processing pass over what the scene drew (its colour, and depth or velocity).
+    depth_of_field: bool,
+    motion_blur: bool,
 }
 
 fn fbo(s: &Scene, f: Option<FramebufferRef>) -> Option<&Framebuffer> {
@@ -267,6 +270,8 @@ fn classify(s: &Scene) -> Classes {
                 c.other_geometry_under_equal |=
                     equal && !t.draws.is_empty() && t.draws.iter().all(|(q, _)| *q != p);
                 c.crosses_clip_volume |= crosses_clip_volume(d);
+                c.depth_of_field |= matches!(d.program, Program::DepthOfField(_));
+                c.motion_blur |= matches!(d.program, Program::MotionBlur(_));
                 if let Program::Outputs(outputs) = &d.program {
                     for o in outputs {
                         let Source::Texture {
@@ -397,6 +402,8 @@ fn every_class_of_issue_15_is_reached_in_seed_1() {
             count(&|c| !c.sampled_color.is_empty()),
             8,
         ),
+        ("depth-of-field pass", count(&|c| c.depth_of_field), 4),
+        ("motion-blur pass", count(&|c| c.motion_blur), 4),
     ];
     let crossing = count(&|c| c.crosses_clip_volume);
     let (commands, texels) = sizes(&scenes);

@@ -6,7 +6,7 @@ use proptest::prelude::*;
 use umbra_cases::ir::*;
 use umbra_cases::strategy::geometry::{CLIP_CROSSING, PERSPECTIVE_W};
 use umbra_cases::strategy::plan::MAX_STEPS;
-use umbra_cases::strategy::{generate, scene, SIZE};
+use umbra_cases::strategy::{case, case_key, generate, plan_tree, scene, ValueTree, SIZE};
 use umbra_cases::validate::validate;
 
 #[test]
@@ -57,8 +57,10 @@ fn is_state_or_draw(c: &Command) -> bool {
 
 #[test]
 fn scenes_have_the_promised_shape() {
-    let (mut draws, mut crossing) = (0, 0);
-    for s in generate(3, 300) {
+    let (mut draws, mut crossing, mut passes) = (0, 0, 0);
+    for i in 0..300 {
+        let s = case(3, i);
+        let plan = plan_tree(&case_key(3, i)).current();
         assert_eq!(
             (s.default_framebuffer.width, s.default_framebuffer.height),
             (SIZE, SIZE)
@@ -76,7 +78,7 @@ fn scenes_have_the_promised_shape() {
         };
         assert!(full(&s.commands[0]), "{}: {:?}", s.name, s.commands[0]);
         // (A framebuffer with no images is the one a command with two errors reads from.)
-        let opening = if s.textures.is_empty() {
+        let opening = if plan.fbo.is_none() {
             1
         } else {
             assert_eq!(
@@ -108,25 +110,53 @@ fn scenes_have_the_promised_shape() {
             );
             clear_at + 1
         };
-        // 3 to MAX_STEPS steps; a StencilEdge step is two commands (clear, stencil), a blit
-        // step one blit among binds, so the non-structural commands number 3..=2 * MAX_STEPS.
-        let n = s.commands[opening..]
-            .iter()
-            .filter(|c| is_state_or_draw(c))
-            .count();
-        assert!((3..=2 * MAX_STEPS).contains(&n), "{}: {n} commands", s.name);
-        // It ends with read-backs, colour first.
+        // The steps end with read-backs, colour first (an MRT FBO's second attachment is
+        // selected for its own colour read-back); then the post-processing pass, if planned.
         let first_read = s
             .commands
             .iter()
             .position(|c| matches!(c, Command::ReadBack(_)))
             .expect("a read-back");
         assert_eq!(s.commands[first_read], Command::ReadBack(ReadBuffer::Color));
-        // (An MRT FBO's second attachment is selected for its own colour read-back.)
-        assert!(s.commands[first_read..].iter().all(|c| matches!(
-            c,
-            Command::ReadBack(_) | Command::ReadBuffer(ColorBuffer::Attachment(1))
-        )));
+        let reads = s.commands[first_read..]
+            .iter()
+            .take_while(|c| {
+                matches!(
+                    c,
+                    Command::ReadBack(_) | Command::ReadBuffer(ColorBuffer::Attachment(1))
+                )
+            })
+            .count();
+        let (steps, post) = s.commands.split_at(first_read + reads);
+        // 3 to MAX_STEPS steps; a StencilEdge step is two commands (clear, stencil), a blit
+        // step one blit among binds, so the non-structural commands number 3..=2 * MAX_STEPS.
+        let n = steps[opening..]
+            .iter()
+            .filter(|c| is_state_or_draw(c))
+            .count();
+        assert!((3..=2 * MAX_STEPS).contains(&n), "{}: {n} commands", s.name);
+        // The pass: its last draw is the post program, its one read-back the last command.
+        match plan.post {
+            None => assert!(post.is_empty(), "{}: {post:?}", s.name),
+            Some(_) => {
+                passes += 1;
+                assert_eq!(post.last(), Some(&Command::ReadBack(ReadBuffer::Color)));
+                let read_backs = post.iter().filter(|c| matches!(c, Command::ReadBack(_)));
+                assert_eq!(read_backs.count(), 1, "{}", s.name);
+                let last_draw = post.iter().rev().find_map(|c| match c {
+                    Command::Draw(d) => Some(&d.program),
+                    _ => None,
+                });
+                assert!(
+                    matches!(
+                        last_draw,
+                        Some(Program::DepthOfField(_) | Program::MotionBlur(_))
+                    ),
+                    "{}: {last_draw:?}",
+                    s.name
+                );
+            }
+        }
         for c in &s.commands {
             if let Command::Draw(d) = c {
                 // A draw is generated inside the clip volume, or (with CLIP_CROSSING) crossing
@@ -147,6 +177,11 @@ fn scenes_have_the_promised_shape() {
             }
         }
     }
+    // About one scene in ten ends with a post-processing pass.
+    assert!(
+        (10..=60).contains(&passes),
+        "{passes} of 300 scenes with a pass"
+    );
     // A tenth of the generated draws cross (fewer are seen: a crossing draw near the centre
     // stays inside, and covering, sampling and stencil-edge draws never cross).
     if CLIP_CROSSING {
