@@ -65,10 +65,16 @@ fn dof_box_is_clipped_at_the_top_and_right_edges() {
     for model in [Model::GL_SPEC, Model::profile(Driver::Llvmpipe)] {
         let t = texel(model, 1, 7);
         assert!(t.admits(&top, 4), "{model:?}: {t:?}");
-        assert!(!t.admits(&[113.0, 127.0, 170.0, 255.0], 4), "{model:?}: {t:?}");
+        assert!(
+            !t.admits(&[113.0, 127.0, 170.0, 255.0], 4),
+            "{model:?}: {t:?}"
+        );
     }
     // Pixel (7, 4), llvmpipe's radius 2: the box x 5..=7, y 2..=6 holds 7 of 15 in each of
     // r, g and b: 1792 / 15 = 119. Counting column 7 again gives 128.
     let t = texel(Model::profile(Driver::Llvmpipe), 7, 4);
-    assert!(t.is_exact() && t.admits(&[119.0, 119.0, 119.0, 255.0], 4), "{t:?}");
+    assert!(
+        t.is_exact() && t.admits(&[119.0, 119.0, 119.0, 255.0], 4),
+        "{t:?}"
+    );
 }

@@ -26,7 +26,10 @@ fn offsets_floor_exact_negative_multiples_to_the_quotient() {
         let t = texel(model, 2, 3);
         assert!(t.admits(&EXACT_NEGATIVE, 4), "{model:?}: {t:?}");
         // -6 / 6 as -2 (a remainder of a negative operand taken as nonzero): samples x 0..=3.
-        assert!(!t.admits(&[128.0, 64.0, 128.0, 255.0], 4), "{model:?}: {t:?}");
+        assert!(
+            !t.admits(&[128.0, 64.0, 128.0, 255.0], 4),
+            "{model:?}: {t:?}"
+        );
         if !model.is_spec() {
             assert!(t.is_exact(), "{model:?}: {t:?}");
         }
@@ -39,6 +42,9 @@ fn offsets_floor_rather_than_truncate() {
         let t = texel(model, 5, 3);
         assert!(t.admits(&FLOORED, 4), "{model:?}: {t:?}");
         // Truncated: x offsets (-1, 0, 0, 1), y all 0: samples (4, 3), (5, 3), (5, 3), (6, 3).
-        assert!(!t.admits(&[128.0, 255.0, 64.0, 255.0], 4), "{model:?}: {t:?}");
+        assert!(
+            !t.admits(&[128.0, 255.0, 64.0, 255.0], 4),
+            "{model:?}: {t:?}"
+        );
     }
 }
