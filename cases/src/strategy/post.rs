@@ -34,7 +34,7 @@ pub enum Effect {
     },
     MotionBlur {
         samples: u32,
-        /// RGBA16F or RGBA32F.
+        /// RGBA16F, or (a quarter of the time) RGBA32F.
         format: Format,
         /// The velocity the input is cleared to, in pixels (x, y in R and G).
         background: [f32; 4],
@@ -78,7 +78,9 @@ pub fn post() -> impl Strategy<Value = Post> {
         });
     let blur = (
         2u32..=5,
-        prop_oneof![Just(Format::Rgba16f), Just(Format::Rgba32f)],
+        // RGBA32F mostly not: wgpu's GL backend cannot render it, and the scene would be
+        // unsupported there as a whole.
+        prop_oneof![3 => Just(Format::Rgba16f), 1 => Just(Format::Rgba32f)],
         velocity(),
         prop::option::weighted(0.6, (geometry(), velocity())),
     )
