@@ -6,7 +6,8 @@
 //! apart (-1 / 6, -9 / 6).
 //!
 //! The colour input's channels are bits of the texel's position (r = x & 1, g = y & 1,
-//! b = (x >> 1) & 1: exact in UNORM8), so every sample position shows in the mean.
+//! b = (x >> 1) & 1, a = (y >> 1) & 1: exact in UNORM8), so every sample position shows in the
+//! mean.
 
 use super::kit::*;
 use crate::ir::*;
@@ -16,7 +17,7 @@ const H: u32 = 8;
 
 /// The colour texel at `(x, y)`.
 pub fn pattern(x: u32, y: u32) -> [f32; 4] {
-    [x & 1, y & 1, (x >> 1) & 1, 1].map(|b| b as f32)
+    [x & 1, y & 1, (x >> 1) & 1, (y >> 1) & 1].map(|b| b as f32)
 }
 
 /// The velocity of the left half (x < 4), then of the right half.

@@ -1,9 +1,9 @@
 //! Motion blur's sample offsets divide by 6 (4 samples): worked out by hand from the family's
-//! bit pattern (r = x & 1, g = y & 1, b = (x >> 1) & 1). At pixel (2, 3), velocity (2, -2):
-//! offsets x (-1, -1, 0, 1) and y (1, 0, -1, -1), samples (1, 4), (1, 3), (2, 2), (3, 2): r
-//! sums 3, g 1, b 2, so (191, 64, 128, 255) (`(255 n + 2) / 4`). At pixel (5, 3), velocity
-//! (3, -1): offsets x (-2, -1, 0, 1) and y (0, 0, -1, -1), samples (3, 3), (4, 3), (5, 2),
-//! (6, 2): each channel sums 2, so (128, 128, 128, 255).
+//! bit pattern (r = x & 1, g = y & 1, b = (x >> 1) & 1, a = (y >> 1) & 1). At pixel (2, 3),
+//! velocity (2, -2): offsets x (-1, -1, 0, 1) and y (1, 0, -1, -1), samples (1, 4), (1, 3),
+//! (2, 2), (3, 2): r sums 3, g 1, b 2, a 3, so (191, 64, 128, 191) (`(255 n + 2) / 4`). At
+//! pixel (5, 3), velocity (3, -1): offsets x (-2, -1, 0, 1) and y (0, 0, -1, -1), samples
+//! (3, 3), (4, 3), (5, 2), (6, 2): r, g and b sum 2, a 4, so (128, 128, 128, 255).
 
 use umbra_cases::conformance::motion_blur;
 use umbra_oracle::store::Texel;
@@ -17,7 +17,7 @@ fn texel(model: Model, x: u32, y: u32) -> Texel {
     read.plane.texel(x, y).clone()
 }
 
-const EXACT_NEGATIVE: [f64; 4] = [191.0, 64.0, 128.0, 255.0];
+const EXACT_NEGATIVE: [f64; 4] = [191.0, 64.0, 128.0, 191.0];
 const FLOORED: [f64; 4] = [128.0, 128.0, 128.0, 255.0];
 
 #[test]
@@ -25,9 +25,15 @@ fn offsets_floor_exact_negative_multiples_to_the_quotient() {
     for model in std::iter::once(Model::GL_SPEC).chain(DRIVERS.map(Model::profile)) {
         let t = texel(model, 2, 3);
         assert!(t.admits(&EXACT_NEGATIVE, 4), "{model:?}: {t:?}");
-        // -6 / 6 as -2 (a remainder of a negative operand taken as nonzero): samples x 0..=3.
+        // -6 / 6 as -2 (a remainder of a negative operand taken as nonzero): samples (0, 4),
+        // (1, 3), (2, 2), (3, 1).
         assert!(
-            !t.admits(&[128.0, 64.0, 128.0, 255.0], 4),
+            !t.admits(&[128.0, 128.0, 128.0, 128.0], 4),
+            "{model:?}: {t:?}"
+        );
+        // The offsets applied against y: samples (1, 2), (1, 3), (2, 4), (3, 4).
+        assert!(
+            !t.admits(&[191.0, 64.0, 128.0, 128.0], 4),
             "{model:?}: {t:?}"
         );
         if !model.is_spec() {
