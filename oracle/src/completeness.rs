@@ -69,15 +69,12 @@ pub fn status(model: Model, scene: &Scene, fb: FramebufferRef) -> Vec<Framebuffe
         }
     }
     // GL 4.6 §9.4.2: with both depth and stencil attached, only the same image is required.
-    let depth = attachments
-        .iter()
-        .find(|(p, _)| matches!(p, AttachmentPoint::Depth | AttachmentPoint::DepthStencil));
-    let stencil = attachments
-        .iter()
-        .find(|(p, _)| matches!(p, AttachmentPoint::Stencil | AttachmentPoint::DepthStencil));
-    let separate = matches!((depth, stencil), (Some(d), Some(s)) if d.1 != s.1);
+    // GL 4.6 §9.2.7: the images the depth and stencil points hold once all are attached.
+    let framebuffer = &scene.framebuffers[i as usize];
+    let (depth, stencil) = (framebuffer.depth(), framebuffer.stencil());
+    let separate = matches!((depth, stencil), (Some(d), Some(s)) if d != s);
     // GL 4.6 §9.4.2: a stencil attachment need only be supported in a depth+stencil format.
-    let stencil_only = stencil.is_some_and(|s| !image_format(scene, s.1).has_depth());
+    let stencil_only = stencil.is_some_and(|s| !image_format(scene, s).has_depth());
     match model.driver() {
         // Mesa's state tracker refuses depth and stencil in different buffers (st_cb_fbo.c).
         Some(_) if separate => vec![Unsupported],

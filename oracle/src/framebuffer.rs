@@ -24,21 +24,19 @@ fn attached(scene: &Scene, fbo: u32, point: AttachmentPoint) -> Option<ImageId> 
         .map(|(_, a)| ImageId::of(*a))
 }
 
-/// The depth image of `fb` (DEPTH, else DEPTH_STENCIL attachment).
+/// The depth image of `fb`: the last DEPTH or DEPTH_STENCIL attachment (GL 4.6 §9.2.7).
 pub fn depth_image(scene: &Scene, fb: FramebufferRef) -> Option<ImageId> {
     match fb {
         FramebufferRef::Default => Some(ImageId::DefaultDepthStencil),
-        FramebufferRef::Fbo(i) => attached(scene, i, AttachmentPoint::Depth)
-            .or_else(|| attached(scene, i, AttachmentPoint::DepthStencil)),
+        FramebufferRef::Fbo(i) => scene.framebuffers[i as usize].depth().map(ImageId::of),
     }
 }
 
-/// The stencil image of `fb` (STENCIL, else DEPTH_STENCIL attachment).
+/// The stencil image of `fb`: the last STENCIL or DEPTH_STENCIL attachment (GL 4.6 §9.2.7).
 pub fn stencil_image(scene: &Scene, fb: FramebufferRef) -> Option<ImageId> {
     match fb {
         FramebufferRef::Default => Some(ImageId::DefaultDepthStencil),
-        FramebufferRef::Fbo(i) => attached(scene, i, AttachmentPoint::Stencil)
-            .or_else(|| attached(scene, i, AttachmentPoint::DepthStencil)),
+        FramebufferRef::Fbo(i) => scene.framebuffers[i as usize].stencil().map(ImageId::of),
     }
 }
 

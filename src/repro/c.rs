@@ -5,8 +5,8 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 
 use umbra_cases::ir::{
-    Attachment, AttachmentPoint, Command, Diagnostic, Format, FramebufferRef, FramebufferStatus,
-    GlError, Program, ReadBuffer, Scene, Source, StencilFace,
+    Attachment, Command, Diagnostic, Format, FramebufferRef, FramebufferStatus, GlError, Program,
+    ReadBuffer, Scene, Source, StencilFace,
 };
 use umbra_oracle::prediction::ExpectedReadback;
 use umbra_oracle::Model;
@@ -88,11 +88,10 @@ pub fn emit(scene: &Scene) -> Result<String, Unsupported> {
             };
             let stencil = match read_fbo {
                 None => true,
-                Some(k) => scene.framebuffers.get(k as usize).is_some_and(|fb| {
-                    fb.attachments.iter().any(|(p, _)| {
-                        matches!(p, AttachmentPoint::Stencil | AttachmentPoint::DepthStencil)
-                    })
-                }),
+                Some(k) => scene
+                    .framebuffers
+                    .get(k as usize)
+                    .is_some_and(|fb| fb.stencil().is_some()),
             };
             readback(&mut body, &mut tables, i, *buffer, e, stencil, &diag)?;
             continue;

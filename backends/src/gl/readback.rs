@@ -152,8 +152,14 @@ fn find(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Option
         });
     };
     let index = objects.framebuffers.iter().position(|&f| f == fb)?;
-    let attachments = &scene.framebuffers[index].attachments;
-    let at = |p: AttachmentPoint| attachments.iter().find(|(q, _)| *q == p).map(|(_, a)| *a);
+    let framebuffer = &scene.framebuffers[index];
+    let at = |p: AttachmentPoint| {
+        framebuffer
+            .attachments
+            .iter()
+            .find(|(q, _)| *q == p)
+            .map(|(_, a)| *a)
+    };
     let attachment = match buffer {
         ReadBuffer::Color => {
             // SAFETY: as above.
@@ -161,15 +167,10 @@ fn find(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Option
             let i = rb.checked_sub(glow::COLOR_ATTACHMENT0).filter(|&i| i < 8)?;
             at(AttachmentPoint::Color(i as u8))?
         }
-        ReadBuffer::Depth => {
-            at(AttachmentPoint::Depth).or_else(|| at(AttachmentPoint::DepthStencil))?
-        }
-        ReadBuffer::Stencil => {
-            at(AttachmentPoint::Stencil).or_else(|| at(AttachmentPoint::DepthStencil))?
-        }
+        ReadBuffer::Depth => framebuffer.depth()?,
+        ReadBuffer::Stencil => framebuffer.stencil()?,
     };
-    let has_stencil =
-        at(AttachmentPoint::Stencil).is_some() || at(AttachmentPoint::DepthStencil).is_some();
+    let has_stencil = framebuffer.stencil().is_some();
     let (format, width, height) = match attachment {
         Attachment::Texture { texture, level } => {
             let t = &scene.textures[texture as usize];

@@ -31,27 +31,24 @@ pub fn resolve(scene: &Scene, f: FramebufferRef) -> Fb {
         fb.stencil = Some(ds);
         return fb;
     };
-    for (point, a) in &scene.framebuffers[i as usize].attachments {
-        let r = match *a {
-            Attachment::Texture { texture, level } => ImageRef {
-                image: Image::Texture(texture),
-                level,
-            },
-            Attachment::Renderbuffer(r) => ImageRef {
-                image: Image::Renderbuffer(r),
-                level: 0,
-            },
-        };
-        match point {
-            AttachmentPoint::Color(c) => fb.color[*c as usize] = Some(r),
-            AttachmentPoint::Depth => fb.depth = Some(r),
-            AttachmentPoint::Stencil => fb.stencil = Some(r),
-            AttachmentPoint::DepthStencil => {
-                fb.depth = Some(r);
-                fb.stencil = Some(r);
-            }
+    let image = |a: Attachment| match a {
+        Attachment::Texture { texture, level } => ImageRef {
+            image: Image::Texture(texture),
+            level,
+        },
+        Attachment::Renderbuffer(r) => ImageRef {
+            image: Image::Renderbuffer(r),
+            level: 0,
+        },
+    };
+    let framebuffer = &scene.framebuffers[i as usize];
+    for (point, a) in &framebuffer.attachments {
+        if let AttachmentPoint::Color(c) = point {
+            fb.color[*c as usize] = Some(image(*a));
         }
     }
+    fb.depth = framebuffer.depth().map(image);
+    fb.stencil = framebuffer.stencil().map(image);
     fb
 }
 

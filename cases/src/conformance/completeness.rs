@@ -1,5 +1,5 @@
 //! Completeness family (GL 4.6 §9.4): a framebuffer with no attachments, a wrong format at an
-//! attachment point, depth and stencil as separate images, RGB32F and RGBA8_SNORM colour
+//! attachment point, depth and stencil as separate images, a later attachment replacing an earlier one, RGB32F and RGBA8_SNORM colour
 //! attachments, attachments of different sizes, and what drawing, clearing and reading do with
 //! an incomplete framebuffer (INVALID_FRAMEBUFFER_OPERATION, nothing written); invalid
 //! glDrawBuffers / glReadBuffer. Every scene ends by reading something defined.
@@ -122,6 +122,55 @@ fn separate_depth_stencil() -> Scene {
     s
 }
 
+/// DEPTH_STENCIL_ATTACHMENT sets the depth and the stencil point, and a point holds the last
+/// image attached to it (GL 4.6 §9.2.7). DEPTH D32F then DEPTH_STENCIL D24S8 (`depth_first`):
+/// one image at both points, complete; cleared to depth 0.3 and stencil 5 and read back, the
+/// depth is the D24S8 image's 24-bit value. The other order leaves D32F at depth and D24S8 at
+/// stencil, separate images (complete or FRAMEBUFFER_UNSUPPORTED; Mesa refuses them): cleared
+/// and drawn there, then the default framebuffer is read.
+fn depth_and_depth_stencil(depth_first: bool) -> Scene {
+    let name = if depth_first {
+        "completeness-depth-stencil-attached-after-depth"
+    } else {
+        "completeness-depth-attached-after-depth-stencil"
+    };
+    let mut s = scene(name, "completeness", W, H);
+    s.renderbuffers = vec![
+        renderbuffer(Format::Rgba8, W, H),
+        renderbuffer(Format::Depth32f, W, H),
+        renderbuffer(Format::Depth24Stencil8, W, H),
+    ];
+    let depth = (AttachmentPoint::Depth, Attachment::Renderbuffer(1));
+    let depth_stencil = (AttachmentPoint::DepthStencil, Attachment::Renderbuffer(2));
+    let color = (AttachmentPoint::Color(0), Attachment::Renderbuffer(0));
+    s.framebuffers.push(fbo(if depth_first {
+        vec![color, depth, depth_stencil]
+    } else {
+        vec![color, depth_stencil, depth]
+    }));
+    s.commands = vec![
+        clear(Some(BLUE), Some(1.0), Some(0)),
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        clear(Some([1.0, 0.0, 0.0, 1.0]), Some(0.3), Some(5)),
+    ];
+    if depth_first {
+        s.commands.extend([
+            Command::ReadBack(ReadBuffer::Depth),
+            Command::ReadBack(ReadBuffer::Stencil),
+        ]);
+    } else {
+        s.commands.extend([
+            flat(
+                quad(W, H, [0.0, 0.0, 8.0, 4.0], 0.5, Winding::Ccw),
+                [1.0, 1.0, 0.0, 1.0],
+            ),
+            Command::BindFramebuffer(FramebufferRef::Default),
+            Command::ReadBack(ReadBuffer::Color),
+        ]);
+    }
+    s
+}
+
 /// COLOR0 16x8 and COLOR1 8x4 (GL 4.6 §9.4.2: the framebuffer is their intersection, 8x4).
 /// Each is first cleared blue through a framebuffer of its own; then FBO 0 with both as draw
 /// buffers is cleared green and drawn red over columns 4..15 with a 16x8 viewport: only the
@@ -208,6 +257,8 @@ pub fn all() -> Vec<Scene> {
         depth_at_color(),
         color_at_depth(),
         separate_depth_stencil(),
+        depth_and_depth_stencil(true),
+        depth_and_depth_stencil(false),
         optional_format(
             Format::Rgb32f,
             [1.5, -2.0, 0.25, 0.5],

@@ -53,8 +53,32 @@ pub enum Attachment {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Framebuffer {
+    /// Attached in this order (glFramebufferTexture2D / glFramebufferRenderbuffer), so a later
+    /// DEPTH, STENCIL or DEPTH_STENCIL attachment replaces what an earlier one put there.
     #[serde(deserialize_with = "crate::limits::bounded::<_, _, 11>")]
     pub attachments: Vec<(AttachmentPoint, Attachment)>,
+}
+
+impl Framebuffer {
+    /// The image at the depth attachment point once every attachment is made.
+    pub fn depth(&self) -> Option<Attachment> {
+        self.last_at(AttachmentPoint::Depth)
+    }
+
+    /// The image at the stencil attachment point once every attachment is made.
+    pub fn stencil(&self) -> Option<Attachment> {
+        self.last_at(AttachmentPoint::Stencil)
+    }
+
+    /// GL 4.6 §9.2.7, §9.2.8: DEPTH_STENCIL_ATTACHMENT sets both the depth and the stencil
+    /// point; the last attachment made to a point is the one it holds.
+    fn last_at(&self, point: AttachmentPoint) -> Option<Attachment> {
+        self.attachments
+            .iter()
+            .rev()
+            .find(|(p, _)| *p == point || *p == AttachmentPoint::DepthStencil)
+            .map(|(_, a)| *a)
+    }
 }
 
 /// The default framebuffer: an RGBA8 colour buffer with a D24S8 depth/stencil buffer, like an

@@ -242,3 +242,63 @@ fn the_default_framebuffer_takes_back_alone_or_none_as_its_draw_buffers() {
         ]
     );
 }
+
+/// DEPTH D32F then DEPTH_STENCIL D24S8 (`depth_first`), or the other order, cleared to depth 0.3
+/// and stencil 5, both read back.
+fn depth_and_depth_stencil(depth_first: bool) -> Scene {
+    let (d32f, d24s8) = ((Depth, 1), (DepthStencil, 2));
+    let order = if depth_first {
+        [d32f, d24s8]
+    } else {
+        [d24s8, d32f]
+    };
+    let mut s = with_fbo(
+        vec![Format::Rgba8, Format::Depth32f, Format::Depth24Stencil8],
+        [(Color(0), 0)].into_iter().chain(order).collect(),
+    );
+    s.commands = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        Command::Clear(Clear {
+            depth: Some(0.3),
+            stencil: Some(5),
+            ..Clear::default()
+        }),
+        Command::ReadBack(ReadBuffer::Depth),
+        Command::ReadBack(ReadBuffer::Stencil),
+    ];
+    s
+}
+
+#[test]
+fn a_later_attachment_replaces_what_an_earlier_one_put_at_depth_or_stencil() {
+    // GL 4.6 §9.2.7: DEPTH_STENCIL_ATTACHMENT sets both the depth and the stencil point, and a
+    // point holds the last image attached to it.
+    let fbo = FramebufferRef::Fbo(0);
+    let llvmpipe = Model::profile(Driver::Llvmpipe);
+    // D32F, then D24S8 at both points: one image, complete everywhere; the depth is stored in
+    // 24 bits: fl(0.3) * (2^24 - 1) = 5033164.70, so 5033165 (5033164 too in spec mode,
+    // §2.3.5.2's two nearest), never the D32F image's fl(0.3).
+    let s = depth_and_depth_stencil(true);
+    for model in [Model::GL_SPEC, llvmpipe] {
+        assert_eq!(status(model, &s, fbo), vec![Complete], "{model:?}");
+        let p = predict(&s, model);
+        assert_eq!(p.readbacks.len(), 2, "{model:?}");
+        assert_eq!(p.readbacks[0].format, Format::Depth24Stencil8, "{model:?}");
+        let depth = p.readbacks[0].plane.texel(0, 0);
+        assert!(depth.admits(&[5_033_165.0], 1), "{model:?}: {depth:?}");
+        assert!(!depth.admits(&[5_033_166.0], 1), "{model:?}: {depth:?}");
+        let stencil = p.readbacks[1].plane.texel(0, 0);
+        assert!(stencil.admits(&[5.0], 1), "{model:?}: {stencil:?}");
+    }
+    // D24S8 at both points, then D32F at depth: depth and stencil are separate images, which
+    // §9.4.2 need not support and Mesa refuses.
+    let s = depth_and_depth_stencil(false);
+    assert_eq!(status(Model::GL_SPEC, &s, fbo), vec![Complete, Unsupported]);
+    assert_eq!(status(llvmpipe, &s, fbo), vec![Unsupported]);
+    // Where it is complete, the depth is the D32F image's: fl(0.3) exactly.
+    let p = predict(&s, Model::GL_SPEC);
+    assert_eq!(p.readbacks[0].format, Format::Depth32f);
+    let depth = p.readbacks[0].plane.texel(0, 0);
+    assert!(depth.admits(&[0.3f32 as f64], 1), "{depth:?}");
+    assert_eq!(p.readbacks[1].format, Format::Depth24Stencil8);
+}
