@@ -40,15 +40,30 @@ pub fn stencil_image(scene: &Scene, fb: FramebufferRef) -> Option<ImageId> {
     }
 }
 
-/// Every image attached to `fb`.
+/// Every image attached to `fb`, once a later attachment has replaced an earlier one at its
+/// point (GL 4.6 §9.2.7).
 pub fn all_images(scene: &Scene, fb: FramebufferRef) -> Vec<ImageId> {
     match fb {
         FramebufferRef::Default => vec![ImageId::DefaultColor, ImageId::DefaultDepthStencil],
-        FramebufferRef::Fbo(i) => scene.framebuffers[i as usize]
-            .attachments
-            .iter()
-            .map(|(_, a)| ImageId::of(*a))
-            .collect(),
+        FramebufferRef::Fbo(i) => {
+            let framebuffer = &scene.framebuffers[i as usize];
+            let colors = framebuffer
+                .attachments
+                .iter()
+                .filter(|(p, _)| matches!(p, AttachmentPoint::Color(_)))
+                .map(|(_, a)| *a);
+            let mut images: Vec<ImageId> = Vec::new();
+            for a in colors
+                .chain(framebuffer.depth())
+                .chain(framebuffer.stencil())
+            {
+                let id = ImageId::of(a);
+                if !images.contains(&id) {
+                    images.push(id);
+                }
+            }
+            images
+        }
     }
 }
 

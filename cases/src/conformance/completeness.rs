@@ -123,9 +123,10 @@ fn separate_depth_stencil() -> Scene {
 }
 
 /// DEPTH_STENCIL_ATTACHMENT sets the depth and the stencil point, and a point holds the last
-/// image attached to it (GL 4.6 §9.2.7). DEPTH D32F then DEPTH_STENCIL D24S8 (`depth_first`):
-/// one image at both points, complete; cleared to depth 0.3 and stencil 5 and read back, the
-/// depth is the D24S8 image's 24-bit value. The other order leaves D32F at depth and D24S8 at
+/// image attached to it (GL 4.6 §9.2.7). DEPTH D32F (8x2) then DEPTH_STENCIL D24S8 (8x4)
+/// (`depth_first`): one image at both points, complete and 8x4 (the replaced image is not
+/// attached); cleared to depth 0.3 and stencil 5 and read back, the depth is the D24S8 image's
+/// 24-bit value; a yellow quad at depth 0.25 under LESS then covers all of it. The other order leaves D32F at depth and D24S8 at
 /// stencil, separate images (complete or FRAMEBUFFER_UNSUPPORTED; Mesa refuses them): cleared
 /// and drawn there, then the default framebuffer is read.
 fn depth_and_depth_stencil(depth_first: bool) -> Scene {
@@ -137,7 +138,7 @@ fn depth_and_depth_stencil(depth_first: bool) -> Scene {
     let mut s = scene(name, "completeness", W, H);
     s.renderbuffers = vec![
         renderbuffer(Format::Rgba8, W, H),
-        renderbuffer(Format::Depth32f, W, H),
+        renderbuffer(Format::Depth32f, W, if depth_first { H / 2 } else { H }),
         renderbuffer(Format::Depth24Stencil8, W, H),
     ];
     let depth = (AttachmentPoint::Depth, Attachment::Renderbuffer(1));
@@ -157,6 +158,15 @@ fn depth_and_depth_stencil(depth_first: bool) -> Scene {
         s.commands.extend([
             Command::ReadBack(ReadBuffer::Depth),
             Command::ReadBack(ReadBuffer::Stencil),
+            Command::Depth(DepthState {
+                enabled: true,
+                ..DepthState::default()
+            }),
+            flat(
+                quad(W, H, [0.0, 0.0, 8.0, 4.0], 0.25, Winding::Ccw),
+                [1.0, 1.0, 0.0, 1.0],
+            ),
+            Command::ReadBack(ReadBuffer::Color),
         ]);
     } else {
         s.commands.extend([

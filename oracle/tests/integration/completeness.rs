@@ -3,6 +3,7 @@
 use umbra_cases::conformance::kit::{fbo, flat, full_viewport, renderbuffer, test_scene};
 use umbra_cases::ir::*;
 use umbra_oracle::completeness::status;
+use umbra_oracle::range::Range;
 use umbra_oracle::{predict, Driver, Model};
 
 fn with_fbo(renderbuffers: Vec<Format>, attachments: Vec<(AttachmentPoint, u32)>) -> Scene {
@@ -243,8 +244,9 @@ fn the_default_framebuffer_takes_back_alone_or_none_as_its_draw_buffers() {
     );
 }
 
-/// DEPTH D32F then DEPTH_STENCIL D24S8 (`depth_first`), or the other order, cleared to depth 0.3
-/// and stencil 5, both read back.
+/// DEPTH D32F (4x2, the others 4x4) then DEPTH_STENCIL D24S8 (`depth_first`), or the other
+/// order, cleared to depth 0.3 and stencil 5, both read back; then a red quad over the viewport
+/// at depth 0.25 (passing LESS), the colour read back.
 fn depth_and_depth_stencil(depth_first: bool) -> Scene {
     let (d32f, d24s8) = ((Depth, 1), (DepthStencil, 2));
     let order = if depth_first {
@@ -265,7 +267,14 @@ fn depth_and_depth_stencil(depth_first: bool) -> Scene {
         }),
         Command::ReadBack(ReadBuffer::Depth),
         Command::ReadBack(ReadBuffer::Stencil),
+        Command::Depth(DepthState {
+            enabled: true,
+            ..DepthState::default()
+        }),
+        flat(full_viewport(0.25), [1.0, 0.0, 0.0, 1.0]),
+        Command::ReadBack(ReadBuffer::Color),
     ];
+    s.renderbuffers[1].height = 2;
     s
 }
 
@@ -275,20 +284,30 @@ fn a_later_attachment_replaces_what_an_earlier_one_put_at_depth_or_stencil() {
     // point holds the last image attached to it.
     let fbo = FramebufferRef::Fbo(0);
     let llvmpipe = Model::profile(Driver::Llvmpipe);
-    // D32F, then D24S8 at both points: one image, complete everywhere; the depth is stored in
+    // D32F, then D24S8 at both points: one image, complete everywhere, 4x4 (§9.4.2: the
+    // replaced 4x2 image is not attached, so the quad covers every pixel); the depth is stored in
     // 24 bits: fl(0.3) * (2^24 - 1) = 5033164.70, so 5033165 (5033164 too in spec mode,
     // §2.3.5.2's two nearest), never the D32F image's fl(0.3).
     let s = depth_and_depth_stencil(true);
     for model in [Model::GL_SPEC, llvmpipe] {
         assert_eq!(status(model, &s, fbo), vec![Complete], "{model:?}");
         let p = predict(&s, model);
-        assert_eq!(p.readbacks.len(), 2, "{model:?}");
+        assert_eq!(p.readbacks.len(), 3, "{model:?}");
         assert_eq!(p.readbacks[0].format, Format::Depth24Stencil8, "{model:?}");
         let depth = p.readbacks[0].plane.texel(0, 0);
         assert!(depth.admits(&[5_033_165.0], 1), "{model:?}: {depth:?}");
         assert!(!depth.admits(&[5_033_166.0], 1), "{model:?}: {depth:?}");
         let stencil = p.readbacks[1].plane.texel(0, 0);
         assert!(stencil.admits(&[5.0], 1), "{model:?}: {stencil:?}");
+        let color = &p.readbacks[2].plane;
+        for (x, y) in (0..4).flat_map(|y| (0..4).map(move |x| (x, y))) {
+            let t = color.texel(x, y);
+            let red = [255.0, 0.0, 0.0, 255.0].map(Range::exact);
+            assert!(
+                t.is_exact() && t.hull() == red,
+                "{model:?} ({x},{y}): {t:?}"
+            );
+        }
     }
     // D24S8 at both points, then D32F at depth: depth and stencil are separate images, which
     // §9.4.2 need not support and Mesa refuses.
