@@ -36,6 +36,7 @@ pub fn draw(run: &mut Run, d: &Draw) -> Step {
         return Ok(None);
     }
     let (w, h) = common_size(run, images.iter().flatten().copied().chain(ds))?;
+    distinct_targets(&images)?;
     let written: Vec<u8> = images
         .iter()
         .enumerate()
@@ -213,6 +214,21 @@ pub fn common_size(
         }
     }
     size.ok_or_else(|| "a draw framebuffer with no image to render to".to_string())
+}
+
+/// One image selected by two draw buffers (attached at two colour points) is a wgpu render pass
+/// with the same view as two colour targets, which wgpu's validation refuses.
+pub fn distinct_targets(images: &[Option<ImageRef>]) -> Result<(), String> {
+    let images: Vec<ImageRef> = images.iter().flatten().copied().collect();
+    for (k, a) in images.iter().enumerate() {
+        if images[..k].contains(a) {
+            return Err(
+                "one image at two draw buffers: GL renders to it through both, but a wgpu render pass cannot take one view as two colour targets"
+                    .to_string(),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Sampling an image attached to the draw framebuffer is undefined in GL (GL 4.6 §9.3.1) and a

@@ -717,3 +717,50 @@ fn rgba16f_reads_back_widened() {
         }
     });
 }
+
+#[test]
+fn one_image_at_two_draw_buffers_is_cleared_but_not_drawn() {
+    // One renderbuffer at COLOR0 and COLOR1, both draw buffers. A clear writes it through each
+    // (one value: defined); a draw would make it two colour targets of one render pass, which
+    // wgpu refuses, so the scene is reported unsupported instead of failing in wgpu.
+    let mut s = kit::scene_with(
+        "one-image-two-draw-buffers",
+        GROUP,
+        4,
+        4,
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            Command::DrawBuffers(vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)]),
+            kit::clear(Some(BLUE), None, None),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    s.renderbuffers = vec![kit::renderbuffer(Format::Rgba8, 4, 4)];
+    s.framebuffers = vec![kit::fbo(vec![
+        (AttachmentPoint::Color(0), Attachment::Renderbuffer(0)),
+        (AttachmentPoint::Color(1), Attachment::Renderbuffer(0)),
+    ])];
+    let mut drawn = s.clone();
+    drawn.commands.insert(
+        3,
+        quad(
+            -1.0,
+            -1.0,
+            1.0,
+            1.0,
+            0.5,
+            Program::Outputs(vec![Source::Constant(RED), Source::Constant(GREEN)]),
+        ),
+    );
+    each_stack(|stack, b| {
+        let out = ran(stack, b, &s);
+        let r = readbacks(&out, ReadBuffer::Color)[0];
+        assert_eq!(texel_u32(r, 1, 1), vec![0, 0, 255, 255], "{}", stack.name());
+        match b.run(&drawn) {
+            Outcome::Unsupported(why) => {
+                assert!(why.contains("two draw buffers"), "{}: {why}", stack.name())
+            }
+            Outcome::Ran(_) => panic!("{}: ran a draw wgpu refuses", stack.name()),
+        }
+    });
+}
