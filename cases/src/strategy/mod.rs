@@ -19,7 +19,7 @@ use crate::ir::{
     Scene, Source, Texture, Vertex,
 };
 use geometry::{GenDraw, GenVertex, Shading, GRID};
-use plan::{edge_state, FboSpec, Plan, SampledImage, Step};
+use plan::{edge_state, FboSpec, Plan, Replaced, SampledImage, Step};
 
 /// Width and height of the default framebuffer of generated scenes.
 pub const SIZE: u32 = 64;
@@ -118,7 +118,7 @@ pub fn assemble(plan: &Plan, group: &str) -> Scene {
     let mut broken: Option<u32> = None;
     scene.commands.push(Command::Clear(plan.initial[0]));
     if let Some(fbo) = plan.fbo {
-        add_fbo(&mut scene, fbo);
+        add_fbo(&mut scene, fbo, plan.replaced);
         scene
             .commands
             .push(Command::BindFramebuffer(FramebufferRef::Fbo(0)));
@@ -353,7 +353,7 @@ fn sampling_draw(triangles: &[[GenVertex; 3]], texture: u32, filter: Filter) -> 
     }
 }
 
-fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
+fn add_fbo(scene: &mut Scene, fbo: FboSpec, replaced: Option<Replaced>) {
     scene.textures.push(Texture {
         format: fbo.color,
         width: fbo.size,
@@ -405,6 +405,17 @@ fn add_fbo(scene: &mut Scene, fbo: FboSpec) {
             attachments.push((AttachmentPoint::DepthStencil, Attachment::Renderbuffer(0)));
         }
         None => {}
+    }
+    if let (Some(r), Some(_)) = (replaced, fbo.depth_stencil) {
+        let (num, den) = r.scale;
+        scene.renderbuffers.push(Renderbuffer {
+            format: r.format,
+            width: fbo.size * num / den,
+            height: fbo.size * num / den,
+        });
+        let image = Attachment::Renderbuffer(scene.renderbuffers.len() as u32 - 1);
+        let at = attachments.len() - 1;
+        attachments.insert(at, (r.point, image));
     }
     // Its draw and read buffers are COLOR_ATTACHMENT0 by default (GL 4.6 §17.4.1); an MRT
     // FBO's draw buffers are set after it is bound.

@@ -16,8 +16,8 @@ use super::state::{
 };
 use super::SIZE;
 use crate::ir::{
-    BlendState, Clear, CompareFunc, DepthState, Filter, Format, FrontFace, RasterState,
-    StencilFace, StencilOp, StencilState,
+    AttachmentPoint, BlendState, Clear, CompareFunc, DepthState, Filter, Format, FrontFace,
+    RasterState, StencilFace, StencilOp, StencilState,
 };
 
 /// A framebuffer object: a `size` x `size` colour texture and an optional depth/stencil
@@ -116,6 +116,45 @@ pub struct Plan {
     pub read_stencil: bool,
     /// A post-processing pass over what the scene leaves, after its read-backs.
     pub post: Option<Post>,
+    /// An image attached to the FBO before its DEPTH_STENCIL image replaces it.
+    pub replaced: Option<Replaced>,
+}
+
+/// A renderbuffer attached at the FBO's depth or stencil point and then replaced there by the
+/// FBO's DEPTH_STENCIL attachment (GL 4.6 §9.2.7): the scene renders as it would without it,
+/// and the replaced image, of another size half the time, takes no part in the framebuffer's
+/// size or completeness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Replaced {
+    /// Depth or Stencil.
+    pub point: AttachmentPoint,
+    /// A format that suits `point`.
+    pub format: Format,
+    /// Its width and height over the FBO's: 1, 2 or 1/2 (as `size * num / den`).
+    pub scale: (u32, u32),
+}
+
+fn replaced() -> impl Strategy<Value = Replaced> {
+    let depth = prop_oneof![
+        Just(Format::Depth16),
+        Just(Format::Depth32f),
+        Just(Format::Depth24Stencil8),
+    ]
+    .prop_map(|format| (AttachmentPoint::Depth, format));
+    let stencil = prop_oneof![
+        Just(Format::Depth24Stencil8),
+        Just(Format::Depth32fStencil8),
+    ]
+    .prop_map(|format| (AttachmentPoint::Stencil, format));
+    (
+        prop_oneof![2 => depth, 1 => stencil],
+        prop_oneof![Just((1, 1)), Just((2, 1)), Just((1, 2))],
+    )
+        .prop_map(|((point, format), scale)| Replaced {
+            point,
+            format,
+            scale,
+        })
 }
 
 fn fbo_spec() -> impl Strategy<Value = FboSpec> {
@@ -719,9 +758,22 @@ pub fn plan() -> impl Strategy<Value = Plan> {
             prop::collection::vec(draw(), MIN_STEPS),
             // (After the fillers, for the same reason.)
             prop::option::weighted(0.12, post()),
+            // (Last of all, for the same reason.)
+            prop::option::weighted(0.3, replaced()),
         )
             .prop_map(
-                |(fbo, initial, opening, chunks, last, read_depth, read_stencil, fillers, post)| {
+                |(
+                    fbo,
+                    initial,
+                    opening,
+                    chunks,
+                    last,
+                    read_depth,
+                    read_stencil,
+                    fillers,
+                    post,
+                    replaced,
+                )| {
                     let mut steps: Vec<Step> =
                         opening.into_iter().chain(chunks).flatten().collect();
                     steps.truncate(MAX_STEPS - last.len());
@@ -736,6 +788,7 @@ pub fn plan() -> impl Strategy<Value = Plan> {
                         read_depth,
                         read_stencil,
                         post,
+                        replaced,
                     }
                 },
             )

@@ -170,6 +170,9 @@ struct Classes {
     /// A post-processing pass over what the scene drew (its colour, and depth or velocity).
     depth_of_field: bool,
     motion_blur: bool,
+    /// A framebuffer drawn to with a DEPTH or STENCIL image that a later DEPTH_STENCIL
+    /// attachment replaced.
+    replaced_attachment: bool,
 }
 
 fn fbo(s: &Scene, f: Option<FramebufferRef>) -> Option<&Framebuffer> {
@@ -294,6 +297,13 @@ fn classify(s: &Scene) -> Classes {
                     }
                 }
                 if let Some(fb) = fbo(s, t.draw) {
+                    c.replaced_attachment |=
+                        fb.attachments.iter().enumerate().any(|(k, (p, _))| {
+                            matches!(p, AttachmentPoint::Depth | AttachmentPoint::Stencil)
+                                && fb.attachments[k + 1..]
+                                    .iter()
+                                    .any(|(q, _)| *q == AttachmentPoint::DepthStencil)
+                        });
                     let sizes: Vec<(u32, u32)> = fb
                         .attachments
                         .iter()
@@ -404,6 +414,11 @@ fn every_class_of_issue_15_is_reached_in_seed_1() {
         ),
         ("depth-of-field pass", count(&|c| c.depth_of_field), 4),
         ("motion-blur pass", count(&|c| c.motion_blur), 4),
+        (
+            "depth or stencil image replaced by DEPTH_STENCIL",
+            count(&|c| c.replaced_attachment),
+            6,
+        ),
     ];
     let crossing = count(&|c| c.crosses_clip_volume);
     let (commands, texels) = sizes(&scenes);
