@@ -156,6 +156,26 @@ fn depth_of_field(
     (out.unwrap_or([Range::ANY; 4]), rules)
 }
 
+/// The colour texels `MotionBlur` reads for the fragment at `(x, y)` with velocity `v`, in
+/// sample order, as its IR doc comment defines them, in a `size` texture.
+pub fn motion_blur_taps(
+    m: &MotionBlur,
+    v: [f32; 2],
+    (x, y): (i64, i64),
+    (width, height): (u32, u32),
+) -> impl Iterator<Item = (i64, i64)> {
+    let vx = (v[0] + 0.5).floor() as i64;
+    let vy = (v[1] + 0.5).floor() as i64;
+    let n = m.samples as i64;
+    let d = 2 * (n - 1);
+    (0..n).map(move |k| {
+        let t = 2 * k - (n - 1);
+        let sx = (x + (vx * t).div_euclid(d)).clamp(0, width as i64 - 1);
+        let sy = (y + (vy * t).div_euclid(d)).clamp(0, height as i64 - 1);
+        (sx, sy)
+    })
+}
+
 /// `MotionBlur` as its IR doc comment defines it, with the rules of the texels it reads.
 fn motion_blur(memory: &Memory, m: &MotionBlur, x: i64, y: i64) -> (Rgba, Rules) {
     let color = texture_plane(memory, m.color, 0);
@@ -164,15 +184,13 @@ fn motion_blur(memory: &Memory, m: &MotionBlur, x: i64, y: i64) -> (Rgba, Rules)
         // A velocity the spec leaves open blurs anywhere, by the velocity's rules.
         return ([Range::ANY; 4], rules);
     };
-    let vx = (vx as f32 + 0.5).floor() as i64;
-    let vy = (vy as f32 + 0.5).floor() as i64;
-    let n = m.samples as i64;
-    let d = 2 * (n - 1);
     let mut sum = [Range::exact(0.0); 4];
-    for k in 0..n {
-        let t = 2 * k - (n - 1);
-        let sx = (x + (vx * t).div_euclid(d)).clamp(0, color.width as i64 - 1);
-        let sy = (y + (vy * t).div_euclid(d)).clamp(0, color.height as i64 - 1);
+    for (sx, sy) in motion_blur_taps(
+        m,
+        [vx as f32, vy as f32],
+        (x, y),
+        (color.width, color.height),
+    ) {
         let (c, r) = sampling::fetch_rules(color, sx, sy);
         rules = rules.union(r);
         for ch in 0..4 {

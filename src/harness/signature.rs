@@ -7,7 +7,9 @@ use std::collections::HashMap;
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
-use umbra_cases::ir::{Command, Format, RunOutput, Scene};
+use umbra_cases::ir::{Command, Format, Program, RunOutput, Scene};
+use umbra_oracle::fragment::motion_blur_taps;
+use umbra_oracle::memory::ImageId;
 use umbra_oracle::prediction::ExpectedReadback;
 use umbra_oracle::store::{Aspect, Plane};
 use umbra_oracle::trace::{self, Access, Source, Stage, TraceEvent};
@@ -345,7 +347,7 @@ fn deciding(
     else {
         return untraced(ctx.scene, readback, (x, y), read_format);
     };
-    let (mut image, aspect, mut format) = (read.image, read.aspect, read.format);
+    let (mut image, mut aspect, mut format) = (read.image, read.aspect, read.format);
     let (mut at, mut before) = ((x, y), readback);
     // What the stack holds in the texel followed, while it is known: read back as stored, and
     // carried through copies that keep the format.
@@ -380,6 +382,16 @@ fn deciding(
                 held = held.filter(|_| src.format == format);
                 (image, format) = (src.image, src.format);
                 (at, before) = ((src.x, src.y), command);
+                continue;
+            }
+        }
+        if matches!(access.stage, Stage::Output | Stage::Blend) {
+            if let Some(input) = post_input_seen_wrong(ctx, traces, command, at) {
+                // The post program read a texel the stack was seen to hold wrong: the texel
+                // that decided it decides this one too.
+                held = None;
+                (image, aspect, format) = (input.image, input.aspect, input.format);
+                (at, before) = ((input.x, input.y), command);
                 continue;
             }
         }
@@ -474,6 +486,242 @@ fn source_seen_right(
         })
         .filter(|e| last_write(e.command) == input)
         .any(|e| readback_admits(ctx, e.command, src.x, src.y) == Some(true))
+}
+
+/// A texel a post program reads.
+struct Input {
+    image: ImageId,
+    aspect: Aspect,
+    format: Format,
+    x: u32,
+    y: u32,
+}
+
+/// The first texel that the post program of the draw at `draw` reads for the pixel `at` and
+/// that the stack was seen to hold wrong before the draw ([`seen_wrong`]). Depth of field reads
+/// its depth texel and, at most, the colour box of its largest radius; motion blur its velocity
+/// texel and, where the velocity is a value the scene wrote (a clear, or a draw's constant
+/// output), its colour samples.
+fn post_input_seen_wrong(
+    ctx: &Judged<'_>,
+    traces: &mut Traces,
+    draw: usize,
+    at: (u32, u32),
+) -> Option<Input> {
+    let Command::Draw(d) = &ctx.scene.commands[draw] else {
+        return None;
+    };
+    let scene = ctx.scene;
+    let texture = |t: u32, aspect: Aspect| {
+        let tex = scene.textures.get(t as usize)?;
+        Some((
+            ImageId::Texture {
+                texture: t,
+                level: 0,
+            },
+            aspect,
+            tex.format,
+            (tex.width, tex.height),
+        ))
+    };
+    let (x, y) = (at.0 as i64, at.1 as i64);
+    let mut inputs: Vec<(ImageId, Aspect, Format, (i64, i64))> = Vec::new();
+    match &d.program {
+        Program::DepthOfField(dof) => {
+            let mut r = dof.max_radius;
+            if let Some((id, aspect, format, _)) = texture(dof.depth, Aspect::Depth)
+                .filter(|t| t.2.has_depth())
+                .or_else(|| texture(dof.depth, Aspect::Color))
+            {
+                inputs.push((id, aspect, format, (x, y)));
+                if let Some(z) = cleared_depth(ctx, traces, id, aspect, at, draw, MAX_HOPS) {
+                    // The radius of the depth the clear gave, within any conversion's error
+                    // (D16's step is 1.5e-5).
+                    let radius = |z: f32| {
+                        let r = ((z - dof.focal_depth).abs() * dof.radius_per_depth).floor();
+                        (r.max(0.0) as u32).min(dof.max_radius)
+                    };
+                    r = radius(z - DEPTH_SLACK).max(radius(z + DEPTH_SLACK));
+                }
+            }
+            if let Some((id, aspect, format, (w, h))) = texture(dof.color, Aspect::Color) {
+                let r = r as i64;
+                for j in (y - r).max(0)..=(y + r).min(h as i64 - 1) {
+                    for i in (x - r).max(0)..=(x + r).min(w as i64 - 1) {
+                        inputs.push((id, aspect, format, (i, j)));
+                    }
+                }
+            }
+        }
+        Program::MotionBlur(m) => {
+            let velocity = texture(m.velocity, Aspect::Color)?;
+            inputs.push((velocity.0, velocity.1, velocity.2, (x, y)));
+            let written = written_value(ctx, traces, velocity.0, at, draw);
+            if let (Some(v), Some((id, aspect, format, size))) =
+                (written, texture(m.color, Aspect::Color))
+            {
+                for p in motion_blur_taps(m, [v[0], v[1]], (x, y), size) {
+                    inputs.push((id, aspect, format, p));
+                }
+            }
+        }
+        Program::Outputs(_) => return None,
+    }
+    inputs
+        .into_iter()
+        .find(|&(image, aspect, _, (i, j))| {
+            seen_wrong(
+                ctx,
+                traces,
+                image,
+                aspect,
+                (i as u32, j as u32),
+                draw,
+                MAX_HOPS,
+            )
+        })
+        .map(|(image, aspect, format, (i, j))| Input {
+            image,
+            aspect,
+            format,
+            x: i as u32,
+            y: j as u32,
+        })
+}
+
+/// Bounds a cleared depth's error once it is stored and read (the step of D16, the coarsest).
+const DEPTH_SLACK: f32 = 1.0 / 32768.0;
+
+/// The depth a clear left in `image` at `at` before `before`, followed back through the copy
+/// blits that carried it there.
+fn cleared_depth(
+    ctx: &Judged<'_>,
+    traces: &mut Traces,
+    image: ImageId,
+    aspect: Aspect,
+    at: (u32, u32),
+    before: usize,
+    hops: usize,
+) -> Option<f32> {
+    let p = traces.at(at.0, at.1)?;
+    let (command, access) = last_write(p, image, aspect, before)?;
+    match (&ctx.scene.commands[command], access.from) {
+        (Command::Clear(c), _) if aspect == Aspect::Depth => c.depth.map(|d| d.clamp(0.0, 1.0)),
+        (Command::Blit(_), Some(src)) if src.copy && hops > 0 => cleared_depth(
+            ctx,
+            traces,
+            src.image,
+            aspect,
+            (src.x, src.y),
+            command,
+            hops - 1,
+        ),
+        _ => None,
+    }
+}
+
+/// The colour the last write to `image` at `at` before `before` wrote, when it is a value in
+/// the scene: a clear's colour, or a draw's constant first output with blending off.
+fn written_value(
+    ctx: &Judged<'_>,
+    traces: &mut Traces,
+    image: ImageId,
+    at: (u32, u32),
+    before: usize,
+) -> Option<[f32; 4]> {
+    let p = traces.at(at.0, at.1)?;
+    let (command, _) = last_write(p, image, Aspect::Color, before)?;
+    match &ctx.scene.commands[command] {
+        Command::Clear(c) => c.color,
+        Command::Draw(d) => match &d.program {
+            Program::Outputs(o) => match o.first() {
+                Some(umbra_cases::ir::Source::Constant(v)) => Some(*v),
+                _ => None,
+            },
+            _ => None,
+        },
+        _ => None,
+    }
+    .filter(|_| {
+        p.iter()
+            .filter(|e| e.command == command)
+            .flat_map(|e| &e.accesses)
+            .all(|a| a.stage != Stage::Blend)
+    })
+}
+
+/// The last event before `before` that wrote `image`'s `aspect` at the traced pixel `p`, and
+/// its access.
+fn last_write(
+    p: &[TraceEvent],
+    image: ImageId,
+    aspect: Aspect,
+    before: usize,
+) -> Option<(usize, Access)> {
+    p.iter().rev().filter(|e| e.command < before).find_map(|e| {
+        e.accesses
+            .iter()
+            .find(|a| {
+                a.image == image
+                    && a.aspect == aspect
+                    && a.stage != Stage::Read
+                    && a.channels.iter().any(|c| *c)
+            })
+            .map(|a| (e.command, *a))
+    })
+}
+
+/// Whether the stack was seen to hold `image`'s `aspect` at `at` wrong as it stood just before
+/// `before`: a read-back after its last write shows a value the spec does not allow there, or
+/// a copy blit wrote it last from a texel seen wrong (GL 4.6 §18.3.1 copies unfiltered).
+fn seen_wrong(
+    ctx: &Judged<'_>,
+    traces: &mut Traces,
+    image: ImageId,
+    aspect: Aspect,
+    at: (u32, u32),
+    before: usize,
+    hops: usize,
+) -> bool {
+    let Some(p) = traces.at(at.0, at.1) else {
+        return false;
+    };
+    let last = last_write(p, image, aspect, before);
+    let input = last.map(|(c, _)| c);
+    let read_back_wrong = p
+        .iter()
+        .filter(|e| e.command < before && input.is_none_or(|w| e.command > w))
+        .filter(|e| {
+            e.accesses
+                .iter()
+                .any(|a| a.stage == Stage::Read && a.image == image && a.aspect == aspect)
+        })
+        .map(|e| e.command)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .any(|c| readback_admits(ctx, c, at.0, at.1) == Some(false));
+    if read_back_wrong {
+        return true;
+    }
+    match last {
+        Some((
+            blit,
+            Access {
+                stage: Stage::Blit,
+                from: Some(src),
+                ..
+            },
+        )) if src.copy && hops > 0 => seen_wrong(
+            ctx,
+            traces,
+            src.image,
+            aspect,
+            (src.x, src.y),
+            blit,
+            hops - 1,
+        ),
+        _ => false,
+    }
 }
 
 /// What the stack's read-back at `command` holds at `(x, y)`, when it is read as the image

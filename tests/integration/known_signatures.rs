@@ -11,11 +11,17 @@ use umbra::fuzz::{
 use umbra_backends::Stack;
 
 use crate::common;
+use umbra::harness::expectations::Expectations;
+use umbra::harness::judge::judge_output;
+use umbra::harness::stacks::Judging;
 use umbra::report::case::Status;
 use umbra_cases::conformance::kit;
 use umbra_cases::ir::{
-    Command, Filter, Format, FramebufferRef, ReadBuffer, Scene, StencilFace, StencilOp,
+    Attachment, AttachmentPoint, Command, Filter, Format, FramebufferRef, ReadBuffer, Scene,
+    StencilFace, StencilOp, Texels,
 };
+use umbra_cases::strategy::post::{self, Effect, Post};
+use umbra_oracle::{Driver, Model};
 
 /// gl-llvmpipe's known failure that its profile models: a colour below -1 written to an SNORM
 /// buffer stores -128 (green at pixel 1, red at pixel 2).
@@ -25,6 +31,16 @@ fn known_scene() -> Scene {
 }
 
 const KNOWN: &str = "known: mesa-snorm-conversion-unclamped";
+
+/// gl-llvmpipe's known SNORM blend-constant clamp, which its profile models (alpha 0.75 where
+/// the spec gives 0.5 in a 1x1 RGBA8_SNORM FBO), under another name.
+fn snorm_constant_scene() -> Scene {
+    let path = umbra::harness::suite::corpus_dir().join("mesa-snorm-blend-constant-clamped.ron");
+    let mut scene =
+        umbra_cases::load_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    scene.name = "not-listed-anywhere".into();
+    scene
+}
 
 /// The known scene, then INCR of the stencil value `start` in the default framebuffer: INCR of
 /// 255 keeps 255 (GL 4.6 §17.3.3), the faulty INCR wraps to 0; below 255 both add one.
@@ -361,5 +377,159 @@ fn minimizing_keeps_the_findings_signature() {
         finding.minimized.commands.len() < scene.commands.len(),
         "nothing was minimized: {:?}",
         finding.minimized.commands
+    );
+}
+
+#[test]
+fn a_known_bug_seen_again_through_a_post_pass_is_still_itself() {
+    // The fault changes nothing in these scenes (no stencil): the output is the llvmpipe
+    // profile's, with its known SNORM bug.
+    let fault = Fault::IncrWrap;
+    let r = fault.run(&snorm_constant_scene());
+    assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
+    // The lecture's depth of field over the FBO's colour, blitted into RGBA8 (alpha 0.75 is
+    // 191 there, the spec's 0.5 is 128): radius 0 outputs that texel, so the pass's own
+    // output differs in alpha only because its input was seen wrong in the scene's read-back.
+    let mut s = snorm_constant_scene();
+    let pass = Post {
+        effect: Effect::DepthOfField {
+            focal_depth: 0.5,
+            radius_per_depth: 0.0,
+            max_radius: 0,
+            depth_clear: 1.0,
+        },
+        background: [0.0, 0.0, 0.0, 1.0],
+    };
+    post::assemble(&mut s, &pass, FramebufferRef::Fbo(0), (1, 1), None);
+    let r = fault.run(&s);
+    assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
+    // Itself alone: the pass's output is traced back through the blit to the blend that
+    // decided its input (before, it was the pass's own Draw/output part, excused by chance by
+    // the zero-area bug's broad signature).
+    assert!(
+        r.detail
+            .starts_with("known: mesa-snorm-blend-constant-clamped: "),
+        "{}",
+        r.detail
+    );
+    let signature = r.signature.expect("a failure has a signature");
+    assert_eq!(
+        signature.texts(),
+        vec!["Draw/blend/§17.3.6 Color Rgba8Snorm [a]".to_string()],
+        "{}",
+        r.detail
+    );
+}
+
+/// A `width`x1 RGBA8 FBO cleared to (0.5, 0.25, 0.75, 1) and read back, then `effect` over it.
+fn cleared_then(width: u32, effect: Effect) -> Scene {
+    let mut s = kit::scene("not-listed-anywhere", "rtt", width, 1);
+    s.renderbuffers = vec![kit::renderbuffer(Format::Rgba8, width, 1)];
+    s.framebuffers = vec![kit::fbo(vec![(
+        AttachmentPoint::Color(0),
+        Attachment::Renderbuffer(0),
+    )])];
+    s.commands = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        kit::clear(Some([0.5, 0.25, 0.75, 1.0]), None, None),
+        Command::ReadBack(ReadBuffer::Color),
+    ];
+    let pass = Post {
+        effect,
+        background: [0.0, 0.0, 0.0, 1.0],
+    };
+    post::assemble(&mut s, &pass, FramebufferRef::Fbo(0), (width, 1), None);
+    s
+}
+
+/// [`cleared_then`] depth of field over 2x1 (largest radius 1, 4 per unit of depth from focus
+/// 0.5) with its depth input cleared to `depth`: radius 0 at 0.5, 1 at 1.0.
+fn cleared_then_blurred(depth: f32) -> Scene {
+    cleared_then(
+        2,
+        Effect::DepthOfField {
+            focal_depth: 0.5,
+            radius_per_depth: 4.0,
+            max_radius: 1,
+            depth_clear: depth,
+        },
+    )
+}
+
+/// The signature of `scene` judged as gl-llvmpipe (no known failures) on the llvmpipe
+/// profile's output with red set to 0 at texel `x` of the read-backs at the `(command, x)`s.
+fn signature_with_red_lost(scene: &Scene, lost: &[(usize, usize)]) -> Vec<String> {
+    let mut out = umbra_oracle::predict(scene, Model::profile(Driver::Llvmpipe))
+        .as_run_output()
+        .expect("the profile predicts every read-back");
+    for &(command, x) in lost {
+        let r = out
+            .readbacks
+            .iter_mut()
+            .find(|r| r.command == command)
+            .expect("that read-back");
+        let channels = r.image.channels as usize;
+        let Texels::Unorm(t) = &mut r.image.texels else {
+            panic!("RGBA8 read-backs are UNORM");
+        };
+        t[x * channels] = 0;
+    }
+    let judging = Judging::expected(&Stack::gl_llvmpipe());
+    let r = judge_output(scene, &judging, &out, &Expectations::default());
+    assert_eq!(r.status, Status::Fail, "{}", r.detail);
+    r.signature.expect("a failure has a signature").texts()
+}
+
+#[test]
+fn a_post_pass_failure_of_its_own_keeps_its_own_part() {
+    let clear = "Clear/clear/§17.4.3 Color Rgba8 [r]".to_string();
+    let output = "Draw/output/§17.3.8 Color Rgba8 [r]".to_string();
+    // Radius 0: output texel 1 reads input texel 1 alone, which the scene's read-back showed
+    // right, so a wrong output there is the pass's own, even with input texel 0 seen wrong.
+    let s = cleared_then_blurred(0.5);
+    let last = s.commands.len() - 1;
+    assert_eq!(
+        signature_with_red_lost(&s, &[(last, 1)]),
+        vec![output.clone()]
+    );
+    assert_eq!(
+        signature_with_red_lost(&s, &[(2, 0), (last, 1)]),
+        vec![clear.clone(), output]
+    );
+    // Radius 1: output texel 1 averages input texels 0 and 1, and input texel 0 was seen
+    // wrong: what decided it (the clear) decides the output too.
+    let s = cleared_then_blurred(1.0);
+    let last = s.commands.len() - 1;
+    assert_eq!(
+        signature_with_red_lost(&s, &[(2, 0), (last, 1)]),
+        vec![clear]
+    );
+}
+
+#[test]
+fn a_motion_blur_output_follows_the_samples_its_velocity_reads() {
+    // Velocity (2, 0) cleared everywhere, two samples: output texel x averages input texels
+    // x - 1 and x + 1 (floor_div(2 * -1, 2) = -1, floor_div(2 * 1, 2) = 1), clamped to 0..2.
+    let s = cleared_then(
+        3,
+        Effect::MotionBlur {
+            samples: 2,
+            format: Format::Rgba16f,
+            background: [2.0, 0.0, 0.0, 1.0],
+            moving: None,
+        },
+    );
+    let last = s.commands.len() - 1;
+    let clear = "Clear/clear/§17.4.3 Color Rgba8 [r]".to_string();
+    let output = "Draw/output/§17.3.8 Color Rgba8 [r]".to_string();
+    // Input texel 0, seen wrong, is a sample of output texel 1.
+    assert_eq!(
+        signature_with_red_lost(&s, &[(2, 0), (last, 1)]),
+        vec![clear.clone()]
+    );
+    // Input texel 1, seen wrong, is not.
+    assert_eq!(
+        signature_with_red_lost(&s, &[(2, 1), (last, 1)]),
+        vec![clear, output]
     );
 }
