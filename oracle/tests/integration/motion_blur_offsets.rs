@@ -54,3 +54,22 @@ fn offsets_floor_rather_than_truncate() {
         );
     }
 }
+
+#[test]
+fn taps_beyond_an_edge_clamp_to_the_last_texel() {
+    // Two samples of an 8x8 texture, t = -1 and 1, divisor 2. Velocity (7, -7) at (4, 0):
+    // x offsets floor_div(-7, 2) = -4 and floor_div(7, 2) = 3, y offsets 3 and -4, so (0, 3)
+    // and (7, 0), the last one's y = -4 clamped to 0.
+    let m = umbra_cases::ir::MotionBlur {
+        color: 0,
+        velocity: 1,
+        samples: 2,
+    };
+    let taps: Vec<(i64, i64)> =
+        umbra_oracle::fragment::motion_blur_taps(&m, [7.0, -7.0], (4, 0), (8, 8)).collect();
+    assert_eq!(taps, vec![(0, 3), (7, 0)]);
+    // Velocity (7, 7) at (6, 6): (2, 2), and (9, 9) clamped to the last texel (7, 7).
+    let taps: Vec<(i64, i64)> =
+        umbra_oracle::fragment::motion_blur_taps(&m, [7.0, 7.0], (6, 6), (8, 8)).collect();
+    assert_eq!(taps, vec![(2, 2), (7, 7)]);
+}
