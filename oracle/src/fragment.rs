@@ -103,6 +103,12 @@ fn rounded_mean(sum: Range, n: u32) -> Range {
     sum.map_monotonic(|s| ((s + (n / 2.0).floor()) / n).floor() / 255.0)
 }
 
+/// The radius `DepthOfField` blurs over at depth `z`, as its IR doc comment defines it.
+pub fn depth_of_field_radius(d: &DepthOfField, z: f32) -> u32 {
+    let r = ((z - d.focal_depth).abs() * d.radius_per_depth).floor();
+    (r.max(0.0) as u32).min(d.max_radius)
+}
+
 /// `DepthOfField` as its IR doc comment defines it. The depth is read as the shader holds it
 /// (sampling::fetch_in_shader): where the spec leaves that binary32 value open, every radius its
 /// bounds floor to is admitted, with the read's rules. The colour texels read bring theirs.
@@ -117,10 +123,7 @@ fn depth_of_field(
     let (depth, depth_rules) =
         sampling::fetch_in_shader(model, texture_plane(memory, d.depth, 0), x, y);
     let depth = depth[0];
-    let radius = |z: f64| -> u32 {
-        let r = ((z as f32 - d.focal_depth).abs() * d.radius_per_depth).floor();
-        (r.max(0.0) as u32).min(d.max_radius)
-    };
+    let radius = |z: f64| depth_of_field_radius(d, z as f32);
     let (r_lo, r_hi) = {
         let (a, b) = (radius(depth.lo), radius(depth.hi));
         let focal_inside = depth.contains(d.focal_depth as f64);

@@ -8,7 +8,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 use umbra_cases::ir::{Command, Format, Program, RunOutput, Scene};
-use umbra_oracle::fragment::motion_blur_taps;
+use umbra_oracle::fragment::{depth_of_field_radius, motion_blur_taps};
 use umbra_oracle::memory::ImageId;
 use umbra_oracle::prediction::ExpectedReadback;
 use umbra_oracle::store::{Aspect, Plane};
@@ -537,10 +537,7 @@ fn post_input_seen_wrong(
                 if let Some(z) = cleared_depth(ctx, traces, id, aspect, at, draw, MAX_HOPS) {
                     // The radius of the depth the clear gave, within any conversion's error
                     // (D16's step is 1.5e-5).
-                    let radius = |z: f32| {
-                        let r = ((z - dof.focal_depth).abs() * dof.radius_per_depth).floor();
-                        (r.max(0.0) as u32).min(dof.max_radius)
-                    };
+                    let radius = |z: f32| depth_of_field_radius(dof, z);
                     r = radius(z - DEPTH_SLACK).max(radius(z + DEPTH_SLACK));
                 }
             }
