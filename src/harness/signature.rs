@@ -462,29 +462,15 @@ fn source_seen_right(
     let aspect = access.aspect;
     // The commands that wrote the source texel: a read-back sees the blit's input when the
     // same last write precedes both.
-    let last_write = |before: usize| {
-        p.iter()
-            .rev()
-            .filter(|e| e.command < before)
-            .filter(|e| {
-                e.accesses.iter().any(|a| {
-                    a.image == src.image
-                        && a.aspect == aspect
-                        && a.stage != Stage::Read
-                        && a.channels.iter().any(|c| *c)
-                })
-            })
-            .map(|e| e.command)
-            .next()
-    };
-    let input = last_write(blit);
+    let written_before = |before: usize| last_write(p, src.image, aspect, before).map(|w| w.0);
+    let input = written_before(blit);
     p.iter()
         .filter(|e| {
             e.accesses
                 .iter()
                 .any(|a| a.stage == Stage::Read && a.image == src.image && a.aspect == aspect)
         })
-        .filter(|e| last_write(e.command) == input)
+        .filter(|e| written_before(e.command) == input)
         .any(|e| readback_admits(ctx, e.command, src.x, src.y) == Some(true))
 }
 
