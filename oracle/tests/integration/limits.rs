@@ -181,3 +181,19 @@ fn a_prediction_past_its_deadline_stops_with_its_command() {
     };
     assert!(predict_within(&small, Model::GL_SPEC, generous).is_ok());
 }
+
+#[test]
+fn a_scene_at_exactly_the_memory_limit_is_predicted() {
+    // The limit is the most a footprint may reach: equal is within it, one byte over is not.
+    let s = kit::test_scene(4, 4, vec![Command::ReadBack(ReadBuffer::Color)]);
+    let total = footprint::of(&s).total();
+    let limits = |max_memory| Limits {
+        max_memory,
+        timeout: None,
+    };
+    assert!(predict_within(&s, Model::GL_SPEC, limits(total)).is_ok());
+    assert!(matches!(
+        predict_within(&s, Model::GL_SPEC, limits(total - 1)),
+        Err(Refusal::TooBig { .. })
+    ));
+}

@@ -310,3 +310,68 @@ fn explaining_within_limits_traces_what_explaining_without_them_does() {
     assert!(several.trace.len() > one.trace.len());
     assert_eq!(within.trace, several.trace);
 }
+
+#[test]
+fn every_lint_kind_has_a_name_of_its_own() {
+    // The console groups a scene's lints by this name: two kinds sharing one would be merged.
+    let kinds = [
+        LintKind::FeedbackLoop {
+            texture: 0,
+            level: 0,
+        },
+        LintKind::IncompleteFramebuffer {
+            detail: String::new(),
+        },
+        LintKind::DepthEqualNotInvariant { pixels: 1 },
+        LintKind::StencilReferenceOutOfRange {
+            reference: 300,
+            bits: 8,
+        },
+        LintKind::ReadsUndefined {
+            what: String::new(),
+        },
+        LintKind::Unmodelled {
+            what: String::new(),
+        },
+        LintKind::BlitOverlap {
+            src: [0; 4],
+            dst: [0; 4],
+        },
+    ];
+    let names: Vec<&str> = kinds.iter().map(LintKind::name).collect();
+    for (k, name) in names.iter().enumerate() {
+        assert!(!name.is_empty(), "{:?}", kinds[k]);
+        assert!(!names[..k].contains(name), "{name} twice");
+    }
+    assert_eq!(names[0], "feedback loop");
+}
+
+#[test]
+fn an_exact_prediction_as_output_keeps_each_format_s_texel_type() {
+    // A profile's RGBA8 colour and stencil come back as the integers a stack returns for them
+    // (UNORM raw values, stencil indices), RGBA8_SNORM as signed ones.
+    let mut s = test_scene(
+        1,
+        1,
+        vec![
+            clear(Some([1.0, 0.0, 0.0, 1.0]), Some(0.5), Some(3)),
+            Command::ReadBack(ReadBuffer::Color),
+            Command::ReadBack(ReadBuffer::Stencil),
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            clear(Some([-1.0, 0.0, 0.0, 1.0]), None, None),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    s.renderbuffers = vec![renderbuffer(Format::Rgba8Snorm, 1, 1)];
+    s.framebuffers = vec![fbo(vec![(
+        AttachmentPoint::Color(0),
+        Attachment::Renderbuffer(0),
+    )])];
+    let out = predict(&s, Model::profile(umbra_oracle::Driver::Llvmpipe))
+        .as_run_output()
+        .expect("a profile's prediction is exact");
+    let texels: Vec<&Texels> = out.readbacks.iter().map(|r| &r.image.texels).collect();
+    assert_eq!(texels[0], &Texels::Unorm(vec![255, 0, 0, 255]));
+    assert_eq!(texels[1], &Texels::Stencil(vec![3]));
+    assert_eq!(texels[2], &Texels::Snorm(vec![-127, 0, 0, 127]));
+}

@@ -14,3 +14,14 @@ fn float_conversion_cites_vulkan_and_glsl_not_gl_binary16() {
     assert!(text.contains("GLSL 4.60 §4.7.1"), "{text}");
     assert!(!text.contains("§2.3.4.2"), "{text}");
 }
+
+#[test]
+fn a_rule_set_lists_its_rules_in_declaration_order() {
+    use umbra_oracle::rule::Rules;
+    let rules = Rules::NONE.with(Rule::FeedbackLoop).with(Rule::FillRuleTie);
+    assert_eq!(
+        rules.iter().collect::<Vec<_>>(),
+        vec![Rule::FillRuleTie, Rule::FeedbackLoop]
+    );
+    assert_eq!(Rules::NONE.iter().count(), 0);
+}
