@@ -377,8 +377,8 @@ fn deciding(
         else {
             return read_back(format!("{format:?}"));
         };
-        if let (Stage::Blit, Some(src)) = (access.stage, access.from) {
-            if src.copy && !source_seen_right(ctx, traces, &access, src, command) {
+        if let Some(src) = copy_source(&access) {
+            if !source_seen_right(ctx, traces, &access, src, command) {
                 held = held.filter(|_| src.format == format);
                 (image, format) = (src.image, src.format);
                 (at, before) = ((src.x, src.y), command);
@@ -390,7 +390,8 @@ fn deciding(
                 // The post program read a texel the stack was seen to hold wrong: the texel
                 // that decided it decides this one too.
                 held = None;
-                (image, aspect, format) = (input.image, input.aspect, input.format);
+                let t = input.texture;
+                (image, aspect, format) = (t.image, t.aspect, t.format);
                 (at, before) = ((input.x, input.y), command);
                 continue;
             }
@@ -474,13 +475,27 @@ fn source_seen_right(
         .any(|e| readback_admits(ctx, e.command, src.x, src.y) == Some(true))
 }
 
-/// A texel a post program reads.
-struct Input {
+/// A texture (level 0) a post program reads, as the trace names its texels.
+#[derive(Clone, Copy)]
+struct Sampled {
     image: ImageId,
     aspect: Aspect,
     format: Format,
+    size: (u32, u32),
+}
+
+/// A texel a post program reads.
+struct Input {
+    texture: Sampled,
     x: u32,
     y: u32,
+}
+
+impl Input {
+    fn at(texture: Sampled, (x, y): (i64, i64)) -> Input {
+        let (x, y) = (x as u32, y as u32);
+        Input { texture, x, y }
+    }
 }
 
 /// The first texel that the post program of the draw at `draw` reads for the pixel `at` and
@@ -497,79 +512,63 @@ fn post_input_seen_wrong(
     let Command::Draw(d) = &ctx.scene.commands[draw] else {
         return None;
     };
-    let scene = ctx.scene;
-    let texture = |t: u32, aspect: Aspect| {
-        let tex = scene.textures.get(t as usize)?;
-        Some((
-            ImageId::Texture {
+    // A depth format's texels are its depth aspect; an R32F depth input's its colour.
+    let sampled = |t: u32| {
+        let tex = ctx.scene.textures.get(t as usize)?;
+        Some(Sampled {
+            image: ImageId::Texture {
                 texture: t,
                 level: 0,
             },
-            aspect,
-            tex.format,
-            (tex.width, tex.height),
-        ))
+            aspect: if tex.format.has_depth() {
+                Aspect::Depth
+            } else {
+                Aspect::Color
+            },
+            format: tex.format,
+            size: (tex.width, tex.height),
+        })
     };
     let (x, y) = (at.0 as i64, at.1 as i64);
-    let mut inputs: Vec<(ImageId, Aspect, Format, (i64, i64))> = Vec::new();
+    let mut inputs: Vec<Input> = Vec::new();
     match &d.program {
         Program::DepthOfField(dof) => {
             let mut r = dof.max_radius;
-            if let Some((id, aspect, format, _)) = texture(dof.depth, Aspect::Depth)
-                .filter(|t| t.2.has_depth())
-                .or_else(|| texture(dof.depth, Aspect::Color))
-            {
-                inputs.push((id, aspect, format, (x, y)));
-                if let Some(z) = cleared_depth(ctx, traces, id, aspect, at, draw, MAX_HOPS) {
+            if let Some(depth) = sampled(dof.depth) {
+                inputs.push(Input::at(depth, (x, y)));
+                let (image, aspect) = (depth.image, depth.aspect);
+                if let Some(z) = cleared_depth(ctx, traces, (image, aspect), at, draw) {
                     // The radius of the depth the clear gave, within any conversion's error
                     // (D16's step is 1.5e-5).
                     let radius = |z: f32| depth_of_field_radius(dof, z);
                     r = radius(z - DEPTH_SLACK).max(radius(z + DEPTH_SLACK));
                 }
             }
-            if let Some((id, aspect, format, (w, h))) = texture(dof.color, Aspect::Color) {
-                let r = r as i64;
+            if let Some(color) = sampled(dof.color) {
+                let (r, (w, h)) = (r as i64, color.size);
                 for j in (y - r).max(0)..=(y + r).min(h as i64 - 1) {
                     for i in (x - r).max(0)..=(x + r).min(w as i64 - 1) {
-                        inputs.push((id, aspect, format, (i, j)));
+                        inputs.push(Input::at(color, (i, j)));
                     }
                 }
             }
         }
         Program::MotionBlur(m) => {
-            let velocity = texture(m.velocity, Aspect::Color)?;
-            inputs.push((velocity.0, velocity.1, velocity.2, (x, y)));
-            let written = written_value(ctx, traces, velocity.0, at, draw);
-            if let (Some(v), Some((id, aspect, format, size))) =
-                (written, texture(m.color, Aspect::Color))
-            {
-                for p in motion_blur_taps(m, [v[0], v[1]], (x, y), size) {
-                    inputs.push((id, aspect, format, p));
+            let velocity = sampled(m.velocity)?;
+            inputs.push(Input::at(velocity, (x, y)));
+            let written = written_value(ctx, traces, velocity.image, at, draw);
+            if let (Some(v), Some(color)) = (written, sampled(m.color)) {
+                for p in motion_blur_taps(m, [v[0], v[1]], (x, y), color.size) {
+                    inputs.push(Input::at(color, p));
                 }
             }
         }
         Program::Outputs(_) => return None,
     }
-    inputs
-        .into_iter()
-        .find(|&(image, aspect, _, (i, j))| {
-            seen_wrong(
-                ctx,
-                traces,
-                image,
-                aspect,
-                (i as u32, j as u32),
-                draw,
-                MAX_HOPS,
-            )
-        })
-        .map(|(image, aspect, format, (i, j))| Input {
-            image,
-            aspect,
-            format,
-            x: i as u32,
-            y: j as u32,
-        })
+    inputs.into_iter().find(|i| {
+        let texel = (i.texture.image, i.texture.aspect);
+        seen_wrong(ctx, traces, texel, (i.x, i.y), draw)
+    })
 }
 
 /// Bounds a cleared depth's error once it is stored and read (the step of D16, the coarsest).
@@ -580,25 +579,29 @@ const DEPTH_SLACK: f32 = 1.0 / 32768.0;
 fn cleared_depth(
     ctx: &Judged<'_>,
     traces: &mut Traces,
-    image: ImageId,
-    aspect: Aspect,
-    at: (u32, u32),
-    before: usize,
-    hops: usize,
+    (mut image, aspect): (ImageId, Aspect),
+    mut at: (u32, u32),
+    mut before: usize,
 ) -> Option<f32> {
-    let p = traces.at(at.0, at.1)?;
-    let (command, access) = last_write(p, image, aspect, before)?;
-    match (&ctx.scene.commands[command], access.from) {
-        (Command::Clear(c), _) if aspect == Aspect::Depth => c.depth.map(|d| d.clamp(0.0, 1.0)),
-        (Command::Blit(_), Some(src)) if src.copy && hops > 0 => cleared_depth(
-            ctx,
-            traces,
-            src.image,
-            aspect,
-            (src.x, src.y),
-            command,
-            hops - 1,
-        ),
+    for _ in 0..MAX_HOPS {
+        let p = traces.at(at.0, at.1)?;
+        let (command, access) = last_write(p, image, aspect, before)?;
+        if let Some(src) = copy_source(&access) {
+            (image, at, before) = (src.image, (src.x, src.y), command);
+            continue;
+        }
+        return match &ctx.scene.commands[command] {
+            Command::Clear(c) if aspect == Aspect::Depth => c.depth.map(|d| d.clamp(0.0, 1.0)),
+            _ => None,
+        };
+    }
+    None
+}
+
+/// The source texel of a same-size blit's write (GL 4.6 §18.3.1 copies it unfiltered).
+fn copy_source(access: &Access) -> Option<Source> {
+    match (access.stage, access.from) {
+        (Stage::Blit, Some(src)) if src.copy => Some(src),
         _ => None,
     }
 }
@@ -656,55 +659,38 @@ fn last_write(
 
 /// Whether the stack was seen to hold `image`'s `aspect` at `at` wrong as it stood just before
 /// `before`: a read-back after its last write shows a value the spec does not allow there, or
-/// a copy blit wrote it last from a texel seen wrong (GL 4.6 §18.3.1 copies unfiltered).
+/// a copy blit wrote it last from a texel seen wrong.
 fn seen_wrong(
     ctx: &Judged<'_>,
     traces: &mut Traces,
-    image: ImageId,
-    aspect: Aspect,
-    at: (u32, u32),
-    before: usize,
-    hops: usize,
+    (mut image, aspect): (ImageId, Aspect),
+    mut at: (u32, u32),
+    mut before: usize,
 ) -> bool {
-    let Some(p) = traces.at(at.0, at.1) else {
-        return false;
-    };
-    let last = last_write(p, image, aspect, before);
-    let input = last.map(|(c, _)| c);
-    let read_back_wrong = p
-        .iter()
-        .filter(|e| e.command < before && input.is_none_or(|w| e.command > w))
-        .filter(|e| {
-            e.accesses
-                .iter()
-                .any(|a| a.stage == Stage::Read && a.image == image && a.aspect == aspect)
-        })
-        .map(|e| e.command)
-        .collect::<Vec<_>>()
-        .into_iter()
-        .any(|c| readback_admits(ctx, c, at.0, at.1) == Some(false));
-    if read_back_wrong {
-        return true;
+    for _ in 0..MAX_HOPS {
+        let Some(p) = traces.at(at.0, at.1) else {
+            return false;
+        };
+        let last = last_write(p, image, aspect, before);
+        let written = last.map(|(c, _)| c);
+        let read_back_wrong = p
+            .iter()
+            .filter(|e| e.command < before && written.is_none_or(|w| e.command > w))
+            .filter(|e| {
+                e.accesses
+                    .iter()
+                    .any(|a| a.stage == Stage::Read && a.image == image && a.aspect == aspect)
+            })
+            .any(|e| readback_admits(ctx, e.command, at.0, at.1) == Some(false));
+        if read_back_wrong {
+            return true;
+        }
+        let Some((blit, src)) = last.and_then(|(c, a)| Some((c, copy_source(&a)?))) else {
+            return false;
+        };
+        (image, at, before) = (src.image, (src.x, src.y), blit);
     }
-    match last {
-        Some((
-            blit,
-            Access {
-                stage: Stage::Blit,
-                from: Some(src),
-                ..
-            },
-        )) if src.copy && hops > 0 => seen_wrong(
-            ctx,
-            traces,
-            src.image,
-            aspect,
-            (src.x, src.y),
-            blit,
-            hops - 1,
-        ),
-        _ => false,
-    }
+    false
 }
 
 /// What the stack's read-back at `command` holds at `(x, y)`, when it is read as the image

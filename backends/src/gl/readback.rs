@@ -153,19 +153,16 @@ fn find(gl: &Gl, scene: &Scene, objects: &Objects, buffer: ReadBuffer) -> Option
     };
     let index = objects.framebuffers.iter().position(|&f| f == fb)?;
     let framebuffer = &scene.framebuffers[index];
-    let at = |p: AttachmentPoint| {
-        framebuffer
-            .attachments
-            .iter()
-            .find(|(q, _)| *q == p)
-            .map(|(_, a)| *a)
-    };
     let attachment = match buffer {
         ReadBuffer::Color => {
             // SAFETY: as above.
             let rb = unsafe { gl.get_parameter_i32(glow::READ_BUFFER) } as u32;
             let i = rb.checked_sub(glow::COLOR_ATTACHMENT0).filter(|&i| i < 8)?;
-            at(AttachmentPoint::Color(i as u8))?
+            let point = AttachmentPoint::Color(i as u8);
+            framebuffer
+                .attachments
+                .iter()
+                .find_map(|(p, a)| (*p == point).then_some(*a))?
         }
         ReadBuffer::Depth => framebuffer.depth()?,
         ReadBuffer::Stencil => framebuffer.stencil()?,

@@ -30,16 +30,8 @@ fn with_pattern(name: &str) -> (Scene, Vec<Command>) {
     let mut s = scene(name, "blit", W, H);
     s.textures.push(texture(Format::Rgba8, W, H, 1));
     s.framebuffers.push(texture_fbo(0, 0));
-    let c = vec![
-        clear(Some(BLUE), Some(1.0), Some(0)),
-        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-        viewport(W, H),
-        clear(Some([0.0; 4]), None, None),
-        Command::Draw(Draw {
-            vertices: per_pixel(W, H, pattern),
-            program: Program::Outputs(vec![Source::Varying(0)]),
-        }),
-    ];
+    let mut c = vec![clear(Some(BLUE), Some(1.0), Some(0))];
+    c.extend(draw_pattern(FramebufferRef::Fbo(0), W, H, pattern));
     (s, c)
 }
 

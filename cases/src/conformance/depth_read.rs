@@ -41,14 +41,8 @@ fn dof_d24_radius_boundary() -> Scene {
         AttachmentPoint::Color(0),
         Attachment::Renderbuffer(1),
     )]));
-    let mut c = vec![
-        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-        viewport(W, H),
-        clear(Some([0.0; 4]), None, None),
-        Command::Draw(Draw {
-            vertices: per_pixel(W, H, pattern),
-            program: Program::Outputs(vec![Source::Varying(0)]),
-        }),
+    let mut c = draw_pattern(FramebufferRef::Fbo(0), W, H, pattern);
+    c.extend([
         Command::BindFramebuffer(FramebufferRef::Fbo(1)),
         clear(Some([0.0; 4]), Some(0.375), Some(0)),
         scissor(0, 0, W as i32 / 2, H as i32),
@@ -66,7 +60,7 @@ fn dof_d24_radius_boundary() -> Scene {
                 max_radius: 2,
             }),
         }),
-    ];
+    ]);
     c.extend(read_color(ColorBuffer::Attachment(0)));
     s.commands = c;
     s

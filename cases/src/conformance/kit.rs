@@ -141,6 +141,25 @@ pub fn pixel_triangle(
     ]
 }
 
+/// Binds `fb`, sets a `w` x `h` viewport, clears its colour to 0 and draws [`per_pixel`]'s
+/// pattern `f` there with a varying program: texel `(x, y)` holds `f(x, y)`.
+pub fn draw_pattern(
+    fb: FramebufferRef,
+    w: u32,
+    h: u32,
+    f: impl Fn(u32, u32) -> [f32; 4],
+) -> Vec<Command> {
+    vec![
+        Command::BindFramebuffer(fb),
+        viewport(w, h),
+        clear(Some([0.0; 4]), None, None),
+        Command::Draw(Draw {
+            vertices: per_pixel(w, h, f),
+            program: Program::Outputs(vec![Source::Varying(0)]),
+        }),
+    ]
+}
+
 /// One [`pixel_triangle`] per pixel of a `w` x `h` viewport, pixel `(x, y)` carrying the
 /// constant varying `f(x, y)` on all its vertices (so its interpolated value is that constant).
 pub fn per_pixel(w: u32, h: u32, f: impl Fn(u32, u32) -> [f32; 4]) -> Vec<Vertex> {

@@ -35,14 +35,8 @@ fn offsets() -> Scene {
         Attachment::Renderbuffer(0),
     )]));
     let [[lx, ly], [rx, ry]] = VELOCITIES;
-    let mut c = vec![
-        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
-        viewport(W, H),
-        clear(Some([0.0; 4]), None, None),
-        Command::Draw(Draw {
-            vertices: per_pixel(W, H, pattern),
-            program: Program::Outputs(vec![Source::Varying(0)]),
-        }),
+    let mut c = draw_pattern(FramebufferRef::Fbo(0), W, H, pattern);
+    c.extend([
         Command::BindFramebuffer(FramebufferRef::Fbo(1)),
         clear(Some([lx, ly, 0.0, 0.0]), None, None),
         scissor(W as i32 / 2, 0, W as i32, H as i32),
@@ -58,7 +52,7 @@ fn offsets() -> Scene {
                 samples: 4,
             }),
         }),
-    ];
+    ]);
     c.extend(read_color(ColorBuffer::Attachment(0)));
     s.commands = c;
     s

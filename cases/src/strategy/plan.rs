@@ -122,8 +122,8 @@ pub struct Plan {
 
 /// A renderbuffer attached at the FBO's depth or stencil point and then replaced there by the
 /// FBO's DEPTH_STENCIL attachment (GL 4.6 §9.2.7): the scene renders as it would without it,
-/// and the replaced image, of another size half the time, takes no part in the framebuffer's
-/// size or completeness.
+/// and the replaced image, of another size two times in three, takes no part in the
+/// framebuffer's size or completeness.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Replaced {
     /// Depth or Stencil.
