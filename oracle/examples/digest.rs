@@ -13,7 +13,7 @@ use std::hash::{Hash, Hasher};
 use std::path::PathBuf;
 
 use umbra_cases::ir::Scene;
-use umbra_oracle::{explain, predict, Api, Driver, Mode, Model, Prediction};
+use umbra_oracle::{explain, predict, Api, Driver, Model, Prediction};
 
 /// Pixels traced in every scene (clipped to nothing where the scene is smaller).
 const TRACED: [(u32, u32); 3] = [(0, 0), (3, 2), (31, 17)];
@@ -21,13 +21,7 @@ const TRACED: [(u32, u32); 3] = [(0, 0), (3, 2), (31, 17)];
 fn models() -> Vec<(&'static str, Model)> {
     vec![
         ("spec-gl", Model::GL_SPEC),
-        (
-            "spec-vulkan",
-            Model {
-                mode: Mode::Spec,
-                api: Api::Vulkan,
-            },
-        ),
+        ("spec-vulkan", Model::spec(Api::Vulkan)),
         ("llvmpipe", Model::profile(Driver::Llvmpipe)),
         ("softpipe", Model::profile(Driver::Softpipe)),
         ("zink", Model::profile(Driver::Zink)),

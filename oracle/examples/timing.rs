@@ -9,14 +9,11 @@
 
 use std::time::Instant;
 
-use umbra_oracle::{predict, Api, Mode, Model};
+use umbra_oracle::{predict, Api, Model};
 
 fn model(name: &str) -> Option<Model> {
     match name {
-        "spec-vulkan" => Some(Model {
-            mode: Mode::Spec,
-            api: Api::Vulkan,
-        }),
+        "spec-vulkan" => Some(Model::spec(Api::Vulkan)),
         other => Model::from_name(other),
     }
 }

@@ -12,6 +12,7 @@ pub mod spec;
 use umbra_cases::ir::{BlendFactor, BlendState, ChannelType, Format};
 
 use crate::convert::encode_color;
+use crate::driver_bug::DriverBug;
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::Rules;
@@ -39,15 +40,22 @@ pub fn output(
         return spec::output(format, ty, state, src, dst_raw, constant);
     };
     let n = format.color_channels();
-    let state = &rgbx_saturate_fixup(driver, n, state);
+    let state = &rgbx_saturate_fixup(model, n, state);
+    // A driver's SNORM blend bug predicted as fixed: the conforming float path (snorm.rs).
+    let fixed_snorm =
+        model.fixes(DriverBug::GallivmSnormBlend) || model.fixes(DriverBug::SoftpipeSnormBlend);
     let at = |pick: fn(Range) -> f64| {
         let (s, d) = (src.map(pick), dst_raw.map(pick));
         match (driver, ty) {
             (Driver::Softpipe, ChannelType::Unorm(_)) => softpipe::unorm8(state, n, s, d, constant),
+            (Driver::Softpipe, ChannelType::Snorm(_)) if fixed_snorm => {
+                snorm::softpipe_fixed(state, n, s, d, constant)
+            }
             (Driver::Softpipe, ChannelType::Snorm(_)) => snorm::softpipe(state, n, s, d, constant),
             (Driver::Softpipe, _) => softpipe::float(state, ty, n, s, d, constant),
             (_, ChannelType::Unorm(_)) => gallivm::unorm8(state, n, s, d, constant),
             (Driver::Lavapipe, ChannelType::Snorm(_)) => snorm::lavapipe(state, n, s, d, constant),
+            (_, ChannelType::Snorm(_)) if fixed_snorm => snorm::lavapipe(state, n, s, d, constant),
             (_, ChannelType::Snorm(_)) => snorm::gallivm_gl(state, n, s, d, constant),
             (_, _) => gallivm::float(state, ty, n, s, d, constant),
         }
@@ -70,9 +78,9 @@ pub fn output(
 /// §17.3.6 gives As (measured as source and as destination factor: corpus
 /// src-alpha-saturate-negative-alpha; R32F, RGBA16F and RGBA32F are blended as GL says, and
 /// llvmpipe gets RGB32F right).
-fn rgbx_saturate_fixup(driver: Driver, channels: usize, state: &BlendState) -> BlendState {
+fn rgbx_saturate_fixup(model: Model, channels: usize, state: &BlendState) -> BlendState {
     let mut state = *state;
-    if channels == 3 && matches!(driver, Driver::Softpipe | Driver::Zink) {
+    if channels == 3 && model.has(DriverBug::RgbxSaturateAsZero) {
         for f in [&mut state.color.src, &mut state.color.dst] {
             if *f == BlendFactor::SrcAlphaSaturate {
                 *f = BlendFactor::Zero;

@@ -65,6 +65,7 @@ pub use axis::{Axis, Ratio};
 use umbra_cases::ir::{ChannelType, Filter, Format, Rect};
 
 use crate::convert::encode_color;
+use crate::driver_bug::DriverBug;
 use crate::model::{Api, Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
@@ -152,7 +153,7 @@ pub fn blit_framed(
     // intersection (§18.3.1); Mesa reads and writes within the framebuffers' areas (§9.4.2).
     let (read, draw) = if wgpu_emulated(model) {
         ((src.width, src.height), (dst.width, dst.height))
-    } else if model.is_spec() {
+    } else if !model.has(DriverBug::MesaBlitReadClip) {
         (frame.source, frame.draw)
     } else {
         (frame.read, frame.draw)

@@ -14,6 +14,7 @@ use std::borrow::Cow;
 use smallvec::{smallvec, SmallVec};
 use umbra_cases::ir::{Rect, Vertex};
 
+use crate::driver_bug::DriverBug;
 use crate::model::{Api, Driver, Model};
 use crate::transform::{self, Corner, Rows, ViewportScale, WindowVertex};
 
@@ -118,7 +119,7 @@ pub fn gallivm_drops_draw(
     let Some(driver) = model.driver() else {
         return false;
     };
-    if driver == Driver::Softpipe || vertices.len() != 9 {
+    if !model.has(DriverBug::GallivmDrawShortcut) || vertices.len() != 9 {
         return false;
     }
     let stack = Stack::of(model, driver);

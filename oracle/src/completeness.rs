@@ -88,10 +88,7 @@ pub fn status(model: Model, scene: &Scene, fb: FramebufferRef) -> Vec<Framebuffe
 /// Framebuffer objects of `scene` that the driver of `model` does not support although the spec
 /// allows them to be complete: the scene is then outside what that driver can run.
 pub fn unsupported_by_driver(model: Model, scene: &Scene) -> Vec<u32> {
-    let spec = Model {
-        mode: crate::model::Mode::Spec,
-        api: model.api,
-    };
+    let spec = Model::spec(model.api);
     (0..scene.framebuffers.len() as u32)
         .filter(|&i| {
             let fb = FramebufferRef::Fbo(i);

@@ -10,6 +10,7 @@ pub mod half;
 
 use umbra_cases::ir::{ChannelType, Format};
 
+use crate::driver_bug::DriverBug;
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::{Rule, Rules};
@@ -120,6 +121,12 @@ fn encode_channel(model: Model, ty: ChannelType, v: Range) -> (Range, Rules) {
         (None, ChannelType::Float32) => spec_f32(v),
         (Some(_), ChannelType::Unorm(b)) => (v.map_monotonic(|x| unorm_rne(x, b)), Rules::NONE),
         (Some(d), ChannelType::Snorm(b)) => {
+            // The gallivm conversion predicted as fixed clamps to [-1, 1] first (§17.3.8).
+            let v = if model.fixes(DriverBug::GallivmSnormConversion) {
+                v.clamp(-1.0, 1.0)
+            } else {
+                v
+            };
             (v.map_monotonic(|x| snorm_profile(d, x, b)), Rules::NONE)
         }
         // Measured on llvmpipe and softpipe: binary32 to binary16 truncates (0.0176471 stores

@@ -13,12 +13,13 @@ use crate::constant_latch::ConstantLatch;
 use crate::context::Context;
 use crate::convert;
 use crate::draw::Batches;
+use crate::driver_bug::DriverBug;
 use crate::framebuffer;
 use crate::limits::{self, DeadlineScope, Limits, Refusal};
 use crate::lint::{Lint, LintKind};
 use crate::memory::{ImageId, Memory};
 use crate::mipmap;
-use crate::model::{Driver, Model};
+use crate::model::Model;
 use crate::outcome::stencil_sample;
 use crate::prediction::{ExpectedDiagnostics, ExpectedReadback, Prediction};
 use crate::range::Range;
@@ -168,9 +169,10 @@ impl Executor<'_> {
     /// The blend constant a draw blends with: the GL blend colour (GL 4.6 §17.3.6.2), or under
     /// the zink profile the one zink last passed (constant_latch.rs).
     pub(crate) fn blend_constant(&self) -> [f32; 4] {
-        match self.model.driver() {
-            Some(Driver::Zink) => self.constant_latch.constant(self.ctx.blend_color),
-            _ => self.ctx.blend_color,
+        if self.model.has(DriverBug::ZinkConstantLatch) {
+            self.constant_latch.constant(self.ctx.blend_color)
+        } else {
+            self.ctx.blend_color
         }
     }
 

@@ -21,6 +21,7 @@ pub mod constant_latch;
 pub mod context;
 pub mod depth;
 pub mod draw;
+pub mod driver_bug;
 pub mod errors;
 pub mod execute;
 pub mod footprint;
@@ -42,6 +43,7 @@ pub mod tile_cache;
 pub mod trace;
 pub mod transform;
 
+pub use driver_bug::{DriverBug, DriverBugs};
 pub use execute::{
     explain, explain_pixels, explain_pixels_within, explain_within, predict, predict_within,
 };

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::driver_bug::{DriverBug, DriverBugs};
+
 /// A named implementation modelled bit for bit (the facts and their measurements: docs/drivers.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Driver {
@@ -45,6 +47,10 @@ pub enum Mode {
 pub struct Model {
     pub mode: Mode,
     pub api: Api,
+    /// Modelled driver bugs predicted as fixed (driver_bug.rs): a profile's counterfactual.
+    /// Empty for every prediction a verdict is made against.
+    #[serde(default, skip_serializing_if = "DriverBugs::is_empty")]
+    pub fixed: DriverBugs,
 }
 
 impl Default for Model {
@@ -58,10 +64,20 @@ impl Model {
     pub const GL_SPEC: Model = Model {
         mode: Mode::Spec,
         api: Api::Gl,
+        fixed: DriverBugs::NONE,
     };
 
+    /// Spec mode under `api`.
+    pub const fn spec(api: Api) -> Model {
+        Model {
+            mode: Mode::Spec,
+            api,
+            fixed: DriverBugs::NONE,
+        }
+    }
+
     /// The profile of a driver under the API it is reached through.
-    pub fn profile(driver: Driver) -> Model {
+    pub const fn profile(driver: Driver) -> Model {
         let api = match driver {
             Driver::Lavapipe => Api::Vulkan,
             _ => Api::Gl,
@@ -69,7 +85,27 @@ impl Model {
         Model {
             mode: Mode::Profile(driver),
             api,
+            fixed: DriverBugs::NONE,
         }
+    }
+
+    /// This model with `bugs` predicted as fixed as well.
+    pub fn fixing(self, bugs: DriverBugs) -> Model {
+        Model {
+            fixed: bugs.iter().fold(self.fixed, DriverBugs::with),
+            ..self
+        }
+    }
+
+    /// Whether the prediction takes the path of driver bug `bug`: its profile models it and
+    /// it is not predicted as fixed.
+    pub fn has(self, bug: DriverBug) -> bool {
+        bug.modelled_by(self) && !self.fixed.contains(bug)
+    }
+
+    /// Whether the profile models `bug` and predicts it as fixed.
+    pub fn fixes(self, bug: DriverBug) -> bool {
+        bug.modelled_by(self) && self.fixed.contains(bug)
     }
 
     /// The driver, in profile mode.

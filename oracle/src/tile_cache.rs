@@ -16,9 +16,9 @@ use crate::blend::{snorm, softpipe};
 use crate::convert::{
     half, snorm_read_reciprocal, snorm_softpipe, unorm_read_reciprocal, unorm_rne,
 };
+use crate::driver_bug::DriverBug;
 use crate::execute::Executor;
 use crate::memory::{Image, ImageId};
-use crate::model::Driver;
 use crate::range::{Range, Rgba};
 
 /// The binary32 values held for the texels drawn to since the last flush.
@@ -104,7 +104,7 @@ impl Executor<'_> {
     /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM, SNORM or
     /// binary16 colour (a binary32 buffer holds what it stores).
     pub(crate) fn tile_cached(&self, id: ImageId) -> bool {
-        self.model.driver() == Some(Driver::Softpipe) && cached(self.memory.image(id)).is_some()
+        self.model.has(DriverBug::SoftpipeTileCache) && cached(self.memory.image(id)).is_some()
     }
 
     /// The value softpipe blends with at texel `(x, y)` of `id`: the held one, or the stored
@@ -192,6 +192,9 @@ impl Executor<'_> {
         let new: [f32; 4] = match (state.enabled, ty) {
             (false, _) => src.map(|v| v as f32),
             (true, ChannelType::Unorm(_)) => softpipe::unorm8_held(state, src, old, k),
+            (true, ChannelType::Snorm(_)) if self.model.fixes(DriverBug::SoftpipeSnormBlend) => {
+                snorm::conforming_held(state, src, old, k)
+            }
             (true, ChannelType::Snorm(_)) => snorm::softpipe_held(state, src, old, k),
             // binary16: blended in binary32 from the held values, held unrounded.
             (true, _) => {

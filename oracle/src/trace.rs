@@ -11,6 +11,7 @@ use umbra_cases::ir::{
 
 use crate::blit::Axis;
 use crate::draw::{show, show4};
+use crate::driver_bug::DriverBug;
 use crate::execute::Executor;
 use crate::framebuffer;
 use crate::memory::ImageId;
@@ -203,8 +204,16 @@ pub fn constant_used(model: Model, format: Format, c: [f32; 4]) -> [f32; 4] {
     let range = match (format.color_type(), model.api, model.driver()) {
         (Some(ChannelType::Unorm(_)), Api::Gl, _) => Some((0.0, 1.0)),
         (Some(ChannelType::Unorm(_)), Api::Vulkan, Some(_)) => Some((0.0, 1.0)),
-        (Some(ChannelType::Snorm(_)), Api::Gl, Some(Driver::Softpipe)) => Some((0.0, 1.0)),
-        (Some(ChannelType::Snorm(_)), Api::Gl, Some(_)) => Some((-1.0, 1.0)),
+        (Some(ChannelType::Snorm(_)), Api::Gl, Some(Driver::Softpipe))
+            if model.has(DriverBug::SoftpipeSnormBlend) =>
+        {
+            Some((0.0, 1.0))
+        }
+        (Some(ChannelType::Snorm(_)), Api::Gl, Some(d))
+            if d != Driver::Softpipe && !model.fixes(DriverBug::GallivmSnormBlend) =>
+        {
+            Some((-1.0, 1.0))
+        }
         _ => None,
     };
     match range {

@@ -393,10 +393,7 @@ pub fn judge_worker(
 
 /// The oracle's self-check: a driver profile's prediction must be one the spec allows.
 pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
-    let spec_model = Model {
-        mode: umbra_oracle::Mode::Spec,
-        api: model.api,
-    };
+    let spec_model = Model::spec(model.api);
     let (spec, profile) = match predict_both(scene, spec_model, model) {
         Ok(both) => both,
         Err(r) => return refused(scene, name, &r),

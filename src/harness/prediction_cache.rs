@@ -210,10 +210,7 @@ mod tests {
     #[test]
     fn a_scene_is_predicted_once_per_model_and_limits() {
         let scene = umbra_cases::strategy::generate(17, 1).remove(0);
-        let vulkan = Model {
-            mode: umbra_oracle::Mode::Spec,
-            api: umbra_oracle::Api::Vulkan,
-        };
+        let vulkan = Model::spec(umbra_oracle::Api::Vulkan);
         let get = |m, l| prediction(&scene, m, l).unwrap_or_else(|r| panic!("{r}"));
         let first = get(Model::GL_SPEC, Limits::NONE);
         assert!(Arc::ptr_eq(&first, &get(Model::GL_SPEC, Limits::NONE)));

@@ -2,7 +2,7 @@
 //! driver the backend reports (none for a driver umbra has no model of, never a borrowed one).
 
 use umbra_backends::{identify, BackendInfo, Kind, Stack};
-use umbra_oracle::{Api, Driver, Mode, Model};
+use umbra_oracle::{Api, Driver, Model};
 
 /// The API whose rules a stack follows where GL and Vulkan differ.
 pub fn api(stack: &Stack) -> Api {
@@ -15,10 +15,7 @@ pub fn api(stack: &Stack) -> Api {
 
 /// Spec mode under the stack's API: the conformance verdict.
 pub fn spec_model(stack: &Stack) -> Model {
-    Model {
-        mode: Mode::Spec,
-        api: api(stack),
-    }
+    Model::spec(api(stack))
 }
 
 /// The profile modelling `driver` (an [`identify`] name) on a stack of `kind`: llvmpipe on GL
@@ -35,8 +32,8 @@ pub fn profile_for(kind: Kind, driver: &str) -> Option<Driver> {
 
 fn profile(stack: &Stack, driver: Option<Driver>) -> Option<Model> {
     driver.map(|d| Model {
-        mode: Mode::Profile(d),
         api: api(stack),
+        ..Model::profile(d)
     })
 }
 

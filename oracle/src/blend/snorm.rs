@@ -230,7 +230,15 @@ pub fn gallivm_gl(
     out
 }
 
-/// lavapipe.
+/// The float blend GL 4.6 §17.3.6.1 and Vulkan 1.3 specify on SNORM, from a destination `dst`
+/// as read: source, destination, factors and result clamped to [-1, 1], the constant kept
+/// (§17.3.6.5). lavapipe's, and the others' with their SNORM blend bug predicted as fixed.
+pub fn conforming_held(state: &BlendState, src: [f64; 4], dst: [f32; 4], k: [f32; 4]) -> [f32; 4] {
+    let o = operands(-1.0, None, src, dst, k);
+    std::array::from_fn(|c| channel(state, c, &o, true).clamp(-1.0, 1.0))
+}
+
+/// lavapipe, and llvmpipe and zink with [`gallivm_gl`]'s bug predicted as fixed.
 pub fn lavapipe(
     state: &BlendState,
     channels: usize,
@@ -238,11 +246,27 @@ pub fn lavapipe(
     dst: [f64; 4],
     k: [f32; 4],
 ) -> [f64; 4] {
-    let o = operands(-1.0, None, src, destination(channels, dst), k);
+    let v = conforming_held(state, src, destination(channels, dst), k);
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
-        let v = channel(state, c, &o, true).clamp(-1.0, 1.0);
-        *out = snorm_gallivm(v as f64, 8);
+        *out = snorm_gallivm(v[c] as f64, 8);
+    }
+    out
+}
+
+/// softpipe with its SNORM blend bug predicted as fixed: [`conforming_held`], then softpipe's
+/// SNORM conversion.
+pub fn softpipe_fixed(
+    state: &BlendState,
+    channels: usize,
+    src: [f64; 4],
+    dst: [f64; 4],
+    k: [f32; 4],
+) -> [f64; 4] {
+    let v = conforming_held(state, src, destination(channels, dst), k);
+    let mut out = [0.0; 4];
+    for (c, out) in out.iter_mut().enumerate().take(channels) {
+        *out = snorm_softpipe(v[c] as f64, 8);
     }
     out
 }

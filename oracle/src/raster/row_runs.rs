@@ -142,7 +142,7 @@ fn interval_blocks(
 #[cfg(test)]
 mod row_runs_tests {
     use super::*;
-    use crate::model::{Api, Mode};
+    use crate::model::Api;
 
     /// A small deterministic generator (64-bit LCG, high bits).
     struct Lcg(u64);
@@ -206,10 +206,7 @@ mod row_runs_tests {
         .map(Model::profile)
         .collect();
         m.push(Model::GL_SPEC);
-        m.push(Model {
-            mode: Mode::Spec,
-            api: Api::Vulkan,
-        });
+        m.push(Model::spec(Api::Vulkan));
         m
     }
 

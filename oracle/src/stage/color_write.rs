@@ -7,9 +7,9 @@ use umbra_cases::ir::{BlendState, Format};
 use super::{FragmentRecord, Lanes};
 use crate::blend::snorm;
 use crate::draw::Targets;
+use crate::driver_bug::DriverBug;
 use crate::execute::Executor;
 use crate::memory::ImageId;
-use crate::model::Driver;
 use crate::range::{Range, Rgba};
 use crate::rule::Rule;
 use crate::store::{Aspect, Origin, Sample};
@@ -28,7 +28,7 @@ impl Executor<'_> {
         let single = lanes.len() == 1;
         // softpipe writes several colour buffers through its blend path even with blending
         // off, which clamps an SNORM buffer's source to [0, 1] (blend/snorm.rs).
-        let softpipe_several = self.model.driver() == Some(Driver::Softpipe)
+        let softpipe_several = self.model.has(DriverBug::SoftpipeSnormBlend)
             && targets.color.iter().flatten().nth(1).is_some();
         for (i, id) in targets.color.iter().enumerate() {
             let Some(id) = *id else { continue };

@@ -537,8 +537,8 @@ fn the_wgpu_emulation_takes_floor_at_every_tie() {
     // shader taking floor(num / den) (blit.rs docs), so the whole-axis ties of 16 -> 6 (u = 4
     // and 12) read texels 4 and 12, not gallivm's 3.
     let wgpu_gl = Model {
-        mode: umbra_oracle::Mode::Profile(Driver::Llvmpipe),
         api: umbra_oracle::Api::Vulkan,
+        ..Model::profile(Driver::Llvmpipe)
     };
     let src = plane(16, 1, |x, _| x as f64);
     for m in [wgpu_gl, Model::profile(Driver::Lavapipe)] {

@@ -5,7 +5,7 @@
 
 use umbra_cases::ir::{Filter, Format};
 use umbra_oracle::blit::blit;
-use umbra_oracle::model::{Api, Driver, Mode, Model};
+use umbra_oracle::model::{Api, Driver, Model};
 use umbra_oracle::range::{Range, Rgba};
 use umbra_oracle::rule::Rule;
 use umbra_oracle::store::{Alternatives, Aspect, Origin, Plane, Sample, Texel};
@@ -31,10 +31,7 @@ fn untouched(w: u32, h: u32) -> Plane {
     Plane::filled(Format::Rgba8, Aspect::Color, w, h, rgba8(UNTOUCHED))
 }
 
-const VULKAN_SPEC: Model = Model {
-    mode: Mode::Spec,
-    api: Api::Vulkan,
-};
+const VULKAN_SPEC: Model = Model::spec(Api::Vulkan);
 
 /// Magnified 1 : 2 from [-2, 2) onto [0, 8) on one axis: u = -2 + (i + 1/2) / 2 = -1.75,
 /// -1.25, ..., 1.75, so pixels 0..4 read texels -2, -2, -1, -1 (outside) and pixels 4..8 read

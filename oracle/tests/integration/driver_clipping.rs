@@ -122,8 +122,8 @@ fn wgpu_gl_puts_a_clipped_triangle_in_its_viewport() {
     let scene =
         umbra_cases::conformance::kit::corpus_scene("softpipe-r8-blend-reads-cleared-alpha.ron");
     let wgpu_gl = Model {
-        mode: umbra_oracle::Mode::Profile(Driver::Llvmpipe),
         api: umbra_oracle::Api::Vulkan,
+        ..Model::profile(Driver::Llvmpipe)
     };
     let color = &predict(&scene, wgpu_gl).readbacks[0].plane;
     for y in 0..color.height {

@@ -218,13 +218,7 @@ fn assert_profiles_conform(scene: &Scene) {
         let reference = if model.api == umbra_oracle::Api::Gl {
             &spec
         } else {
-            &predict(
-                scene,
-                Model {
-                    mode: umbra_oracle::Mode::Spec,
-                    api: model.api,
-                },
-            )
+            &predict(scene, Model::spec(model.api))
         };
         let v = umbra_oracle::verdict::judge(reference, &out);
         if let Some((_, _, why)) = MODELLED_BUGS

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use umbra_cases::ir::Scene;
-use umbra_oracle::{predict, Api, Mode, Model};
+use umbra_oracle::{predict, Api, Model};
 
 use crate::sweep::DRIVERS;
 
@@ -32,10 +32,7 @@ fn scenes() -> Vec<Scene> {
 
 #[test]
 fn every_open_read_back_texel_names_a_rule() {
-    let vulkan = Model {
-        mode: Mode::Spec,
-        api: Api::Vulkan,
-    };
+    let vulkan = Model::spec(Api::Vulkan);
     let models: Vec<Model> = [Model::GL_SPEC, vulkan]
         .into_iter()
         .chain(DRIVERS.map(Model::profile))

@@ -10,12 +10,12 @@ use std::ops::RangeInclusive;
 use crate::raster::counts;
 use umbra_cases::conformance::kit::*;
 use umbra_cases::ir::*;
-use umbra_oracle::{Api, Driver, Mode, Model};
+use umbra_oracle::{Api, Driver, Model};
 
 /// wgpu's GL backend on llvmpipe: the llvmpipe profile under Vulkan rules.
 const WGPU_GL: Model = Model {
-    mode: Mode::Profile(Driver::Llvmpipe),
     api: Api::Vulkan,
+    ..Model::profile(Driver::Llvmpipe)
 };
 
 /// Stencil cleared to 0 and incremented by every fragment, `draw`, stencil read back: on an
