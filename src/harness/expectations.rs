@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use umbra_backends::{BackendInfo, Stack};
+use umbra_oracle::DriverBug;
 
 use super::signature::{Observed, Part, Signature};
 
@@ -22,10 +23,16 @@ pub struct KnownFailure {
     /// any excuses its own scene by name, whatever fails there (entries made before signatures).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub signature: Vec<String>,
-    /// Where the driver profile models the bug, what models it (empty: not modelled): then a
-    /// texel is excused only when the profile also predicts it exactly.
-    #[serde(default, skip_serializing_if = "String::is_empty")]
-    pub model: String,
+    /// Where the driver profile models the bug, the modelled bug (`umbra_oracle::DriverBug` by
+    /// name): a texel is then excused only when the profile also predicts it exactly, and a
+    /// failure of any scene whose prediction conforms with the bug fixed is this bug
+    /// ([`Expectations::modelled`]).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "some_bug"
+    )]
+    pub model: Option<DriverBug>,
     /// The spec rule the driver breaks.
     pub rule: String,
     /// What was observed (pixel, expected, got).
@@ -42,6 +49,11 @@ pub struct KnownFailure {
     /// older value), too common to excuse elsewhere: the entry explains it only in `scene`.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub scene_only: bool,
+}
+
+/// `model: "name"`, as the files write it (not `Some("name")`).
+fn some_bug<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<DriverBug>, D::Error> {
+    DriverBug::deserialize(d).map(Some)
 }
 
 /// A scene where the stack's driver profile is known not to match the driver bit for bit yet:
@@ -166,9 +178,43 @@ impl Expectations {
                 .flat_map(|o| o.signature.iter().filter_map(|s| listed_channels(s, part)))
                 .collect();
             let listed = !listed.is_empty() && covers(&listed.concat(), &part.channels);
-            let modelled = bug().any(|o| !o.model.is_empty());
+            let modelled = bug().any(|o| o.model.is_some());
             listed && (!modelled || observed.profile_predicts)
         })
+    }
+
+    /// The modelled bugs the entries name, each once.
+    pub fn modelled_bugs(&self) -> Vec<DriverBug> {
+        let mut bugs: Vec<DriverBug> = Vec::new();
+        for bug in self.known_failures.iter().filter_map(|k| k.model) {
+            if !bugs.contains(&bug) {
+                bugs.push(bug);
+            }
+        }
+        bugs
+    }
+
+    /// The known bugs that are `bugs` (a failure traced to them, attribution.rs): for each,
+    /// the first entry of every name that gives it as its model. Empty when some bug has no
+    /// entry.
+    pub fn modelled(&self, bugs: &[DriverBug]) -> Vec<&KnownFailure> {
+        let mut by: Vec<&KnownFailure> = Vec::new();
+        for bug in bugs {
+            let mut entries = self
+                .known_failures
+                .iter()
+                .filter(|k| k.model == Some(*bug))
+                .peekable();
+            if entries.peek().is_none() {
+                return vec![];
+            }
+            for k in entries {
+                if !by.iter().any(|b| b.display_name() == k.display_name()) {
+                    by.push(k);
+                }
+            }
+        }
+        by
     }
 
     pub fn is_known_profile_finding(&self, scene: &str) -> bool {
@@ -227,14 +273,74 @@ pub fn load(stack: &Stack) -> Result<Expectations, String> {
             p.display()
         )),
         Err(_) => Ok(Expectations::default()),
-        Ok(text) => ron::from_str(&text).map_err(|e| {
+        Ok(text) => {
+            let known: Expectations = ron::from_str(&text).map_err(|e| {
+                format!(
+                    "{}:{}:{}: {}",
+                    p.display(),
+                    e.span.start.line,
+                    e.span.start.col,
+                    e.code
+                )
+            })?;
+            modelled_by_the_profile(&known, stack).map_err(|e| format!("{}: {e}", p.display()))?;
+            Ok(known)
+        }
+    }
+}
+
+/// Every modelled bug the entries name is one the stack's profile models.
+fn modelled_by_the_profile(known: &Expectations, stack: &Stack) -> Result<(), String> {
+    let profile = super::stacks::profile_model(stack);
+    for k in &known.known_failures {
+        let Some(bug) = k.model else { continue };
+        if !profile.is_some_and(|m| bug.modelled_by(m)) {
+            return Err(format!(
+                "known failure {}: model: {bug:?} is not a bug the {} profile models",
+                k.display_name(),
+                super::stacks::profile_name(profile)
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A file naming a modelled bug its stack's profile does not model is refused, with the
+    /// file and the entry; one it does model loads.
+    #[test]
+    fn an_entry_names_a_bug_its_stacks_profile_models() {
+        let dir = std::env::temp_dir().join(format!("umbra-expect-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+        let file = dir.join("stack.ron");
+        let entry = |bug: &str| {
             format!(
-                "{}:{}:{}: {}",
-                p.display(),
-                e.span.start.line,
-                e.span.start.col,
-                e.code
+                "(known_failures: [(name: \"n\", scene: \"s\", model: \"{bug}\", rule: \"r\", \
+                 evidence: \"e\", minimized: \"m\")])"
             )
-        }),
+        };
+        let stack = Stack {
+            expectations: Some(file.display().to_string()),
+            ..Stack::gl_softpipe()
+        };
+        std::fs::write(&file, entry("softpipe-tile-cache")).unwrap_or_else(|e| panic!("{e}"));
+        let known = load(&stack).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(known.modelled_bugs(), vec![DriverBug::SoftpipeTileCache]);
+        std::fs::write(&file, entry("gallivm-draw-shortcut")).unwrap_or_else(|e| panic!("{e}"));
+        let e = load(&stack).expect_err("softpipe does not model the draw shortcut");
+        assert!(
+            e.contains("stack.ron") && e.contains("known failure n"),
+            "{e}"
+        );
+        std::fs::write(&file, entry("no-such-bug")).unwrap_or_else(|e| panic!("{e}"));
+        let e = load(&stack).expect_err("an unknown name");
+        assert!(
+            e.contains("stack.ron:1:") && e.contains("gallivm-draw-shortcut"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -13,6 +13,7 @@ use umbra_oracle::{
     explain_pixels_within, explain_within, predict_within, Limits, Model, Prediction, Refusal,
 };
 
+use super::attribution;
 use super::expectations::Expectations;
 use super::prediction_cache;
 use super::signature;
@@ -279,10 +280,23 @@ pub fn judge_output(
         )
     });
     let listed = known.is_known(&scene.name);
-    let excused = signature
+    let mut excused = signature
         .as_ref()
         .map(|s| known.excusing(&scene.name, s))
         .unwrap_or_default();
+    // No signature explains it: a modelled bug may, seen through another command.
+    let profile_predicts = signature
+        .as_ref()
+        .is_some_and(|s| !s.is_empty() && s.parts.iter().all(|o| o.profile_predicts));
+    let bugs = match profile.as_deref() {
+        Some(p) if excused.is_empty() && profile_predicts => {
+            attribution::explaining_bugs(scene, &spec, p, out, &known.modelled_bugs())
+        }
+        _ => vec![],
+    };
+    if excused.is_empty() {
+        excused = known.modelled(&bugs);
+    }
     let status = match (conformance.passed(), listed, excused.is_empty()) {
         (true, None, _) => Status::Pass,
         (true, Some(_), _) => Status::UnexpectedPass,
@@ -297,8 +311,18 @@ pub fn judge_output(
         _ if !excused.is_empty() => {
             let names: Vec<&str> = excused.iter().map(|k| k.display_name()).collect();
             let rules: Vec<&str> = excused.iter().map(|k| k.rule.as_str()).collect();
+            let traced = if bugs.is_empty() {
+                String::new()
+            } else {
+                let bugs: Vec<&str> = bugs.iter().map(|b| b.name()).collect();
+                format!(
+                    "modelled bug {}: the profile predicts every failing texel and, with the \
+                     bug predicted as fixed, conforms; ",
+                    bugs.join(" + ")
+                )
+            };
             format!(
-                "known: {}: {} ({}) [signature: {shown}]",
+                "known: {}: {} ({}) [{traced}signature: {shown}]",
                 names.join(", "),
                 rules.join("; "),
                 describe(&conformance)

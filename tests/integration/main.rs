@@ -11,6 +11,7 @@ mod fuzz;
 mod known_flake;
 mod known_signatures;
 mod limits;
+mod modelled_bugs;
 mod progress;
 mod properties;
 mod provenance;
