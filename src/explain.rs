@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use umbra_oracle::Model;
+use umbra_oracle::{DriverBug, DriverBugs, Model};
 
 use crate::cli::Outcome;
 
@@ -19,8 +19,34 @@ pub struct ExplainArgs {
     /// spec, or a driver profile: llvmpipe, softpipe, zink, lavapipe.
     #[arg(long, default_value = "spec")]
     pub model: String,
+    /// A driver bug the profile models, predicted as fixed: what the driver would give without
+    /// it (names: docs/drivers.md, "Modelled driver bugs"); repeatable.
+    #[arg(long = "fix", value_name = "BUG")]
+    pub fix: Vec<String>,
     #[command(flatten)]
     pub oracle: crate::harness::judge::OracleArgs,
+}
+
+/// The bugs `--fix` names, each one the profile of `model` models.
+fn fixed_bugs(model: Model, names: &[String]) -> Result<DriverBugs, String> {
+    names
+        .iter()
+        .map(|name| {
+            let bug = DriverBug::try_from(name.clone()).map_err(|e| format!("--fix: {e}"))?;
+            if !bug.modelled_by(model) {
+                let modelled: Vec<&str> = DriverBug::of(model).map(|b| b.name()).collect();
+                return Err(match model.driver() {
+                    None => format!("--fix {bug}: spec mode models no driver bug"),
+                    Some(_) => format!(
+                        "--fix {bug}: not a bug the {} profile models (it models {})",
+                        crate::harness::stacks::profile_name(Some(model)),
+                        modelled.join(", ")
+                    ),
+                });
+            }
+            Ok(bug)
+        })
+        .collect()
 }
 
 /// Prints the trace of the pixel under the model, the allowed values of every read-back there
@@ -39,6 +65,7 @@ pub fn explain_command(args: ExplainArgs) -> Outcome {
             Model::NAMES.join(", ")
         )
     })?;
+    let model = model.fixing(fixed_bugs(model, &args.fix)?);
     let fb = scene.default_framebuffer;
     args.oracle.apply();
     let limits = crate::harness::judge::oracle_limits();

@@ -1,5 +1,6 @@
-//! The command line as a user meets it: `explain` traces a pixel, refuses one outside the
-//! framebuffer and an unknown model, each refusal naming what was wrong, with exit status 2;
+//! The command line as a user meets it: `explain` traces a pixel, with a modelled driver bug
+//! fixed if asked, refuses one outside the framebuffer, an unknown model and a bug the model
+//! does not have, each refusal naming what was wrong, with exit status 2;
 //! `run --list` into a pipe closed early ends without a panic; `bench --blend` refuses a format
 //! it cannot target and a blend colour without four values.
 
@@ -26,6 +27,57 @@ fn explain_traces_a_pixel_inside_the_framebuffer() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{out:?}");
     assert!(text.contains("read-back at command"), "{text}");
+}
+
+/// The dropped draw of llvmpipe's shortcut leaves the cleared depth; with the bug fixed the
+/// profile gives the draw's.
+#[test]
+fn explain_predicts_a_profile_with_a_modelled_bug_fixed() {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases/seen-again/draw-shortcut-through-depth.ron")
+        .to_string_lossy()
+        .into_owned();
+    let depth = |fix: &[&str]| {
+        let mut args = vec!["explain", &scene, "--pixel", "0,0", "--model", "llvmpipe"];
+        args.extend(fix);
+        let out = umbra(&args);
+        assert_eq!(out.status.code(), Some(0), "{out:?}");
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("read-back at command 3"));
+        line.map(str::to_string).unwrap_or_else(|| panic!("{text}"))
+    };
+    assert!(
+        depth(&[]).ends_with("(2600330, 0, 0, 1)"),
+        "the cleared depth"
+    );
+    let fixed = depth(&["--fix", "gallivm-draw-shortcut"]);
+    assert!(fixed.ends_with("(2097152, 0, 0, 1)"), "{fixed}");
+    for (model, bug, says) in [
+        (
+            "softpipe",
+            "gallivm-draw-shortcut",
+            "not a bug the softpipe profile models",
+        ),
+        (
+            "spec",
+            "gallivm-draw-shortcut",
+            "spec mode models no driver bug",
+        ),
+        (
+            "llvmpipe",
+            "no-such-bug",
+            "\"no-such-bug\" is no modelled driver bug",
+        ),
+    ] {
+        let out = umbra(&[
+            "explain", &scene, "--pixel", "0,0", "--model", model, "--fix", bug,
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{out:?}");
+        assert!(err.contains(says), "{err}");
+    }
 }
 
 #[test]
