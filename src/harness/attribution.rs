@@ -130,8 +130,7 @@ pub fn explaining_bugs(
     let mut alone = Vec::new();
     let mut changing = Vec::new();
     for &bug in &modelled {
-        let dbg = undone_with(DriverBugs::one(bug));
-        match dbg {
+        match undone_with(DriverBugs::one(bug)) {
             Some(u) if u.conforms && u.changed => alone.push(bug),
             Some(u) if u.changed => changing.push(bug),
             _ => {}
