@@ -24,6 +24,7 @@ mod depth_invariance;
 mod depth_of_field_read;
 mod draw_batches;
 mod draw_shortcut;
+mod driver_bugs;
 mod driver_clipping;
 mod effects;
 mod error_order;

@@ -1,0 +1,114 @@
+//! The modelled driver bugs' fixed paths (driver_bug.rs): on the corpus scene that shows each
+//! bug, the profile's prediction fails the spec and, with the bug fixed, conforms; fixing a bug
+//! the profile does not model changes nothing.
+
+use umbra_cases::conformance::kit;
+use umbra_cases::ir::RunOutput;
+use umbra_oracle::range::Range;
+use umbra_oracle::store::Texel;
+use umbra_oracle::verdict::judge;
+use umbra_oracle::{predict, Api, Driver, DriverBug, DriverBugs, Model, Prediction};
+
+/// Each bug, a profile that models it and the corpus scene where its driver was measured.
+const SHOWN_IN: [(DriverBug, Driver, &str); 8] = [
+    (
+        DriverBug::GallivmDrawShortcut,
+        Driver::Llvmpipe,
+        "llvmpipe-zero-area-neighbours-drop-triangle.ron",
+    ),
+    (
+        DriverBug::MesaBlitReadClip,
+        Driver::Llvmpipe,
+        "mesa-blit-source-clipped-to-framebuffer-intersection.ron",
+    ),
+    (
+        DriverBug::ZinkConstantLatch,
+        Driver::Zink,
+        "zink-blend-color-change-between-draws.ron",
+    ),
+    (
+        DriverBug::SoftpipeTileCache,
+        Driver::Softpipe,
+        "softpipe-unorm-blend-reads-unclamped-clear.ron",
+    ),
+    (
+        DriverBug::RgbxSaturateAsZero,
+        Driver::Softpipe,
+        "src-alpha-saturate-negative-alpha.ron",
+    ),
+    (
+        DriverBug::GallivmSnormBlend,
+        Driver::Llvmpipe,
+        "mesa-snorm-blend-integer-path.ron",
+    ),
+    (
+        DriverBug::SoftpipeSnormBlend,
+        Driver::Softpipe,
+        "softpipe-snorm-blend-clamps-to-unorm.ron",
+    ),
+    (
+        DriverBug::GallivmSnormConversion,
+        Driver::Llvmpipe,
+        "measured-snorm-conversion.ron",
+    ),
+];
+
+/// A profile's prediction as an output, a texel it leaves open (storage never written) as 0.
+fn output(mut p: Prediction) -> RunOutput {
+    for r in &mut p.readbacks {
+        for t in &mut r.plane.texels {
+            if !t.is_exact() {
+                *t = Texel::exact([Range::exact(0.0); 4]);
+            }
+        }
+    }
+    p.as_run_output().expect("every texel exact")
+}
+
+#[test]
+fn every_bug_fixed_conforms_where_its_driver_was_measured() {
+    for (bug, driver, file) in SHOWN_IN {
+        let scene = kit::corpus_scene(file);
+        let profile = Model::profile(driver);
+        assert!(profile.has(bug) && bug.modelled_by(profile), "{bug}");
+        let spec = predict(&scene, Model::spec(Api::Gl));
+        let with_bug = output(predict(&scene, profile));
+        assert!(!judge(&spec, &with_bug).passed(), "{bug}: {file} shows it");
+        let fixed = profile.fixing(DriverBugs::one(bug));
+        assert!(!fixed.has(bug) && fixed.fixes(bug), "{bug}");
+        let v = judge(&spec, &output(predict(&scene, fixed)));
+        assert!(
+            v.passed(),
+            "{bug} fixed in {file}: {:?}",
+            v.mismatches.first()
+        );
+    }
+}
+
+#[test]
+fn fixing_a_bug_the_profile_does_not_model_changes_nothing() {
+    for (bug, driver, file) in SHOWN_IN {
+        let scene = kit::corpus_scene(file);
+        for other in [
+            Driver::Llvmpipe,
+            Driver::Softpipe,
+            Driver::Zink,
+            Driver::Lavapipe,
+        ] {
+            let profile = Model::profile(other);
+            if bug.modelled_by(profile) {
+                continue;
+            }
+            let fixed = profile.fixing(DriverBugs::one(bug));
+            assert!(!fixed.fixes(bug) && !fixed.has(bug), "{bug} on {other:?}");
+            let (a, b) = (predict(&scene, profile), predict(&scene, fixed));
+            let planes = |p: &Prediction| -> Vec<_> {
+                p.readbacks.iter().map(|r| r.plane.clone()).collect()
+            };
+            assert!(
+                planes(&a) == planes(&b),
+                "{bug} ({driver:?}'s) on {other:?}"
+            );
+        }
+    }
+}
