@@ -11,7 +11,7 @@ pub mod spec;
 
 use umbra_cases::ir::{BlendFactor, BlendState, ChannelType, Format};
 
-use crate::convert::encode_color;
+use crate::convert::{encode_color, snorm_gallivm, snorm_softpipe};
 use crate::driver_bug::DriverBug;
 use crate::model::{Driver, Model};
 use crate::range::{Range, Rgba};
@@ -49,13 +49,14 @@ pub fn output(
         match (driver, ty) {
             (Driver::Softpipe, ChannelType::Unorm(_)) => softpipe::unorm8(state, n, s, d, constant),
             (Driver::Softpipe, ChannelType::Snorm(_)) if fixed_snorm => {
-                snorm::softpipe_fixed(state, n, s, d, constant)
+                snorm::conforming(state, n, (s, d), constant, snorm_softpipe)
             }
             (Driver::Softpipe, ChannelType::Snorm(_)) => snorm::softpipe(state, n, s, d, constant),
             (Driver::Softpipe, _) => softpipe::float(state, ty, n, s, d, constant),
             (_, ChannelType::Unorm(_)) => gallivm::unorm8(state, n, s, d, constant),
-            (Driver::Lavapipe, ChannelType::Snorm(_)) => snorm::lavapipe(state, n, s, d, constant),
-            (_, ChannelType::Snorm(_)) if fixed_snorm => snorm::lavapipe(state, n, s, d, constant),
+            (_, ChannelType::Snorm(_)) if driver == Driver::Lavapipe || fixed_snorm => {
+                snorm::conforming(state, n, (s, d), constant, snorm_gallivm)
+            }
             (_, ChannelType::Snorm(_)) => snorm::gallivm_gl(state, n, s, d, constant),
             (_, _) => gallivm::float(state, ty, n, s, d, constant),
         }

@@ -24,7 +24,7 @@ use umbra_cases::ir::{BlendEquation, BlendFactor, BlendState, ChannelType, Forma
 
 use super::factor::{component, factor, FactorArith, Operands};
 use super::gallivm::Binary32;
-use crate::convert::{snorm_gallivm, snorm_read_reciprocal, snorm_softpipe};
+use crate::convert::{snorm_read_reciprocal, snorm_softpipe};
 use crate::range::Rgba;
 
 /// A raw SNORM8 destination as the blend reads it, `max(fl(raw * fl(1/127)), -1)` in binary32
@@ -238,35 +238,22 @@ pub fn conforming_held(state: &BlendState, src: [f64; 4], dst: [f32; 4], k: [f32
     std::array::from_fn(|c| channel(state, c, &o, true).clamp(-1.0, 1.0))
 }
 
-/// lavapipe, and llvmpipe and zink with [`gallivm_gl`]'s bug predicted as fixed.
-pub fn lavapipe(
-    state: &BlendState,
-    channels: usize,
-    src: [f64; 4],
-    dst: [f64; 4],
-    k: [f32; 4],
-) -> [f64; 4] {
-    let v = conforming_held(state, src, destination(channels, dst), k);
-    let mut out = [0.0; 4];
-    for (c, out) in out.iter_mut().enumerate().take(channels) {
-        *out = snorm_gallivm(v[c] as f64, 8);
-    }
-    out
-}
+/// A driver's SNORM8 conversion of a blended value (convert.rs).
+pub type Conversion = fn(f64, u8) -> f64;
 
-/// softpipe with its SNORM blend bug predicted as fixed: [`conforming_held`], then softpipe's
-/// SNORM conversion.
-pub fn softpipe_fixed(
+/// [`conforming_held`] stored through the driver's SNORM `conversion`: lavapipe's blend
+/// (gallivm's conversion), and the others' with their SNORM blend bug predicted as fixed.
+pub fn conforming(
     state: &BlendState,
     channels: usize,
-    src: [f64; 4],
-    dst: [f64; 4],
+    (src, dst): ([f64; 4], [f64; 4]),
     k: [f32; 4],
+    conversion: Conversion,
 ) -> [f64; 4] {
     let v = conforming_held(state, src, destination(channels, dst), k);
     let mut out = [0.0; 4];
     for (c, out) in out.iter_mut().enumerate().take(channels) {
-        *out = snorm_softpipe(v[c] as f64, 8);
+        *out = conversion(v[c] as f64, 8);
     }
     out
 }
