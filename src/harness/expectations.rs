@@ -30,6 +30,7 @@ pub struct KnownFailure {
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
+        serialize_with = "bug_name",
         deserialize_with = "some_bug"
     )]
     pub model: Option<DriverBug>,
@@ -54,6 +55,14 @@ pub struct KnownFailure {
 /// `model: "name"`, as the files write it (not `Some("name")`).
 fn some_bug<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<DriverBug>, D::Error> {
     DriverBug::deserialize(d).map(Some)
+}
+
+/// Writes `model` as [`some_bug`] reads it (never called for `None`, which is skipped).
+fn bug_name<S: serde::Serializer>(bug: &Option<DriverBug>, s: S) -> Result<S::Ok, S::Error> {
+    match bug {
+        Some(bug) => bug.serialize(s),
+        None => s.serialize_none(),
+    }
 }
 
 /// A scene where the stack's driver profile is known not to match the driver bit for bit yet:

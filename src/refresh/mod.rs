@@ -143,6 +143,7 @@ mod tests {
             }),
             known_failures: vec![KnownFailure {
                 scene: "a".into(),
+                model: Some(umbra_oracle::DriverBug::GallivmDrawShortcut),
                 rule: "GL 4.6 §17.3.6: it's clamped".into(),
                 evidence: "x".into(),
                 minimized: "cases/corpus/a.ron".into(),
@@ -155,6 +156,7 @@ mod tests {
         };
         let text = render("// one\n// two\n(\n  known_failures: [],\n)\n", &e).expect("renders");
         assert!(text.starts_with("// one\n// two\n("), "{text}");
+        assert!(text.contains("model: \"gallivm-draw-shortcut\""), "{text}");
         let back: Expectations = ron::from_str(&text).expect("parses");
         assert_eq!(back, e);
     }
