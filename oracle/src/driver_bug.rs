@@ -197,7 +197,16 @@ mod tests {
             );
         }
         let softpipe = Model::profile(Driver::Softpipe);
-        assert!(!DriverBug::GallivmDrawShortcut.modelled_by(softpipe));
-        assert!(DriverBug::SoftpipeTileCache.modelled_by(softpipe));
+        assert_eq!(
+            DriverBug::of(softpipe).collect::<Vec<_>>(),
+            vec![
+                DriverBug::MesaBlitReadClip,
+                DriverBug::SoftpipeTileCache,
+                DriverBug::RgbxSaturateAsZero,
+                DriverBug::SoftpipeSnormBlend,
+            ]
+        );
+        let name: &str = DriverBug::GallivmSnormBlend.into();
+        assert_eq!(name, "gallivm-snorm8-blend");
     }
 }

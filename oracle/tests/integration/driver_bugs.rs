@@ -9,8 +9,10 @@ use umbra_oracle::store::Texel;
 use umbra_oracle::verdict::judge;
 use umbra_oracle::{predict, Api, Driver, DriverBug, DriverBugs, Model, Prediction};
 
-/// Each bug, a profile that models it and the corpus scene where its driver was measured.
-const SHOWN_IN: [(DriverBug, Driver, &str); 8] = [
+/// Each bug, a profile that models it and the corpus scene where its driver was measured (the
+/// SNORM blend of softpipe also where a generated case met it, cases/seen-again/: the corpus
+/// scene shows it with blending off).
+const SHOWN_IN: [(DriverBug, Driver, &str); 9] = [
     (
         DriverBug::GallivmDrawShortcut,
         Driver::Llvmpipe,
@@ -45,6 +47,11 @@ const SHOWN_IN: [(DriverBug, Driver, &str); 8] = [
         DriverBug::SoftpipeSnormBlend,
         Driver::Softpipe,
         "softpipe-snorm-blend-clamps-to-unorm.ron",
+    ),
+    (
+        DriverBug::SoftpipeSnormBlend,
+        Driver::Softpipe,
+        "../seen-again/softpipe-snorm-through-nearest-blit.ron",
     ),
     (
         DriverBug::GallivmSnormConversion,
@@ -111,4 +118,25 @@ fn fixing_a_bug_the_profile_does_not_model_changes_nothing() {
             );
         }
     }
+}
+
+/// softpipe blends an SNORM8 buffer through its tile cache, which holds what the blend wrote
+/// (here a clear of 1.5, unclamped): the SNORM blend's own path runs only with the cache fixed
+/// too, and only both fixed conform (cases/seen-again/snorm-blend-through-linear-blit.ron).
+#[test]
+fn softpipes_snorm_blend_behind_its_tile_cache_conforms_only_with_both_fixed() {
+    let scene = kit::corpus_scene("../seen-again/snorm-blend-through-linear-blit.ron");
+    let spec = predict(&scene, Model::spec(Api::Gl));
+    let softpipe = Model::profile(Driver::Softpipe);
+    let conforms = |bugs: &[DriverBug]| {
+        let fixed = softpipe.fixing(bugs.iter().copied().collect());
+        judge(&spec, &output(predict(&scene, fixed))).passed()
+    };
+    assert!(!conforms(&[]));
+    assert!(!conforms(&[DriverBug::SoftpipeTileCache]));
+    assert!(!conforms(&[DriverBug::SoftpipeSnormBlend]));
+    assert!(conforms(&[
+        DriverBug::SoftpipeTileCache,
+        DriverBug::SoftpipeSnormBlend
+    ]));
 }
