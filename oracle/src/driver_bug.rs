@@ -169,14 +169,17 @@ mod tests {
     fn every_bug_has_its_own_name_and_bit() {
         for (i, a) in DriverBug::ALL.iter().enumerate() {
             assert_eq!(DriverBug::from_name(a.name()), Some(*a));
+            assert_eq!(a.to_string(), a.name());
             let one = DriverBugs::one(*a);
             assert_eq!(one.iter().collect::<Vec<_>>(), vec![*a]);
+            assert!(!one.is_empty() && one.with(*a) == one, "{a} twice is {a}");
             for b in &DriverBug::ALL[i + 1..] {
                 assert_ne!(a.name(), b.name());
                 assert!(!one.contains(*b), "{a} and {b} share a bit");
             }
         }
         assert_eq!(DriverBug::from_name("gallivm"), None);
+        assert!(DriverBugs::NONE.is_empty() && DriverBugs::default() == DriverBugs::NONE);
         let all: DriverBugs = DriverBug::ALL.into_iter().collect();
         assert_eq!(all.iter().count(), DriverBug::ALL.len());
     }
