@@ -140,3 +140,42 @@ fn softpipes_snorm_blend_behind_its_tile_cache_conforms_only_with_both_fixed() {
         DriverBug::SoftpipeSnormBlend
     ]));
 }
+
+/// The blend constant the explain trace shows as used: GL clamps it to [0, 1] for UNORM only
+/// (§17.3.6.5), Vulkan for none (a Vulkan profile clamps UNORM, as its drivers do); Mesa's GL
+/// drivers clamp it on SNORM too, unless their SNORM blend bug is predicted as fixed.
+#[test]
+fn the_constant_used_is_each_models_and_none_clamped_with_the_bug_fixed() {
+    use umbra_cases::ir::Format::{Rgba8, Rgba8Snorm};
+    use umbra_oracle::trace::constant_used;
+    let c = [1.5, -0.5, 0.25, 1.0];
+    let (unit, signed) = ([1.0, 0.0, 0.25, 1.0], [1.0, -0.5, 0.25, 1.0]);
+    let vulkan = Model::profile(Driver::Lavapipe);
+    let (llvmpipe, softpipe) = (
+        Model::profile(Driver::Llvmpipe),
+        Model::profile(Driver::Softpipe),
+    );
+    let fixed = |m: Model, bug| m.fixing(DriverBugs::one(bug));
+    for (model, format, used) in [
+        (Model::spec(Api::Gl), Rgba8, unit),
+        (Model::spec(Api::Gl), Rgba8Snorm, c),
+        (Model::spec(Api::Vulkan), Rgba8, c),
+        (vulkan, Rgba8, unit),
+        (vulkan, Rgba8Snorm, c),
+        (llvmpipe, Rgba8, unit),
+        (llvmpipe, Rgba8Snorm, signed),
+        (fixed(llvmpipe, DriverBug::GallivmSnormBlend), Rgba8Snorm, c),
+        (softpipe, Rgba8Snorm, unit),
+        (
+            fixed(softpipe, DriverBug::SoftpipeSnormBlend),
+            Rgba8Snorm,
+            c,
+        ),
+    ] {
+        assert_eq!(
+            constant_used(model, format, c),
+            used,
+            "{model:?} {format:?}"
+        );
+    }
+}
