@@ -309,10 +309,12 @@ impl Executor<'_> {
     }
 
     fn command(&mut self, i: usize, c: &Command) {
-        if tile_cache::writes_back(c) {
+        let stencil_mask = self.ctx.stencil.front.write_mask;
+        let flush_after =
+            tile_cache::writes_back_after(c, stencil_mask) && self.tile_cache.is_dirty();
+        if tile_cache::writes_back(c, stencil_mask) {
             self.tile_cache.flush();
         }
-        let flush_after = tile_cache::writes_back_after(c) && self.depth_stencil_cleared();
         match c {
             Command::BindDrawFramebuffer(fb) => {
                 self.ctx.draw_framebuffer = *fb;
@@ -394,21 +396,15 @@ impl Executor<'_> {
             Command::GenerateMipmap(t) => self.generate_mipmap(i, *t),
             Command::ReadBack(buffer) => self.read_back(i, *buffer),
         }
+        if matches!(
+            c,
+            Command::Draw(_) | Command::Clear(_) | Command::Blit(_) | Command::GenerateMipmap(_)
+        ) {
+            self.tile_cache.rendered();
+        }
         if flush_after {
             self.tile_cache.flush();
         }
-    }
-
-    /// Whether the draw framebuffer's depth/stencil image has been cleared or blitted to.
-    fn depth_stencil_cleared(&self) -> bool {
-        let fb = self.ctx.draw_framebuffer;
-        [
-            framebuffer::depth_image(self.scene, fb),
-            framebuffer::stencil_image(self.scene, fb),
-        ]
-        .into_iter()
-        .flatten()
-        .any(|id| self.memory.image(id).writes > 0)
     }
 
     /// glDrawBuffers / glDrawBuffer (GL 4.6 §17.4.1). A one-element list is glDrawBuffer.

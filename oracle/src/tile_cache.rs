@@ -10,7 +10,7 @@
 
 use std::collections::HashMap;
 
-use umbra_cases::ir::{BlendState, ChannelType, Command};
+use umbra_cases::ir::{BlendState, ChannelType, Clear, Command};
 
 use crate::blend::{snorm, softpipe};
 use crate::convert::{
@@ -25,6 +25,9 @@ use crate::range::{Range, Rgba};
 #[derive(Debug, Clone, Default)]
 pub struct TileCache {
     held: HashMap<ImageId, Held>,
+    /// softpipe has drawn or cleared since the last flush (its `dirty_render_cache`): only then
+    /// does mapping a bound image write the cache back.
+    dirty: bool,
 }
 
 /// One image's held values: a slot per texel, row-major.
@@ -67,15 +70,38 @@ impl TileCache {
     /// Writes every held value back: from now on each texel reads as stored.
     pub fn flush(&mut self) {
         self.held.clear();
+        self.dirty = false;
     }
+
+    /// softpipe rendered (a draw, a clear, a blit or mipmap generation, which draw through
+    /// its blitter) since the last flush.
+    pub fn rendered(&mut self) {
+        self.dirty = true;
+    }
+
+    /// Whether softpipe has rendered since the last flush.
+    pub fn is_dirty(&self) -> bool {
+        self.dirty
+    }
+}
+
+/// Whether a clear maps the depth/stencil image to keep the aspect it does not clear: a clear
+/// of one aspect, unless that aspect is stencil under a write mask that keeps some of its 8
+/// bits (`stencil_write_mask`, the front one), which Mesa clears by drawing a quad (measured
+/// with a mask of 0x4, a stencil-only clear and a colour-and-stencil clear both leave the held
+/// colour, with 0xff neither does; gen-3-535 of seed 3).
+fn maps_depth_stencil(clear: &Clear, stencil_write_mask: u32) -> bool {
+    let masked_stencil = clear.stencil.is_some() && stencil_write_mask & 0xff != 0xff;
+    clear.depth.is_some() != clear.stencil.is_some() && !masked_stencil
 }
 
 /// Whether softpipe writes its cache back before command `c` (sp_tile_cache.c): when the
 /// framebuffer's surfaces change, before a blit or mipmap generation reads images, before a
-/// read-back, and when a clear of one aspect of a depth/stencil image maps it (measured: a
-/// stencil-only clear between a colour clear and a blend makes the blend read the stored colour).
-/// Such a clear also writes back after it: it clears colour first ([`writes_back_after`]).
-pub fn writes_back(c: &Command) -> bool {
+/// read-back, and when a clear maps the depth/stencil image ([`maps_depth_stencil`]; measured:
+/// a stencil-only clear between a colour clear and a blend makes the blend read the stored
+/// colour). Such a clear also writes back after it: it clears colour first
+/// ([`writes_back_after`]).
+pub fn writes_back(c: &Command, stencil_write_mask: u32) -> bool {
     match c {
         Command::BindDrawFramebuffer(_)
         | Command::BindFramebuffer(_)
@@ -83,20 +109,21 @@ pub fn writes_back(c: &Command) -> bool {
         | Command::Blit(_)
         | Command::GenerateMipmap(_)
         | Command::ReadBack(_) => true,
-        Command::Clear(clear) => clear.depth.is_some() != clear.stencil.is_some(),
+        Command::Clear(clear) => maps_depth_stencil(clear, stencil_write_mask),
         _ => false,
     }
 }
 
-/// Whether softpipe writes its cache back after command `c` when the depth/stencil image was
-/// cleared before: a clear of colour and one aspect of it clears the colour into the cache,
-/// then maps the depth/stencil image to keep the other aspect, which writes the colour back
-/// (measured: colour and stencil cleared in one glClear after a full clear, a blend into
-/// RGBA16F reads the stored, truncated colour; with the depth/stencil image never cleared, the
-/// held one; gen-1-386).
-pub fn writes_back_after(c: &Command) -> bool {
+/// Whether softpipe writes its cache back after command `c` when it had rendered since the last
+/// flush ([`TileCache::is_dirty`] before `c`): a clear of colour and one aspect of a
+/// depth/stencil image clears the colour into the cache, then maps the depth/stencil image to
+/// keep the other aspect, which writes the cache back only while rendering is pending (measured:
+/// colour and stencil cleared in one glClear right after a full clear, a blend into RGBA16F reads
+/// the stored, truncated colour, gen-1-386; as the first command, or after a read-back, the held
+/// one: seed 3's gen-3-535 by hand, cases/corpus/measured-softpipe-masked-stencil-clear.ron).
+pub fn writes_back_after(c: &Command, stencil_write_mask: u32) -> bool {
     matches!(c, Command::Clear(clear)
-        if clear.color.is_some() && clear.depth.is_some() != clear.stencil.is_some())
+        if clear.color.is_some() && maps_depth_stencil(clear, stencil_write_mask))
 }
 
 /// The softpipe profile's use of the cache.

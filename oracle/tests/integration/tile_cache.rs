@@ -246,3 +246,27 @@ fn a_masked_clear_over_an_unknown_texel_holds_no_whole_colour() {
     let whole = wide_scene(blend_right_half());
     assert_eq!(red(&whole), Some(0.0));
 }
+
+/// A clear of colour and stencil writes the cache back only when it maps the depth/stencil
+/// image (the stencil write mask keeps all 8 bits) while rendering is pending: the measured
+/// corpus scene's three phases, green 191 where the blend reads the held 1.5, 128 where it
+/// reads the stored 1.0 (llvmpipe: 128 throughout).
+#[test]
+fn a_colour_and_stencil_clear_writes_back_only_unmasked_with_rendering_pending() {
+    let s = corpus_scene("measured-softpipe-masked-stencil-clear.ron");
+    let greens = |model| -> Vec<f64> {
+        let p = predict(&s, model);
+        p.readbacks
+            .iter()
+            .map(|r| r.plane.texel(0, 0).alternatives[0].value[1].lo)
+            .collect()
+    };
+    assert_eq!(
+        greens(Model::profile(Driver::Softpipe)),
+        vec![191.0, 128.0, 191.0]
+    );
+    assert_eq!(
+        greens(Model::profile(Driver::Llvmpipe)),
+        vec![128.0, 128.0, 128.0]
+    );
+}
