@@ -194,13 +194,7 @@ impl Expectations {
 
     /// The modelled bugs the entries name, each once.
     pub fn modelled_bugs(&self) -> Vec<DriverBug> {
-        let mut bugs: Vec<DriverBug> = Vec::new();
-        for bug in self.known_failures.iter().filter_map(|k| k.model) {
-            if !bugs.contains(&bug) {
-                bugs.push(bug);
-            }
-        }
-        bugs
+        modelled_bugs_of(std::slice::from_ref(self))
     }
 
     /// The known bugs that are `bugs` (a failure traced to them, attribution.rs): for each,
@@ -258,6 +252,18 @@ fn driver_text(renderer: &str, version: &str, api_version: &str) -> String {
     } else {
         format!("{renderer} ({})", parts.join(", "))
     }
+}
+
+/// The modelled bugs any of `files` names, each once.
+pub fn modelled_bugs_of(files: &[Expectations]) -> Vec<DriverBug> {
+    let mut bugs: Vec<DriverBug> = Vec::new();
+    let named = files.iter().flat_map(|f| &f.known_failures);
+    for bug in named.filter_map(|k| k.model) {
+        if !bugs.contains(&bug) {
+            bugs.push(bug);
+        }
+    }
+    bugs
 }
 
 /// The stack's expectations file: its own, or `expectations/<stack>.ron`.

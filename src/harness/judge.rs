@@ -10,7 +10,8 @@ use umbra_oracle::verdict::{judge, PixelMismatch, Verdict};
 
 use umbra_oracle::trace::{events_at, TraceEvent};
 use umbra_oracle::{
-    explain_pixels_within, explain_within, predict_within, Limits, Model, Prediction, Refusal,
+    explain_pixels_within, explain_within, predict_within, DriverBug, Limits, Model, Prediction,
+    Refusal,
 };
 
 use super::attribution;
@@ -228,6 +229,21 @@ fn predict_with<T: Send>(
     })
 }
 
+/// Modelled bugs a failure is traced to, as reports name them: `a + b`.
+fn bug_names(bugs: &[DriverBug]) -> String {
+    let names: Vec<&str> = bugs.iter().map(|b| b.name()).collect();
+    names.join(" + ")
+}
+
+/// What the detail says was fixed: the one bug, or every one.
+fn fixed_words(bugs: &[DriverBug]) -> &'static str {
+    if bugs.len() == 1 {
+        "the bug"
+    } else {
+        "every one"
+    }
+}
+
 /// Judges what a stack produced for a scene: by the spec, and bit for bit by its driver's
 /// profile when it has one.
 pub fn judge_output(
@@ -314,11 +330,11 @@ pub fn judge_output(
             let traced = if bugs.is_empty() {
                 String::new()
             } else {
-                let bugs: Vec<&str> = bugs.iter().map(|b| b.name()).collect();
                 format!(
-                    "modelled bug {}: the profile predicts every failing texel and, with the \
-                     bug predicted as fixed, conforms; ",
-                    bugs.join(" + ")
+                    "modelled bug {}: the profile predicts every failing texel and, with {} \
+                     predicted as fixed, conforms; ",
+                    bug_names(&bugs),
+                    fixed_words(&bugs)
                 )
             };
             format!(
@@ -415,8 +431,15 @@ pub fn judge_worker(
     }
 }
 
-/// The oracle's self-check: a driver profile's prediction must be one the spec allows.
-pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
+/// The oracle's self-check: a driver profile's prediction must be one the spec allows, unless
+/// it fails by one of `known_bugs`, the modelled bugs the driver's expectations name (with the
+/// bug fixed, the prediction conforms: attribution.rs).
+pub fn judge_profile(
+    scene: &Scene,
+    model: Model,
+    name: &str,
+    known_bugs: &[DriverBug],
+) -> CaseReport {
     let spec_model = Model::spec(model.api);
     let (spec, profile) = match predict_both(scene, spec_model, model) {
         Ok(both) => both,
@@ -446,14 +469,27 @@ pub fn judge_profile(scene: &Scene, model: Model, name: &str) -> CaseReport {
         ),
         Some(out) => {
             let v = judge(&spec, &out);
-            let status = if v.passed() {
-                Status::Pass
+            let bugs = if v.passed() {
+                vec![]
             } else {
-                Status::Fail
+                attribution::explaining_bugs(scene, &spec, &profile, &out, known_bugs)
+            };
+            let (status, detail) = match (v.passed(), bugs.is_empty()) {
+                (true, _) => (Status::Pass, describe(&v)),
+                (false, true) => (Status::Fail, describe(&v)),
+                (false, false) => {
+                    let detail = format!(
+                        "modelled bug {}: with {} predicted as fixed the profile conforms ({})",
+                        bug_names(&bugs),
+                        fixed_words(&bugs),
+                        describe(&v)
+                    );
+                    (Status::ExpectedFail, detail)
+                }
             };
             (
                 status,
-                describe(&v),
+                detail,
                 trace(scene, spec_model, &v),
                 v.compared,
                 v.open,

@@ -266,6 +266,7 @@ impl RunState<'_> {
             .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
             .map(|s| expectations::load(&s))
             .collect::<Result<Vec<_>, _>>()?;
+        let bugs = expectations::modelled_bugs_of(&known);
         let interrupt = self.interrupt.clone();
         self.column(
             name,
@@ -274,7 +275,7 @@ impl RunState<'_> {
             |_| Some(()),
             |_, scene| {
                 interrupt.signal().is_none().then(|| {
-                    let mut r = judge_profile(scene, Model::profile(driver), name);
+                    let mut r = judge_profile(scene, Model::profile(driver), name, &bugs);
                     if r.status == Status::Fail {
                         if let Some(k) = known.iter().find_map(|k| k.is_known(&r.scene)) {
                             r.status = Status::ExpectedFail;

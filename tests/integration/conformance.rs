@@ -104,16 +104,23 @@ fn every_profile_conforms_to_the_spec() {
         Driver::Lavapipe,
     ] {
         // A profile models its driver, bugs included: a known failure of a stack judged by this
-        // profile is a known non-conformance of the profile too.
+        // profile is a known non-conformance of the profile too, and so is a failure one of
+        // the modelled bugs they name explains.
         let known: Vec<expectations::Expectations> = Stack::builtins()
             .into_iter()
             .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
             .map(|s| expectations::load(&s).expect("the expectations file parses"))
             .collect();
+        let bugs = expectations::modelled_bugs_of(&known);
         for case in &cases {
-            let r = judge_profile(&case.scene, Model::profile(driver), &format!("{driver:?}"));
+            let name = format!("{driver:?}");
+            let r = judge_profile(&case.scene, Model::profile(driver), &name, &bugs);
             let listed = known.iter().any(|k| k.is_known(&r.scene).is_some());
-            if !matches!(r.status, Status::Pass | Status::Unsupported) && !listed {
+            let ok = matches!(
+                r.status,
+                Status::Pass | Status::Unsupported | Status::ExpectedFail
+            );
+            if !ok && !listed {
                 failures.push(format!("{driver:?} {}: {}", r.scene, r.detail));
             }
         }

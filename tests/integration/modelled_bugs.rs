@@ -6,7 +6,7 @@
 
 use crate::common;
 use umbra::harness::expectations::{self, Expectations, KnownFailure};
-use umbra::harness::judge::{judge_output, judge_worker};
+use umbra::harness::judge::{judge_output, judge_profile, judge_worker};
 use umbra::harness::stacks::{self, Judging};
 use umbra::report::case::Status;
 use umbra_backends::Stack;
@@ -288,4 +288,28 @@ fn known_bugs_seen_again_on_wgpu_gl() {
 #[test]
 fn known_bugs_seen_again_on_wgpu_swiftshader() {
     seen_again_on(Stack::wgpu_swiftshader());
+}
+
+/// The profile's self-check (`umbra run`'s oracle columns): a profile that fails the spec by a
+/// modelled bug its driver's expectations name is an expected failure, traced to that bug; with
+/// no bug named, a failure.
+#[test]
+fn a_profiles_self_check_failure_is_its_modelled_bug() {
+    let scene = load("cases/seen-again/snorm-constant-through-linear-blit.ron");
+    let llvmpipe = Model::profile(Driver::Llvmpipe);
+    let bug = DriverBug::GallivmSnormBlend;
+    let r = judge_profile(&scene, llvmpipe, "llvmpipe", &[bug]);
+    assert_eq!(r.status, Status::ExpectedFail, "{}", r.detail);
+    assert!(
+        r.detail.starts_with("modelled bug gallivm-snorm8-blend:"),
+        "{}",
+        r.detail
+    );
+    let r = judge_profile(
+        &scene,
+        llvmpipe,
+        "llvmpipe",
+        &[DriverBug::GallivmDrawShortcut],
+    );
+    assert_eq!(r.status, Status::Fail, "{}", r.detail);
 }
