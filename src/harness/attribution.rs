@@ -5,6 +5,7 @@
 //! the bug's, seen through a blit, a texture read or another aspect no signature of it names.
 
 use umbra_cases::ir::{Observation, RunOutput, Scene, Texels};
+use umbra_oracle::range::Range;
 use umbra_oracle::store::Texel;
 use umbra_oracle::verdict::judge;
 use umbra_oracle::{DriverBug, DriverBugs, Prediction};
@@ -24,30 +25,35 @@ fn set(texels: &mut Texels, i: usize, v: f64) -> Option<()> {
 
 /// What undoing a bug's work does to an output.
 struct Undone {
-    /// Some texel or diagnostic of the fixed prediction differs from the profile's.
+    /// Some read-back texel of the fixed prediction differs from the profile's.
     changed: bool,
     /// The output with the bug's work undone is one the spec allows.
     conforms: bool,
 }
 
-/// A value `fixed` holds that an alternative of `spec` allows: its one value when exact, else a
-/// point both allow in every channel (the fixed driver may hold it: an open texel is storage
-/// never written, or a value the profile leaves open); `None` when there is none.
+/// A value `fixed` holds that `spec` allows: its one value when exact, else a point that an
+/// alternative of each allows in every channel (the fixed driver may hold it: an open texel is
+/// storage never written, or a value the profile leaves open); `None` when there is none.
 fn held_value(fixed: &Texel, spec: Option<&Texel>, channels: usize) -> Option<[f64; 4]> {
     if fixed.is_exact() {
         return Some(fixed.alternatives[0].value.map(|r| r.lo));
     }
-    let hull = fixed.hull();
-    spec?.alternatives.iter().find_map(|s| {
+    let spec = spec?;
+    let both = |f: &[Range; 4], s: &[Range; 4]| {
         let mut v = [0.0; 4];
         for c in 0..channels {
-            let (lo, hi) = (hull[c].lo.max(s.value[c].lo), hull[c].hi.min(s.value[c].hi));
+            let (lo, hi) = (f[c].lo.max(s[c].lo), f[c].hi.min(s[c].hi));
             if lo > hi {
                 return None;
             }
             v[c] = [lo, hi].into_iter().find(|b| b.is_finite()).unwrap_or(0.0);
         }
         Some(v)
+    };
+    fixed.alternatives.iter().find_map(|f| {
+        spec.alternatives
+            .iter()
+            .find_map(|s| both(&f.value, &s.value))
     })
 }
 
@@ -148,5 +154,42 @@ pub fn explaining_bugs(
         changing
     } else {
         needed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use umbra_oracle::store::{Origin, Sample};
+
+    fn texel(values: &[[f64; 2]]) -> Texel {
+        let mut t = Texel::exact([Range::new(values[0][0], values[0][1]); 4]);
+        for v in &values[1..] {
+            t.push(Sample {
+                value: [Range::new(v[0], v[1]); 4],
+                origin: Origin::default(),
+            });
+        }
+        t
+    }
+
+    /// An open fixed texel gives a value one of its alternatives and the spec both allow, never
+    /// one between two of its alternatives.
+    #[test]
+    fn a_held_value_lies_in_one_alternative_and_the_spec() {
+        let either = texel(&[[0.0, 0.0], [255.0, 255.0]]);
+        assert_eq!(
+            held_value(&either, Some(&texel(&[[100.0, 150.0]])), 1),
+            None
+        );
+        let near_top = texel(&[[250.0, 255.0]]);
+        assert_eq!(
+            held_value(&either, Some(&near_top), 1),
+            Some([255.0, 0.0, 0.0, 0.0])
+        );
+        let any = Texel::exact([Range::ANY; 4]);
+        assert_eq!(held_value(&any, Some(&near_top), 4), Some([250.0; 4]));
+        assert_eq!(held_value(&any, Some(&any), 1).map(|v| v[0]), Some(0.0));
+        assert_eq!(held_value(&any, None, 1), None);
     }
 }
