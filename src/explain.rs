@@ -33,18 +33,10 @@ fn fixed_bugs(model: Model, names: &[String]) -> Result<DriverBugs, String> {
         .iter()
         .map(|name| {
             let bug = DriverBug::try_from(name.clone()).map_err(|e| format!("--fix: {e}"))?;
-            if !bug.modelled_by(model) {
-                let modelled: Vec<&str> = DriverBug::of(model).map(|b| b.name()).collect();
-                return Err(match model.driver() {
-                    None => format!("--fix {bug}: spec mode models no driver bug"),
-                    Some(_) => format!(
-                        "--fix {bug}: not a bug the {} profile models (it models {})",
-                        crate::harness::stacks::profile_name(Some(model)),
-                        modelled.join(", ")
-                    ),
-                });
+            match crate::harness::expectations::unmodelled(bug, Some(model)) {
+                Some(why) => Err(format!("--fix {why}")),
+                None => Ok(bug),
             }
-            Ok(bug)
         })
         .collect()
 }

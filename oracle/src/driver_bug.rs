@@ -1,7 +1,7 @@
 //! The driver bugs the profiles model, each with the conforming path a profile takes when the
 //! bug is predicted as fixed ([`crate::Model::fixed`]): what the driver would give without it.
 //! A failure whose profile prediction conforms once a bug is fixed is that bug, in whatever
-//! command it shows (the harness's attribution, docs/expectations.md).
+//! command it shows (the harness's attribution: README, "How a case is judged").
 
 use serde::{Deserialize, Serialize};
 

@@ -3,7 +3,8 @@
 //! the clear colour as given (not clamped or converted); a fragment written without blending
 //! is held as the shader wrote it; blending reads and writes the held values. The buffer gets
 //! the converted values when the cache is flushed (a read-back, a blit, a framebuffer or
-//! draw-buffer change, a clear of one aspect of a depth/stencil image), which are the raw
+//! draw-buffer change, a clear that maps a depth/stencil image: [`writes_back`],
+//! [`writes_back_after`]), which are the raw
 //! values the oracle stores all along. Reading held
 //! values, not stored ones, is a softpipe bug for values outside [0, 1] (GL 4.6 §17.3.6: blending
 //! reads the framebuffer) and within them a precision the spec allows.

@@ -15,7 +15,7 @@ use crate::driver_bug::DriverBug;
 use crate::execute::Executor;
 use crate::framebuffer;
 use crate::memory::ImageId;
-use crate::model::{Api, Driver, Model};
+use crate::model::{Api, Model};
 use crate::range::{Range, Rgba};
 use crate::rule::Rules;
 use crate::stage::Tested;
@@ -204,14 +204,10 @@ pub fn constant_used(model: Model, format: Format, c: [f32; 4]) -> [f32; 4] {
     let range = match (format.color_type(), model.api, model.driver()) {
         (Some(ChannelType::Unorm(_)), Api::Gl, _) => Some((0.0, 1.0)),
         (Some(ChannelType::Unorm(_)), Api::Vulkan, Some(_)) => Some((0.0, 1.0)),
-        (Some(ChannelType::Snorm(_)), Api::Gl, Some(Driver::Softpipe))
-            if model.has(DriverBug::SoftpipeSnormBlend) =>
-        {
+        (Some(ChannelType::Snorm(_)), Api::Gl, _) if model.has(DriverBug::SoftpipeSnormBlend) => {
             Some((0.0, 1.0))
         }
-        (Some(ChannelType::Snorm(_)), Api::Gl, Some(d))
-            if d != Driver::Softpipe && !model.fixes(DriverBug::GallivmSnormBlend) =>
-        {
+        (Some(ChannelType::Snorm(_)), Api::Gl, _) if model.has(DriverBug::GallivmSnormBlend) => {
             Some((-1.0, 1.0))
         }
         _ => None,

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use umbra_backends::{BackendInfo, Stack};
-use umbra_oracle::DriverBug;
+use umbra_oracle::{Driver, DriverBug, Model};
 
 use super::signature::{Observed, Part, Signature};
 
@@ -309,15 +309,41 @@ fn modelled_by_the_profile(known: &Expectations, stack: &Stack) -> Result<(), St
     let profile = super::stacks::profile_model(stack);
     for k in &known.known_failures {
         let Some(bug) = k.model else { continue };
-        if !profile.is_some_and(|m| bug.modelled_by(m)) {
-            return Err(format!(
-                "known failure {}: model: {bug:?} is not a bug the {} profile models",
-                k.display_name(),
-                super::stacks::profile_name(profile)
-            ));
-        }
+        unmodelled(bug, profile).map_or(Ok(()), |why| {
+            Err(format!("known failure {}: model: {why}", k.display_name()))
+        })?;
     }
     Ok(())
+}
+
+/// Why `bug` cannot be named for a stack judged by `profile` (`None` when it can): the models
+/// it has, or that there is none.
+pub fn unmodelled(bug: DriverBug, profile: Option<Model>) -> Option<String> {
+    let Some(model) = profile else {
+        return Some(format!("{bug}: the stack has no driver profile"));
+    };
+    if model.is_spec() {
+        return Some(format!("{bug}: spec mode models no driver bug"));
+    }
+    if bug.modelled_by(model) {
+        return None;
+    }
+    let modelled: Vec<&str> = DriverBug::of(model).map(|b| b.name()).collect();
+    Some(format!(
+        "{bug}: not a bug the {} profile models (it models {})",
+        super::stacks::profile_name(profile),
+        modelled.join(", ")
+    ))
+}
+
+/// The expectations of every built-in stack judged by `driver`'s profile: a profile models
+/// its driver's bugs, so their known failures are its own too.
+pub fn of_profile(driver: Driver) -> Result<Vec<Expectations>, String> {
+    Stack::builtins()
+        .into_iter()
+        .filter(|s| super::stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
+        .map(|s| load(&s))
+        .collect()
 }
 
 #[cfg(test)]
@@ -347,7 +373,8 @@ mod tests {
         std::fs::write(&file, entry("gallivm-draw-shortcut")).unwrap_or_else(|e| panic!("{e}"));
         let e = load(&stack).expect_err("softpipe does not model the draw shortcut");
         assert!(
-            e.contains("stack.ron") && e.contains("known failure n"),
+            e.contains("stack.ron")
+                && e.contains("known failure n: model: gallivm-draw-shortcut: not a bug the softpipe profile models"),
             "{e}"
         );
         std::fs::write(&file, entry("no-such-bug")).unwrap_or_else(|e| panic!("{e}"));

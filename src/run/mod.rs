@@ -261,11 +261,7 @@ impl RunState<'_> {
         cases: &[(usize, &Scene)],
     ) -> Result<Option<Completion>, String> {
         // A profile models its driver's known bugs too: they are expected failures here.
-        let known = Stack::builtins()
-            .into_iter()
-            .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
-            .map(|s| expectations::load(&s))
-            .collect::<Result<Vec<_>, _>>()?;
+        let known = expectations::of_profile(driver)?;
         let bugs = expectations::modelled_bugs_of(&known);
         let interrupt = self.interrupt.clone();
         self.column(

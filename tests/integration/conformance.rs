@@ -106,11 +106,7 @@ fn every_profile_conforms_to_the_spec() {
         // A profile models its driver, bugs included: a known failure of a stack judged by this
         // profile is a known non-conformance of the profile too, and so is a failure one of
         // the modelled bugs they name explains.
-        let known: Vec<expectations::Expectations> = Stack::builtins()
-            .into_iter()
-            .filter(|s| stacks::profile_model(s).and_then(|m| m.driver()) == Some(driver))
-            .map(|s| expectations::load(&s).expect("the expectations file parses"))
-            .collect();
+        let known = expectations::of_profile(driver).expect("the expectations files parse");
         let bugs = expectations::modelled_bugs_of(&known);
         for case in &cases {
             let name = format!("{driver:?}");
