@@ -56,6 +56,7 @@
 //!   contracted into an FMA (no generated case tells the two apart).
 
 mod axis;
+pub mod layout;
 
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
@@ -74,6 +75,7 @@ use crate::sampling::{
     quantum, unknown_block, MIN_SUBTEXEL_BITS,
 };
 use crate::store::{Aspect, Origin, Plane, Sample, Texel};
+use crate::transform::Rows;
 
 /// The framebuffers around one blit's planes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,8 +89,37 @@ pub struct Frame {
     pub source: (u32, u32),
     /// The draw framebuffer's size, likewise: the blit writes only inside it.
     pub draw: (u32, u32),
-    /// Source and destination are the same buffer and the rectangles overlap.
-    pub overlap: bool,
+    /// Source and destination are the same buffer and the rectangles overlap: how the driver
+    /// keeps that buffer.
+    pub overlap: Option<Overlap>,
+}
+
+/// A buffer a blit overlaps itself in, as a driver's copy of it sees it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Overlap {
+    /// The order the driver keeps its rows in memory (transform.rs).
+    pub rows: Rows,
+    /// Its rows lie end to end in memory (layout.rs); `None` when not known.
+    pub rows_contiguous: Option<bool>,
+    /// Mesa may take the blit as a copy (u_surface.c's util_can_blit_via_copy_region): it
+    /// needs no clipping to the buffer or the scissor box, and the mask holds every aspect of
+    /// the buffer's format.
+    pub copyable: bool,
+}
+
+/// Whether rectangle `r` (`[x0, y0, x1, y1]`, either order) lies within a `size` buffer and
+/// `scissor`.
+pub fn inside(r: [i32; 4], (w, h): (u32, u32), scissor: Option<Rect>) -> bool {
+    let (x0, x1) = (r[0].min(r[2]) as i64, r[0].max(r[2]) as i64);
+    let (y0, y1) = (r[1].min(r[3]) as i64, r[1].max(r[3]) as i64);
+    let within = |(lo, hi): (i64, i64), (a, b): (i64, i64)| a >= lo && b <= hi;
+    within((0, w as i64), (x0, x1))
+        && within((0, h as i64), (y0, y1))
+        && scissor.is_none_or(|s| {
+            let sx = (s.x as i64, s.x as i64 + s.width as i64);
+            let sy = (s.y as i64, s.y as i64 + s.height as i64);
+            within(sx, (x0, x1)) && within(sy, (y0, y1))
+        })
 }
 
 impl Frame {
@@ -98,7 +129,7 @@ impl Frame {
             read: (src.width, src.height),
             source: (src.width, src.height),
             draw: (dst.width, dst.height),
-            overlap: false,
+            overlap: None,
         }
     }
 }
@@ -174,12 +205,11 @@ pub fn blit_framed(
             scissor.map(|s| (s.y, s.height)),
         ),
     );
-    // Profiles read an overlapping blit's source as it was before (a copy): measured to match
-    // gl-llvmpipe, gl-softpipe and gl-zink unscaled (blit-overlapping-itself-shift-right-2) and
-    // softpipe scaled; llvmpipe and zink scaled read pixels the blit has already written
-    // (known profile findings of blit-overlapping-itself-scaled-2x-linear).
-    if frame.overlap && model.is_spec() {
-        return undefined_overlap(dst, xs, ys);
+    let overlap = frame
+        .overlap
+        .map(|o| overlap_read(model, o, ax, ay, filter, dst.width));
+    if let Some(OverlapRead::Undefined(rule)) = overlap {
+        return undefined_overlap(dst, xs, ys, rule);
     }
     let mesa_clip = is_mesa(model)
         && ((ax.is_scaled() && ax.src_outside(read.0))
@@ -194,6 +224,12 @@ pub fn blit_framed(
         filter,
         mesa_clip,
     };
+    if let Some(o) = frame
+        .overlap
+        .filter(|_| overlap == Some(OverlapRead::RowsInMemoryOrder))
+    {
+        return copy_rows_in_order(&job, dst, xs, ys, o.rows);
+    }
     let mut rules = Rules::NONE;
     for y in ys.0..ys.1 {
         if crate::limits::out_of_time() {
@@ -209,10 +245,107 @@ pub fn blit_framed(
     rules
 }
 
-/// GL 4.6 §18.3.1: a blit whose source and destination rectangles overlap in one buffer has
-/// an undefined result, so every pixel it writes may hold any value (Rule::BlitOverlap).
-fn undefined_overlap(dst: &mut Plane, xs: (i64, i64), ys: (i64, i64)) -> Rules {
-    let rule = Rule::BlitOverlap;
+/// [`OverlapRead::RowsInMemoryOrder`]: `job.src` is the buffer before the blit; each row of
+/// the destination is read from it as the rows written so far left it.
+fn copy_rows_in_order(
+    job: &Job,
+    dst: &mut Plane,
+    xs: (i64, i64),
+    ys: (i64, i64),
+    rows: Rows,
+) -> Rules {
+    let mut live = job.src.clone();
+    let mut rules = Rules::NONE;
+    let order: Vec<i64> = match rows {
+        Rows::BottomUp => (ys.0..ys.1).collect(),
+        Rows::TopDown { .. } => (ys.0..ys.1).rev().collect(),
+    };
+    for y in order {
+        let row: Vec<Texel> = {
+            let job = Job { src: &live, ..*job };
+            (xs.0..xs.1)
+                .map(|x| job.pixel(x, y, dst.texel(x as u32, y as u32), dst.format))
+                .collect()
+        };
+        for (x, t) in (xs.0..xs.1).zip(row) {
+            rules = rules.union(t.rules);
+            *live.texel_mut(x as u32, y as u32) = t.clone();
+            *dst.texel_mut(x as u32, y as u32) = t;
+        }
+    }
+    rules
+}
+
+/// How a model reads a blit whose source and destination rectangles overlap in one buffer
+/// (GL 4.6 §18.3.1: the result is undefined).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OverlapRead {
+    /// Every pixel written may hold any value, by this rule: Rule::BlitOverlap in spec mode,
+    /// Rule::Unmodelled where the driver's order is not modelled.
+    Undefined(Rule),
+    /// Row by row in the order the rows lie in memory, each row read whole before it is
+    /// written: a row read after it was written reads the blit's own output.
+    RowsInMemoryOrder,
+    /// The source as it was before the blit.
+    Snapshot,
+}
+
+impl OverlapRead {
+    /// How the read goes, for a trace: `rows` is the buffer's row order.
+    pub fn describe(self, rows: Rows) -> &'static str {
+        match (self, rows) {
+            (OverlapRead::Undefined(Rule::BlitOverlap), _) => "undefined (GL 4.6 §18.3.1)",
+            (OverlapRead::Undefined(_), _) => {
+                "drawn by the driver, which reads texels it has written in an order not modelled"
+            }
+            (OverlapRead::RowsInMemoryOrder, Rows::BottomUp) => {
+                "copied row by row from the bottom row, each read whole before it is written"
+            }
+            (OverlapRead::RowsInMemoryOrder, Rows::TopDown { .. }) => {
+                "copied row by row from the top row, each read whole before it is written"
+            }
+            (OverlapRead::Snapshot, _) => "read as the buffer was before the blit",
+        }
+    }
+}
+
+/// How `model` reads a blit on axes `ax`, `ay` with `filter` that overlaps itself in `o`, a
+/// buffer `width` texels wide (measured on Mesa 22.3.6: seed 4's generated cases and
+/// cases/corpus/measured-blit-overlap-rows-in-memory-order.ron). An unscaled, unmirrored
+/// NEAREST blit Mesa may copy is a copy: of whole rows lying end to end, one move, which reads
+/// the source as it was; else row by row in memory order. Any other blit is a draw: llvmpipe's
+/// and zink's read texels the draw has already written, in an order not modelled;
+/// softpipe's reads the source as it was (blit-overlapping-itself-scaled-2x-linear).
+pub fn overlap_read(
+    model: Model,
+    o: Overlap,
+    ax: Axis,
+    ay: Axis,
+    filter: Filter,
+    width: u32,
+) -> OverlapRead {
+    let copy = o.copyable
+        && filter == Filter::Nearest
+        && !(ax.is_scaled() || ay.is_scaled() || ax.is_reversed() || ay.is_reversed());
+    // Whole rows: the same columns on both sides, every column of the buffer.
+    let whole_rows = ax.s0 == ax.d0 && ax.d0 <= 0 && ax.d1 >= width as i64;
+    match model.driver() {
+        None => OverlapRead::Undefined(Rule::BlitOverlap),
+        // The wgpu stacks run no blit within one image.
+        Some(_) if !is_mesa(model) => OverlapRead::Snapshot,
+        Some(_) if copy && whole_rows => match o.rows_contiguous {
+            Some(true) => OverlapRead::Snapshot,
+            Some(false) => OverlapRead::RowsInMemoryOrder,
+            None => OverlapRead::Undefined(Rule::Unmodelled),
+        },
+        Some(_) if copy => OverlapRead::RowsInMemoryOrder,
+        Some(Driver::Softpipe) => OverlapRead::Snapshot,
+        Some(_) => OverlapRead::Undefined(Rule::Unmodelled),
+    }
+}
+
+/// Every pixel of `[xs) x [ys)` may hold any value, by `rule`.
+fn undefined_overlap(dst: &mut Plane, xs: (i64, i64), ys: (i64, i64), rule: Rule) -> Rules {
     let rect = [xs.0, ys.0, xs.1, ys.1].map(|v| v.max(0) as u32);
     dst.for_each_in(rect, |t| {
         t.push(Sample {
@@ -249,6 +382,7 @@ fn is_mesa(model: Model) -> bool {
 }
 
 /// One blit's fixed inputs.
+#[derive(Clone, Copy)]
 struct Job<'a> {
     model: Model,
     src: &'a Plane,

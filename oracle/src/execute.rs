@@ -644,14 +644,15 @@ impl Executor<'_> {
             read: framebuffer::size(scene, &self.memory, read),
             source,
             draw: framebuffer::size(scene, &self.memory, draw),
-            overlap: false,
+            overlap: None,
         };
         for (src, dst, aspect) in jobs {
             let Some(source) = self.memory.image(src).plane(aspect).cloned() else {
                 continue;
             };
-            frame.overlap = src == dst && blit::rects_overlap(b.src, b.dst);
-            if frame.overlap {
+            frame.overlap =
+                (src == dst && blit::rects_overlap(b.src, b.dst)).then(|| self.overlap(dst, b));
+            if frame.overlap.is_some() {
                 let (src, dst) = (b.src, b.dst);
                 self.lint(i, LintKind::BlitOverlap { src, dst });
             }
@@ -666,6 +667,28 @@ impl Executor<'_> {
         }
         // GL 4.6 §2.4: a blit is a rendering command (§9.4.2 applies to it).
         self.undefined_outside_intersection();
+    }
+
+    /// Image `id` of the draw framebuffer as a blit `b` within it sees it (blit.rs, layout.rs).
+    pub(crate) fn overlap(&self, id: ImageId, b: &Blit) -> blit::Overlap {
+        let fb = self.ctx.draw_framebuffer;
+        let default_framebuffer = fb == FramebufferRef::Default;
+        let image = self.memory.image(id);
+        let format = image.format;
+        // A combined depth/stencil buffer is copied whole or drawn.
+        let every_aspect = format.is_color()
+            || ((!format.has_depth() || b.mask.depth) && (!format.has_stencil() || b.mask.stencil));
+        // Mesa clips a blit to the buffer and the scissor box, and draws one it had to clip.
+        let (w, h) = framebuffer::size(self.scene, &self.memory, fb);
+        let unclipped =
+            blit::inside(b.src, (w, h), None) && blit::inside(b.dst, (w, h), self.ctx.scissor);
+        blit::Overlap {
+            rows: crate::transform::driver_rows(self.model, default_framebuffer, image.height),
+            rows_contiguous: self.model.driver().and_then(|d| {
+                blit::layout::rows_contiguous(d, format, image.width, default_framebuffer)
+            }),
+            copyable: every_aspect && unclipped,
+        }
     }
 
     /// glGenerateMipmap (GL 4.6 §8.14.4).

@@ -589,9 +589,15 @@ impl Executor<'_> {
         };
         let (sf, df) = (self.format_of(src), self.format_of(dst));
         let copy = !ax.is_scaled() && !ay.is_scaled();
+        let overlap = (src == dst && crate::blit::rects_overlap(b.src, b.dst)).then(|| {
+            let o = self.overlap(dst, b);
+            let width = self.memory.image(dst).width;
+            let read = crate::blit::overlap_read(self.model, o, ax, ay, b.filter, width);
+            format!("; overlapping itself: {}", read.describe(o.rows))
+        });
         let lines = vec![
             format!(
-                "blit {:?} {:?} from {} ({sf:?}) {:?} to {} ({df:?}) {:?}, {}{}",
+                "blit {:?} {:?} from {} ({sf:?}) {:?} to {} ({df:?}) {:?}, {}{}{}",
                 b.filter,
                 aspect,
                 image_name(src),
@@ -603,7 +609,8 @@ impl Executor<'_> {
                     ", same size (copied)"
                 } else {
                     ", scaled"
-                }
+                },
+                overlap.unwrap_or_default()
             ),
             format!("{read} -> ({x},{y}) holds {held}"),
         ];

@@ -4,11 +4,12 @@
 
 use umbra_cases::conformance::blit_frames;
 use umbra_cases::ir::{Filter, Format, Rect};
-use umbra_oracle::blit::{blit_framed, rects_overlap, Frame};
+use umbra_oracle::blit::{blit_framed, inside, rects_overlap, Frame, Overlap};
 use umbra_oracle::lint::LintKind;
 use umbra_oracle::range::{Range, Rgba};
 use umbra_oracle::rule::Rule;
 use umbra_oracle::store::{Aspect, Plane, Texel};
+use umbra_oracle::transform::Rows;
 use umbra_oracle::{predict, Driver, Model};
 
 fn rgba8(v: f64) -> Rgba {
@@ -53,7 +54,7 @@ fn source_beyond_a_smaller_read_framebuffer_is_outside_it() {
         read: (2, 1),
         source: (2, 1),
         draw: (4, 1),
-        overlap: false,
+        overlap: None,
     };
     let spec = copy(Model::GL_SPEC, frame);
     assert_eq!((red(&spec, 0), red(&spec, 1)), (Some(10.0), Some(20.0)));
@@ -74,7 +75,7 @@ fn a_smaller_draw_framebuffer_bounds_what_a_blit_writes() {
         read: (4, 1),
         source: (4, 1),
         draw: (3, 1),
-        overlap: false,
+        overlap: None,
     };
     for model in [Model::GL_SPEC, Model::profile(Driver::Softpipe)] {
         let p = copy(model, frame);
@@ -97,7 +98,11 @@ fn overlapping_blit(scissor: Option<Rect>) -> (Plane, umbra_oracle::rule::Rules)
         read: (4, 1),
         source: (4, 1),
         draw: (4, 1),
-        overlap: true,
+        overlap: Some(Overlap {
+            rows: Rows::BottomUp,
+            rows_contiguous: Some(false),
+            copyable: true,
+        }),
     };
     let mut p = ramp();
     let src = p.clone();
@@ -331,4 +336,300 @@ fn a_depth_or_stencil_blit_between_different_formats_is_invalid_operation() {
         blit_between(Format::Depth24Stencil8, true, true),
         vec![vec![]]
     );
+}
+
+/// A `w` x `h` RGBA8 plane whose texel (x, y) has red 10 x + 100 y + 1.
+fn numbered(w: u32, h: u32) -> Plane {
+    let mut p = Plane::filled(Format::Rgba8, Aspect::Color, w, h, rgba8(0.0));
+    for y in 0..h {
+        for x in 0..w {
+            *p.texel_mut(x, y) = Texel::exact(rgba8((10 * x + 100 * y + 1) as f64));
+        }
+    }
+    p
+}
+
+/// Blits `src` to `dst` within a `numbered(w, h)` plane under `model`, the buffer kept as `o`
+/// says; each texel's red, `None` where it is open.
+fn within_one_buffer(
+    model: Model,
+    (w, h): (u32, u32),
+    src: [i32; 4],
+    dst: [i32; 4],
+    filter: Filter,
+    o: Overlap,
+) -> (Vec<Vec<Option<f64>>>, umbra_oracle::rule::Rules) {
+    let frame = Frame {
+        read: (w, h),
+        source: (w, h),
+        draw: (w, h),
+        overlap: Some(o),
+    };
+    let mut p = numbered(w, h);
+    let before = p.clone();
+    let rules = blit_framed(model, &before, src, &mut p, dst, filter, None, frame);
+    let reds = (0..h)
+        .map(|y| {
+            (0..w)
+                .map(|x| p.texel(x, y).is_exact().then(|| p.texel(x, y).hull()[0].lo))
+                .collect()
+        })
+        .collect();
+    (reds, rules)
+}
+
+fn column_reds(reds: &[Vec<Option<f64>>]) -> Vec<Option<f64>> {
+    reds.iter().map(|row| row[0]).collect()
+}
+
+const COPY: Overlap = Overlap {
+    rows: Rows::BottomUp,
+    rows_contiguous: Some(false),
+    copyable: true,
+};
+
+/// A 1x4 column, red 1, 101, 201, 301 from the bottom row, one row up (rows 0..3 to 1..4) or
+/// down (1..4 to 0..3).
+fn column_shift(model: Model, up: bool, o: Overlap, filter: Filter) -> Vec<Option<f64>> {
+    let (src, dst) = if up {
+        ([0, 0, 1, 3], [0, 1, 1, 4])
+    } else {
+        ([0, 1, 1, 4], [0, 0, 1, 3])
+    };
+    column_reds(&within_one_buffer(model, (1, 4), src, dst, filter, o).0)
+}
+
+#[test]
+fn a_copy_within_one_buffer_goes_row_by_row_in_memory_order() {
+    let llvmpipe = Model::profile(Driver::Llvmpipe);
+    let near = Filter::Nearest;
+    let ex = |v: [f64; 4]| v.map(Some).to_vec();
+    // Bottom row first: going up, each row reads the row below it, already written.
+    assert_eq!(
+        column_shift(llvmpipe, true, COPY, near),
+        ex([1.0, 1.0, 1.0, 1.0])
+    );
+    assert_eq!(
+        column_shift(llvmpipe, false, COPY, near),
+        ex([101.0, 201.0, 301.0, 301.0])
+    );
+    // Top row first (a window buffer): going down, each row reads the row above it.
+    let top_down = Overlap {
+        rows: Rows::TopDown { height: 4 },
+        ..COPY
+    };
+    assert_eq!(
+        column_shift(llvmpipe, true, top_down, near),
+        ex([1.0, 1.0, 101.0, 201.0])
+    );
+    assert_eq!(
+        column_shift(llvmpipe, false, top_down, near),
+        ex([301.0, 301.0, 301.0, 301.0])
+    );
+    // Whole rows lying end to end move at once: every row reads the source as it was.
+    let contiguous = Overlap {
+        rows_contiguous: Some(true),
+        ..COPY
+    };
+    let softpipe = Model::profile(Driver::Softpipe);
+    for model in [llvmpipe, softpipe] {
+        assert_eq!(
+            column_shift(model, true, contiguous, near),
+            ex([1.0, 1.0, 101.0, 201.0])
+        );
+        assert_eq!(
+            column_shift(model, false, contiguous, near),
+            ex([101.0, 201.0, 301.0, 301.0])
+        );
+    }
+}
+
+#[test]
+fn rows_end_to_end_move_at_once_only_when_the_blit_takes_whole_rows() {
+    // A 3x4 plane, x 0..2 y 0..3 to x 1..3 y 1..4: (x, y) takes (x - 1, y - 1), bottom row
+    // first. (2, 2) reads (1, 1), which row 1 wrote from (0, 0): 1, where the source as it was
+    // held 111; (2, 3) reads (1, 2), written from (0, 1): 101, not 211.
+    let contiguous = Overlap {
+        rows_contiguous: Some(true),
+        ..COPY
+    };
+    let model = Model::profile(Driver::Llvmpipe);
+    let (reds, _) = within_one_buffer(
+        model,
+        (3, 4),
+        [0, 0, 2, 3],
+        [1, 1, 3, 4],
+        Filter::Nearest,
+        contiguous,
+    );
+    assert_eq!(reds[1][1..], [Some(1.0), Some(11.0)]);
+    assert_eq!(reds[2][1..], [Some(101.0), Some(1.0)]);
+    assert_eq!(reds[3][1..], [Some(201.0), Some(101.0)]);
+    assert_eq!(
+        reds[0],
+        [Some(1.0), Some(11.0), Some(21.0)],
+        "below the destination"
+    );
+}
+
+#[test]
+fn an_overlapping_blit_mesa_cannot_copy_is_a_draw() {
+    let near = Filter::Nearest;
+    let drawn = Overlap {
+        copyable: false,
+        ..COPY
+    };
+    // llvmpipe and zink read texels their draw has written, in an order not modelled.
+    for d in [Driver::Llvmpipe, Driver::Zink] {
+        for (o, filter) in [(drawn, near), (COPY, Filter::Linear)] {
+            let (reds, rules) = within_one_buffer(
+                Model::profile(d),
+                (1, 4),
+                [0, 0, 1, 3],
+                [0, 1, 1, 4],
+                filter,
+                o,
+            );
+            assert!(
+                rules.contains(Rule::Unmodelled),
+                "{d:?} {filter:?}: {rules:?}"
+            );
+            assert_eq!(
+                column_reds(&reds),
+                [Some(1.0), None, None, None],
+                "{d:?} {filter:?}"
+            );
+        }
+    }
+    // softpipe's draw reads the source as it was.
+    let softpipe = Model::profile(Driver::Softpipe);
+    let ex = [1.0, 1.0, 101.0, 201.0].map(Some).to_vec();
+    assert_eq!(column_shift(softpipe, true, drawn, near), ex);
+    // A mirrored blit is no copy either.
+    let (reds, rules) = within_one_buffer(
+        Model::profile(Driver::Llvmpipe),
+        (1, 4),
+        [0, 3, 1, 0],
+        [0, 1, 1, 4],
+        near,
+        COPY,
+    );
+    assert!(rules.contains(Rule::Unmodelled), "{rules:?}");
+    assert_eq!(column_reds(&reds)[1..], [None, None, None]);
+}
+
+#[test]
+fn whole_rows_of_an_unknown_layout_are_not_modelled() {
+    let unknown = Overlap {
+        rows_contiguous: None,
+        ..COPY
+    };
+    let (reds, rules) = within_one_buffer(
+        Model::profile(Driver::Llvmpipe),
+        (1, 4),
+        [0, 0, 1, 3],
+        [0, 1, 1, 4],
+        Filter::Nearest,
+        unknown,
+    );
+    assert!(rules.contains(Rule::Unmodelled), "{rules:?}");
+    assert_eq!(column_reds(&reds), [Some(1.0), None, None, None]);
+}
+
+#[test]
+fn a_rectangle_is_inside_a_buffer_and_scissor_when_every_pixel_is() {
+    let s = Rect {
+        x: 1,
+        y: 1,
+        width: 2,
+        height: 2,
+    };
+    assert!(inside([0, 0, 4, 4], (4, 4), None));
+    assert!(inside([4, 4, 0, 0], (4, 4), None), "either order");
+    assert!(!inside([0, -1, 4, 3], (4, 4), None));
+    assert!(!inside([0, 0, 5, 4], (4, 4), None));
+    assert!(!inside([0, 0, 4, 5], (4, 4), None));
+    assert!(!inside([-1, 0, 3, 4], (4, 4), None));
+    assert!(inside([1, 1, 3, 3], (4, 4), Some(s)));
+    assert!(!inside([0, 1, 3, 3], (4, 4), Some(s)));
+    assert!(!inside([1, 0, 3, 3], (4, 4), Some(s)));
+    assert!(!inside([1, 1, 4, 3], (4, 4), Some(s)));
+    assert!(!inside([1, 1, 3, 4], (4, 4), Some(s)));
+}
+
+/// The corpus scene, predicted by each GL profile: the values its notes give, measured.
+#[test]
+fn the_measured_overlap_scene_reads_as_measured() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../cases/corpus/measured-blit-overlap-rows-in-memory-order.ron");
+    let scene = umbra_cases::load_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let column = |p: &umbra_oracle::Prediction, k: usize| -> Vec<f64> {
+        let plane = &p.readbacks[k].plane;
+        (0..4).map(|y| plane.texel(0, y).hull()[0].lo).collect()
+    };
+    let snapshot_up = vec![51.0, 51.0, 102.0, 153.0];
+    let down = vec![102.0, 153.0, 204.0, 204.0];
+    for d in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink] {
+        let p = predict(&scene, Model::profile(d));
+        assert_eq!(p.readbacks.len(), 6, "{d:?}");
+        // The window buffer, top row first.
+        assert_eq!(column(&p, 0), snapshot_up, "{d:?}");
+        assert_eq!(column(&p, 1), vec![204.0; 4], "{d:?}");
+        // The texture and the renderbuffer, bottom row first: softpipe's 4-byte rows lie end
+        // to end and move at once.
+        let up = if d == Driver::Softpipe {
+            snapshot_up.clone()
+        } else {
+            vec![51.0; 4]
+        };
+        for k in [2, 4] {
+            assert_eq!(column(&p, k), up, "{d:?} read-back {k}");
+            assert_eq!(column(&p, k + 1), down, "{d:?} read-back {k}");
+        }
+    }
+}
+
+/// The second corpus scene: whole rows, and a blit Mesa clips and draws.
+#[test]
+fn the_measured_whole_rows_scene_reads_as_measured() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../cases/corpus/measured-blit-overlap-whole-rows-and-clipped.ron");
+    let scene = umbra_cases::load_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let column = |p: &umbra_oracle::Prediction, k: usize, x: u32| -> Vec<Option<f64>> {
+        let plane = &p.readbacks[k].plane;
+        (0..3)
+            .map(|y| {
+                let t = plane.texel(x, y);
+                t.is_exact().then(|| t.hull()[0].lo)
+            })
+            .collect()
+    };
+    let ex = |v: [f64; 3]| v.map(Some).to_vec();
+    for d in [Driver::Llvmpipe, Driver::Softpipe, Driver::Zink] {
+        let p = predict(&scene, Model::profile(d));
+        assert_eq!(p.readbacks.len(), 4, "{d:?}");
+        assert_eq!(
+            column(&p, 0, 15),
+            ex([51.0, 51.0, 153.0]),
+            "{d:?} 16-wide texture"
+        );
+        let (texture8, window) = match d {
+            Driver::Softpipe => (ex([51.0, 51.0, 153.0]), ex([153.0, 255.0, 255.0])),
+            Driver::Zink => (ex([51.0, 51.0, 51.0]), ex([153.0, 255.0, 255.0])),
+            _ => (ex([51.0, 51.0, 51.0]), ex([255.0, 255.0, 255.0])),
+        };
+        assert_eq!(column(&p, 1, 7), texture8, "{d:?} 8-wide texture");
+        assert_eq!(column(&p, 2, 0), window, "{d:?} window");
+        let clipped = match d {
+            Driver::Softpipe => ex([153.0, 255.0, 255.0]),
+            _ => vec![None, None, Some(255.0)],
+        };
+        assert_eq!(column(&p, 3, 0), clipped, "{d:?} clipped");
+        let unmodelled = p.readbacks[3]
+            .plane
+            .texel(0, 0)
+            .rules
+            .contains(Rule::Unmodelled);
+        assert_eq!(unmodelled, d != Driver::Softpipe, "{d:?}");
+    }
 }
