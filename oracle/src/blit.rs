@@ -208,8 +208,8 @@ pub fn blit_framed(
     let overlap = frame
         .overlap
         .map(|o| overlap_read(model, o, ax, ay, filter, dst.width));
-    if let Some(OverlapRead::Undefined(rule)) = overlap {
-        return undefined_overlap(dst, xs, ys, rule);
+    if overlap == Some(OverlapRead::Undefined) {
+        return undefined_overlap(dst, xs, ys);
     }
     let mesa_clip = is_mesa(model)
         && ((ax.is_scaled() && ax.src_outside(read.0))
@@ -280,23 +280,27 @@ fn copy_rows_in_order(
 /// (GL 4.6 §18.3.1: the result is undefined).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OverlapRead {
-    /// Every pixel written may hold any value, by this rule: Rule::BlitOverlap in spec mode,
-    /// Rule::Unmodelled where the driver's order is not modelled.
-    Undefined(Rule),
+    /// Every pixel written may hold any value (spec mode, Rule::BlitOverlap).
+    Undefined,
     /// Row by row in the order the rows lie in memory, each row read whole before it is
     /// written: a row read after it was written reads the blit's own output.
     RowsInMemoryOrder,
     /// The source as it was before the blit.
     Snapshot,
+    /// A driver's draw that reads texels it has already written, in an order not modelled:
+    /// predicted as [`OverlapRead::Snapshot`], which the driver need not give (a profile
+    /// must be exact; where it differs, a known profile finding in the stack's expectations).
+    NotModelled,
 }
 
 impl OverlapRead {
     /// How the read goes, for a trace: `rows` is the buffer's row order.
     pub fn describe(self, rows: Rows) -> &'static str {
         match (self, rows) {
-            (OverlapRead::Undefined(Rule::BlitOverlap), _) => "undefined (GL 4.6 §18.3.1)",
-            (OverlapRead::Undefined(_), _) => {
-                "drawn by the driver, which reads texels it has written in an order not modelled"
+            (OverlapRead::Undefined, _) => "undefined (GL 4.6 §18.3.1)",
+            (OverlapRead::NotModelled, _) => {
+                "drawn by the driver, which reads texels it has written in an order not \
+                 modelled; predicted as the buffer was before the blit"
             }
             (OverlapRead::RowsInMemoryOrder, Rows::BottomUp) => {
                 "copied row by row from the bottom row, each read whole before it is written"
@@ -314,8 +318,9 @@ impl OverlapRead {
 /// cases/corpus/measured-blit-overlap-rows-in-memory-order.ron). An unscaled, unmirrored
 /// NEAREST blit Mesa may copy is a copy: of whole rows lying end to end, one move, which reads
 /// the source as it was; else row by row in memory order. Any other blit is a draw: llvmpipe's
-/// and zink's read texels the draw has already written, in an order not modelled;
-/// softpipe's reads the source as it was (blit-overlapping-itself-scaled-2x-linear).
+/// and zink's read texels the draw has already written, in an order not modelled (and so does
+/// a copy of whole rows in a layout not known); softpipe's reads the source as it was
+/// (blit-overlapping-itself-scaled-2x-linear).
 pub fn overlap_read(
     model: Model,
     o: Overlap,
@@ -330,22 +335,23 @@ pub fn overlap_read(
     // Whole rows: the same columns on both sides, every column of the buffer.
     let whole_rows = ax.s0 == ax.d0 && ax.d0 <= 0 && ax.d1 >= width as i64;
     match model.driver() {
-        None => OverlapRead::Undefined(Rule::BlitOverlap),
+        None => OverlapRead::Undefined,
         // The wgpu stacks run no blit within one image.
         Some(_) if !is_mesa(model) => OverlapRead::Snapshot,
         Some(_) if copy && whole_rows => match o.rows_contiguous {
             Some(true) => OverlapRead::Snapshot,
             Some(false) => OverlapRead::RowsInMemoryOrder,
-            None => OverlapRead::Undefined(Rule::Unmodelled),
+            None => OverlapRead::NotModelled,
         },
         Some(_) if copy => OverlapRead::RowsInMemoryOrder,
         Some(Driver::Softpipe) => OverlapRead::Snapshot,
-        Some(_) => OverlapRead::Undefined(Rule::Unmodelled),
+        Some(_) => OverlapRead::NotModelled,
     }
 }
 
-/// Every pixel of `[xs) x [ys)` may hold any value, by `rule`.
-fn undefined_overlap(dst: &mut Plane, xs: (i64, i64), ys: (i64, i64), rule: Rule) -> Rules {
+/// Every pixel of `[xs) x [ys)` may hold any value (GL 4.6 §18.3.1).
+fn undefined_overlap(dst: &mut Plane, xs: (i64, i64), ys: (i64, i64)) -> Rules {
+    let rule = Rule::BlitOverlap;
     let rect = [xs.0, ys.0, xs.1, ys.1].map(|v| v.max(0) as u32);
     dst.for_each_in(rect, |t| {
         t.push(Sample {

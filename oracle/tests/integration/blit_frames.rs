@@ -4,7 +4,9 @@
 
 use umbra_cases::conformance::blit_frames;
 use umbra_cases::ir::{Filter, Format, Rect};
-use umbra_oracle::blit::{blit_framed, inside, rects_overlap, Frame, Overlap};
+use umbra_oracle::blit::{
+    blit_framed, inside, overlap_read, rects_overlap, Axis, Frame, Overlap, OverlapRead,
+};
 use umbra_oracle::lint::LintKind;
 use umbra_oracle::range::{Range, Rgba};
 use umbra_oracle::rule::Rule;
@@ -479,34 +481,43 @@ fn an_overlapping_blit_mesa_cannot_copy_is_a_draw() {
         copyable: false,
         ..COPY
     };
-    // llvmpipe and zink read texels their draw has written, in an order not modelled.
-    for d in [Driver::Llvmpipe, Driver::Zink] {
-        for (o, filter) in [(drawn, near), (COPY, Filter::Linear)] {
-            let (reds, rules) = within_one_buffer(
-                Model::profile(d),
-                (1, 4),
-                [0, 0, 1, 3],
-                [0, 1, 1, 4],
-                filter,
-                o,
-            );
-            assert!(
-                rules.contains(Rule::Unmodelled),
-                "{d:?} {filter:?}: {rules:?}"
-            );
-            assert_eq!(
-                column_reds(&reds),
-                [Some(1.0), None, None, None],
-                "{d:?} {filter:?}"
-            );
-        }
-    }
     // softpipe's draw reads the source as it was.
     let softpipe = Model::profile(Driver::Softpipe);
     let ex = [1.0, 1.0, 101.0, 201.0].map(Some).to_vec();
     assert_eq!(column_shift(softpipe, true, drawn, near), ex);
-    // A mirrored blit is no copy either.
-    let (reds, rules) = within_one_buffer(
+    // llvmpipe and zink read texels their draw has written, in an order not modelled: their
+    // profiles predict the source as it was too (a profile is exact), and the trace says so.
+    for d in [Driver::Llvmpipe, Driver::Zink] {
+        for (o, filter) in [(drawn, near), (COPY, Filter::Linear)] {
+            let (read, (reds, rules)) = (
+                overlap_read(
+                    Model::profile(d),
+                    o,
+                    Axis::new(0, 1, 0, 1),
+                    Axis::new(0, 3, 1, 4),
+                    filter,
+                    1,
+                ),
+                within_one_buffer(
+                    Model::profile(d),
+                    (1, 4),
+                    [0, 0, 1, 3],
+                    [0, 1, 1, 4],
+                    filter,
+                    o,
+                ),
+            );
+            assert_eq!(read, OverlapRead::NotModelled, "{d:?} {filter:?}");
+            assert!(read.describe(Rows::BottomUp).contains("not modelled"));
+            assert!(
+                !rules.contains(Rule::Unmodelled),
+                "{d:?} {filter:?}: {rules:?}"
+            );
+            assert_eq!(column_reds(&reds), ex, "{d:?} {filter:?}");
+        }
+    }
+    // A mirrored blit is no copy either: rows 2, 1, 0 as they were into rows 1, 2, 3.
+    let (reds, _) = within_one_buffer(
         Model::profile(Driver::Llvmpipe),
         (1, 4),
         [0, 3, 1, 0],
@@ -514,8 +525,10 @@ fn an_overlapping_blit_mesa_cannot_copy_is_a_draw() {
         near,
         COPY,
     );
-    assert!(rules.contains(Rule::Unmodelled), "{rules:?}");
-    assert_eq!(column_reds(&reds)[1..], [None, None, None]);
+    assert_eq!(
+        column_reds(&reds),
+        [1.0, 201.0, 101.0, 1.0].map(Some).to_vec()
+    );
 }
 
 #[test]
@@ -524,16 +537,22 @@ fn whole_rows_of_an_unknown_layout_are_not_modelled() {
         rows_contiguous: None,
         ..COPY
     };
-    let (reds, rules) = within_one_buffer(
-        Model::profile(Driver::Llvmpipe),
+    let model = Model::profile(Driver::Llvmpipe);
+    let (ax, ay) = (Axis::new(0, 1, 0, 1), Axis::new(0, 3, 1, 4));
+    let read = overlap_read(model, unknown, ax, ay, Filter::Nearest, 1);
+    assert_eq!(read, OverlapRead::NotModelled);
+    let (reds, _) = within_one_buffer(
+        model,
         (1, 4),
         [0, 0, 1, 3],
         [0, 1, 1, 4],
         Filter::Nearest,
         unknown,
     );
-    assert!(rules.contains(Rule::Unmodelled), "{rules:?}");
-    assert_eq!(column_reds(&reds), [Some(1.0), None, None, None]);
+    assert_eq!(
+        column_reds(&reds),
+        [1.0, 1.0, 101.0, 201.0].map(Some).to_vec()
+    );
 }
 
 #[test]
@@ -620,16 +639,7 @@ fn the_measured_whole_rows_scene_reads_as_measured() {
         };
         assert_eq!(column(&p, 1, 7), texture8, "{d:?} 8-wide texture");
         assert_eq!(column(&p, 2, 0), window, "{d:?} window");
-        let clipped = match d {
-            Driver::Softpipe => ex([153.0, 255.0, 255.0]),
-            _ => vec![None, None, Some(255.0)],
-        };
-        assert_eq!(column(&p, 3, 0), clipped, "{d:?} clipped");
-        let unmodelled = p.readbacks[3]
-            .plane
-            .texel(0, 0)
-            .rules
-            .contains(Rule::Unmodelled);
-        assert_eq!(unmodelled, d != Driver::Softpipe, "{d:?}");
+        // Drawn: every profile predicts the source as it was, as all three gave here.
+        assert_eq!(column(&p, 3, 0), ex([153.0, 255.0, 255.0]), "{d:?} clipped");
     }
 }
