@@ -514,19 +514,8 @@ impl Executor<'_> {
     /// GL 4.6 §9.3.1: does the program sample an image attached to the draw framebuffer?
     fn feedback_loop(&mut self, index: usize, program: &Program) -> bool {
         let attached = framebuffer::all_images(self.scene, self.ctx.draw_framebuffer);
-        let sampled: Vec<(u32, u32)> = match program {
-            Program::Outputs(s) => s
-                .iter()
-                .filter_map(|s| match s {
-                    Source::Texture { texture, level, .. } => Some((*texture, *level)),
-                    _ => None,
-                })
-                .collect(),
-            Program::DepthOfField(d) => vec![(d.color, 0), (d.depth, 0)],
-            Program::MotionBlur(m) => vec![(m.color, 0), (m.velocity, 0)],
-        };
         let mut found = false;
-        for (texture, level) in sampled {
+        for (texture, level) in program.sampled() {
             if attached.contains(&ImageId::Texture { texture, level }) {
                 self.lint(index, LintKind::FeedbackLoop { texture, level });
                 found = true;

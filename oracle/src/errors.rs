@@ -41,7 +41,8 @@ impl Executor<'_> {
                         detail: format!("{fb:?} may be {statuses:?}"),
                     },
                 );
-                if !all.contains(&GlError::InvalidFramebufferOperation) {
+                let assumed_complete = self.assumed_complete(*fb) == Some(true);
+                if !assumed_complete && !all.contains(&GlError::InvalidFramebufferOperation) {
                     all.push(GlError::InvalidFramebufferOperation);
                 }
             }

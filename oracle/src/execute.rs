@@ -17,7 +17,7 @@ use crate::driver_bug::DriverBug;
 use crate::framebuffer;
 use crate::limits::{self, DeadlineScope, Limits, Refusal};
 use crate::lint::{Lint, LintKind};
-use crate::memory::{ImageId, Memory};
+use crate::memory::{Image, ImageId, Memory};
 use crate::mipmap;
 use crate::model::Model;
 use crate::outcome::stencil_sample;
@@ -28,6 +28,7 @@ use crate::scissor;
 use crate::stencil;
 use crate::store::{Aspect, Origin, Plane, Sample, Texel};
 use crate::tile_cache::{self, TileCache};
+use crate::worlds::{self, World};
 
 /// The oracle's running state for one scene.
 pub(crate) struct Executor<'a> {
@@ -45,6 +46,9 @@ pub(crate) struct Executor<'a> {
     pub blend_memo: BlendMemo,
     /// Where the batches of draws begin and end.
     pub batches: Batches,
+    /// The statuses this run assumes for framebuffers the implementation may call either
+    /// (worlds.rs).
+    pub assumed: World,
 }
 
 /// Predicts every read-back, diagnostic and lint of `scene` under `model`, unbounded.
@@ -115,9 +119,31 @@ fn run_within(
     }
 }
 
-/// Runs the commands in order: the prediction, and the command at which this thread's deadline
-/// passed (the prediction is then incomplete).
+/// Runs the scene once per world (worlds.rs) and merges the predictions: the prediction, and
+/// the command at which this thread's deadline passed (the prediction is then incomplete).
 fn run(scene: &Scene, model: Model, trace_pixels: Vec<(u32, u32)>) -> (Prediction, Option<usize>) {
+    let open = worlds::undecided(scene, model);
+    if open.is_empty() {
+        return run_in(scene, model, trace_pixels, World::new());
+    }
+    let mut predictions = Vec::new();
+    for world in worlds::all(&open) {
+        let (p, stopped) = run_in(scene, model, trace_pixels.clone(), world.clone());
+        if stopped.is_some() {
+            return (p, stopped);
+        }
+        predictions.push((world, p));
+    }
+    (worlds::merge(predictions), None)
+}
+
+/// Runs the commands in order in one world (see [`run`]).
+fn run_in(
+    scene: &Scene,
+    model: Model,
+    trace_pixels: Vec<(u32, u32)>,
+    assumed: World,
+) -> (Prediction, Option<usize>) {
     let mut e = Executor {
         scene,
         model,
@@ -132,6 +158,7 @@ fn run(scene: &Scene, model: Model, trace_pixels: Vec<(u32, u32)>) -> (Predictio
         constant_latch: ConstantLatch::default(),
         blend_memo: BlendMemo::default(),
         batches: Batches::default(),
+        assumed,
     };
     e.prediction.peak_texels = e.memory.texels_held();
     for (i, c) in scene.commands.iter().enumerate() {
@@ -148,6 +175,23 @@ fn run(scene: &Scene, model: Model, trace_pixels: Vec<(u32, u32)>) -> (Predictio
         }
     }
     (e.prediction, None)
+}
+
+/// Whether image `id`, attached to `fb`, is attached to another framebuffer or sampled by a
+/// draw of `scene`: a read of it need not go through `fb`.
+fn reached_otherwise(scene: &Scene, fb: FramebufferRef, id: ImageId) -> bool {
+    let attached_elsewhere = (0..scene.framebuffers.len() as u32)
+        .map(FramebufferRef::Fbo)
+        .filter(|other| *other != fb)
+        .any(|other| framebuffer::all_images(scene, other).contains(&id));
+    let ImageId::Texture { texture, level } = id else {
+        return attached_elsewhere;
+    };
+    attached_elsewhere
+        || scene.commands.iter().any(|c| match c {
+            Command::Draw(d) => d.program.sampled().contains(&(texture, level)),
+            _ => false,
+        })
 }
 
 /// How a framebuffer's possible statuses bear on a command that needs it complete.
@@ -219,46 +263,69 @@ impl Executor<'_> {
     fn readiness(&mut self, command: usize, fb: FramebufferRef) -> Readiness {
         let statuses = completeness::status(self.model, self.scene, fb);
         let complete = statuses.contains(&FramebufferStatus::Complete);
-        let incomplete = statuses.iter().any(|s| *s != FramebufferStatus::Complete);
+        if statuses.iter().all(|s| *s == FramebufferStatus::Complete) {
+            return Readiness::Complete;
+        }
+        let detail = if complete {
+            format!("{fb:?} may be {statuses:?} (implementation-dependent)")
+        } else {
+            format!("{fb:?} is {statuses:?}")
+        };
+        self.lint(command, LintKind::IncompleteFramebuffer { detail });
         let error = Diagnostic::Error(GlError::InvalidFramebufferOperation);
-        match (complete, incomplete) {
-            (true, false) => Readiness::Complete,
-            (false, _) => {
-                self.lint(
-                    command,
-                    LintKind::IncompleteFramebuffer {
-                        detail: format!("{fb:?} is {statuses:?}"),
-                    },
-                );
+        match (complete, self.assumed_complete(fb)) {
+            (true, Some(true)) => Readiness::Complete,
+            (false, _) | (true, Some(false)) => {
                 self.expect(command, vec![vec![error]]);
                 Readiness::Incomplete
             }
-            (true, true) => {
-                self.lint(
-                    command,
-                    LintKind::IncompleteFramebuffer {
-                        detail: format!("{fb:?} may be {statuses:?} (implementation-dependent)"),
-                    },
-                );
+            (true, None) => {
                 self.expect(command, vec![vec![], vec![error]]);
                 Readiness::Either
             }
         }
     }
 
-    /// Runs `f` if the framebuffers are (or may be) complete. A framebuffer's status is fixed
-    /// for the scene (attachments never change): if the implementation calls it complete,
-    /// every command on it happens, and a read-back from it (optional, see `read_back`) shows
-    /// that; if not, every command on it fails with INVALID_FRAMEBUFFER_OPERATION (allowed by
-    /// `readiness`) and nothing is read from it. Images reached otherwise (a texture attached
-    /// here, sampled elsewhere) are predicted as if it were complete.
+    /// Whether this run assumes `fb` complete, where its status is implementation-dependent
+    /// (worlds.rs); `None` where the run decides nothing about it.
+    pub(crate) fn assumed_complete(&self, fb: FramebufferRef) -> Option<bool> {
+        self.assumed
+            .iter()
+            .find(|(f, _)| *f == fb)
+            .map(|(_, complete)| *complete)
+    }
+
+    /// Runs `f` if the framebuffers are (or may be) complete. A framebuffer whose status is
+    /// implementation-dependent is decided by the run's world (worlds.rs); one beyond
+    /// `worlds::MAX_DECIDED` is widened here, command by command: a read-back from it is
+    /// optional (`read_back`), and an image the command writes that is reached otherwise
+    /// (attached elsewhere or sampled, or written by a blit from it) may also hold what it
+    /// held before (Rule::IncompleteFramebuffer).
     fn when_ready(&mut self, command: usize, fbs: &[FramebufferRef], f: impl FnOnce(&mut Self)) {
+        let mut maybe = Vec::new();
         for fb in fbs {
-            if let Readiness::Incomplete = self.readiness(command, *fb) {
-                return;
+            match self.readiness(command, *fb) {
+                Readiness::Incomplete => return,
+                Readiness::Either => maybe.push(*fb),
+                Readiness::Complete => {}
             }
         }
+        let draw = self.ctx.draw_framebuffer;
+        let before: Vec<(ImageId, Image)> = if maybe.is_empty() {
+            Vec::new()
+        } else {
+            framebuffer::all_images(self.scene, draw)
+                .into_iter()
+                .filter(|id| !maybe.contains(&draw) || reached_otherwise(self.scene, draw, *id))
+                .map(|id| (id, self.memory.image(id).clone()))
+                .collect()
+        };
         f(self);
+        for (id, before) in before {
+            self.memory
+                .image_mut(id)
+                .admit(&before, Rule::IncompleteFramebuffer);
+        }
     }
 
     /// GL 4.6 §9.4.2: with attachments of different sizes, rendering is limited to their
@@ -296,7 +363,11 @@ impl Executor<'_> {
     }
 
     fn bind_status(&mut self, command: usize, fb: FramebufferRef, draw: bool) {
-        let statuses = completeness::status(self.model, self.scene, fb);
+        let mut statuses = completeness::status(self.model, self.scene, fb);
+        // The world's status, where the implementation may report either (worlds.rs).
+        if let Some(complete) = self.assumed_complete(fb) {
+            statuses.retain(|s| (*s == FramebufferStatus::Complete) == complete);
+        }
         let alternatives = statuses
             .into_iter()
             .map(|s| match (s, draw) {

@@ -42,6 +42,7 @@ pub mod stencil;
 pub mod tile_cache;
 pub mod trace;
 pub mod transform;
+pub mod worlds;
 
 pub use driver_bug::{DriverBug, DriverBugs};
 pub use execute::{

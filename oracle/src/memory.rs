@@ -64,6 +64,23 @@ impl Image {
         }
     }
 
+    /// Every texel that differs from `before`'s (this image before a command) may also hold
+    /// what it held then, by `rule`: the command may not have happened. A change other than by
+    /// a draw's fragments: the image's joint records are stale (outcome.rs).
+    pub fn admit(&mut self, before: &Image, rule: Rule) {
+        let planes = [
+            (&mut self.color, &before.color),
+            (&mut self.depth, &before.depth),
+            (&mut self.stencil, &before.stencil),
+        ];
+        for (now, was) in planes {
+            if let (Some(now), Some(was)) = (now.as_mut(), was.as_ref()) {
+                now.admit(was, rule);
+            }
+        }
+        self.writes += 1;
+    }
+
     pub fn plane(&self, aspect: Aspect) -> Option<&Plane> {
         match aspect {
             Aspect::Color => self.color.as_ref(),

@@ -65,6 +65,25 @@ pub struct Prediction {
     /// Most texels the oracle held at once, after any command: its image planes' and the
     /// read-backs' (what `footprint::worst_case` bounds, at one alternative per texel).
     pub peak_texels: usize,
+    /// Where framebuffer statuses are implementation-dependent: each world's prediction
+    /// (worlds.rs), which `readbacks`, `diagnostics` and `trace` merge. An implementation's
+    /// output must match one world (`verdict::judge`). Empty otherwise.
+    pub worlds: Vec<Prediction>,
+}
+
+impl Prediction {
+    /// World `world` of this prediction (`verdict::judged_world`), or the prediction itself.
+    pub fn in_world(&self, world: Option<usize>) -> &Prediction {
+        world.and_then(|i| self.worlds.get(i)).unwrap_or(self)
+    }
+
+    /// [`Prediction::in_world`], by value.
+    pub fn into_world(mut self, world: Option<usize>) -> Prediction {
+        match world {
+            Some(i) if i < self.worlds.len() => self.worlds.swap_remove(i),
+            _ => self,
+        }
+    }
 }
 
 impl Prediction {

@@ -75,7 +75,7 @@ impl Rule {
             Rule::TexelSelection => "GL 4.6 §8.14.2: texel selection and LINEAR weights have implementation precision",
             Rule::MipmapFilter => "GL 4.6 §8.14.4: glGenerateMipmap requires no particular filter",
             Rule::FeedbackLoop => "GL 4.6 §9.3.1: rendering feedback loop, results undefined",
-            Rule::IncompleteFramebuffer => "GL 4.6 §9.4.4: framebuffer incomplete, results undefined",
+            Rule::IncompleteFramebuffer => "GL 4.6 §9.4.2, §9.4.4: the framebuffer may be reported incomplete (implementation-dependent), and a command on it then does nothing",
             Rule::MergedAlternatives => "more alternatives than the oracle tracks per texel; merged into their hull",
             Rule::UndefinedContents => "GL 4.6 §8.5: storage never written has undefined contents",
             Rule::Unmodelled => "outside what the oracle models (see the lint)",

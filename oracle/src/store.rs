@@ -241,6 +241,23 @@ impl Plane {
         self.for_each_in([0, 0, self.width, self.height], f);
     }
 
+    /// Every texel that differs from `before`'s (the same plane earlier) may also hold what it
+    /// held then, by `rule`.
+    pub fn admit(&mut self, before: &Plane, rule: Rule) {
+        if *self == *before {
+            return;
+        }
+        self.make_dense();
+        for (now, was) in self.texels.iter_mut().zip(before.iter()) {
+            if now != was {
+                for s in &was.alternatives {
+                    now.push(*s);
+                }
+                now.rules = now.rules.union(was.rules).with(rule);
+            }
+        }
+    }
+
     /// Channels that a verdict compares for this plane.
     pub fn channels(&self) -> usize {
         match self.aspect {

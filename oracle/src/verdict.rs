@@ -69,8 +69,38 @@ fn describe_allowed(plane: &Plane, x: u32, y: u32) -> String {
     }
 }
 
-/// Judges `actual` against `expected`.
+/// Judges `actual` against `expected`, or against the world of it [`judged_world`] picks.
 pub fn judge(expected: &Prediction, actual: &RunOutput) -> Verdict {
+    match judged_world(expected, actual) {
+        Some(i) => judge_one(&expected.worlds[i], actual),
+        None => judge_one(expected, actual),
+    }
+}
+
+/// Where `expected` has several worlds (worlds.rs), the one `actual` is judged against: the
+/// first that passes, else the one that fails least (fewest problems, such as the statuses
+/// reported at binds, then fewest texels outside the allowed set). `None` without worlds.
+pub fn judged_world(expected: &Prediction, actual: &RunOutput) -> Option<usize> {
+    let failing_least = |v: &Verdict| {
+        let texels: usize = v.mismatches.iter().map(|m| m.count).sum();
+        (v.problems.len(), texels)
+    };
+    let mut best: Option<(usize, (usize, usize))> = None;
+    for (i, world) in expected.worlds.iter().enumerate() {
+        let v = judge_one(world, actual);
+        if v.passed() {
+            return Some(i);
+        }
+        let score = failing_least(&v);
+        if best.is_none_or(|(_, b)| score < b) {
+            best = Some((i, score));
+        }
+    }
+    best.map(|(i, _)| i)
+}
+
+/// Judges `actual` against one prediction's read-backs and diagnostics.
+fn judge_one(expected: &Prediction, actual: &RunOutput) -> Verdict {
     let mut v = Verdict::default();
     for e in &expected.readbacks {
         let Some(a) = actual.readbacks.iter().find(|r| r.command == e.command) else {

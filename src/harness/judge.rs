@@ -6,7 +6,7 @@ use std::time::Duration;
 use umbra_backends::worker::CaseResult as WorkerResult;
 use umbra_backends::Outcome;
 use umbra_cases::ir::{RunOutput, Scene};
-use umbra_oracle::verdict::{judge, PixelMismatch, Verdict};
+use umbra_oracle::verdict::{judge, judged_world, PixelMismatch, Verdict};
 
 use umbra_oracle::trace::{events_at, TraceEvent};
 use umbra_oracle::{
@@ -266,7 +266,11 @@ pub fn judge_output(
         Ok(all) => all,
         Err(r) => return refused(scene, &judging.column, &r),
     };
-    let conformance = judge(&spec, out);
+    // Where the scene's framebuffer statuses are implementation-dependent, the world the
+    // output is judged in: its signature, trace and attribution are that world's.
+    let world = judged_world(&spec, out);
+    let spec = spec.in_world(world);
+    let conformance = judge(spec, out);
     // The signature's first traced prediction also traces the pixel the explain lines show.
     let explain_at = conformance.mismatches.first();
     let explained: RefCell<Option<Result<Vec<TraceEvent>, Refusal>>> = RefCell::new(None);
@@ -277,7 +281,8 @@ pub fn judge_output(
                 .map(|m| (m.x, m.y));
             let mut asked = pixels.to_vec();
             asked.extend(at);
-            let p = explain_pixels_within(scene, spec_model, &asked, oracle_limits());
+            let p = explain_pixels_within(scene, spec_model, &asked, oracle_limits())
+                .map(|p| p.into_world(world));
             if let Some(at) = at {
                 let events = p
                     .as_ref()
@@ -288,7 +293,7 @@ pub fn judge_output(
         };
         signature::compute(
             scene,
-            &spec,
+            spec,
             profile.as_deref(),
             out,
             &conformance.problems,
@@ -306,7 +311,7 @@ pub fn judge_output(
         .is_some_and(|s| !s.is_empty() && s.parts.iter().all(|o| o.profile_predicts));
     let bugs = match profile.as_deref() {
         Some(p) if excused.is_empty() && profile_predicts => {
-            attribution::explaining_bugs(scene, &spec, p, out, &known.modelled_bugs())
+            attribution::explaining_bugs(scene, spec, p, out, &known.modelled_bugs())
         }
         _ => vec![],
     };

@@ -260,6 +260,73 @@ fn invalid_buffers() -> Scene {
     s
 }
 
+/// What a framebuffer that may be incomplete does to images reached otherwise. FBO 0 has
+/// separate depth and stencil images (complete or FRAMEBUFFER_UNSUPPORTED, §9.4.2; Mesa
+/// refuses it) and texture 0 at COLOR0; FBO 1 renders into texture 1. Textures 0 and 1 are
+/// cleared red through FBO 1; FBO 0 draws green into texture 0 and is blitted into texture 1;
+/// the default framebuffer then shows texture 0 on its left half and texture 1 on its right.
+/// If FBO 0 is complete both halves are green, if not both stay red (Mesa): red or green.
+fn maybe_incomplete_reached_otherwise() -> Scene {
+    let mut s = scene(
+        "completeness-maybe-incomplete-draw-and-blit-seen-through-textures",
+        "completeness",
+        W,
+        H,
+    );
+    s.textures = vec![
+        texture(Format::Rgba8, W, H, 1),
+        texture(Format::Rgba8, W, H, 1),
+    ];
+    s.renderbuffers = vec![
+        renderbuffer(Format::Depth32f, W, H),
+        renderbuffer(Format::Stencil8, W, H),
+    ];
+    s.framebuffers = vec![
+        fbo(vec![
+            (AttachmentPoint::Color(0), tex(0, 0)),
+            (AttachmentPoint::Depth, Attachment::Renderbuffer(0)),
+            (AttachmentPoint::Stencil, Attachment::Renderbuffer(1)),
+        ]),
+        texture_fbo(1, 0),
+        texture_fbo(0, 0),
+    ];
+    let red = [1.0, 0.0, 0.0, 1.0];
+    let half = |x0: f32, t: u32| {
+        // quad's vertex order: a, b, c, a, c, d from the bottom left, counter-clockwise.
+        let mut v = quad(W, H, [x0, 0.0, x0 + 4.0, 4.0], 0.5, Winding::Ccw);
+        for (v, uv) in v.iter_mut().zip([
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+        ]) {
+            v.varyings = vec![[uv[0], uv[1], 0.0, 0.0]];
+        }
+        outputs(v, vec![texture_lookup(t, 0, Filter::Nearest)])
+    };
+    s.commands = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(2)),
+        clear(Some(red), None, None),
+        Command::BindFramebuffer(FramebufferRef::Fbo(1)),
+        clear(Some(red), None, None),
+        Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+        flat(
+            quad(W, H, [0.0, 0.0, 8.0, 4.0], 0.5, Winding::Ccw),
+            [0.0, 1.0, 0.0, 1.0],
+        ),
+        Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
+        color_blit([0, 0, 8, 4], [0, 0, 8, 4], Filter::Nearest),
+        Command::BindFramebuffer(FramebufferRef::Default),
+        clear(Some(BLUE), None, None),
+        half(0.0, 0),
+        half(4.0, 1),
+        Command::ReadBack(ReadBuffer::Color),
+    ];
+    s
+}
+
 /// Every scene of the family.
 pub fn all() -> Vec<Scene> {
     vec![
@@ -281,5 +348,6 @@ pub fn all() -> Vec<Scene> {
         ),
         different_sizes(),
         invalid_buffers(),
+        maybe_incomplete_reached_otherwise(),
     ]
 }

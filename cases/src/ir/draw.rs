@@ -89,6 +89,23 @@ pub enum Program {
     MotionBlur(MotionBlur),
 }
 
+impl Program {
+    /// The texture levels the program samples, as `(texture, level)`, in source order.
+    pub fn sampled(&self) -> Vec<(u32, u32)> {
+        match self {
+            Program::Outputs(sources) => sources
+                .iter()
+                .filter_map(|s| match s {
+                    Source::Texture { texture, level, .. } => Some((*texture, *level)),
+                    _ => None,
+                })
+                .collect(),
+            Program::DepthOfField(d) => vec![(d.color, 0), (d.depth, 0)],
+            Program::MotionBlur(m) => vec![(m.color, 0), (m.velocity, 0)],
+        }
+    }
+}
+
 /// glDrawArrays(GL_TRIANGLES, ...): every three vertices form a triangle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -128,11 +128,18 @@ fn half_sum(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
 /// (§2.3.5.1, linear above -128) x 255 to UNORM8: 131.52, 167.66, 126.50, 182.72. The allowed
 /// set adds the clears' rounding and the filter's rounding to whole levels: r 130..135, g
 /// 164..171, b 124..127, a 180..185 (gen-1-314's alpha 185 is inside this class of set).
+/// RGBA8_SNORM need not be renderable (GL 4.6 §9.4.2), so the blit may also fail on an
+/// incomplete read framebuffer and leave the cleared blue.
 #[test]
 fn an_snorm_blit_between_rows_averages_the_rows() {
     let name = "blit-linear-snorm-between-rows";
     let t = texel(name, Model::GL_SPEC, 3, 0);
-    let h = t.hull();
+    assert_eq!(t.alternatives.len(), 2, "{t:?}");
+    assert!(t.admits(&BLUE, 4) && t.rules.contains(Rule::IncompleteFramebuffer));
+    let blitted = t.alternatives.iter().find(|a| a.value[2].hi < 255.0);
+    let h = blitted
+        .unwrap_or_else(|| panic!("no blitted value: {t:?}"))
+        .value;
     let levels = [(1, 1), (2, 1), (1, 2), (2, 2)].map(|(x, y)| snorm_levels(x, y));
     for c in 0..4 {
         let v = levels.map(|l| cleared_snorm(l[c]));

@@ -4,6 +4,7 @@ use umbra_cases::conformance::kit::{fbo, flat, full_viewport, renderbuffer, test
 use umbra_cases::ir::*;
 use umbra_oracle::completeness::status;
 use umbra_oracle::range::Range;
+use umbra_oracle::rule::Rule;
 use umbra_oracle::{predict, Driver, Model};
 
 fn with_fbo(renderbuffers: Vec<Format>, attachments: Vec<(AttachmentPoint, u32)>) -> Scene {
@@ -320,4 +321,264 @@ fn a_later_attachment_replaces_what_an_earlier_one_put_at_depth_or_stencil() {
     let depth = p.readbacks[0].plane.texel(0, 0);
     assert!(depth.admits(&[0.3f32 as f64], 1), "{depth:?}");
     assert_eq!(p.readbacks[1].format, Format::Depth24Stencil8);
+}
+
+/// Renderbuffers 0..3 (RGBA8, D32F, S8) and texture 0 (RGBA8), all 4x4. Framebuffer 0 has
+/// separate depth and stencil images (§9.4.2: complete or UNSUPPORTED, implementation-
+/// dependent; Mesa refuses it); framebuffer 1 renders into texture 0.
+fn maybe_incomplete(color: Attachment, commands: Vec<Command>) -> Scene {
+    use umbra_cases::conformance::kit::{tex, texture};
+    let mut s = with_fbo(
+        vec![Format::Rgba8, Format::Depth32f, Format::Stencil8],
+        vec![(Depth, 1), (Stencil, 2)],
+    );
+    s.framebuffers[0].attachments.insert(0, (Color(0), color));
+    s.textures = vec![texture(Format::Rgba8, 4, 4, 1)];
+    s.framebuffers.push(fbo(vec![(Color(0), tex(0, 0))]));
+    s.commands = commands;
+    s
+}
+
+fn clear_to(color: [f32; 4]) -> Command {
+    Command::Clear(Clear {
+        color: Some(color),
+        ..Clear::default()
+    })
+}
+
+const RED: [f64; 4] = [255.0, 0.0, 0.0, 255.0];
+const GREEN: [f64; 4] = [0.0, 255.0, 0.0, 255.0];
+
+#[test]
+fn a_blit_from_a_framebuffer_that_may_be_incomplete_may_not_happen() {
+    use umbra_cases::conformance::kit::color_blit;
+    let (fbo0, fbo1) = (FramebufferRef::Fbo(0), FramebufferRef::Fbo(1));
+    let s = maybe_incomplete(
+        Attachment::Renderbuffer(0),
+        vec![
+            Command::BindFramebuffer(fbo1),
+            clear_to([1.0, 0.0, 0.0, 1.0]),
+            Command::BindFramebuffer(fbo0),
+            clear_to([0.0, 1.0, 0.0, 1.0]),
+            Command::BindDrawFramebuffer(fbo1),
+            color_blit([0, 0, 4, 4], [0, 0, 4, 4], Filter::Nearest),
+            Command::BindReadFramebuffer(fbo1),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    // Spec: framebuffer 1 is complete, so its read-back happens; the blit from framebuffer 0
+    // happens only if the implementation calls 0 complete: red or green.
+    let p = predict(&s, Model::GL_SPEC);
+    let read = &p.readbacks[0];
+    assert!(!read.optional);
+    for (x, y) in [(0, 0), (3, 3)] {
+        let t = read.plane.texel(x, y);
+        assert!(t.admits(&RED, 4) && t.admits(&GREEN, 4), "{x},{y}: {t:?}");
+        assert!(t.rules.contains(Rule::IncompleteFramebuffer), "{t:?}");
+        assert!(!t.admits(&[0.0, 0.0, 0.0, 255.0], 4), "{t:?}");
+    }
+    // Mesa calls it UNSUPPORTED: the blit fails, framebuffer 1 stays red.
+    let p = predict(&s, Model::profile(Driver::Llvmpipe));
+    let t = p.readbacks[0].plane.texel(0, 0);
+    assert!(t.admits(&RED, 4) && !t.admits(&GREEN, 4), "{t:?}");
+}
+
+#[test]
+fn a_draw_into_a_texture_a_maybe_incomplete_framebuffer_holds_may_not_happen() {
+    use umbra_cases::conformance::kit::{full_viewport_uv, outputs, texture_lookup};
+    let (fbo0, fbo1) = (FramebufferRef::Fbo(0), FramebufferRef::Fbo(1));
+    let s = maybe_incomplete(
+        Attachment::Texture {
+            texture: 0,
+            level: 0,
+        },
+        vec![
+            Command::BindFramebuffer(fbo1),
+            clear_to([1.0, 0.0, 0.0, 1.0]),
+            Command::BindFramebuffer(fbo0),
+            flat(full_viewport(0.5), [0.0, 1.0, 0.0, 1.0]),
+            Command::ReadBack(ReadBuffer::Color),
+            Command::BindFramebuffer(FramebufferRef::Default),
+            outputs(
+                full_viewport_uv(0.5),
+                vec![texture_lookup(0, 0, Filter::Nearest)],
+            ),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    // Read through framebuffer 0 itself: only if it is complete, and then the draw happened.
+    let own = &p.readbacks[0];
+    assert!(own.optional);
+    let t = own.plane.texel(1, 1);
+    assert!(t.admits(&GREEN, 4) && !t.admits(&RED, 4), "{t:?}");
+    // Sampled in the default framebuffer (always complete): red if the draw failed.
+    let sampled = &p.readbacks[1];
+    assert!(!sampled.optional);
+    let t = sampled.plane.texel(1, 1);
+    assert!(t.admits(&RED, 4) && t.admits(&GREEN, 4), "{t:?}");
+    assert!(!t.admits(&[0.0, 0.0, 255.0, 255.0], 4), "{t:?}");
+}
+
+#[test]
+fn an_image_only_a_maybe_incomplete_framebuffer_reaches_is_not_widened() {
+    // The renderbuffer at framebuffer 0's colour point is read only through framebuffer 0:
+    // if that read happens, so did the clear.
+    let fbo0 = FramebufferRef::Fbo(0);
+    let s = maybe_incomplete(
+        Attachment::Renderbuffer(0),
+        vec![
+            Command::BindFramebuffer(fbo0),
+            clear_to([1.0, 0.0, 0.0, 1.0]),
+            clear_to([0.0, 1.0, 0.0, 1.0]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(2, 2);
+    assert!(t.admits(&GREEN, 4) && !t.admits(&RED, 4), "{t:?}");
+    assert!(!t.rules.contains(Rule::IncompleteFramebuffer), "{t:?}");
+}
+
+#[test]
+fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
+    use umbra_cases::conformance::kit::{full_viewport_uv, outputs, tex, texture, texture_lookup};
+    use umbra_oracle::worlds::MAX_DECIDED;
+    // MAX_DECIDED + 1 framebuffers with separate depth and stencil images, each bound and
+    // cleared; the last holds texture 0, cleared red through a complete framebuffer first,
+    // then drawn green there and sampled in the default framebuffer.
+    let n = MAX_DECIDED as u32 + 1;
+    let mut s = with_fbo(vec![Format::Depth32f, Format::Stencil8], vec![]);
+    s.textures = vec![texture(Format::Rgba8, 4, 4, 1)];
+    s.framebuffers = (0..n)
+        .map(|k| {
+            let mut a = vec![
+                (Depth, Attachment::Renderbuffer(0)),
+                (Stencil, Attachment::Renderbuffer(1)),
+            ];
+            if k == n - 1 {
+                a.push((Color(0), tex(0, 0)));
+            }
+            fbo(a)
+        })
+        .collect();
+    s.framebuffers.push(fbo(vec![(Color(0), tex(0, 0))]));
+    s.commands = vec![
+        Command::BindFramebuffer(FramebufferRef::Fbo(n)),
+        clear_to([1.0, 0.0, 0.0, 1.0]),
+    ];
+    for k in 0..n {
+        s.commands
+            .push(Command::BindFramebuffer(FramebufferRef::Fbo(k)));
+        s.commands.push(clear_to([0.0, 0.0, 0.0, 1.0]));
+    }
+    s.commands.extend([
+        flat(full_viewport(0.5), [0.0, 1.0, 0.0, 1.0]),
+        Command::BindFramebuffer(FramebufferRef::Default),
+        outputs(
+            full_viewport_uv(0.5),
+            vec![texture_lookup(0, 0, Filter::Nearest)],
+        ),
+        Command::ReadBack(ReadBuffer::Color),
+    ]);
+    assert_eq!(
+        umbra_oracle::worlds::undecided(&s, Model::GL_SPEC).len(),
+        MAX_DECIDED
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(1, 2);
+    // The clear and the draw each may or may not have happened.
+    for v in [RED, GREEN, [0.0, 0.0, 0.0, 255.0]] {
+        assert!(t.admits(&v, 4), "{v:?}: {t:?}");
+    }
+    assert!(!t.admits(&[0.0, 0.0, 255.0, 255.0], 4), "{t:?}");
+}
+
+#[test]
+fn an_explain_trace_says_which_status_each_event_assumes() {
+    use umbra_cases::conformance::kit::color_blit;
+    let (fbo0, fbo1) = (FramebufferRef::Fbo(0), FramebufferRef::Fbo(1));
+    let s = maybe_incomplete(
+        Attachment::Renderbuffer(0),
+        vec![
+            Command::BindFramebuffer(fbo1),
+            clear_to([1.0, 0.0, 0.0, 1.0]),
+            Command::BindFramebuffer(fbo0),
+            clear_to([0.0, 1.0, 0.0, 1.0]),
+            Command::BindDrawFramebuffer(fbo1),
+            color_blit([0, 0, 4, 4], [0, 0, 4, 4], Filter::Nearest),
+            Command::BindReadFramebuffer(fbo1),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = umbra_oracle::explain(&s, Model::GL_SPEC, 1, 1);
+    let blits = |status: &str| {
+        p.trace
+            .iter()
+            .filter(|e| e.command == 5 && e.text.starts_with(&format!("[Fbo(0) {status}]")))
+            .count()
+    };
+    assert!(blits("complete") > 0, "{:#?}", p.trace);
+    assert_eq!(blits("incomplete"), 0, "{:#?}", p.trace);
+    assert!(p
+        .trace
+        .iter()
+        .any(|e| e.command == 7 && e.text.starts_with("[Fbo(0) incomplete]")));
+}
+
+#[test]
+fn an_implementation_must_match_one_world_the_status_it_reports_included() {
+    use umbra_cases::conformance::kit::color_blit;
+    use umbra_oracle::verdict::judge;
+    let (fbo0, fbo1) = (FramebufferRef::Fbo(0), FramebufferRef::Fbo(1));
+    let s = maybe_incomplete(
+        Attachment::Renderbuffer(0),
+        vec![
+            Command::BindFramebuffer(fbo1),
+            clear_to([1.0, 0.0, 0.0, 1.0]),
+            Command::BindFramebuffer(fbo0),
+            clear_to([0.0, 1.0, 0.0, 1.0]),
+            Command::BindDrawFramebuffer(fbo1),
+            color_blit([0, 0, 4, 4], [0, 0, 4, 4], Filter::Nearest),
+            Command::BindReadFramebuffer(fbo1),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let spec = predict(&s, Model::GL_SPEC);
+    assert_eq!(spec.worlds.len(), 2);
+    // Mesa: UNSUPPORTED at the bind, the clear and the blit fail, framebuffer 1 stays red.
+    let mesa = predict(&s, Model::profile(Driver::Llvmpipe))
+        .as_run_output()
+        .expect("exact");
+    assert!(mesa
+        .diagnostics
+        .contains(&(2, Diagnostic::DrawFramebufferStatus(Unsupported))));
+    assert!(judge(&spec, &mesa).passed(), "{:?}", judge(&spec, &mesa));
+    let green = |out: &mut RunOutput| {
+        let Texels::Unorm(v) = &mut out.readbacks[0].image.texels else {
+            panic!("RGBA8 reads back as UNORM");
+        };
+        for px in v.chunks_mut(4) {
+            px.copy_from_slice(&[0, 255, 0, 255]);
+        }
+    };
+    let complete_world = |out: &mut RunOutput| out.diagnostics.retain(|(c, _)| *c == 7);
+    // Complete: no status at the bind, no errors, green.
+    let mut complete = mesa.clone();
+    complete_world(&mut complete);
+    green(&mut complete);
+    assert!(
+        judge(&spec, &complete).passed(),
+        "{:?}",
+        judge(&spec, &complete)
+    );
+    // Reported complete, yet the blit did not happen: no world explains it.
+    let mut unblitted = mesa.clone();
+    complete_world(&mut unblitted);
+    assert!(!judge(&spec, &unblitted).passed());
+    // Reported UNSUPPORTED, yet the blit happened.
+    let mut blitted = mesa.clone();
+    green(&mut blitted);
+    let v = judge(&spec, &blitted);
+    assert!(!v.passed() && v.problems.is_empty(), "{v:?}");
 }
