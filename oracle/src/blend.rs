@@ -41,6 +41,7 @@ pub fn output(
     };
     let n = format.color_channels();
     let state = &rgbx_saturate_fixup(model, n, state);
+    let dst_raw = dst_raw.map(|r| within_levels(ty, r));
     // A driver's SNORM blend bug predicted as fixed: the conforming float path (snorm.rs).
     let fixed_snorm =
         model.fixes(DriverBug::GallivmSnormBlend) || model.fixes(DriverBug::SoftpipeSnormBlend);
@@ -71,6 +72,20 @@ pub fn output(
         std::array::from_fn(|c| Range::new(lo[c], hi[c])),
         Rules::NONE,
     )
+}
+
+/// A stored value's range narrowed to the levels a fixed-point format holds: storage never
+/// written holds one of them (GL 4.6 §8.5), so a driver's blend of it stays finite and a ZERO
+/// factor cancels it.
+fn within_levels(ty: ChannelType, r: Range) -> Range {
+    match ty {
+        ChannelType::Unorm(b) => r.clamp(0.0, ((1u64 << b) - 1) as f64),
+        ChannelType::Snorm(b) => {
+            let half = (1u64 << (b - 1)) as f64;
+            r.clamp(-half, half - 1.0)
+        }
+        _ => r,
+    }
 }
 
 /// softpipe and zink (Mesa 22.3.6) blend a three-channel destination (RGB32F) as RGBX, with

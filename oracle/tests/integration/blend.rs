@@ -723,3 +723,47 @@ fn softpipe_and_zink_take_src_alpha_saturate_as_zero_on_rgb32f() {
         assert_eq!(r[0], -0.25, "{driver:?} R32F");
     }
 }
+
+/// GL 4.6 §8.5: storage never written holds some value of its format, so a driver's blend
+/// over it is finite: with a ZERO destination factor the source alone, exactly (51 for 0.2 in
+/// UNORM8, 25 for 0.2 in SNORM8: fl32(0.2) x 127 = 25.4); with ONE, within the format's levels
+/// and up to its top one. gen-4-1 (seed 4): the softpipe profile predicted NaN here.
+#[test]
+fn a_profile_blends_over_undefined_storage_within_the_formats_levels() {
+    let any = [Range::ANY; 4];
+    for d in DRIVERS {
+        let m = Model::profile(d);
+        for (format, source, levels) in [
+            (Format::Rgba8, 51.0, (0.0, 255.0)),
+            (Format::Rgba8Snorm, 25.0, (-127.0, 127.0)),
+        ] {
+            let zero = output(
+                m,
+                format,
+                &state(Add, One, Zero),
+                rgba_exact(S),
+                any,
+                [0.0; 4],
+            )
+            .0;
+            assert_eq!(
+                zero[0],
+                Range::exact(source),
+                "{d:?} {format:?} ZERO: {zero:?}"
+            );
+            let one = output(
+                m,
+                format,
+                &state(Add, One, One),
+                rgba_exact(S),
+                any,
+                [0.0; 4],
+            )
+            .0;
+            assert!(
+                one[0].lo >= levels.0 && one[0].hi == levels.1 && one[0].lo <= source,
+                "{d:?} {format:?} ONE: {one:?}"
+            );
+        }
+    }
+}
