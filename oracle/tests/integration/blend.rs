@@ -751,6 +751,23 @@ fn a_profile_blends_over_undefined_storage_within_the_formats_levels() {
                 Range::exact(source),
                 "{d:?} {format:?} ZERO: {zero:?}"
             );
+            // Scaled by the source alpha (204/255 in UNORM8, 102/127 in SNORM8), the top
+            // level gives the top of the range: 204 and 102.
+            let top = if format == Format::Rgba8 {
+                204.0
+            } else {
+                102.0
+            };
+            let scaled = output(
+                m,
+                format,
+                &state(Add, Zero, SrcAlpha),
+                rgba_exact(S),
+                any,
+                [0.0; 4],
+            )
+            .0;
+            assert_eq!(scaled[0].hi, top, "{d:?} {format:?} SRC_ALPHA: {scaled:?}");
             let one = output(
                 m,
                 format,

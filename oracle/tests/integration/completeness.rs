@@ -582,3 +582,120 @@ fn an_implementation_must_match_one_world_the_status_it_reports_included() {
     let v = judge(&spec, &blitted);
     assert!(!v.passed() && v.problems.is_empty(), "{v:?}");
 }
+
+#[test]
+fn a_draw_after_a_widened_one_blends_over_either_value() {
+    use umbra_cases::conformance::kit::{
+        blend_all, full_viewport_uv, outputs, tex, texture, texture_lookup,
+    };
+    use umbra_oracle::worlds::MAX_DECIDED;
+    // As past_the_worlds_decided_...: the last of MAX_DECIDED + 1 undecided framebuffers draws
+    // green into texture 0 (red before), widened to red or green. A complete framebuffer on
+    // texture 0 then adds blue (ONE, ONE) over either: red + blue or green + blue.
+    let n = MAX_DECIDED as u32 + 1;
+    let mut s = with_fbo(vec![Format::Depth32f, Format::Stencil8], vec![]);
+    s.textures = vec![texture(Format::Rgba8, 4, 4, 1)];
+    s.framebuffers = (0..n)
+        .map(|k| {
+            let mut a = vec![
+                (Depth, Attachment::Renderbuffer(0)),
+                (Stencil, Attachment::Renderbuffer(1)),
+            ];
+            if k == n - 1 {
+                a.push((Color(0), tex(0, 0)));
+            }
+            fbo(a)
+        })
+        .collect();
+    s.framebuffers.push(fbo(vec![(Color(0), tex(0, 0))]));
+    let complete = FramebufferRef::Fbo(n);
+    s.commands = vec![
+        Command::BindFramebuffer(complete),
+        clear_to([1.0, 0.0, 0.0, 1.0]),
+    ];
+    for k in 0..n {
+        s.commands
+            .push(Command::BindFramebuffer(FramebufferRef::Fbo(k)));
+    }
+    s.commands.extend([
+        flat(full_viewport(0.5), [0.0, 1.0, 0.0, 1.0]),
+        Command::BindFramebuffer(complete),
+        blend_all(BlendEquation::Add, BlendFactor::One, BlendFactor::One),
+        flat(full_viewport(0.5), [0.0, 0.0, 1.0, 0.0]),
+        Command::ReadBack(ReadBuffer::Color),
+    ]);
+    let p = predict(&s, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(1, 2);
+    assert!(t.admits(&[255.0, 0.0, 255.0, 255.0], 4), "{t:?}");
+    assert!(t.admits(&[0.0, 255.0, 255.0, 255.0], 4), "{t:?}");
+    assert!(!t.admits(&[0.0, 0.0, 255.0, 255.0], 4), "{t:?}");
+    let _ = (
+        full_viewport_uv(0.5),
+        texture_lookup(0, 0, Filter::Nearest),
+        outputs,
+    );
+}
+
+#[test]
+fn a_command_failing_anyway_reports_an_incomplete_framebuffer_only_in_the_world_it_is() {
+    use umbra_oracle::verdict::judge;
+    // Read buffer NONE on framebuffer 0 (which may be incomplete): glReadPixels fails with
+    // INVALID_OPERATION (§18.2.3) and, if the framebuffer is incomplete, may report
+    // INVALID_FRAMEBUFFER_OPERATION instead (§2.3.1: either error).
+    let fbo0 = FramebufferRef::Fbo(0);
+    let s = maybe_incomplete(
+        Attachment::Renderbuffer(0),
+        vec![
+            Command::BindFramebuffer(fbo0),
+            Command::ReadBuffer(ColorBuffer::None),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let (op, fb) = (
+        Diagnostic::Error(GlError::InvalidOperation),
+        Diagnostic::Error(GlError::InvalidFramebufferOperation),
+    );
+    assert_eq!(p.worlds.len(), 2);
+    assert_eq!(p.worlds[0].diagnostics_of(2), vec![vec![op.clone()]]);
+    let incomplete = p.worlds[1].diagnostics_of(2);
+    assert!(incomplete.contains(&vec![op.clone()]) && incomplete.contains(&vec![fb.clone()]));
+    // Reported complete at the bind, yet INVALID_FRAMEBUFFER_OPERATION: no world explains it.
+    let out = RunOutput {
+        diagnostics: vec![(2, fb)],
+        ..RunOutput::default()
+    };
+    assert!(!judge(&p, &out).passed());
+    let out = RunOutput {
+        diagnostics: vec![(2, op)],
+        ..RunOutput::default()
+    };
+    assert!(judge(&p, &out).passed(), "{:?}", judge(&p, &out));
+}
+
+#[test]
+fn a_prediction_in_a_world_is_that_worlds() {
+    let s = maybe_incomplete(
+        Attachment::Renderbuffer(0),
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            clear_to([0.0, 1.0, 0.0, 1.0]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let reads = |p: &umbra_oracle::Prediction| p.readbacks.len();
+    assert_eq!((reads(&p.worlds[0]), reads(&p.worlds[1])), (1, 0));
+    assert_eq!(reads(p.in_world(Some(1))), 0);
+    assert_eq!(reads(p.in_world(Some(0))), 1);
+    assert!(std::ptr::eq(p.in_world(None), &p));
+    assert!(std::ptr::eq(p.in_world(Some(2)), &p), "no such world");
+    assert_eq!(reads(&p.clone().into_world(Some(1))), 0);
+    assert_eq!(p.clone().into_world(Some(0)).worlds.len(), 0);
+    assert_eq!(
+        p.clone().into_world(Some(2)).worlds.len(),
+        2,
+        "no such world"
+    );
+    assert_eq!(p.clone().into_world(None).worlds.len(), 2);
+}
