@@ -699,3 +699,84 @@ fn a_prediction_in_a_world_is_that_worlds() {
     );
     assert_eq!(p.clone().into_world(None).worlds.len(), 2);
 }
+
+#[test]
+fn two_undecided_framebuffers_make_four_worlds_all_complete_first() {
+    use umbra_cases::conformance::kit::{color_blit, tex, texture};
+    // Framebuffers 0 and 1: separate depth and stencil images, colour renderbuffers 0 and 1
+    // (cleared green, blue). Framebuffer 2 renders into texture 0, cleared red, then takes a
+    // blit from 0 and one from 1 into its two halves: each half is what its source holds or
+    // red, independently.
+    let mut s = with_fbo(
+        vec![
+            Format::Rgba8,
+            Format::Rgba8,
+            Format::Depth32f,
+            Format::Stencil8,
+        ],
+        vec![],
+    );
+    let separate = |color: u32| {
+        fbo(vec![
+            (Color(0), Attachment::Renderbuffer(color)),
+            (Depth, Attachment::Renderbuffer(2)),
+            (Stencil, Attachment::Renderbuffer(3)),
+        ])
+    };
+    s.textures = vec![texture(Format::Rgba8, 4, 4, 1)];
+    s.framebuffers = vec![separate(0), separate(1), fbo(vec![(Color(0), tex(0, 0))])];
+    let (f0, f1, f2) = (
+        FramebufferRef::Fbo(0),
+        FramebufferRef::Fbo(1),
+        FramebufferRef::Fbo(2),
+    );
+    s.commands = vec![
+        Command::BindFramebuffer(f2),
+        clear_to([1.0, 0.0, 0.0, 1.0]),
+        Command::BindFramebuffer(f0),
+        clear_to([0.0, 1.0, 0.0, 1.0]),
+        Command::BindFramebuffer(f1),
+        clear_to([0.0, 0.0, 1.0, 1.0]),
+        Command::BindDrawFramebuffer(f2),
+        Command::BindReadFramebuffer(f0),
+        color_blit([0, 0, 2, 4], [0, 0, 2, 4], Filter::Nearest),
+        Command::BindReadFramebuffer(f1),
+        color_blit([2, 0, 4, 4], [2, 0, 4, 4], Filter::Nearest),
+        Command::BindReadFramebuffer(f2),
+        Command::ReadBack(ReadBuffer::Color),
+    ];
+    let p = predict(&s, Model::GL_SPEC);
+    assert_eq!(p.worlds.len(), 4);
+    let blue = [0.0, 0.0, 255.0, 255.0];
+    let halves = |w: &umbra_oracle::Prediction| {
+        let plane = &w.readbacks[0].plane;
+        let value = |x| {
+            let t = plane.texel(x, 0);
+            assert!(t.is_exact(), "{t:?}");
+            t.hull().map(|r| r.lo)
+        };
+        (value(0), value(3))
+    };
+    // Every combination once, all complete first (the order `worlds::all` documents).
+    let seen: Vec<_> = p.worlds.iter().map(halves).collect();
+    assert_eq!(seen[0], (GREEN, blue));
+    for want in [(GREEN, blue), (RED, blue), (GREEN, RED), (RED, RED)] {
+        assert_eq!(
+            seen.iter().filter(|h| **h == want).count(),
+            1,
+            "{want:?} in {seen:?}"
+        );
+    }
+    // The merged prediction: each half either value; every world's diagnostics, each once.
+    let merged = p.readbacks[0].plane.texel(3, 0);
+    assert!(merged.admits(&blue, 4) && merged.admits(&RED, 4));
+    let error = vec![Diagnostic::Error(GlError::InvalidFramebufferOperation)];
+    assert_eq!(p.diagnostics_of(10), vec![vec![], error.clone()]);
+    assert_eq!(p.diagnostics_of(5), vec![vec![], error]);
+    for l in &p.lints {
+        assert_eq!(p.lints.iter().filter(|m| *m == l).count(), 1, "{l:?} once");
+    }
+    for w in &p.worlds {
+        assert!(w.lints.iter().all(|l| p.lints.contains(l)));
+    }
+}
