@@ -446,9 +446,13 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
     use umbra_oracle::worlds::MAX_DECIDED;
     // MAX_DECIDED + 1 framebuffers with separate depth and stencil images, each bound and
     // cleared; the last holds texture 0, cleared red through a complete framebuffer first,
-    // then drawn green there and sampled in the default framebuffer.
+    // then drawn green there and sampled in the default framebuffer, and renderbuffer 2 at
+    // COLOR1, which nothing else reaches: read through that framebuffer, it holds the clear.
     let n = MAX_DECIDED as u32 + 1;
-    let mut s = with_fbo(vec![Format::Depth32f, Format::Stencil8], vec![]);
+    let mut s = with_fbo(
+        vec![Format::Depth32f, Format::Stencil8, Format::Rgba8],
+        vec![],
+    );
     s.textures = vec![texture(Format::Rgba8, 4, 4, 1)];
     s.framebuffers = (0..n)
         .map(|k| {
@@ -458,6 +462,7 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
             ];
             if k == n - 1 {
                 a.push((Color(0), tex(0, 0)));
+                a.push((Color(1), Attachment::Renderbuffer(2)));
             }
             fbo(a)
         })
@@ -470,8 +475,16 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
     for k in 0..n {
         s.commands
             .push(Command::BindFramebuffer(FramebufferRef::Fbo(k)));
+        let both = vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)];
+        if k == n - 1 {
+            s.commands.push(Command::DrawBuffers(both));
+        }
         s.commands.push(clear_to([0.0, 0.0, 0.0, 1.0]));
     }
+    s.commands.extend([
+        Command::ReadBuffer(ColorBuffer::Attachment(1)),
+        Command::ReadBack(ReadBuffer::Color),
+    ]);
     s.commands.extend([
         flat(full_viewport(0.5), [0.0, 1.0, 0.0, 1.0]),
         Command::BindFramebuffer(FramebufferRef::Default),
@@ -486,7 +499,12 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
         MAX_DECIDED
     );
     let p = predict(&s, Model::GL_SPEC);
-    let t = p.readbacks[0].plane.texel(1, 2);
+    let own = &p.readbacks[0];
+    assert!(own.optional);
+    let black = [0.0, 0.0, 0.0, 255.0];
+    assert_eq!(own.plane.texel(1, 2).hull().map(|r| r.lo), black, "{own:?}");
+    assert!(own.plane.texel(1, 2).is_exact());
+    let t = p.readbacks[1].plane.texel(1, 2);
     // The clear and the draw each may or may not have happened.
     for v in [RED, GREEN, [0.0, 0.0, 0.0, 255.0]] {
         assert!(t.admits(&v, 4), "{v:?}: {t:?}");
@@ -779,4 +797,32 @@ fn two_undecided_framebuffers_make_four_worlds_all_complete_first() {
     for w in &p.worlds {
         assert!(w.lints.iter().all(|l| p.lints.contains(l)));
     }
+}
+
+#[test]
+fn of_worlds_failing_alike_the_first_is_reported() {
+    use umbra_oracle::verdict::judged_world;
+    // Complete: no diagnostics and a read-back. Incomplete: the status at the bind and
+    // INVALID_FRAMEBUFFER_OPERATION for the clear and the read. An output with only the
+    // clear's error fails each in two commands.
+    let s = maybe_incomplete(
+        Attachment::Renderbuffer(0),
+        vec![
+            Command::BindFramebuffer(FramebufferRef::Fbo(0)),
+            clear_to([0.0, 1.0, 0.0, 1.0]),
+            Command::ReadBack(ReadBuffer::Color),
+        ],
+    );
+    let p = predict(&s, Model::GL_SPEC);
+    let out = RunOutput {
+        diagnostics: vec![(1, Diagnostic::Error(GlError::InvalidFramebufferOperation))],
+        ..RunOutput::default()
+    };
+    let each: Vec<usize> = p
+        .worlds
+        .iter()
+        .map(|w| umbra_oracle::verdict::judge(w, &out).problems.len())
+        .collect();
+    assert_eq!(each, vec![2, 2]);
+    assert_eq!(judged_world(&p, &out), Some(0));
 }
