@@ -447,13 +447,17 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
     // MAX_DECIDED + 1 framebuffers with separate depth and stencil images, each bound and
     // cleared; the last holds texture 0, cleared red through a complete framebuffer first,
     // then drawn green there and sampled in the default framebuffer, and renderbuffer 2 at
-    // COLOR1, which nothing else reaches: read through that framebuffer, it holds the clear.
+    // COLOR1, which nothing else reaches: read through that framebuffer, it holds the clear;
+    // and texture 1 at COLOR2, attached nowhere else but sampled: the clear or undefined.
     let n = MAX_DECIDED as u32 + 1;
     let mut s = with_fbo(
         vec![Format::Depth32f, Format::Stencil8, Format::Rgba8],
         vec![],
     );
-    s.textures = vec![texture(Format::Rgba8, 4, 4, 1)];
+    s.textures = vec![
+        texture(Format::Rgba8, 4, 4, 1),
+        texture(Format::Rgba8, 4, 4, 1),
+    ];
     s.framebuffers = (0..n)
         .map(|k| {
             let mut a = vec![
@@ -463,6 +467,7 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
             if k == n - 1 {
                 a.push((Color(0), tex(0, 0)));
                 a.push((Color(1), Attachment::Renderbuffer(2)));
+                a.push((Color(2), tex(1, 0)));
             }
             fbo(a)
         })
@@ -475,9 +480,9 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
     for k in 0..n {
         s.commands
             .push(Command::BindFramebuffer(FramebufferRef::Fbo(k)));
-        let both = vec![ColorBuffer::Attachment(0), ColorBuffer::Attachment(1)];
+        let all = (0..3).map(ColorBuffer::Attachment).collect();
         if k == n - 1 {
-            s.commands.push(Command::DrawBuffers(both));
+            s.commands.push(Command::DrawBuffers(all));
         }
         s.commands.push(clear_to([0.0, 0.0, 0.0, 1.0]));
     }
@@ -486,11 +491,17 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
         Command::ReadBack(ReadBuffer::Color),
     ]);
     s.commands.extend([
+        Command::DrawBuffers(vec![ColorBuffer::Attachment(0)]),
         flat(full_viewport(0.5), [0.0, 1.0, 0.0, 1.0]),
         Command::BindFramebuffer(FramebufferRef::Default),
         outputs(
             full_viewport_uv(0.5),
             vec![texture_lookup(0, 0, Filter::Nearest)],
+        ),
+        Command::ReadBack(ReadBuffer::Color),
+        outputs(
+            full_viewport_uv(0.5),
+            vec![texture_lookup(1, 0, Filter::Nearest)],
         ),
         Command::ReadBack(ReadBuffer::Color),
     ]);
@@ -510,6 +521,10 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
         assert!(t.admits(&v, 4), "{v:?}: {t:?}");
     }
     assert!(!t.admits(&[0.0, 0.0, 255.0, 255.0], 4), "{t:?}");
+    let sampled = p.readbacks[2].plane.texel(1, 2);
+    for v in [black, [0.0, 0.0, 255.0, 255.0]] {
+        assert!(sampled.admits(&v, 4), "{v:?}: {sampled:?}");
+    }
 }
 
 #[test]
