@@ -449,9 +449,16 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
     // then drawn green there and sampled in the default framebuffer, and renderbuffer 2 at
     // COLOR1, which nothing else reaches: read through that framebuffer, it holds the clear;
     // and texture 1 at COLOR2, attached nowhere else but sampled: the clear or undefined.
+    // Last, COLOR1 is blitted into renderbuffer 3 (red) of a complete framebuffer: red or
+    // the clear.
     let n = MAX_DECIDED as u32 + 1;
     let mut s = with_fbo(
-        vec![Format::Depth32f, Format::Stencil8, Format::Rgba8],
+        vec![
+            Format::Depth32f,
+            Format::Stencil8,
+            Format::Rgba8,
+            Format::Rgba8,
+        ],
         vec![],
     );
     s.textures = vec![
@@ -473,6 +480,8 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
         })
         .collect();
     s.framebuffers.push(fbo(vec![(Color(0), tex(0, 0))]));
+    s.framebuffers
+        .push(fbo(vec![(Color(0), Attachment::Renderbuffer(3))]));
     s.commands = vec![
         Command::BindFramebuffer(FramebufferRef::Fbo(n)),
         clear_to([1.0, 0.0, 0.0, 1.0]),
@@ -504,6 +513,12 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
             vec![texture_lookup(1, 0, Filter::Nearest)],
         ),
         Command::ReadBack(ReadBuffer::Color),
+        Command::BindFramebuffer(FramebufferRef::Fbo(n + 1)),
+        clear_to([1.0, 0.0, 0.0, 1.0]),
+        Command::BindReadFramebuffer(FramebufferRef::Fbo(n - 1)),
+        umbra_cases::conformance::kit::color_blit([0, 0, 4, 4], [0, 0, 4, 4], Filter::Nearest),
+        Command::BindReadFramebuffer(FramebufferRef::Fbo(n + 1)),
+        Command::ReadBack(ReadBuffer::Color),
     ]);
     assert_eq!(
         umbra_oracle::worlds::undecided(&s, Model::GL_SPEC).len(),
@@ -524,6 +539,11 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
     let sampled = p.readbacks[2].plane.texel(1, 2);
     for v in [black, [0.0, 0.0, 255.0, 255.0]] {
         assert!(sampled.admits(&v, 4), "{v:?}: {sampled:?}");
+    }
+    let blitted = p.readbacks[3].plane.texel(1, 2);
+    assert!(!p.readbacks[3].optional);
+    for v in [black, RED] {
+        assert!(blitted.admits(&v, 4), "{v:?}: {blitted:?}");
     }
 }
 
