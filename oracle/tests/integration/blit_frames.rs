@@ -643,3 +643,61 @@ fn the_measured_whole_rows_scene_reads_as_measured() {
         assert_eq!(column(&p, 3, 0), ex([153.0, 255.0, 255.0]), "{d:?} clipped");
     }
 }
+
+/// A 1x4 D24S8 column (four depths, one per row) blitted one row up within itself under the
+/// llvmpipe profile, with `mask`: read back before and after.
+fn depth_column_shift(depth_only: bool) -> (Vec<f64>, Vec<f64>) {
+    use umbra_cases::conformance::kit::{clear, fbo, renderbuffer, scissor, test_scene};
+    use umbra_cases::ir::*;
+    let mut s = test_scene(1, 4, vec![]);
+    s.renderbuffers = vec![renderbuffer(Format::Depth24Stencil8, 1, 4)];
+    s.framebuffers = vec![fbo(vec![(
+        AttachmentPoint::DepthStencil,
+        Attachment::Renderbuffer(0),
+    )])];
+    s.commands = vec![Command::BindFramebuffer(FramebufferRef::Fbo(0))];
+    for y in 0..4 {
+        s.commands.push(scissor(0, y, 1, y + 1));
+        s.commands
+            .push(clear(None, Some(0.2 * (y + 1) as f32), Some(y + 1)));
+    }
+    s.commands.extend([
+        Command::Scissor(None),
+        Command::ReadBack(ReadBuffer::Depth),
+        Command::Blit(Blit {
+            src: [0, 0, 1, 3],
+            dst: [0, 1, 1, 4],
+            mask: BlitMask {
+                color: false,
+                depth: true,
+                stencil: !depth_only,
+            },
+            filter: Filter::Nearest,
+        }),
+        Command::ReadBack(ReadBuffer::Depth),
+    ]);
+    let p = predict(&s, Model::profile(Driver::Llvmpipe));
+    let column = |k: usize| -> Vec<f64> {
+        (0..4)
+            .map(|y| {
+                let t = p.readbacks[k].plane.texel(0, y);
+                assert!(t.is_exact(), "{t:?}");
+                t.hull()[0].lo
+            })
+            .collect()
+    };
+    (column(0), column(1))
+}
+
+/// Mesa copies a depth/stencil blit only when its mask holds both aspects of a combined
+/// format (`Executor::overlap`'s `copyable`): then row by row from the bottom (llvmpipe's rows
+/// are padded), each reading the row below as already written: the bottom depth four times.
+/// A depth-only mask on D24S8 is a draw, predicted as reading the column as it was.
+#[test]
+fn a_depth_blit_within_one_buffer_is_a_copy_only_with_every_aspect() {
+    let (before, copied) = depth_column_shift(false);
+    assert!(before.windows(2).all(|w| w[0] < w[1]), "four depths: {before:?}");
+    assert_eq!(copied, vec![before[0]; 4], "{before:?}");
+    let (before, drawn) = depth_column_shift(true);
+    assert_eq!(drawn, vec![before[0], before[0], before[1], before[2]]);
+}
