@@ -644,17 +644,21 @@ fn the_measured_whole_rows_scene_reads_as_measured() {
     }
 }
 
-/// A 1x4 D24S8 column (four depths, one per row) blitted one row up within itself under the
-/// llvmpipe profile, with `mask`: read back before and after.
-fn depth_column_shift(depth_only: bool) -> (Vec<f64>, Vec<f64>) {
+/// A 1x4 column of `format` at `point` (four depths and stencil values, one per row), blitted
+/// from `src` to `dst` within itself under the llvmpipe profile with `mask` (depth, stencil);
+/// `read` read back before and after.
+fn column_blit(
+    format: umbra_cases::ir::Format,
+    point: umbra_cases::ir::AttachmentPoint,
+    (depth, stencil): (bool, bool),
+    (src, dst): ([i32; 4], [i32; 4]),
+    read: umbra_cases::ir::ReadBuffer,
+) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
     use umbra_cases::conformance::kit::{clear, fbo, renderbuffer, scissor, test_scene};
     use umbra_cases::ir::*;
     let mut s = test_scene(1, 4, vec![]);
-    s.renderbuffers = vec![renderbuffer(Format::Depth24Stencil8, 1, 4)];
-    s.framebuffers = vec![fbo(vec![(
-        AttachmentPoint::DepthStencil,
-        Attachment::Renderbuffer(0),
-    )])];
+    s.renderbuffers = vec![renderbuffer(format, 1, 4)];
+    s.framebuffers = vec![fbo(vec![(point, Attachment::Renderbuffer(0))])];
     s.commands = vec![Command::BindFramebuffer(FramebufferRef::Fbo(0))];
     for y in 0..4 {
         s.commands.push(scissor(0, y, 1, y + 1));
@@ -663,41 +667,84 @@ fn depth_column_shift(depth_only: bool) -> (Vec<f64>, Vec<f64>) {
     }
     s.commands.extend([
         Command::Scissor(None),
-        Command::ReadBack(ReadBuffer::Depth),
+        Command::ReadBack(read),
         Command::Blit(Blit {
-            src: [0, 0, 1, 3],
-            dst: [0, 1, 1, 4],
+            src,
+            dst,
             mask: BlitMask {
                 color: false,
-                depth: true,
-                stencil: !depth_only,
+                depth,
+                stencil,
             },
             filter: Filter::Nearest,
         }),
-        Command::ReadBack(ReadBuffer::Depth),
+        Command::ReadBack(read),
     ]);
     let p = predict(&s, Model::profile(Driver::Llvmpipe));
-    let column = |k: usize| -> Vec<f64> {
+    assert_eq!(p.readbacks.len(), 2, "{format:?} complete on llvmpipe");
+    let column = |k: usize| -> Vec<Option<f64>> {
         (0..4)
             .map(|y| {
                 let t = p.readbacks[k].plane.texel(0, y);
-                assert!(t.is_exact(), "{t:?}");
-                t.hull()[0].lo
+                t.is_exact().then(|| t.hull()[0].lo)
             })
             .collect()
     };
     (column(0), column(1))
 }
 
-/// Mesa copies a depth/stencil blit only when its mask holds both aspects of a combined
-/// format (`Executor::overlap`'s `copyable`): then row by row from the bottom (llvmpipe's rows
-/// are padded), each reading the row below as already written: the bottom depth four times.
-/// A depth-only mask on D24S8 is a draw, predicted as reading the column as it was.
+const UP: ([i32; 4], [i32; 4]) = ([0, 0, 1, 3], [0, 1, 1, 4]);
+
+/// Mesa copies a depth/stencil blit only when its mask holds every aspect of the format, and
+/// only when it needs no clipping (`Executor::overlap`'s `copyable`): then row by row from the
+/// bottom (llvmpipe's rows are padded), each reading the row below as already written, so the
+/// bottom value four times. Otherwise it is a draw, predicted as reading the column as it was.
 #[test]
 fn a_depth_blit_within_one_buffer_is_a_copy_only_with_every_aspect() {
-    let (before, copied) = depth_column_shift(false);
-    assert!(before.windows(2).all(|w| w[0] < w[1]), "four depths: {before:?}");
+    use umbra_cases::ir::{AttachmentPoint::*, Format::*, ReadBuffer};
+    let (before, copied) = column_blit(
+        Depth24Stencil8,
+        DepthStencil,
+        (true, true),
+        UP,
+        ReadBuffer::Depth,
+    );
+    assert!(
+        before.windows(2).all(|w| w[0] < w[1]),
+        "four depths: {before:?}"
+    );
     assert_eq!(copied, vec![before[0]; 4], "{before:?}");
-    let (before, drawn) = depth_column_shift(true);
-    assert_eq!(drawn, vec![before[0], before[0], before[1], before[2]]);
+    let snapshot = |b: &[Option<f64>]| vec![b[0], b[0], b[1], b[2]];
+    let (before, drawn) = column_blit(
+        Depth24Stencil8,
+        DepthStencil,
+        (true, false),
+        UP,
+        ReadBuffer::Depth,
+    );
+    assert_eq!(drawn, snapshot(&before), "depth alone of D24S8");
+    // A format with no stencil needs only depth in the mask.
+    let (before, copied) = column_blit(Depth32f, Depth, (true, false), UP, ReadBuffer::Depth);
+    assert_eq!(copied, vec![before[0]; 4], "D32F {before:?}");
+    // A format with no depth needs only stencil.
+    let (before, copied) = column_blit(Stencil8, Stencil, (false, true), UP, ReadBuffer::Stencil);
+    assert!(
+        before.windows(2).all(|w| w[0] < w[1]),
+        "four stencil values: {before:?}"
+    );
+    assert_eq!(copied, vec![before[0]; 4], "S8 {before:?}");
+    // A source that reaches outside the buffer (row -1) is clipped, so drawn: rows 1..3 read
+    // rows 0..2 as they were.
+    let (before, drawn) = column_blit(
+        Depth32f,
+        Depth,
+        (true, false),
+        ([0, -1, 1, 3], [0, 0, 1, 4]),
+        ReadBuffer::Depth,
+    );
+    assert_eq!(
+        drawn[1..],
+        snapshot(&before)[1..],
+        "clipped source {before:?}"
+    );
 }
