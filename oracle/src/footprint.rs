@@ -206,7 +206,7 @@ fn planes(format: Format) -> u64 {
 }
 
 /// Bytes per texel a stack stores for `format` (RGB32F padded to four channels).
-fn stack_bytes(format: Format) -> u64 {
+pub(crate) fn stack_bytes(format: Format) -> u64 {
     match format {
         Format::R8 | Format::Stencil8 => 1,
         Format::Depth16 => 2,

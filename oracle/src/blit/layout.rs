@@ -8,18 +8,7 @@ use crate::model::Driver;
 
 /// Bytes of one texel of `format` as Mesa stores it; `None` where not measured (RGB32F).
 fn texel_bytes(format: Format) -> Option<u64> {
-    Some(match format {
-        Format::R8 | Format::Stencil8 => 1,
-        Format::Depth16 => 2,
-        Format::Rgba8
-        | Format::Rgba8Snorm
-        | Format::R32f
-        | Format::Depth24Stencil8
-        | Format::Depth32f => 4,
-        Format::Rgba16f | Format::Depth32fStencil8 => 8,
-        Format::Rgba32f => 16,
-        Format::Rgb32f => return None,
-    })
+    (format != Format::Rgb32f).then(|| crate::footprint::stack_bytes(format))
 }
 
 /// Whether `driver` keeps the `width`-texel rows of a `format` buffer end to end; `None` when

@@ -730,55 +730,28 @@ fn softpipe_and_zink_take_src_alpha_saturate_as_zero_on_rgb32f() {
 /// and up to its top one. gen-4-1 (seed 4): the softpipe profile predicted NaN here.
 #[test]
 fn a_profile_blends_over_undefined_storage_within_the_formats_levels() {
-    let any = [Range::ANY; 4];
     for d in DRIVERS {
         let m = Model::profile(d);
-        for (format, source, levels) in [
-            (Format::Rgba8, 51.0, (0.0, 255.0)),
-            (Format::Rgba8Snorm, 25.0, (-127.0, 127.0)),
+        // Top level scaled by the source alpha (204/255 in UNORM8, 102/127 in SNORM8): 204, 102.
+        for (format, source, levels, top) in [
+            (Format::Rgba8, 51.0, (0.0, 255.0), 204.0),
+            (Format::Rgba8Snorm, 25.0, (-127.0, 127.0), 102.0),
         ] {
-            let zero = output(
-                m,
-                format,
-                &state(Add, One, Zero),
-                rgba_exact(S),
-                any,
-                [0.0; 4],
-            )
-            .0;
+            let over_undefined = |src, dst| {
+                let st = state(Add, src, dst);
+                output(m, format, &st, rgba_exact(S), [Range::ANY; 4], [0.0; 4]).0[0]
+            };
+            let zero = over_undefined(One, Zero);
             assert_eq!(
-                zero[0],
+                zero,
                 Range::exact(source),
                 "{d:?} {format:?} ZERO: {zero:?}"
             );
-            // Scaled by the source alpha (204/255 in UNORM8, 102/127 in SNORM8), the top
-            // level gives the top of the range: 204 and 102.
-            let top = if format == Format::Rgba8 {
-                204.0
-            } else {
-                102.0
-            };
-            let scaled = output(
-                m,
-                format,
-                &state(Add, Zero, SrcAlpha),
-                rgba_exact(S),
-                any,
-                [0.0; 4],
-            )
-            .0;
-            assert_eq!(scaled[0].hi, top, "{d:?} {format:?} SRC_ALPHA: {scaled:?}");
-            let one = output(
-                m,
-                format,
-                &state(Add, One, One),
-                rgba_exact(S),
-                any,
-                [0.0; 4],
-            )
-            .0;
+            let scaled = over_undefined(Zero, SrcAlpha);
+            assert_eq!(scaled.hi, top, "{d:?} {format:?} SRC_ALPHA: {scaled:?}");
+            let one = over_undefined(One, One);
             assert!(
-                one[0].lo >= levels.0 && one[0].hi == levels.1 && one[0].lo <= source,
+                one.lo >= levels.0 && one.hi == levels.1 && one.lo <= source,
                 "{d:?} {format:?} ONE: {one:?}"
             );
         }

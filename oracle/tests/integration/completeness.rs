@@ -349,11 +349,12 @@ fn clear_to(color: [f32; 4]) -> Command {
 const RED: [f64; 4] = [255.0, 0.0, 0.0, 255.0];
 const GREEN: [f64; 4] = [0.0, 255.0, 0.0, 255.0];
 
-#[test]
-fn a_blit_from_a_framebuffer_that_may_be_incomplete_may_not_happen() {
+/// Framebuffer 1 (texture 0) cleared red, framebuffer 0 (may be incomplete) cleared green and
+/// blitted into it (command 5), framebuffer 1 read back (command 7).
+fn blit_from_maybe_incomplete() -> Scene {
     use umbra_cases::conformance::kit::color_blit;
     let (fbo0, fbo1) = (FramebufferRef::Fbo(0), FramebufferRef::Fbo(1));
-    let s = maybe_incomplete(
+    maybe_incomplete(
         Attachment::Renderbuffer(0),
         vec![
             Command::BindFramebuffer(fbo1),
@@ -365,7 +366,29 @@ fn a_blit_from_a_framebuffer_that_may_be_incomplete_may_not_happen() {
             Command::BindReadFramebuffer(fbo1),
             Command::ReadBack(ReadBuffer::Color),
         ],
-    );
+    )
+}
+
+/// `n` framebuffers with separate depth and stencil images (renderbuffers 0 and 1), each
+/// complete or not (implementation-dependent); the last also has `last`.
+fn undecided_framebuffers(n: u32, last: Vec<(AttachmentPoint, Attachment)>) -> Vec<Framebuffer> {
+    (0..n)
+        .map(|k| {
+            let mut a = vec![
+                (Depth, Attachment::Renderbuffer(0)),
+                (Stencil, Attachment::Renderbuffer(1)),
+            ];
+            if k == n - 1 {
+                a.extend(last.iter().cloned());
+            }
+            fbo(a)
+        })
+        .collect()
+}
+
+#[test]
+fn a_blit_from_a_framebuffer_that_may_be_incomplete_may_not_happen() {
+    let s = blit_from_maybe_incomplete();
     // Spec: framebuffer 1 is complete, so its read-back happens; the blit from framebuffer 0
     // happens only if the implementation calls 0 complete: red or green.
     let p = predict(&s, Model::GL_SPEC);
@@ -465,20 +488,14 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
         texture(Format::Rgba8, 4, 4, 1),
         texture(Format::Rgba8, 4, 4, 1),
     ];
-    s.framebuffers = (0..n)
-        .map(|k| {
-            let mut a = vec![
-                (Depth, Attachment::Renderbuffer(0)),
-                (Stencil, Attachment::Renderbuffer(1)),
-            ];
-            if k == n - 1 {
-                a.push((Color(0), tex(0, 0)));
-                a.push((Color(1), Attachment::Renderbuffer(2)));
-                a.push((Color(2), tex(1, 0)));
-            }
-            fbo(a)
-        })
-        .collect();
+    s.framebuffers = undecided_framebuffers(
+        n,
+        vec![
+            (Color(0), tex(0, 0)),
+            (Color(1), Attachment::Renderbuffer(2)),
+            (Color(2), tex(1, 0)),
+        ],
+    );
     s.framebuffers.push(fbo(vec![(Color(0), tex(0, 0))]));
     s.framebuffers
         .push(fbo(vec![(Color(0), Attachment::Renderbuffer(3))]));
@@ -549,21 +566,7 @@ fn past_the_worlds_decided_a_framebuffer_is_widened_command_by_command() {
 
 #[test]
 fn an_explain_trace_says_which_status_each_event_assumes() {
-    use umbra_cases::conformance::kit::color_blit;
-    let (fbo0, fbo1) = (FramebufferRef::Fbo(0), FramebufferRef::Fbo(1));
-    let s = maybe_incomplete(
-        Attachment::Renderbuffer(0),
-        vec![
-            Command::BindFramebuffer(fbo1),
-            clear_to([1.0, 0.0, 0.0, 1.0]),
-            Command::BindFramebuffer(fbo0),
-            clear_to([0.0, 1.0, 0.0, 1.0]),
-            Command::BindDrawFramebuffer(fbo1),
-            color_blit([0, 0, 4, 4], [0, 0, 4, 4], Filter::Nearest),
-            Command::BindReadFramebuffer(fbo1),
-            Command::ReadBack(ReadBuffer::Color),
-        ],
-    );
+    let s = blit_from_maybe_incomplete();
     let p = umbra_oracle::explain(&s, Model::GL_SPEC, 1, 1);
     let blits = |status: &str| {
         p.trace
@@ -581,22 +584,8 @@ fn an_explain_trace_says_which_status_each_event_assumes() {
 
 #[test]
 fn an_implementation_must_match_one_world_the_status_it_reports_included() {
-    use umbra_cases::conformance::kit::color_blit;
     use umbra_oracle::verdict::judge;
-    let (fbo0, fbo1) = (FramebufferRef::Fbo(0), FramebufferRef::Fbo(1));
-    let s = maybe_incomplete(
-        Attachment::Renderbuffer(0),
-        vec![
-            Command::BindFramebuffer(fbo1),
-            clear_to([1.0, 0.0, 0.0, 1.0]),
-            Command::BindFramebuffer(fbo0),
-            clear_to([0.0, 1.0, 0.0, 1.0]),
-            Command::BindDrawFramebuffer(fbo1),
-            color_blit([0, 0, 4, 4], [0, 0, 4, 4], Filter::Nearest),
-            Command::BindReadFramebuffer(fbo1),
-            Command::ReadBack(ReadBuffer::Color),
-        ],
-    );
+    let s = blit_from_maybe_incomplete();
     let spec = predict(&s, Model::GL_SPEC);
     assert_eq!(spec.worlds.len(), 2);
     // Mesa: UNSUPPORTED at the bind, the clear and the blit fail, framebuffer 1 stays red.
@@ -638,9 +627,7 @@ fn an_implementation_must_match_one_world_the_status_it_reports_included() {
 
 #[test]
 fn a_draw_after_a_widened_one_blends_over_either_value() {
-    use umbra_cases::conformance::kit::{
-        blend_all, full_viewport_uv, outputs, tex, texture, texture_lookup,
-    };
+    use umbra_cases::conformance::kit::{blend_all, tex, texture};
     use umbra_oracle::worlds::MAX_DECIDED;
     // As past_the_worlds_decided_...: the last of MAX_DECIDED + 1 undecided framebuffers draws
     // green into texture 0 (red before), widened to red or green. A complete framebuffer on
@@ -648,18 +635,7 @@ fn a_draw_after_a_widened_one_blends_over_either_value() {
     let n = MAX_DECIDED as u32 + 1;
     let mut s = with_fbo(vec![Format::Depth32f, Format::Stencil8], vec![]);
     s.textures = vec![texture(Format::Rgba8, 4, 4, 1)];
-    s.framebuffers = (0..n)
-        .map(|k| {
-            let mut a = vec![
-                (Depth, Attachment::Renderbuffer(0)),
-                (Stencil, Attachment::Renderbuffer(1)),
-            ];
-            if k == n - 1 {
-                a.push((Color(0), tex(0, 0)));
-            }
-            fbo(a)
-        })
-        .collect();
+    s.framebuffers = undecided_framebuffers(n, vec![(Color(0), tex(0, 0))]);
     s.framebuffers.push(fbo(vec![(Color(0), tex(0, 0))]));
     let complete = FramebufferRef::Fbo(n);
     s.commands = vec![
@@ -682,11 +658,6 @@ fn a_draw_after_a_widened_one_blends_over_either_value() {
     assert!(t.admits(&[255.0, 0.0, 255.0, 255.0], 4), "{t:?}");
     assert!(t.admits(&[0.0, 255.0, 255.0, 255.0], 4), "{t:?}");
     assert!(!t.admits(&[0.0, 0.0, 255.0, 255.0], 4), "{t:?}");
-    let _ = (
-        full_viewport_uv(0.5),
-        texture_lookup(0, 0, Filter::Nearest),
-        outputs,
-    );
 }
 
 #[test]
