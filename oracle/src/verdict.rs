@@ -69,34 +69,41 @@ fn describe_allowed(plane: &Plane, x: u32, y: u32) -> String {
     }
 }
 
-/// Judges `actual` against `expected`, or against the world of it [`judged_world`] picks.
+/// Judges `actual` against `expected`, or against the world of it [`judge_in_worlds`] picks.
 pub fn judge(expected: &Prediction, actual: &RunOutput) -> Verdict {
-    match judged_world(expected, actual) {
-        Some(i) => judge_one(&expected.worlds[i], actual),
-        None => judge_one(expected, actual),
-    }
+    judge_in_worlds(expected, actual).1
 }
 
 /// Where `expected` has several worlds (worlds.rs), the one `actual` is judged against: the
 /// first that passes, else the one that fails least (fewest problems, such as the statuses
 /// reported at binds, then fewest texels outside the allowed set). `None` without worlds.
 pub fn judged_world(expected: &Prediction, actual: &RunOutput) -> Option<usize> {
+    judge_in_worlds(expected, actual).0
+}
+
+/// [`judged_world`] and the verdict in it, each world judged once.
+pub fn judge_in_worlds(expected: &Prediction, actual: &RunOutput) -> (Option<usize>, Verdict) {
     let failing_least = |v: &Verdict| {
         let texels: usize = v.mismatches.iter().map(|m| m.count).sum();
         (v.problems.len(), texels)
     };
-    let mut best: Option<(usize, (usize, usize))> = None;
+    let mut best: Option<(usize, Verdict)> = None;
     for (i, world) in expected.worlds.iter().enumerate() {
         let v = judge_one(world, actual);
         if v.passed() {
-            return Some(i);
+            return (Some(i), v);
         }
-        let score = failing_least(&v);
-        if best.is_none_or(|(_, b)| score < b) {
-            best = Some((i, score));
+        if best
+            .as_ref()
+            .is_none_or(|(_, b)| failing_least(&v) < failing_least(b))
+        {
+            best = Some((i, v));
         }
     }
-    best.map(|(i, _)| i)
+    match best {
+        Some((i, v)) => (Some(i), v),
+        None => (None, judge_one(expected, actual)),
+    }
 }
 
 /// Judges `actual` against one prediction's read-backs and diagnostics.

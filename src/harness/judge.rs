@@ -6,7 +6,7 @@ use std::time::Duration;
 use umbra_backends::worker::CaseResult as WorkerResult;
 use umbra_backends::Outcome;
 use umbra_cases::ir::{RunOutput, Scene};
-use umbra_oracle::verdict::{judge, judged_world, PixelMismatch, Verdict};
+use umbra_oracle::verdict::{judge, judge_in_worlds, PixelMismatch, Verdict};
 
 use umbra_oracle::trace::{events_at, TraceEvent};
 use umbra_oracle::{
@@ -268,9 +268,8 @@ pub fn judge_output(
     };
     // Where the scene's framebuffer statuses are implementation-dependent, the world the
     // output is judged in: its signature, trace and attribution are that world's.
-    let world = judged_world(&spec, out);
+    let (world, conformance) = judge_in_worlds(&spec, out);
     let spec = spec.in_world(world);
-    let conformance = judge(spec, out);
     // The signature's first traced prediction also traces the pixel the explain lines show.
     let explain_at = conformance.mismatches.first();
     let explained: RefCell<Option<Result<Vec<TraceEvent>, Refusal>>> = RefCell::new(None);
