@@ -195,9 +195,12 @@ impl Executor<'_> {
     }
 
     /// A fragment of colour `src` written to texel `(x, y)` of `id` through `mask` with blend
-    /// `state`: the value the cache then holds, and the raw value stored from it (`stored`,
-    /// already converted by the caller, with the masked and missing channels it keeps). `None`
-    /// when the value is not known exactly (the caller's prediction stands).
+    /// `state`: the raw value stored from what the cache then holds (`stored`, already converted
+    /// by the caller, with the masked and missing channels it keeps). On a normalized buffer an
+    /// inexact source is blended at its two ends (clamped, so finite) and the stored results
+    /// joined, as a profile's blend of an interval is (blend.rs); the cache then no longer
+    /// knows the texel's value. `None` when the held value is not known, or the source of a
+    /// binary16 buffer is inexact (the caller's prediction stands).
     pub(crate) fn hold_fragment(
         &mut self,
         id: ImageId,
@@ -207,17 +210,51 @@ impl Executor<'_> {
         src: Rgba,
         stored: Rgba,
     ) -> Option<Rgba> {
-        let old = self.held(id, x, y);
-        let (Some(old), true) = (old, src.iter().all(|r| r.is_exact())) else {
+        let exact = src.iter().all(|r| r.is_exact());
+        let ty = cached(self.memory.image(id))
+            .filter(|ty| exact || matches!(ty, ChannelType::Unorm(_) | ChannelType::Snorm(_)));
+        let (Some(old), Some(ty)) = (self.held(id, x, y), ty) else {
             self.tile_cache.forget(id, x, y);
             return None;
         };
-        let image = self.memory.image(id);
-        let ty = cached(image)?;
-        let n = image.format.color_channels();
-        let src = src.map(|r| r.lo);
+        let n = self.memory.image(id).format.color_channels();
+        let held = |src: [f64; 4]| -> [f32; 4] {
+            let new = self.held_blend(state, ty, n, src, old);
+            std::array::from_fn(|c| if mask[c] { new[c] } else { old[c] })
+        };
+        let store = |v: f32| match ty {
+            ChannelType::Unorm(bits) => unorm_rne(v as f64, bits),
+            ChannelType::Snorm(bits) => snorm_softpipe(v as f64, bits),
+            // Measured: binary32 to binary16 truncates (convert.rs).
+            _ => half::round_toward_zero(v as f64),
+        };
+        let (lo, hi) = (held(src.map(|r| r.lo)), held(src.map(|r| r.hi)));
+        if exact {
+            let size = self.size(id);
+            self.tile_cache.set(id, size, x, y, lo);
+        } else {
+            self.tile_cache.forget(id, x, y);
+        }
+        Some(std::array::from_fn(|c| {
+            if c < n && mask[c] {
+                Range::new(store(lo[c]), store(hi[c]))
+            } else {
+                stored[c]
+            }
+        }))
+    }
+
+    /// What softpipe's blend of `src` with the held `old` leaves in the cache, every channel.
+    fn held_blend(
+        &self,
+        state: &BlendState,
+        ty: ChannelType,
+        n: usize,
+        src: [f64; 4],
+        old: [f32; 4],
+    ) -> [f32; 4] {
         let k = self.ctx.blend_color;
-        let new: [f32; 4] = match (state.enabled, ty) {
+        match (state.enabled, ty) {
             (false, _) => src.map(|v| v as f32),
             (true, ChannelType::Unorm(_)) => softpipe::unorm8_held(state, src, old, k),
             (true, ChannelType::Snorm(_)) if self.model.fixes(DriverBug::SoftpipeSnormBlend) => {
@@ -229,23 +266,7 @@ impl Executor<'_> {
                 let dst = old.map(|v| v as f64);
                 softpipe::float(state, ChannelType::Float32, n, src, dst, k).map(|v| v as f32)
             }
-        };
-        let held = std::array::from_fn(|c| if mask[c] { new[c] } else { old[c] });
-        let size = self.size(id);
-        self.tile_cache.set(id, size, x, y, held);
-        let store = |v: f32| match ty {
-            ChannelType::Unorm(bits) => unorm_rne(v as f64, bits),
-            ChannelType::Snorm(bits) => snorm_softpipe(v as f64, bits),
-            // Measured: binary32 to binary16 truncates (convert.rs).
-            _ => half::round_toward_zero(v as f64),
-        };
-        Some(std::array::from_fn(|c| {
-            if c < n && mask[c] {
-                Range::exact(store(held[c]))
-            } else {
-                stored[c]
-            }
-        }))
+        }
     }
 }
 

@@ -217,6 +217,38 @@ fn a_texel_drawn_with_an_unknown_colour_is_no_longer_held() {
 }
 
 #[test]
+fn a_fragment_of_unknown_colour_blends_with_the_held_clear_at_both_ends() {
+    // REVERSE_SUBTRACT ONE ONE over the right half from a texture nothing wrote (any value,
+    // GL 4.6 §8.5, clamped to [0, 1] for a UNORM buffer): softpipe subtracts it from the held
+    // 1.5, 1.5 - [0, 1] -> [0.5, 1] -> [128, 255] (its blend at the source's two ends, as a
+    // profile blends an interval); a blend of the stored 255 gives 1 - [0, 1] -> [0, 255]
+    // (llvmpipe). Before, softpipe's profile forgot the held value and predicted llvmpipe's
+    // (gen-4-42 of seed 4: softpipe stored 128 where it predicted [0, 51]).
+    let unknown_source = kit::outputs(
+        kit::quad_with(4, 2, [2.0, 0.0, 4.0, 2.0], 0.5, Winding::Ccw, &[[0.5; 4]]),
+        vec![kit::texture_lookup(0, 0, Filter::Nearest)],
+    );
+    let mut draws = blend_right_half();
+    draws[1] = unknown_source;
+    let s = wide_scene(draws);
+    let green_at = |m: Model, x: u32| {
+        let p = predict(&s, m);
+        let g = p.readbacks[0].plane.texel(x, 0).hull()[1];
+        (g.lo, g.hi)
+    };
+    assert_eq!(
+        green_at(Model::profile(Driver::Softpipe), 3),
+        (128.0, 255.0)
+    );
+    assert_eq!(green_at(Model::profile(Driver::Llvmpipe), 3), (0.0, 255.0));
+    // The left half keeps the clear, stored as 255.
+    assert_eq!(
+        green_at(Model::profile(Driver::Softpipe), 0),
+        (255.0, 255.0)
+    );
+}
+
+#[test]
 fn blending_over_storage_nothing_wrote_is_open_in_softpipe_too() {
     // Never cleared: the stored texels may hold anything, and so may softpipe's cache when it
     // loads them; the blended result is not one value.
