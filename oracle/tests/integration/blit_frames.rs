@@ -2,8 +2,8 @@
 //! is their intersection) and blits within one buffer (§18.3.1: overlapping rectangles give an
 //! undefined result). Planes are 4x1 ramps, red 10, 20, 30, 40; untouched texels hold 238.
 
-use umbra_cases::conformance::blit_frames;
-use umbra_cases::ir::{Filter, Format, Rect};
+use umbra_cases::conformance::{blit_frames, kit};
+use umbra_cases::ir::{ColorBuffer, Command, Filter, Format, FramebufferRef, Rect};
 use umbra_oracle::blit::{
     blit_framed, inside, overlap_read, rects_overlap, Axis, Frame, Overlap, OverlapRead,
 };
@@ -12,7 +12,7 @@ use umbra_oracle::range::{Range, Rgba};
 use umbra_oracle::rule::Rule;
 use umbra_oracle::store::{Aspect, Plane, Texel};
 use umbra_oracle::transform::Rows;
-use umbra_oracle::{predict, Driver, Model};
+use umbra_oracle::{explain, predict, Driver, Model};
 
 fn rgba8(v: f64) -> Rgba {
     [v, 0.0, 0.0, 255.0].map(Range::exact)
@@ -532,6 +532,41 @@ fn an_overlapping_blit_mesa_cannot_copy_is_a_draw() {
 }
 
 #[test]
+fn scaling_or_mirroring_either_axis_alone_makes_an_overlapping_blit_a_draw() {
+    // Mesa copies only an unscaled, unmirrored NEAREST blit; one axis scaled (2 -> 4) or
+    // mirrored (1 -> 0 reversed) and the other plain is drawn: llvmpipe's draw is not
+    // modelled, softpipe's reads the source as it was. Both axes plain: the copy.
+    let plain = Axis::new(0, 4, 0, 4);
+    let (scaled, mirrored) = (Axis::new(0, 2, 0, 4), Axis::new(0, 4, 4, 0));
+    let read = |d: Driver, ax: Axis, ay: Axis| {
+        overlap_read(Model::profile(d), COPY, ax, ay, Filter::Nearest, 4)
+    };
+    for (ax, ay) in [
+        (scaled, plain),
+        (plain, scaled),
+        (mirrored, plain),
+        (plain, mirrored),
+    ] {
+        assert_eq!(
+            read(Driver::Llvmpipe, ax, ay),
+            OverlapRead::NotModelled,
+            "{ax:?} {ay:?}"
+        );
+        assert_eq!(
+            read(Driver::Softpipe, ax, ay),
+            OverlapRead::Snapshot,
+            "{ax:?} {ay:?}"
+        );
+    }
+    // Whole rows of a layout with row padding (COPY's): row by row in memory order.
+    let copy = read(Driver::Llvmpipe, plain, plain);
+    assert_eq!(copy, OverlapRead::RowsInMemoryOrder);
+    // The wgpu stacks run no blit within one image: their profiles read it as it was.
+    assert_eq!(read(Driver::Lavapipe, plain, plain), OverlapRead::Snapshot);
+    assert_eq!(read(Driver::Lavapipe, scaled, plain), OverlapRead::Snapshot);
+}
+
+#[test]
 fn whole_rows_of_an_unknown_layout_are_not_modelled() {
     let unknown = Overlap {
         rows_contiguous: None,
@@ -747,4 +782,37 @@ fn a_depth_blit_within_one_buffer_is_a_copy_only_with_every_aspect() {
         snapshot(&before)[1..],
         "clipped source {before:?}"
     );
+}
+
+/// The explain text of `dst`'s first pixel after a colour blit from x 0..2 on a 4x1 buffer:
+/// within the default framebuffer, or (`across`) from a texture's framebuffer into it.
+fn blit_trace(dst: [i32; 4], across: bool) -> String {
+    let blit = kit::color_blit([0, 0, 2, 1], dst, Filter::Nearest);
+    let mut commands = vec![kit::clear(Some([0.5; 4]), None, None)];
+    if across {
+        commands.insert(0, Command::BindFramebuffer(FramebufferRef::Fbo(0)));
+        commands.push(Command::BindDrawFramebuffer(FramebufferRef::Default));
+    }
+    commands.push(blit);
+    commands.push(Command::BindFramebuffer(FramebufferRef::Default));
+    commands.extend(kit::read_color(ColorBuffer::Back));
+    let mut s = kit::test_scene(4, 1, commands);
+    s.textures.push(kit::texture(Format::Rgba8, 4, 1, 1));
+    s.framebuffers.push(kit::texture_fbo(0, 0));
+    let p = explain(&s, Model::profile(Driver::Llvmpipe), dst[0] as u32, 0);
+    let text: Vec<&str> = p.trace.iter().map(|e| e.text.as_str()).collect();
+    assert!(
+        text.iter().any(|t| t.contains("blit Nearest Color")),
+        "{text:?}"
+    );
+    text.join("\n")
+}
+
+#[test]
+fn a_blit_is_traced_as_overlapping_itself_only_within_one_image() {
+    // Within one buffer, x 0..2 to 1..3 overlap: the trace says how the driver reads it.
+    assert!(blit_trace([1, 0, 3, 1], false).contains("overlapping itself"));
+    // The same rectangles from another image, or apart within one buffer, overlap nothing.
+    assert!(!blit_trace([1, 0, 3, 1], true).contains("overlapping itself"));
+    assert!(!blit_trace([2, 0, 4, 1], false).contains("overlapping itself"));
 }
