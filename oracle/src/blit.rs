@@ -7,7 +7,11 @@
 //! boundary, and at an integer `u`, either neighbouring texel may be read (Rule::BlitNearestTie);
 //! elsewhere the texel is `floor(u)`. A blitter stepping `u` with fewer fraction bits would be
 //! less accurate than §2.3.4.1 allows. LINEAR filters at `u - 1/2` as
-//! textures do (sampling.rs), reads outside the read buffer clamp to its edge, and clamping to
+//! textures do (sampling.rs), with the same accuracy of `u` on both axes of a scaled blit: a
+//! weight on the sub-texel grid may be a grid step either way, and at a texel centre the
+//! neighbouring texel may take up to one step (llvmpipe and zink mix in about 2e-7 of it on an
+//! unscaled axis: blit-linear-float-unscaled-axis-in-floating-point). Reads outside the read
+//! buffer clamp to its edge, and clamping to
 //! the source rectangle is optional (Rule::BlitLinearClamp: both). Colour is converted (decode,
 //! then encode as a shader output is); depth and stencil are copied raw (NEAREST only; the
 //! caller rejects the rest). The scissor and the draw buffer bound the destination.
@@ -63,6 +67,7 @@ use std::hash::{Hash, Hasher};
 
 pub use axis::{Axis, Ratio};
 
+use smallvec::SmallVec;
 use umbra_cases::ir::{ChannelType, Filter, Format, Rect};
 
 use crate::convert::encode_color;
@@ -681,27 +686,39 @@ impl Job<'_> {
         };
         match self.model.driver() {
             None => {
-                let grid = (1u32 << MIN_SUBTEXEL_BITS) as f64;
-                let widen =
-                    |f: f64| Range::new((f * grid).floor() / grid, (f * grid).ceil() / grid);
-                let (i0, j0) = (tx.floor(), ty.floor());
+                // GL 4.6 §2.3.4.1: a scaled blit computes u in floating point, to about 1 part
+                // in 10^5 of |u|, on both axes (it filters as a whole; an unscaled blit copies).
+                let scaled = self.ax.is_scaled() || self.ay.is_scaled();
+                let (xs, ys) = (spec_cells(tx, scaled), spec_cells(ty, scaled));
                 // Fixed-point formats filter their raw integers (decoding is linear).
                 let raw = quantum(self.src).is_some();
-                let t = [
-                    [src.get(i0, j0, raw), src.get(i0 + 1, j0, raw)],
-                    [src.get(i0, j0 + 1, raw), src.get(i0 + 1, j0 + 1, raw)],
-                ];
-                let v = bilinear(t, widen(tx.fract()), widen(ty.fract()), raw);
-                let mut rules = if v.iter().all(|r| r.is_exact()) {
-                    Rules::NONE
-                } else {
-                    Rules::one(Rule::TexelSelection)
-                };
+                let mut v: Option<Rgba> = None;
+                let mut rules = Rules::NONE;
+                let mut taps_differ = false;
+                for &(j0, wy) in &ys {
+                    for &(i0, wx) in &xs {
+                        let t = [
+                            [src.get(i0, j0, raw), src.get(i0 + 1, j0, raw)],
+                            [src.get(i0, j0 + 1, raw), src.get(i0 + 1, j0 + 1, raw)],
+                        ];
+                        taps_differ |= t.iter().flatten().any(|tap| *tap != t[0][0]);
+                        let b = bilinear(t, wx, wy, raw);
+                        v = Some(v.map_or(b, |h| [0, 1, 2, 3].map(|c| h[c].hull(b[c]))));
+                        rules = rules.union(src.rules(i0, j0));
+                    }
+                }
+                let v = v.expect("a coordinate has a cell");
+                if !v.iter().all(|r| r.is_exact()) {
+                    rules = rules.with(Rule::TexelSelection);
+                }
+                // The floating-point u moved a weight or a cell.
+                if (spec_cells(tx, false), spec_cells(ty, false)) != (xs.clone(), ys.clone()) {
+                    rules = rules.with(Rule::FloatPrecision);
+                }
                 // GL 4.6 §2.3.4.1: a float format's taps mixed by a fractional weight are mixed
                 // in floating point, accurate to about 1 part in 10^5, even where the real
                 // result is exact (as a sampled one is, sampling::as_binary32).
-                let fractional = tx.fract() != 0.0 || ty.fract() != 0.0;
-                let taps_differ = t.iter().flatten().any(|tap| *tap != t[0][0]);
+                let fractional = xs.iter().chain(&ys).any(|(_, w)| w.hi > 0.0);
                 let v = if !raw && to_float && fractional && taps_differ {
                     rules = rules.with(Rule::FloatPrecision);
                     v.map(|r| {
@@ -710,7 +727,7 @@ impl Job<'_> {
                 } else {
                     v
                 };
-                (v, rules.union(src.rules(i0, j0)), raw)
+                (v, rules, raw)
             }
             Some(d) => {
                 // Profiles never clamp to the rectangle: `cx`, `cy` are the whole buffer.
@@ -752,6 +769,30 @@ fn u_of(t: Ratio) -> Ratio {
         num: t.num + t.den / 2,
         den: t.den,
     }
+}
+
+/// Spec LINEAR cells on one axis at cell coordinate `t = u - 1/2`: each cell's left texel and
+/// the right texel's weight, widened outward to the `2^-MIN_SUBTEXEL_BITS` grid (GL 4.6
+/// §8.14.2). `scaled`: `u` is computed in floating point, within `FLOAT_ACCURACY |u|` of the
+/// exact value (§2.3.4.1), so the weight may be that much off, and next to a texel centre the
+/// cell may be the neighbouring one.
+fn spec_cells(t: Ratio, scaled: bool) -> SmallVec<[(i64, Range); 2]> {
+    let grid = (1u32 << MIN_SUBTEXEL_BITS) as f64;
+    let (k, f) = (t.floor(), t.fract());
+    let u = (t.num as f64 / t.den as f64 + 0.5).abs();
+    let delta = if scaled {
+        crate::interpolate::FLOAT_ACCURACY * u
+    } else {
+        0.0
+    };
+    let (lo, hi) = (f - delta, f + delta);
+    (lo.floor() as i64..=hi.floor() as i64)
+        .map(|c| {
+            let a = Range::new((lo - c as f64).max(0.0), (hi - c as f64).min(1.0));
+            let a = Range::new((a.lo * grid).floor() / grid, (a.hi * grid).ceil() / grid);
+            (k + c, a)
+        })
+        .collect()
 }
 
 /// llvmpipe/zink NEAREST at a tie on a whole-buffer axis of `d` destination and `s` source

@@ -39,9 +39,14 @@ pub fn snorm_levels(x: u32, y: u32) -> [i32; 4] {
 
 /// Scissored clears giving each texel of the bound 4x4 framebuffer `color(x, y)`.
 fn per_texel_clears(color: impl Fn(u32, u32) -> [f32; 4]) -> Vec<Command> {
+    per_texel_clears_of(4, color)
+}
+
+/// Scissored clears giving each texel of the bound `n` x `n` framebuffer `color(x, y)`.
+fn per_texel_clears_of(n: u32, color: impl Fn(u32, u32) -> [f32; 4]) -> Vec<Command> {
     let mut c = Vec::new();
-    for y in 0..4 {
-        for x in 0..4 {
+    for y in 0..n {
+        for x in 0..n {
             c.push(scissor(x as i32, y as i32, x as i32 + 1, y as i32 + 1));
             c.push(clear(Some(color(x, y)), None, None));
         }
@@ -116,6 +121,45 @@ fn snorm_between_rows() -> Scene {
     s
 }
 
+/// The colour of texel `(x, y)` of the float source: a checkerboard of red (1, 0, 0) and a
+/// colour with every channel between 0 and 1.
+pub fn checker(x: u32, y: u32) -> [f32; 4] {
+    if (x + y).is_multiple_of(2) {
+        [1.0, 0.0, 0.0, 1.0]
+    } else {
+        [0.25 + 0.125 * x as f32, 0.5, 0.75, 1.0]
+    }
+}
+
+/// An RGBA32F 8x8 [`checker`] (texture 0) blitted LINEAR from `[0, 2, 5, 7]` to `[2, 0, 12, 5]`
+/// of an RGBA32F 16x16 (texture 1, cleared blue first), which is read back. x is scaled 2x;
+/// y is not, so each row is read at its texel centre, where the exact weight of the next row
+/// is 0 (seed 5's gen-5-175: llvmpipe and zink compute the coordinate in floating point and
+/// mix in about 2e-7 of it; spec mode said exactly 0).
+fn float_exact_centre() -> Scene {
+    let mut s = scene(
+        "blit-linear-float-unscaled-axis-in-floating-point",
+        "blit",
+        DW,
+        DH,
+    );
+    s.textures.push(texture(Format::Rgba32f, 8, 8, 1));
+    s.textures.push(texture(Format::Rgba32f, 16, 16, 1));
+    s.framebuffers.push(texture_fbo(0, 0));
+    s.framebuffers.push(texture_fbo(1, 0));
+    let mut c = vec![Command::BindFramebuffer(FramebufferRef::Fbo(0))];
+    c.extend(per_texel_clears_of(8, checker));
+    c.extend([
+        Command::BindDrawFramebuffer(FramebufferRef::Fbo(1)),
+        clear(Some(BLUE), None, None),
+        color_blit([0, 2, 5, 7], [2, 0, 12, 5], Filter::Linear),
+        Command::BindFramebuffer(FramebufferRef::Fbo(1)),
+        Command::ReadBack(ReadBuffer::Color),
+    ]);
+    s.commands = c;
+    s
+}
+
 /// Every scene of the family.
 pub fn all() -> Vec<Scene> {
     vec![
@@ -136,5 +180,6 @@ pub fn all() -> Vec<Scene> {
             [0, 0, 7, 4],
         ),
         snorm_between_rows(),
+        float_exact_centre(),
     ]
 }

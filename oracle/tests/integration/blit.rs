@@ -716,7 +716,16 @@ fn a_float_linear_blit_is_mixed_in_floating_point() {
     }
     let spec = corpus_red(file, 1, 2, Model::GL_SPEC);
     assert!(spec.contains(fused) && spec.contains(twice), "{spec:?}");
-    assert!(spec.hi - spec.lo < 3e-6, "about 1 part in 10^5: {spec:?}");
+    // Spec mode: the weight 0.75 lies on the sub-texel grid, and a scaled blit's u is computed
+    // in floating point (GL 4.6 §2.3.4.1), so the weight may be a grid step either way (13/16
+    // to 11/16, §8.14.2), the mix then accurate to about 1 part in 10^5.
+    let mix = |w: f64| v0 as f64 + w * (v1 as f64 - v0 as f64);
+    let (lo, hi) = (mix(13.0 / 16.0), mix(11.0 / 16.0));
+    assert!(
+        (spec.lo - lo).abs() < 2e-5 * lo && (spec.hi - hi).abs() < 2e-5 * hi,
+        "{spec:?}"
+    );
+    assert!(spec.lo <= lo && spec.hi >= hi, "{spec:?}");
 }
 
 #[test]
