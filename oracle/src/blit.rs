@@ -40,9 +40,26 @@
 //!   gives 1 3 6 9 12 14; all 376 ties of widths 1..24 x 1..24 match). softpipe on such an axis
 //!   takes `floor(u)` (all 376 ties). Other ties are not modelled: both texels, Rule::Unmodelled.
 //! - LINEAR, llvmpipe/zink, UNORM8 to UNORM8: `s = rne(u * 256) - 128` on the exact `u`, then
-//!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches). Other formats
-//!   and softpipe: sampling.rs's binary32 filter on `fl(u)` (softpipe: 96% exact, the rest one
-//!   LSB off: its interpolated coordinate is not modelled).
+//!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches). Other formats:
+//!   sampling.rs's binary32 filter on `fl(u)`.
+//! - LINEAR, softpipe, a blit scaled on either axis (u_blitter takes one scaled on neither as
+//!   NEAREST): the chain to the sampled coordinate, all binary32 without FMA. st_cb_blit.c
+//!   inverts y (`height - y`) for a top-down framebuffer, swaps the ends of both rectangles when
+//!   both run backwards on y, then makes the destination box run forwards (the source box keeps
+//!   the matching ends). u_blitter: texcoords `s_end / width`; vertices `d / size * 2 - 1`,
+//!   mapped by the viewport `p * (size / 2) + size / 2`; a fan, triangles (v0, v1, v2) then
+//!   (v0, v2, v3), the later winning a pixel both cover. sp_setup.c: vertices sorted by y, plane
+//!   coefficients `a0`, `dadx`, `dady` at pixel offset 0.5, spans `[(int)(sx + r * dxdy), ...)`.
+//!   tgsi_exec: the plane at the 2x2 quad's corner plus `dadx`, `dady`. sp_tex_sample.c:
+//!   `u = clamp(s * size, 0, size) - 0.5`, floor, weight `u - floor(u)`, texels clamped, two
+//!   lerps `p + w * (q - p)`; SNORM8 texels unclamped (raw -128 reads -128/127). Measured with a
+//!   C program against softpipe, random rectangles (sources up to 96x96, destinations up to
+//!   128x128, scaled up and down, mirrored on either axis) between FBO textures, every
+//!   destination pixel compared bit for bit: 4200 blits (1000 each from RGBA8, RGBA8_SNORM,
+//!   RGBA16F, RGBA32F and 200 larger RGBA8 ones, to RGBA8), 2114846 pixels, 0 mismatches (the
+//!   previous `fl(u)` model: 3437); the same chain in C also matched 2300 blits to RGBA32F.
+//!   Not measured: top-down (window-system) framebuffers, scissored blits and blits clipped by
+//!   _mesa_clip_blit (their source rectangle is rounded first, not modelled here).
 //! - The wgpu stacks (lavapipe, and llvmpipe through wgpu's GL backend): wgpu has no blit; the
 //!   backend must emulate it with a textured quad whose
 //!   fragment shader computes, in i32 for the pixel at integer position `i` (per axis),
@@ -92,6 +109,9 @@ pub struct Frame {
     /// Source and destination are the same buffer and the rectangles overlap: how the driver
     /// keeps that buffer.
     pub overlap: Option<Overlap>,
+    /// The driver keeps the read and the draw framebuffer's rows top row first (Mesa's
+    /// window-system buffers, transform::driver_rows): softpipe's blitter works in those rows.
+    pub top_down: (bool, bool),
 }
 
 /// A buffer a blit overlaps itself in, as a driver's copy of it sees it.
@@ -130,6 +150,7 @@ impl Frame {
             source: (src.width, src.height),
             draw: (dst.width, dst.height),
             overlap: None,
+            top_down: (false, false),
         }
     }
 }
@@ -223,6 +244,7 @@ pub fn blit_framed(
         ay,
         filter,
         mesa_clip,
+        top_down: frame.top_down,
     };
     if let Some(o) = frame
         .overlap
@@ -399,6 +421,8 @@ struct Job<'a> {
     ay: Axis,
     filter: Filter,
     mesa_clip: bool,
+    /// Frame::top_down.
+    top_down: (bool, bool),
 }
 
 /// What one read of the source gives a destination pixel.
@@ -628,7 +652,15 @@ impl Job<'_> {
             } else {
                 (0, h as i64 - 1)
             };
-            let (v, mut r, raw) = self.filter_linear(tx, ty, cx, cy, dst_format.is_float_color());
+            let (v, mut r, raw) = if self.softpipe_blitter() {
+                // No other alternative: profiles never clamp to the rectangle.
+                match self.softpipe_linear(x, y) {
+                    Some((v, r)) => (v, r, false),
+                    None => return vec![Read::Outside],
+                }
+            } else {
+                self.filter_linear(tx, ty, cx, cy, dst_format.is_float_color())
+            };
             if rect {
                 r = r.with(Rule::BlitLinearClamp);
             }
@@ -743,6 +775,290 @@ impl Job<'_> {
                 (v, Rules::NONE, false)
             }
         }
+    }
+}
+
+impl Job<'_> {
+    /// softpipe draws this LINEAR blit as u_blitter's textured rectangle: u_blitter turns a blit
+    /// scaled on neither axis into NEAREST, which the exact mapping predicts (module docs).
+    fn softpipe_blitter(&self) -> bool {
+        self.model.driver() == Some(Driver::Softpipe)
+            && !wgpu_emulated(self.model)
+            && (self.ax.is_scaled() || self.ay.is_scaled())
+    }
+
+    /// softpipe's LINEAR value at destination pixel `(x, y)` (module docs), `None` where neither
+    /// of the rectangle's triangles covers the pixel (it keeps its value).
+    fn softpipe_linear(&self, x: i64, y: i64) -> Option<(Rgba, Rules)> {
+        let plane = self.src;
+        let st = softpipe_texcoord(self, x, y)?;
+        // sp_tex_sample.c's CLAMP_TO_EDGE: `u = clamp(s * size, 0, size) - 0.5`, then floor/frac.
+        let cell = |s: f32, size: u32| {
+            let u = (s * size as f32).clamp(0.0, size as f32) - 0.5;
+            (u.floor() as i64, u - u.floor())
+        };
+        let (cx, cy) = (cell(st[0], plane.width), cell(st[1], plane.height));
+        // The sampled rows are the driver's: a top-down source's row `j` is GL's `height - 1 - j`.
+        let flip = self.top_down.0;
+        let block_row = if flip {
+            plane.height as i64 - 2 - cy.0
+        } else {
+            cy.0
+        };
+        if let Some(unknown) = unknown_block(plane, cx.0, block_row) {
+            return Some(unknown);
+        }
+        Some((softpipe_bilinear(plane, cx, cy, flip), Rules::NONE))
+    }
+}
+
+/// sp_tex_sample.c's 2x2 filter at cell `(i0, a)`, `(j0, b)`: texels read as util_format unpacks
+/// them, `lerp(b, lerp(a, t00, t10), lerp(a, t01, t11))` with `lerp(w, p, q) = p + w * (q - p)`,
+/// all in binary32 (no FMA).
+fn softpipe_bilinear(plane: &Plane, (i0, a): (i64, f32), (j0, b): (i64, f32), flip: bool) -> Rgba {
+    let snorm8 =
+        plane.aspect == Aspect::Color && plane.format.color_type() == Some(ChannelType::Snorm(8));
+    let texel = |i: i64, j: i64| -> [f32; 4] {
+        let i = i.clamp(0, plane.width as i64 - 1) as u32;
+        let j = j.clamp(0, plane.height as i64 - 1) as u32;
+        let j = if flip { plane.height - 1 - j } else { j };
+        let raw = plane.texel(i, j).hull();
+        if snorm8 {
+            // util_format's SNORM8 unpack does not clamp: raw -128 reads fl(-128 * fl(1/127)),
+            // below -1 (measured: 2300 blits with -128 texels, 0 mismatches only unclamped).
+            let k = 1.0f32 / 127.0;
+            let mut v = decode_profile(Driver::Softpipe, plane, raw).map(|r| r.lo as f32);
+            for (c, out) in v.iter_mut().enumerate().take(plane.format.color_channels()) {
+                *out = raw[c].lo as f32 * k;
+            }
+            v
+        } else {
+            decode_profile(Driver::Softpipe, plane, raw).map(|r| r.lo as f32)
+        }
+    };
+    let (t00, t10, t01, t11) = (
+        texel(i0, j0),
+        texel(i0 + 1, j0),
+        texel(i0, j0 + 1),
+        texel(i0 + 1, j0 + 1),
+    );
+    let lerp = |w: f32, p: f32, q: f32| p + w * (q - p);
+    std::array::from_fn(|c| {
+        let r0 = lerp(a, t00[c], t10[c]);
+        let r1 = lerp(a, t01[c], t11[c]);
+        Range::exact(lerp(b, r0, r1) as f64)
+    })
+}
+
+/// A vertex of u_blitter's rectangle in window coordinates, with its texture coordinate.
+#[derive(Clone, Copy)]
+struct SpVertex {
+    x: f32,
+    y: f32,
+    st: [f32; 2],
+}
+
+/// The normalized texture coordinate softpipe interpolates at destination pixel `(x, y)` of
+/// `job`, `None` where no triangle covers it (module docs).
+fn softpipe_texcoord(job: &Job, x: i64, y: i64) -> Option<[f32; 2]> {
+    let src = (job.src.width, job.src.height);
+    let dst = job.dst_size;
+    // st_cb_blit.c inverts y for a top-down framebuffer: `height - y`, in the driver's rows.
+    let invert = |v: i64, height: u32, on: bool| if on { height as i64 - v } else { v };
+    let (sd, dd) = job.top_down;
+    let ay = Axis {
+        s0: invert(job.ay.s0, src.1, sd),
+        s1: invert(job.ay.s1, src.1, sd),
+        d0: invert(job.ay.d0, dst.1, dd),
+        d1: invert(job.ay.d1, dst.1, dd),
+    };
+    let (ax, y) = (job.ax, invert(y, dst.1 - 1, dd));
+    // st_cb_blit.c: rectangles reversed on y in both swap ends, then the destination box runs
+    // forwards on each axis (the source box keeps the matching end, its extent maybe negative).
+    let ay = if ay.s0 > ay.s1 && ay.d0 > ay.d1 {
+        Axis {
+            s0: ay.s1,
+            s1: ay.s0,
+            d0: ay.d1,
+            d1: ay.d0,
+        }
+    } else {
+        ay
+    };
+    let forwards = |a: Axis| {
+        if a.d0 < a.d1 {
+            a
+        } else {
+            Axis {
+                s0: a.s1,
+                s1: a.s0,
+                d0: a.d1,
+                d1: a.d0,
+            }
+        }
+    };
+    let (ax, ay) = (forwards(ax), forwards(ay));
+    // u_blitter's get_texcoords: each source end divided by the level's size in binary32.
+    let tex = |v: i64, size: u32| v as f32 / size as f32;
+    let (s1, s2) = (tex(ax.s0, src.0), tex(ax.s1, src.0));
+    let (t1, t2) = (tex(ay.s0, src.1), tex(ay.s1, src.1));
+    // blitter_set_rectangle's clip position `v / size * 2 - 1`, and the draw module's viewport
+    // transform `p * (size / 2) + size / 2`, each operation rounded to binary32.
+    let window = |v: i64, size: u32| {
+        let ndc = v as f32 / size as f32 * 2.0 - 1.0;
+        ndc * (0.5 * size as f32) + 0.5 * size as f32
+    };
+    let (x1, x2) = (window(ax.d0, dst.0), window(ax.d1, dst.0));
+    let (y1, y2) = (window(ay.d0, dst.1), window(ay.d1, dst.1));
+    let v = [
+        SpVertex {
+            x: x1,
+            y: y1,
+            st: [s1, t1],
+        },
+        SpVertex {
+            x: x2,
+            y: y1,
+            st: [s2, t1],
+        },
+        SpVertex {
+            x: x2,
+            y: y2,
+            st: [s2, t2],
+        },
+        SpVertex {
+            x: x1,
+            y: y2,
+            st: [s1, t2],
+        },
+    ];
+    // A triangle fan: (v0, v1, v2) drawn first, then (v0, v2, v3), which wins a pixel both cover.
+    [[v[0], v[2], v[3]], [v[0], v[1], v[2]]]
+        .iter()
+        .find_map(|t| SpTriangle::setup(t).and_then(|t| t.texcoord(x, y)))
+}
+
+/// sp_setup.c's triangle: vertices sorted by y, edges, and plane coefficients of `st`.
+struct SpTriangle {
+    /// Per component of `st`: `a0`, `dadx`, `dady`.
+    planes: [[f32; 3]; 2],
+    /// The left and right edges of each half (bottom, top): start row, rows, start x, dx/dy.
+    halves: [([SpEdge; 2], i64, i64); 2],
+}
+
+/// One edge of a half as sp_setup.c's subtriangle steps it.
+#[derive(Clone, Copy)]
+struct SpEdge {
+    sx: f32,
+    dxdy: f32,
+}
+
+impl SpTriangle {
+    /// sp_setup.c's setup_sort_vertices, setup_tri_coefficients and setup_tri_edges (pixel
+    /// offset 0.5, u_blitter's half-pixel centres); `None` for a degenerate triangle.
+    fn setup(v: &[SpVertex; 3]) -> Option<SpTriangle> {
+        // setup_sort_vertices: vmin, vmid, vmax by y, ties as its comparisons fall.
+        let (y0, y1, y2) = (v[0].y, v[1].y, v[2].y);
+        let (lo, mid, hi) = if y0 <= y1 {
+            if y1 <= y2 {
+                (v[0], v[1], v[2])
+            } else if y2 <= y0 {
+                (v[2], v[0], v[1])
+            } else {
+                (v[0], v[2], v[1])
+            }
+        } else if y0 <= y2 {
+            (v[1], v[0], v[2])
+        } else if y2 <= y1 {
+            (v[2], v[1], v[0])
+        } else {
+            (v[1], v[2], v[0])
+        };
+        let (bot, maj, top) = (
+            (mid.x - lo.x, mid.y - lo.y),
+            (hi.x - lo.x, hi.y - lo.y),
+            (hi.x - mid.x, hi.y - mid.y),
+        );
+        let area = maj.0 * bot.1 - bot.0 * maj.1;
+        let oneoverarea = 1.0 / area;
+        if !oneoverarea.is_finite() {
+            return None;
+        }
+        let offset = 0.5f32;
+        // tri_linear_coeff (w is 1, so tri_persp_coeff computes the same).
+        let planes = std::array::from_fn(|c| {
+            let (botda, majda) = (mid.st[c] - lo.st[c], hi.st[c] - lo.st[c]);
+            let dadx = (bot.1 * majda - botda * maj.1) * oneoverarea;
+            let dady = (maj.0 * botda - majda * bot.0) * oneoverarea;
+            let a0 = lo.st[c] - (dadx * (lo.x - offset) + dady * (lo.y - offset));
+            [a0, dadx, dady]
+        });
+        // setup_tri_edges: each edge starts on the first row centre at or above its lower end.
+        let (min_x, mid_x) = (lo.x + offset, mid.x + offset);
+        let (min_y, mid_y, max_y) = (lo.y - offset, mid.y - offset, hi.y - offset);
+        let edge = |x0: f32, y0: f32, y_end: f32, (dx, dy): (f32, f32)| {
+            let sy = y0.ceil();
+            let lines = (y_end - sy).ceil() as i64;
+            let dxdy = if dy != 0.0 { dx / dy } else { 0.0 };
+            (
+                SpEdge {
+                    sx: x0 + (sy - y0) * dxdy,
+                    dxdy,
+                },
+                sy,
+                lines,
+            )
+        };
+        let (emaj, sy, _) = edge(min_x, min_y, max_y, maj);
+        let (ebot, _, bot_lines) = edge(min_x, min_y, mid_y, bot);
+        let (etop, _, top_lines) = edge(mid_x, mid_y, max_y, top);
+        // subtriangle advances the major edge over the bottom half's rows for the top half.
+        let emaj_top = SpEdge {
+            sx: emaj.sx + bot_lines as f32 * emaj.dxdy,
+            ..emaj
+        };
+        let left_major = oneoverarea < 0.0;
+        let pair = |major: SpEdge, minor: SpEdge| {
+            if left_major {
+                [major, minor]
+            } else {
+                [minor, major]
+            }
+        };
+        Some(SpTriangle {
+            planes,
+            halves: [
+                (pair(emaj, ebot), sy as i64, bot_lines),
+                (pair(emaj_top, etop), sy as i64 + bot_lines, top_lines),
+            ],
+        })
+    }
+
+    /// The interpolated `st` at pixel `(x, y)` when the triangle covers it: a row's span is
+    /// `[(int)(sx_l + r * dxdy_l), (int)(sx_r + r * dxdy_r))`; tgsi_exec evaluates the planes at
+    /// the 2x2 quad's corner and adds `dadx`, `dady` for the other pixels.
+    fn texcoord(&self, x: i64, y: i64) -> Option<[f32; 2]> {
+        let covered = self.halves.iter().any(|&([l, r], sy, lines)| {
+            let row = y - sy;
+            (0..lines).contains(&row) && {
+                let left = (l.sx + row as f32 * l.dxdy) as i64;
+                let right = (r.sx + row as f32 * r.dxdy) as i64;
+                (left..right).contains(&x)
+            }
+        });
+        if !covered {
+            return None;
+        }
+        let (qx, qy) = ((x & !1) as f32, (y & !1) as f32);
+        Some(self.planes.map(|[a0, dadx, dady]| {
+            let a = a0 + dadx * qx + dady * qy;
+            match (x & 1, y & 1) {
+                (0, 0) => a,
+                (1, 0) => a + dadx,
+                (0, _) => a + dady,
+                _ => a + dadx + dady,
+            }
+        }))
     }
 }
 

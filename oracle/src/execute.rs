@@ -711,11 +711,17 @@ impl Executor<'_> {
             let image = self.memory.image(*s);
             (w.min(image.width), h.min(image.height))
         });
+        // The rows the driver keeps each framebuffer in (a size is not needed to tell).
+        let top_down = |fb: FramebufferRef| {
+            let rows = crate::transform::driver_rows(self.model, fb == FramebufferRef::Default, 0);
+            matches!(rows, crate::transform::Rows::TopDown { .. })
+        };
         let mut frame = blit::Frame {
             read: framebuffer::size(scene, &self.memory, read),
             source,
             draw: framebuffer::size(scene, &self.memory, draw),
             overlap: None,
+            top_down: (top_down(read), top_down(draw)),
         };
         for (src, dst, aspect) in jobs {
             let Some(source) = self.memory.image(src).plane(aspect).cloned() else {

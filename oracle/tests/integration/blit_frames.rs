@@ -57,6 +57,7 @@ fn source_beyond_a_smaller_read_framebuffer_is_outside_it() {
         source: (2, 1),
         draw: (4, 1),
         overlap: None,
+        top_down: (false, false),
     };
     let spec = copy(Model::GL_SPEC, frame);
     assert_eq!((red(&spec, 0), red(&spec, 1)), (Some(10.0), Some(20.0)));
@@ -78,6 +79,7 @@ fn a_smaller_draw_framebuffer_bounds_what_a_blit_writes() {
         source: (4, 1),
         draw: (3, 1),
         overlap: None,
+        top_down: (false, false),
     };
     for model in [Model::GL_SPEC, Model::profile(Driver::Softpipe)] {
         let p = copy(model, frame);
@@ -105,6 +107,7 @@ fn overlapping_blit(scissor: Option<Rect>) -> (Plane, umbra_oracle::rule::Rules)
             rows_contiguous: Some(false),
             copyable: true,
         }),
+        top_down: (false, false),
     };
     let mut p = ramp();
     let src = p.clone();
@@ -366,6 +369,7 @@ fn within_one_buffer(
         source: (w, h),
         draw: (w, h),
         overlap: Some(o),
+        top_down: (false, false),
     };
     let mut p = numbered(w, h);
     let before = p.clone();
