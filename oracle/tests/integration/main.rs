@@ -11,6 +11,7 @@ mod blit_axis;
 mod blit_frames;
 mod blit_linear_edges;
 mod blit_origins;
+mod blit_softpipe_linear;
 mod clipping;
 mod completeness;
 mod constant_latch;

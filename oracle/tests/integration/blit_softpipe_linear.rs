@@ -1,0 +1,98 @@
+//! softpipe's LINEAR blit, bit for bit (blit.rs module docs: u_blitter's rectangle, sp_setup.c's
+//! planes, tgsi_exec's interpolation, sp_tex_sample.c's filter). Every expected value below was
+//! measured on softpipe (Mesa 22.3.6, EGL surfaceless, GALLIUM_DRIVER=softpipe) with a C program
+//! that uploads the source texels, clears the destination to (0.25, 0.5, 0.75, 1) (raw 64, 128,
+//! 191, 255), blits with GL_LINEAR between two FBO textures and reads the destination back.
+
+use umbra_cases::ir::{Filter, Format};
+use umbra_oracle::blit::blit;
+use umbra_oracle::range::Range;
+use umbra_oracle::store::{Aspect, Plane, Texel};
+use umbra_oracle::{Driver, Model};
+
+const CLEARED: [f64; 4] = [64.0, 128.0, 191.0, 255.0];
+
+/// softpipe's blit of a one-row `format` source holding `texels` into a one-row RGBA8 destination
+/// `width` wide, read back raw.
+fn blit_row(
+    format: Format,
+    texels: &[[f64; 4]],
+    src: [i32; 4],
+    width: u32,
+    dst: [i32; 4],
+) -> Vec<[f64; 4]> {
+    let mut s = Plane::filled(
+        format,
+        Aspect::Color,
+        texels.len() as u32,
+        1,
+        [0.0; 4].map(Range::exact),
+    );
+    for (x, t) in texels.iter().enumerate() {
+        *s.texel_mut(x as u32, 0) = Texel::exact(t.map(Range::exact));
+    }
+    let mut d = Plane::filled(
+        Format::Rgba8,
+        Aspect::Color,
+        width,
+        1,
+        CLEARED.map(Range::exact),
+    );
+    blit(
+        Model::profile(Driver::Softpipe),
+        &s,
+        src,
+        &mut d,
+        dst,
+        Filter::Linear,
+        None,
+    );
+    (0..width)
+        .map(|x| {
+            let t = d.texel(x, 0);
+            assert!(t.is_exact(), "pixel {x}: {t:?}");
+            t.hull().map(|r| r.lo)
+        })
+        .collect()
+}
+
+#[test]
+fn interpolated_weight_rounds_below_one_half() {
+    // Mirrored 2 -> 3 on x. Pixel 2's exact u is 1/2 into its cell: a weight of exactly 0.5 gives
+    // green fl(133/255 + 0.5 * (50/255 - 133/255)) * 255 < 91.5, stored 91. softpipe interpolates
+    // s = 0.24999997 from the triangle's plane, a weight of 0.49999988, and stores 92.
+    let texels = [
+        [186.0, 133.0, 87.0, 12.0],
+        [148.0, 50.0, 47.0, 127.0],
+        [182.0, 89.0, 94.0, 98.0],
+        [237.0, 214.0, 144.0, 240.0],
+    ];
+    let got = blit_row(Format::Rgba8, &texels, [2, 1, 0, 0], 4, [1, 0, 4, 1]);
+    let measured = vec![
+        CLEARED,
+        [154.0, 56.0, 55.0, 122.0],
+        [167.0, 92.0, 67.0, 69.0],
+        [186.0, 133.0, 87.0, 12.0],
+    ];
+    assert_eq!(got, measured);
+}
+
+#[test]
+fn snorm8_minus_128_reads_below_minus_one() {
+    // 2 -> 5 on x, both rectangles reversed on y. Pixel 3 weighs texel 1 by 0.100000024: blue
+    // 56/127 lerped towards raw -128 read as fl(-128 * fl(1/127)) = -1.00787401 is 0.29606295,
+    // stored 75; read as -1 (clamped) it would be 0.29685, stored 76.
+    let texels = [[-65.0, -128.0, 56.0, -102.0], [87.0, 23.0, -128.0, 84.0]];
+    let got = blit_row(Format::Rgba8Snorm, &texels, [0, 1, 2, 0], 8, [2, 1, 7, 0]);
+    let measured = vec![
+        CLEARED,
+        CLEARED,
+        [0.0, 0.0, 112.0, 0.0],
+        [0.0, 0.0, 75.0, 0.0],
+        [22.0, 0.0, 0.0, 0.0],
+        [144.0, 16.0, 0.0, 131.0],
+        [175.0, 46.0, 0.0, 169.0],
+        CLEARED,
+    ];
+    assert_eq!(got, measured);
+}
