@@ -96,3 +96,24 @@ fn snorm8_minus_128_reads_below_minus_one() {
     ];
     assert_eq!(got, measured);
 }
+
+#[test]
+fn rectangle_beyond_the_destination_is_clipped_by_the_draw_module() {
+    // Mirrored 4 -> 18 on x into a 3-pixel destination, its ends at -8 and 10: the draw module
+    // clips the rectangle's triangles to the view volume and interpolates new vertices, whose
+    // planes give pixel 2 a weight of 0.166666508 (blue 28); the unclipped triangles' planes give
+    // 0.166666746 (blue 29; the older `fl(u)` model happens to store 28 here).
+    let texels = [
+        [81.0, 254.0, 120.0, 72.0],
+        [78.0, 255.0, 20.0, 46.0],
+        [212.0, 186.0, 71.0, 197.0],
+        [175.0, 11.0, 188.0, 71.0],
+    ];
+    let got = blit_row(Format::Rgba8, &texels, [4, 1, 0, 0], 3, [-8, 2, 10, -1]);
+    let measured = vec![
+        [160.0, 213.0, 51.0, 138.0],
+        [130.0, 228.0, 40.0, 105.0],
+        [100.0, 244.0, 28.0, 71.0],
+    ];
+    assert_eq!(got, measured);
+}
