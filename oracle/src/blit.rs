@@ -831,7 +831,7 @@ fn softpipe_bilinear(plane: &Plane, (i0, a): (i64, f32), (j0, b): (i64, f32), fl
         let raw = plane.texel(i, j).hull();
         if snorm8 {
             // util_format's SNORM8 unpack does not clamp: raw -128 reads fl(-128 * fl(1/127)),
-            // below -1 (measured: 2300 blits with -128 texels, 0 mismatches only unclamped).
+            // below -1 (measured: 2300 RGBA8_SNORM blits, 0 mismatches; clamped, 38 in 300).
             let k = 1.0f32 / 127.0;
             let mut v = decode_profile(Driver::Softpipe, plane, raw).map(|r| r.lo as f32);
             for (c, out) in v.iter_mut().enumerate().take(plane.format.color_channels()) {
