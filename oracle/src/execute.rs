@@ -383,7 +383,8 @@ impl Executor<'_> {
         let stencil_mask = self.ctx.stencil.front.write_mask;
         let flush_after =
             tile_cache::writes_back_after(c, stencil_mask) && self.tile_cache.is_dirty();
-        if tile_cache::writes_back(c, stencil_mask) {
+        let clipped_away = matches!(c, Command::Blit(b) if self.blit_clipped_away(b));
+        if tile_cache::writes_back(c, stencil_mask, self.ctx.draw_framebuffer) && !clipped_away {
             self.tile_cache.flush();
         }
         match c {
@@ -467,10 +468,11 @@ impl Executor<'_> {
             Command::GenerateMipmap(t) => self.generate_mipmap(i, *t),
             Command::ReadBack(buffer) => self.read_back(i, *buffer),
         }
-        if matches!(
+        let rendered = matches!(
             c,
             Command::Draw(_) | Command::Clear(_) | Command::Blit(_) | Command::GenerateMipmap(_)
-        ) {
+        );
+        if rendered && !clipped_away {
             self.tile_cache.rendered();
         }
         if flush_after {

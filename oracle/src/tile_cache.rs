@@ -11,7 +11,7 @@
 
 use std::collections::HashMap;
 
-use umbra_cases::ir::{BlendState, ChannelType, Clear, Command};
+use umbra_cases::ir::{BlendState, Blit, ChannelType, Clear, Command, FramebufferRef};
 
 use crate::blend::{snorm, softpipe};
 use crate::convert::{
@@ -19,6 +19,7 @@ use crate::convert::{
 };
 use crate::driver_bug::DriverBug;
 use crate::execute::Executor;
+use crate::framebuffer;
 use crate::memory::{Image, ImageId};
 use crate::range::{Range, Rgba};
 
@@ -96,17 +97,19 @@ fn maps_depth_stencil(clear: &Clear, stencil_write_mask: u32) -> bool {
     clear.depth.is_some() != clear.stencil.is_some() && !masked_stencil
 }
 
-/// Whether softpipe writes its cache back before command `c` (sp_tile_cache.c): when the
-/// framebuffer's surfaces change, before a blit or mipmap generation reads images, before a
-/// read-back, and when a clear maps the depth/stencil image ([`maps_depth_stencil`]; measured:
-/// a stencil-only clear between a colour clear and a blend makes the blend read the stored
-/// colour). Such a clear also writes back after it: it clears colour first
-/// ([`writes_back_after`]).
-pub fn writes_back(c: &Command, stencil_write_mask: u32) -> bool {
+/// Whether softpipe writes its cache back before command `c` (sp_tile_cache.c), `draw` being the
+/// bound draw framebuffer: when the framebuffer's surfaces change (binding the framebuffer
+/// already bound changes nothing: measured, a blend after a clear and a rebind of the default
+/// framebuffer reads the held clear, seed 4's gen-4-42), before a blit (one Mesa clips to
+/// nothing never reaches softpipe: [`Executor::blit_clipped_away`]) or mipmap generation reads
+/// images, before a read-back, and when a clear maps the depth/stencil image
+/// ([`maps_depth_stencil`]; measured: a stencil-only clear between a colour clear and a blend
+/// makes the blend read the stored colour). Such a clear also writes back after it: it clears
+/// colour first ([`writes_back_after`]).
+pub fn writes_back(c: &Command, stencil_write_mask: u32, draw: FramebufferRef) -> bool {
     match c {
-        Command::BindDrawFramebuffer(_)
-        | Command::BindFramebuffer(_)
-        | Command::DrawBuffers(_)
+        Command::BindDrawFramebuffer(fb) | Command::BindFramebuffer(fb) => *fb != draw,
+        Command::DrawBuffers(_)
         | Command::Blit(_)
         | Command::GenerateMipmap(_)
         | Command::ReadBack(_) => true,
@@ -129,6 +132,21 @@ pub fn writes_back_after(c: &Command, stencil_write_mask: u32) -> bool {
 
 /// The softpipe profile's use of the cache.
 impl Executor<'_> {
+    /// Whether Mesa clips blit `b` to nothing before softpipe sees it: a rectangle with no pixel
+    /// inside its framebuffer (measured: such a blit between a clear and a blend of a 1x1
+    /// default framebuffer leaves the held clear, gen-1-403 of seed 1), so it writes nothing
+    /// back.
+    pub(crate) fn blit_clipped_away(&self, b: &Blit) -> bool {
+        let outside = |r: [i32; 4], (w, h): (u32, u32)| {
+            let (x0, x1) = (r[0].min(r[2]), r[0].max(r[2]));
+            let (y0, y1) = (r[1].min(r[3]), r[1].max(r[3]));
+            x1 <= 0 || y1 <= 0 || x0 >= w as i32 || y0 >= h as i32 || x0 == x1 || y0 == y1
+        };
+        let size = |fb| framebuffer::size(self.scene, &self.memory, fb);
+        outside(b.dst, size(self.ctx.draw_framebuffer))
+            || outside(b.src, size(self.ctx.read_framebuffer))
+    }
+
     /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM, SNORM or
     /// binary16 colour (a binary32 buffer holds what it stores).
     pub(crate) fn tile_cached(&self, id: ImageId) -> bool {

@@ -3,7 +3,8 @@
 
 use umbra_cases::conformance::kit::{self, corpus_scene, Winding};
 use umbra_cases::ir::{
-    BlendEquation, BlendFactor, Clear, ColorBuffer, Command, Filter, Format, Texture,
+    BlendEquation, BlendFactor, Clear, ColorBuffer, Command, Filter, Format, FramebufferRef,
+    Texture,
 };
 use umbra_oracle::{predict, Driver, Model};
 
@@ -23,6 +24,57 @@ fn softpipe_blends_with_the_clear_colour_it_holds() {
     let s = corpus_scene("softpipe-unorm-blend-reads-unclamped-clear.ron");
     assert_eq!(first_texel(&s, Model::profile(Driver::Softpipe))[1], 255.0);
     assert_eq!(first_texel(&s, Model::profile(Driver::Llvmpipe))[1], 191.0);
+}
+
+#[test]
+fn a_command_that_changes_nothing_leaves_the_cache_held() {
+    // Between the clear of G 1.5 and the blend: a bind of the framebuffer already bound, or a
+    // blit Mesa clips to nothing (its destination outside the buffer). Neither reaches
+    // softpipe's surfaces, so it blends the held 1.5: 1.25 -> 255 (measured), where a
+    // written-back cache gives the stored 1.0: 0.75 -> 191 (llvmpipe).
+    for file in [
+        "measured-softpipe-rebind-keeps-held-clear.ron",
+        "measured-softpipe-clipped-blit-keeps-held-clear.ron",
+    ] {
+        let s = corpus_scene(file);
+        assert_eq!(
+            first_texel(&s, Model::profile(Driver::Softpipe))[1],
+            255.0,
+            "{file}"
+        );
+        assert_eq!(
+            first_texel(&s, Model::profile(Driver::Llvmpipe))[1],
+            191.0,
+            "{file}"
+        );
+        // A bind of another framebuffer, or a blit that writes, does write the cache back.
+        let mut other = s.clone();
+        other.commands[1] = match &s.commands[1] {
+            Command::Blit(b) => Command::Blit(umbra_cases::ir::Blit {
+                dst: [0, 0, 2, 2],
+                src: [0, 0, 2, 2],
+                ..*b
+            }),
+            _ => Command::BindDrawFramebuffer(FramebufferRef::Fbo(0)),
+        };
+        if let Command::BindDrawFramebuffer(_) = other.commands[1] {
+            other.textures.push(Texture {
+                format: Format::Rgba8,
+                width: 2,
+                height: 2,
+                levels: 1,
+            });
+            other.framebuffers.push(kit::texture_fbo(0, 0));
+            other
+                .commands
+                .insert(2, Command::BindFramebuffer(FramebufferRef::Default));
+        }
+        assert_eq!(
+            first_texel(&other, Model::profile(Driver::Softpipe))[1],
+            191.0,
+            "{file}"
+        );
+    }
 }
 
 #[test]
