@@ -7,11 +7,12 @@
 //! boundary, and at an integer `u`, either neighbouring texel may be read (Rule::BlitNearestTie);
 //! elsewhere the texel is `floor(u)`. A blitter stepping `u` with fewer fraction bits would be
 //! less accurate than §2.3.4.1 allows. LINEAR filters at `u - 1/2` as
-//! textures do (sampling.rs), with the same accuracy of `u` on both axes of a scaled blit: a
-//! weight on the sub-texel grid may be a grid step either way, and at a texel centre the
-//! neighbouring texel may take up to one step (llvmpipe and zink mix in about 2e-7 of it on an
-//! unscaled axis: blit-linear-float-unscaled-axis-in-floating-point). Reads outside the read
-//! buffer clamp to its edge, and clamping to
+//! textures do (sampling.rs), `u` on both axes of a scaled blit into a float format accurate to
+//! GL's floating point: a weight may be that much off its exact value, and at a texel centre
+//! the neighbouring texel may take that small a weight (llvmpipe and zink mix in about 2e-7 of
+//! it on an unscaled axis: blit-linear-float-unscaled-axis-in-floating-point; a fixed-point
+//! destination's rounding absorbs it). Reads outside the read buffer clamp to its edge, and
+//! clamping to
 //! the source rectangle is optional (Rule::BlitLinearClamp: both). Colour is converted (decode,
 //! then encode as a shader output is); depth and stencil are copied raw (NEAREST only; the
 //! caller rejects the rest). The scissor and the draw buffer bound the destination.
@@ -43,6 +44,10 @@
 //!   fl(1 - fl(k * fl(D - 0.5)))`, `s = fl(a0 + fl(k * i))`, texel `floor(fl(s * S))` (16 -> 6
 //!   gives 1 3 6 9 12 14; all 376 ties of widths 1..24 x 1..24 match). softpipe on such an axis
 //!   takes `floor(u)` (all 376 ties). Other ties are not modelled: both texels, Rule::Unmodelled.
+//! - NEAREST, softpipe, a blit scaled on either axis: the LINEAR chain's interpolated
+//!   coordinate (below), texel `floor(s * size)` clamped to the texture (sp_tex_sample.c). Seed
+//!   1's first 1000 generated cases on gl-softpipe: 5 scenes' profile findings gone (gen-1-486,
+//!   -578, -583, -773, -79), none new; seed 4's first 200: none left (gen-4-94 was one).
 //! - LINEAR, llvmpipe/zink, UNORM8 to UNORM8: `s = rne(u * 256) - 128` on the exact `u`, then
 //!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches). Other formats:
 //!   sampling.rs's binary32 filter on `fl(u)`.
@@ -481,6 +486,11 @@ impl Job<'_> {
         let mut reads = Vec::new();
         let mut rules = Rules::NONE;
         match self.filter {
+            Filter::Nearest if self.softpipe_blitter() => match self.softpipe_nearest(x, y) {
+                Some((i, j)) => reads.push(self.nearest_read(i, j, dst_format).at((i, j), (x, y))),
+                // No triangle of the rectangle covers the pixel: it keeps its value.
+                None => reads.push(Read::Outside),
+            },
             Filter::Nearest => {
                 let (cx, rx) = self.nearest_axis(self.ax, x, self.read.0, self.dst_size.0);
                 let (cy, ry) = self.nearest_axis(self.ay, y, self.read.1, self.dst_size.1);
@@ -726,7 +736,9 @@ impl Job<'_> {
             None => {
                 // GL 4.6 §2.3.4.1: a scaled blit computes u in floating point, to about 1 part
                 // in 10^5 of |u|, on both axes (it filters as a whole; an unscaled blit copies).
-                let scaled = self.ax.is_scaled() || self.ay.is_scaled();
+                // A fixed-point destination's conversion, either way (§2.3.5.2), absorbs what
+                // that moves the value; a float destination keeps it.
+                let scaled = (self.ax.is_scaled() || self.ay.is_scaled()) && to_float;
                 let (xs, ys) = (spec_cells(tx, scaled), spec_cells(ty, scaled));
                 // Fixed-point formats filter their raw integers (decoding is linear).
                 let raw = quantum(self.src).is_some();
@@ -802,12 +814,31 @@ impl Job<'_> {
 }
 
 impl Job<'_> {
-    /// softpipe draws this LINEAR blit as u_blitter's textured rectangle: u_blitter turns a blit
-    /// scaled on neither axis into NEAREST, which the exact mapping predicts (module docs).
+    /// softpipe draws this blit as u_blitter's textured rectangle, LINEAR or NEAREST: a blit
+    /// scaled on neither axis is a NEAREST copy, which the exact mapping predicts (module docs).
     fn softpipe_blitter(&self) -> bool {
         self.model.driver() == Some(Driver::Softpipe)
             && !wgpu_emulated(self.model)
             && (self.ax.is_scaled() || self.ay.is_scaled())
+    }
+
+    /// The source texel softpipe's NEAREST blit reads at destination pixel `(x, y)`: the same
+    /// rectangle and interpolated coordinate as LINEAR (module docs), then sp_tex_sample.c's
+    /// CLAMP_TO_EDGE `floor(s * size)` clamped to the texture; `None` where no triangle covers
+    /// the pixel.
+    fn softpipe_nearest(&self, x: i64, y: i64) -> Option<(i64, i64)> {
+        let plane = self.src;
+        let st = softpipe_texcoord(self, x, y)?;
+        let texel =
+            |s: f32, size: u32| ((s * size as f32).floor() as i64).clamp(0, size as i64 - 1);
+        let (i, j) = (texel(st[0], plane.width), texel(st[1], plane.height));
+        // A top-down source's driver row `j` is GL's `height - 1 - j`.
+        let j = if self.top_down.0 {
+            plane.height as i64 - 1 - j
+        } else {
+            j
+        };
+        Some((i, j))
     }
 
     /// softpipe's LINEAR value at destination pixel `(x, y)` (module docs), `None` where neither
@@ -1180,13 +1211,16 @@ fn u_of(t: Ratio) -> Ratio {
 }
 
 /// Spec LINEAR cells on one axis at cell coordinate `t = u - 1/2`: each cell's left texel and
-/// the right texel's weight, widened outward to the `2^-MIN_SUBTEXEL_BITS` grid (GL 4.6
-/// §8.14.2). `scaled`: `u` is computed in floating point, within `FLOAT_ACCURACY |u|` of the
-/// exact value (§2.3.4.1), so the weight may be that much off, and next to a texel centre the
-/// cell may be the neighbouring one.
+/// the right texel's weight. The weight is the exact fraction rounded either way to the
+/// `2^-MIN_SUBTEXEL_BITS` grid (GL 4.6 §8.14.2), or, `scaled`, the fraction of a `u` computed
+/// in floating point, within `FLOAT_ACCURACY |u|` of the exact one (§2.3.4.1): next to a texel
+/// centre the cell may then be the neighbouring one, at a weight that small. (A blitter that
+/// both computes `u` with that error and truncates it to the grid is not admitted.)
 fn spec_cells(t: Ratio, scaled: bool) -> SmallVec<[(i64, Range); 2]> {
+    const FINE: f64 = (1u64 << 24) as f64;
     let grid = (1u32 << MIN_SUBTEXEL_BITS) as f64;
     let (k, f) = (t.floor(), t.fract());
+    let rounded = Range::new((f * grid).floor() / grid, (f * grid).ceil() / grid);
     let u = (t.num as f64 / t.den as f64 + 0.5).abs();
     let delta = if scaled {
         crate::interpolate::FLOAT_ACCURACY * u
@@ -1196,8 +1230,17 @@ fn spec_cells(t: Ratio, scaled: bool) -> SmallVec<[(i64, Range); 2]> {
     let (lo, hi) = (f - delta, f + delta);
     (lo.floor() as i64..=hi.floor() as i64)
         .map(|c| {
-            let a = Range::new((lo - c as f64).max(0.0), (hi - c as f64).min(1.0));
-            let a = Range::new((a.lo * grid).floor() / grid, (a.hi * grid).ceil() / grid);
+            // Outward to a fine dyadic grid, so that a lerp of equal texels stays exact.
+            let fine = |v: f64, round: fn(f64) -> f64| round(v * FINE) / FINE;
+            let computed = Range::new(
+                fine((lo - c as f64).max(0.0), f64::floor),
+                fine((hi - c as f64).min(1.0), f64::ceil),
+            );
+            let a = if c == 0 {
+                computed.hull(rounded)
+            } else {
+                computed
+            };
             (k + c, a)
         })
         .collect()

@@ -716,16 +716,17 @@ fn a_float_linear_blit_is_mixed_in_floating_point() {
     }
     let spec = corpus_red(file, 1, 2, Model::GL_SPEC);
     assert!(spec.contains(fused) && spec.contains(twice), "{spec:?}");
-    // Spec mode: the weight 0.75 lies on the sub-texel grid, and a scaled blit's u is computed
-    // in floating point (GL 4.6 §2.3.4.1), so the weight may be a grid step either way (13/16
-    // to 11/16, §8.14.2), the mix then accurate to about 1 part in 10^5.
+    // Spec mode: u = 1.25 (2 -> 4, pixel 2) is computed in floating point, within 1e-5 |u|
+    // (GL 4.6 §2.3.4.1): the weight is 0.75 +- 1.25e-5, the mix then accurate to about 1 part
+    // in 10^5 (and the weight's bounds rounded outward to 2^-24).
     let mix = |w: f64| v0 as f64 + w * (v1 as f64 - v0 as f64);
-    let (lo, hi) = (mix(13.0 / 16.0), mix(11.0 / 16.0));
+    let (lo, hi) = (mix(0.75 + 1.25e-5), mix(0.75 - 1.25e-5));
+    assert!(spec.lo <= lo && spec.hi >= hi, "{spec:?}");
+    let slack = |v: f64| 1e-5 * v + 1e-7;
     assert!(
-        (spec.lo - lo).abs() < 2e-5 * lo && (spec.hi - hi).abs() < 2e-5 * hi,
+        spec.lo >= lo - slack(lo) && spec.hi <= hi + slack(hi),
         "{spec:?}"
     );
-    assert!(spec.lo <= lo && spec.hi >= hi, "{spec:?}");
 }
 
 #[test]
@@ -812,4 +813,27 @@ fn a_float_linear_blit_of_equal_taps_is_exact() {
         let t = p.readbacks[0].plane.texel(x, 0);
         assert_eq!(t.hull()[0], Range::exact(0.3f32 as f64), "{x}: {t:?}");
     }
+}
+
+#[test]
+fn softpipe_takes_a_scaled_nearest_blits_texel_from_its_interpolated_coordinate() {
+    // 8x8 -> [7, 3, 15, 15], pixel (7, 13): u = 7/12 (texel 0), v = (13 + 1/2 - 3) 8/12 = 7,
+    // a boundary: floor(v) is row 7 (green 56), as llvmpipe and zink read; softpipe's binary32
+    // coordinate (blit.rs module docs) falls just below it, row 6 (green 48): measured, the
+    // corpus scene has no profile finding on gl-softpipe, gl-llvmpipe or gl-zink.
+    let s = umbra_cases::conformance::kit::corpus_scene(
+        "measured-softpipe-nearest-blit-interpolated.ron",
+    );
+    let green = |m: Model| {
+        let p = umbra_oracle::predict(&s, m);
+        let t = p.readbacks[0].plane.texel(7, 13).clone();
+        assert!(m.is_spec() || t.is_exact(), "{m:?}: {t:?}");
+        t
+    };
+    assert_eq!(green(Model::profile(Driver::Softpipe)).hull()[1].lo, 48.0);
+    for d in [Driver::Llvmpipe, Driver::Zink] {
+        assert_eq!(green(Model::profile(d)).hull()[1].lo, 56.0, "{d:?}");
+    }
+    let spec = green(Model::GL_SPEC);
+    assert!(spec.admits(&[0.0, 48.0, 0.0, 255.0], 4) && spec.admits(&[0.0, 56.0, 0.0, 255.0], 4));
 }

@@ -73,21 +73,18 @@ fn the_profiles_read_past_the_intersection_as_mesa_does() {
 }
 
 /// 2x4 -> 7x4, pixel (0, 3): u = 1/7, u - 1/2 < 0 clamps to column 0; y is unscaled, v = 3.5,
-/// v - 1/2 = 3: texel (0, 3), 200, stored as 199..201. The blit filters (x is scaled), and v
-/// is computed in floating point (GL 4.6 §2.3.4.1): row 2 (136) may take a weight up to one
-/// sub-texel step, 1/16, so the filtered level lies in [196, 200], stored within a level of
-/// it. That texel is beyond the 2x2 intersection but inside the read buffer, so the pixel is
-/// written; the oracle before this rule admitted any value there (source outside the read
-/// framebuffer).
+/// v - 1/2 = 3: texel (0, 3), 200, stored as 199..201. That texel is beyond the 2x2
+/// intersection but inside the read buffer, so the pixel is written; the oracle before this
+/// rule admitted any value there (source outside the read framebuffer).
 #[test]
 fn a_source_texel_past_the_intersection_is_inside_the_read_buffer() {
     let name = "blit-linear-mixed-size-attachments-past-intersection";
-    assert_eq!((r8_level(0, 3), r8_level(0, 2)), (200, 136));
+    assert_eq!(r8_level(0, 3), 200);
     let t = texel(name, Model::GL_SPEC, 0, 3);
-    for r in 196..=201 {
-        assert!(t.admits(&red(r as f64), 4), "{r}: {t:?}");
+    for r in [199.0, 200.0, 201.0] {
+        assert!(t.admits(&red(r), 4), "{r}: {t:?}");
     }
-    for v in [red(194.0), red(202.0), BLUE] {
+    for v in [red(198.0), red(202.0), BLUE] {
         assert!(!t.admits(&v, 4), "{v:?}: {t:?}");
     }
     assert!(!t.rules.contains(Rule::BlitSourceOutside), "{t:?}");
@@ -119,25 +116,18 @@ fn cleared_snorm(k: i32) -> (f64, f64) {
     nearest_two(r)
 }
 
-/// `(1 - w) v0 + w v1` over ranges and the weights `w` in [7/16, 9/16], rounded outward to whole
-/// levels (a fixed-point filter may keep only the source's precision: sampling.rs, GL 4.6
-/// §8.14.2's unspecified arithmetic). The weight 1/2 is on the sub-texel grid, and a scaled
-/// blit's u is computed in floating point (§2.3.4.1): it may be a grid step either way.
-fn half_mix(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    let at = |w: f64, x: f64, y: f64| (1.0 - w) * x + w * y;
-    let ws = [7.0 / 16.0, 9.0 / 16.0];
-    let lo = ws.map(|w| at(w, a.0, b.0));
-    let hi = ws.map(|w| at(w, a.1, b.1));
-    (lo[0].min(lo[1]).floor(), hi[0].max(hi[1]).ceil())
+/// `(v0 + v1) / 2` over ranges, rounded outward to whole levels (a fixed-point filter may keep
+/// only the source's precision: sampling.rs, GL 4.6 §8.14.2's unspecified arithmetic).
+fn half_sum(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    (((a.0 + b.0) / 2.0).floor(), ((a.1 + b.1) / 2.0).ceil())
 }
 
-/// RGBA8_SNORM 4x4 -> 7x1, pixel (3, 0): u = 2, v = 2, so texels 1, 2 of rows 1, 2, at weight
-/// 1/2 per axis, or a sub-texel grid step either way (u in floating point: 7/16 to 9/16). Levels
-/// (47, 89, 43, 103), (77, 69, 43, 92), (54, 98, 83, 90), (84, 78, 83, 79); exact arithmetic at
-/// 1/2 averages them to (65.5, 83.5, 63, 91), / 127 (§2.3.5.1, linear above -128) x 255 to
-/// UNORM8: 131.52, 167.66, 126.50, 182.72. The allowed set adds the weights' step, the clears'
-/// rounding and the filter's rounding to whole levels: r 124..139, g 160..175, b 118..133, a
-/// 176..189 (gen-1-314's alpha 185 is inside this class of set).
+/// RGBA8_SNORM 4x4 -> 7x1, pixel (3, 0): u = 2, v = 2, so texels 1, 2 of rows 1, 2, all at
+/// weight 1/2 per axis (exact on any grid). Levels (47, 89, 43, 103), (77, 69, 43, 92), (54, 98,
+/// 83, 90), (84, 78, 83, 79); exact arithmetic averages them to (65.5, 83.5, 63, 91), / 127
+/// (§2.3.5.1, linear above -128) x 255 to UNORM8: 131.52, 167.66, 126.50, 182.72. The allowed
+/// set adds the clears' rounding and the filter's rounding to whole levels: r 130..135, g
+/// 164..171, b 124..127, a 180..185 (gen-1-314's alpha 185 is inside this class of set).
 /// RGBA8_SNORM need not be renderable (GL 4.6 §9.4.2), so the blit may also fail on an
 /// incomplete read framebuffer and leave the cleared blue.
 #[test]
@@ -153,7 +143,7 @@ fn an_snorm_blit_between_rows_averages_the_rows() {
     let levels = [(1, 1), (2, 1), (1, 2), (2, 2)].map(|(x, y)| snorm_levels(x, y));
     for c in 0..4 {
         let v = levels.map(|l| cleared_snorm(l[c]));
-        let m = half_mix(half_mix(v[0], v[1]), half_mix(v[2], v[3]));
+        let m = half_sum(half_sum(v[0], v[1]), half_sum(v[2], v[3]));
         let lo = nearest_two(m.0 / 127.0 * 255.0).0;
         let hi = nearest_two(m.1 / 127.0 * 255.0).1;
         assert_eq!((h[c].lo, h[c].hi), (lo, hi), "channel {c}: {t:?}");
@@ -161,10 +151,10 @@ fn an_snorm_blit_between_rows_averages_the_rows() {
     assert_eq!(
         h.map(|r| (r.lo, r.hi)),
         [
-            (124.0, 139.0),
-            (160.0, 175.0),
-            (118.0, 133.0),
-            (176.0, 189.0)
+            (130.0, 135.0),
+            (164.0, 171.0),
+            (124.0, 127.0),
+            (180.0, 185.0)
         ]
     );
     assert!(t.admits(&[132.0, 168.0, 126.0, 183.0], 4), "{t:?}");
@@ -182,11 +172,11 @@ fn an_snorm_blit_between_rows_averages_the_rows() {
 
 /// RGBA32F 8x8 [0, 2, 5, 7] -> [2, 0, 12, 5], pixel (2, 0): u = 1/4, u - 1/2 < 0: column 0 (both
 /// taps clamp there); v = 2.5, v - 1/2 = 2: row 2 at weight 1, row 3 at weight 0 exactly. x is
-/// scaled, so the blit filters and v is computed in floating point (GL 4.6 §2.3.4.1): row 1 or
-/// row 3 may take a weight up to one sub-texel step, 1/16 (§8.14.2). Texel (0, 2) is red
-/// (1, 0, 0, 1), its neighbours (0.25, 0.5, 0.75, 1): r in [1 - 0.75/16, 1], g in [0, 0.5/16],
-/// b in [0, 0.75/16], a 1, each to about 1 part in 10^5. llvmpipe and zink store g 2.4e-7
-/// there (measured; spec mode said exactly 0 before).
+/// scaled, so the blit filters and v is computed in floating point (GL 4.6 §2.3.4.1), within
+/// 1e-5 |v| = 2.5e-5 of 2.5: row 1 or row 3 may take a weight up to 2.5e-5. Texel (0, 2) is red
+/// (1, 0, 0, 1), its neighbours (0.25, 0.5, 0.75, 1): r in [1 - 0.75 w, 1], g in [0, 0.5 w],
+/// b in [0, 0.75 w], a 1, w = 2.5e-5, each to about 1 part in 10^5. llvmpipe and zink store g
+/// 2.4e-7 there (measured; spec mode said exactly 0 before).
 #[test]
 fn an_unscaled_axis_of_a_scaled_float_blit_is_read_in_floating_point() {
     let name = "blit-linear-float-unscaled-axis-in-floating-point";
@@ -195,9 +185,15 @@ fn an_unscaled_axis_of_a_scaled_float_blit_is_read_in_floating_point() {
         ([1.0, 0.0, 0.0, 1.0], [0.25, 0.5, 0.75, 1.0])
     );
     let h = texel(name, Model::GL_SPEC, 2, 0).hull();
-    // Widened by 1e-5 of the channel's largest magnitude (at most 1), plus rounding.
-    let near = |got: f64, want: f64| (got - want).abs() <= 1.5e-5;
-    let want = [(0.953125, 1.0), (0.0, 0.03125), (0.0, 0.046875), (1.0, 1.0)];
+    let w = 2.5e-5;
+    // Each bound widened by 1e-5 of the channel's largest magnitude, the weight's by 2^-24.
+    let near = |got: f64, want: f64| (got - want).abs() <= 1e-5 * want.abs().max(w) + 1e-7;
+    let want = [
+        (1.0 - 0.75 * w, 1.0),
+        (0.0, 0.5 * w),
+        (0.0, 0.75 * w),
+        (1.0, 1.0),
+    ];
     for (c, (lo, hi)) in want.into_iter().enumerate() {
         assert!(near(h[c].lo, lo) && near(h[c].hi, hi), "channel {c}: {h:?}");
     }

@@ -122,12 +122,9 @@ fn fixing_a_bug_the_profile_does_not_model_changes_nothing() {
 
 /// softpipe blends an SNORM8 buffer through its tile cache, which holds what the blend wrote
 /// (here a clear of 1.5, unclamped): the SNORM blend's own path runs only with the cache fixed
-/// too (cases/seen-again/snorm-blend-through-linear-blit.ron). With the SNORM blend fixed, the
-/// conforming blend clamps the held destination to [-1, 1] (GL 4.6 §17.3.6.1), and what the
-/// cache still changes stays within the scaled LINEAR blit's sub-texel precision (a weight
-/// may be a grid step off: u is computed in floating point, §2.3.4.1): it conforms.
+/// too, and only both fixed conform (cases/seen-again/snorm-blend-through-linear-blit.ron).
 #[test]
-fn softpipes_snorm_blend_behind_its_tile_cache_conforms_once_the_snorm_blend_is_fixed() {
+fn softpipes_snorm_blend_behind_its_tile_cache_conforms_only_with_both_fixed() {
     let scene = kit::corpus_scene("../seen-again/snorm-blend-through-linear-blit.ron");
     let spec = predict(&scene, Model::spec(Api::Gl));
     let softpipe = Model::profile(Driver::Softpipe);
@@ -137,7 +134,7 @@ fn softpipes_snorm_blend_behind_its_tile_cache_conforms_once_the_snorm_blend_is_
     };
     assert!(!conforms(&[]));
     assert!(!conforms(&[DriverBug::SoftpipeTileCache]));
-    assert!(conforms(&[DriverBug::SoftpipeSnormBlend]));
+    assert!(!conforms(&[DriverBug::SoftpipeSnormBlend]));
     assert!(conforms(&[
         DriverBug::SoftpipeTileCache,
         DriverBug::SoftpipeSnormBlend
