@@ -117,3 +117,32 @@ fn rectangle_beyond_the_destination_is_clipped_by_the_draw_module() {
     ];
     assert_eq!(got, measured);
 }
+
+/// Through the executor, NEAREST, into the default framebuffer (a pbuffer softpipe keeps
+/// top-down) from a framebuffer object's texture (bottom-up): the conformance scenes'
+/// read-backs, measured (in session 23 neither has a profile finding on gl-softpipe; 16 -> 6 by
+/// 8 -> 3 had one before softpipe's NEAREST followed its interpolated coordinate). Green varies
+/// with y alone.
+#[test]
+fn a_nearest_blit_to_the_window_system_buffer_flips_rows_as_softpipe_does() {
+    let greens = |name: &str| -> Vec<f64> {
+        let s = umbra_cases::conformance::blit::all()
+            .into_iter()
+            .find(|s| s.name == name)
+            .unwrap_or_else(|| panic!("no scene {name}"));
+        let p = umbra_oracle::predict(&s, Model::profile(Driver::Softpipe));
+        let plane = &p.readbacks.last().expect("a read-back").plane;
+        (0..plane.height)
+            .map(|y| {
+                let t = plane.texel(1, y);
+                assert!(t.is_exact(), "{name} (1, {y}): {t:?}");
+                t.hull()[1].lo
+            })
+            .collect()
+    };
+    assert_eq!(greens("blit-nearest-2x-down"), [48.0, 112.0, 176.0, 240.0]);
+    assert_eq!(
+        greens("blit-nearest-16-to-6-by-8-to-3"),
+        [48.0, 112.0, 208.0, 0.0]
+    );
+}
