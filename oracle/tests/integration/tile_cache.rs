@@ -78,6 +78,26 @@ fn a_command_that_changes_nothing_leaves_the_cache_held() {
 }
 
 #[test]
+fn an_empty_blit_leaves_the_cache_held() {
+    // The clipped-blit scene with a destination of zero width or zero height inside the
+    // buffer: Mesa blits nothing, so softpipe blends the held 1.5 (measured: both variants have
+    // no profile finding on gl-softpipe, session 23).
+    let s = corpus_scene("measured-softpipe-clipped-blit-keeps-held-clear.ron");
+    for dst in [[1, 0, 1, 2], [0, 1, 2, 1]] {
+        let mut empty = s.clone();
+        let Command::Blit(b) = &mut empty.commands[1] else {
+            panic!("the scene's second command is its blit");
+        };
+        b.dst = dst;
+        assert_eq!(
+            first_texel(&empty, Model::profile(Driver::Softpipe))[1],
+            255.0,
+            "{dst:?}"
+        );
+    }
+}
+
+#[test]
 fn a_one_aspect_depth_stencil_clear_flushes_the_cache() {
     // The same after a stencil-only clear between the colour clear and the draw: softpipe maps
     // the depth/stencil image to clear one aspect, which writes the colour tiles back
