@@ -78,22 +78,30 @@ fn a_command_that_changes_nothing_leaves_the_cache_held() {
 }
 
 #[test]
-fn an_empty_blit_leaves_the_cache_held() {
-    // The clipped-blit scene with a destination of zero width or zero height inside the
-    // buffer: Mesa blits nothing, so softpipe blends the held 1.5 (measured: both variants have
-    // no profile finding on gl-softpipe, session 23).
+fn an_empty_or_wholly_outside_blit_leaves_the_cache_held() {
+    // The clipped-blit scene's 2x2 blit with a destination of zero width or zero height, one
+    // wholly beyond each side of the buffer, or a source wholly beyond its right side: Mesa
+    // blits nothing, so softpipe blends the held 1.5 (measured: no variant has a profile
+    // finding on gl-softpipe, session 23).
     let s = corpus_scene("measured-softpipe-clipped-blit-keeps-held-clear.ron");
-    for dst in [[1, 0, 1, 2], [0, 1, 2, 1]] {
+    let whole = [0, 0, 2, 2];
+    let variants = [
+        (whole, [1, 0, 1, 2]),
+        (whole, [0, 1, 2, 1]),
+        (whole, [3, 0, 5, 2]),
+        (whole, [0, 3, 2, 5]),
+        (whole, [-3, 0, -1, 2]),
+        (whole, [0, -3, 2, -1]),
+        ([3, 0, 5, 2], whole),
+    ];
+    for (src, dst) in variants {
         let mut empty = s.clone();
         let Command::Blit(b) = &mut empty.commands[1] else {
             panic!("the scene's second command is its blit");
         };
-        b.dst = dst;
-        assert_eq!(
-            first_texel(&empty, Model::profile(Driver::Softpipe))[1],
-            255.0,
-            "{dst:?}"
-        );
+        (b.src, b.dst) = (src, dst);
+        let green = first_texel(&empty, Model::profile(Driver::Softpipe))[1];
+        assert_eq!(green, 255.0, "{src:?} -> {dst:?}");
     }
 }
 
