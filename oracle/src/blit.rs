@@ -763,7 +763,7 @@ impl Job<'_> {
                     rules = rules.with(Rule::TexelSelection);
                 }
                 // The floating-point u moved a weight or a cell.
-                if (spec_cells(tx, false), spec_cells(ty, false)) != (xs.clone(), ys.clone()) {
+                if scaled && (spec_cells(tx, false) != xs || spec_cells(ty, false) != ys) {
                     rules = rules.with(Rule::FloatPrecision);
                 }
                 // GL 4.6 §2.3.4.1: a float format's taps mixed by a fractional weight are mixed
@@ -833,9 +833,9 @@ fn spec_cells(t: Ratio, scaled: bool) -> SmallVec<[(i64, Range); 2]> {
     let grid = (1u32 << MIN_SUBTEXEL_BITS) as f64;
     let (k, f) = (t.floor(), t.fract());
     let rounded = Range::new((f * grid).floor() / grid, (f * grid).ceil() / grid);
-    let u = (t.num as f64 / t.den as f64 + 0.5).abs();
+    let u = u_of(t);
     let delta = if scaled {
-        crate::interpolate::FLOAT_ACCURACY * u
+        crate::interpolate::FLOAT_ACCURACY * (u.num as f64 / u.den as f64).abs()
     } else {
         0.0
     };

@@ -713,10 +713,8 @@ impl Executor<'_> {
             let image = self.memory.image(*s);
             (w.min(image.width), h.min(image.height))
         });
-        // The rows the driver keeps each framebuffer in (a size is not needed to tell).
         let top_down = |fb: FramebufferRef| {
-            let rows = crate::transform::driver_rows(self.model, fb == FramebufferRef::Default, 0);
-            matches!(rows, crate::transform::Rows::TopDown { .. })
+            crate::transform::runs_top_down(self.model, fb == FramebufferRef::Default)
         };
         let mut frame = blit::Frame {
             read: framebuffer::size(scene, &self.memory, read),

@@ -11,9 +11,13 @@
 
 use std::collections::HashMap;
 
-use umbra_cases::ir::{BlendState, Blit, ChannelType, Clear, Command, FramebufferRef};
+use umbra_cases::ir::{
+    BlendState, Blit, ChannelType, Clear, Command, FramebufferRef, FramebufferStatus,
+};
 
 use crate::blend::{snorm, softpipe};
+use crate::blit::Axis;
+use crate::completeness;
 use crate::convert::{
     half, snorm_read_reciprocal, snorm_softpipe, unorm_read_reciprocal, unorm_rne,
 };
@@ -132,19 +136,33 @@ pub fn writes_back_after(c: &Command, stencil_write_mask: u32) -> bool {
 
 /// The softpipe profile's use of the cache.
 impl Executor<'_> {
-    /// Whether Mesa clips blit `b` to nothing before softpipe sees it: a rectangle with no pixel
-    /// inside its framebuffer (measured: such a blit between a clear and a blend of a 1x1
-    /// default framebuffer leaves the held clear, gen-1-403 of seed 1), so it writes nothing
-    /// back.
+    /// Whether blit `b` never reaches softpipe, so that it writes nothing back: Mesa refuses it
+    /// on an incomplete framebuffer (INVALID_FRAMEBUFFER_OPERATION; measured: blits from a
+    /// framebuffer with no attachment in seed 1's gen-1-123 and gen-1-361 leave the held
+    /// clear), or clips it to nothing, a rectangle with no pixel inside its framebuffer
+    /// (measured: such a blit between a clear and a blend of a 1x1 default framebuffer leaves
+    /// the held clear, gen-1-403 of seed 1).
     pub(crate) fn blit_clipped_away(&self, b: &Blit) -> bool {
-        let outside = |r: [i32; 4], (w, h): (u32, u32)| {
-            let (x0, x1) = (r[0].min(r[2]), r[0].max(r[2]));
-            let (y0, y1) = (r[1].min(r[3]), r[1].max(r[3]));
-            x1 <= 0 || y1 <= 0 || x0 >= w as i32 || y0 >= h as i32 || x0 == x1 || y0 == y1
+        let (read, draw) = (self.ctx.read_framebuffer, self.ctx.draw_framebuffer);
+        let complete = |fb| {
+            completeness::status(self.model, self.scene, fb)
+                .iter()
+                .all(|s| *s == FramebufferStatus::Complete)
         };
-        let size = |fb| framebuffer::size(self.scene, &self.memory, fb);
-        outside(b.dst, size(self.ctx.draw_framebuffer))
-            || outside(b.src, size(self.ctx.read_framebuffer))
+        if !complete(read) || !complete(draw) {
+            return true;
+        }
+        let ax = Axis::new(b.src[0], b.src[2], b.dst[0], b.dst[2]);
+        let ay = Axis::new(b.src[1], b.src[3], b.dst[1], b.dst[3]);
+        let misses = |(lo, hi): (i64, i64), extent: u32| hi <= 0 || lo >= extent as i64;
+        let (dw, dh) = framebuffer::size(self.scene, &self.memory, draw);
+        let (rw, rh) = framebuffer::size(self.scene, &self.memory, read);
+        ax.is_empty()
+            || ay.is_empty()
+            || misses(ax.dst_span(), dw)
+            || misses(ay.dst_span(), dh)
+            || misses(ax.src_span(), rw)
+            || misses(ay.src_span(), rh)
     }
 
     /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM, SNORM or
@@ -246,7 +264,8 @@ impl Executor<'_> {
             // Measured: binary32 to binary16 truncates (convert.rs).
             _ => half::round_toward_zero(v as f64),
         };
-        let (lo, hi) = (held(src.map(|r| r.lo)), held(src.map(|r| r.hi)));
+        let lo = held(src.map(|r| r.lo));
+        let hi = if exact { lo } else { held(src.map(|r| r.hi)) };
         if exact {
             let size = self.size(id);
             self.tile_cache.set(id, size, x, y, lo);

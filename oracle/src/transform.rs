@@ -132,10 +132,16 @@ pub enum Rows {
 /// inverts the viewport for them (st_atom_viewport.c); FBO images are bottom row first. Measured:
 /// llvmpipe's and zink's depth on the pbuffer matches planes set up top-down, bit for bit.
 pub fn driver_rows(model: Model, default_framebuffer: bool, height: u32) -> Rows {
-    match (model.api, default_framebuffer) {
-        (Api::Vulkan, _) | (Api::Gl, true) => Rows::TopDown { height },
-        (Api::Gl, false) => Rows::BottomUp,
+    if runs_top_down(model, default_framebuffer) {
+        Rows::TopDown { height }
+    } else {
+        Rows::BottomUp
     }
+}
+
+/// Whether [`driver_rows`] runs top-down: Vulkan's images and GL's window-system buffers.
+pub fn runs_top_down(model: Model, default_framebuffer: bool) -> bool {
+    model.api == Api::Vulkan || default_framebuffer
 }
 
 /// Window y of `v` as a driver computes it when its rows run top-down: the viewport inverted,

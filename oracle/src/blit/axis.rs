@@ -93,6 +93,11 @@ impl Axis {
         (self.d0.min(self.d1), self.d0.max(self.d1))
     }
 
+    /// Source texels `[lo, hi)` the rectangle covers.
+    pub fn src_span(self) -> (i64, i64) {
+        (self.s0.min(self.s1), self.s0.max(self.s1))
+    }
+
     /// Source texels `[lo, hi]` of the source rectangle inside a buffer of `extent` texels
     /// (the optional LINEAR rectangle clamp).
     pub fn src_clamp(self, extent: u32) -> (i64, i64) {

@@ -817,7 +817,8 @@ fn a_float_linear_blit_of_equal_taps_is_exact() {
 
 #[test]
 fn softpipe_takes_a_scaled_nearest_blits_texel_from_its_interpolated_coordinate() {
-    // 8x8 -> [7, 3, 15, 15], pixel (7, 13): u = 7/12 (texel 0), v = (13 + 1/2 - 3) 8/12 = 7,
+    // 8x8 -> [7, 3, 15, 15], pixel (7, 13): x unscaled, u = 1/2 (texel 0); v = (13 + 1/2 - 3)
+    // 8/12 = 7,
     // a boundary: floor(v) is row 7 (green 56), as llvmpipe and zink read; softpipe's binary32
     // coordinate (blit.rs module docs) falls just below it, row 6 (green 48): measured, the
     // corpus scene has no profile finding on gl-softpipe, gl-llvmpipe or gl-zink.

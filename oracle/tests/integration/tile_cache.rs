@@ -103,6 +103,23 @@ fn an_empty_or_wholly_outside_blit_leaves_the_cache_held() {
         let green = first_texel(&empty, Model::profile(Driver::Softpipe))[1];
         assert_eq!(green, 255.0, "{src:?} -> {dst:?}");
     }
+    // A whole-buffer blit from a framebuffer with no attachment: Mesa refuses it
+    // (INVALID_FRAMEBUFFER_OPERATION), so softpipe never sees it (measured: seed 1's gen-1-123
+    // and gen-1-361 do this and have no profile finding on gl-softpipe, session 23).
+    let mut refused = s.clone();
+    refused.framebuffers.push(kit::fbo(vec![]));
+    let Command::Blit(b) = &mut refused.commands[1] else {
+        panic!("the scene's second command is its blit");
+    };
+    (b.src, b.dst) = (whole, whole);
+    refused
+        .commands
+        .insert(1, Command::BindReadFramebuffer(FramebufferRef::Fbo(0)));
+    refused
+        .commands
+        .insert(3, Command::BindReadFramebuffer(FramebufferRef::Default));
+    let green = first_texel(&refused, Model::profile(Driver::Softpipe))[1];
+    assert_eq!(green, 255.0);
 }
 
 #[test]
