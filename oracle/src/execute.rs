@@ -723,13 +723,18 @@ impl Executor<'_> {
             overlap: None,
             top_down: (top_down(read), top_down(draw)),
         };
+        // GL 4.6 §18.3.1: where source and destination are one buffer and the rectangles
+        // overlap, "the result of the blit operation" is undefined: in spec mode every buffer
+        // the blit writes, not only the overlapping one (profiles model each driver's copy).
+        let overlaps = blit::rects_overlap(b.src, b.dst);
+        let undefined = overlaps && self.model.is_spec() && jobs.iter().any(|(s, d, _)| s == d);
         for (src, dst, aspect) in jobs {
             let Some(source) = self.memory.image(src).plane(aspect).cloned() else {
                 continue;
             };
-            frame.overlap =
-                (src == dst && blit::rects_overlap(b.src, b.dst)).then(|| self.overlap(dst, b));
-            if frame.overlap.is_some() {
+            let itself = src == dst && overlaps;
+            frame.overlap = (itself || undefined).then(|| self.overlap(dst, b));
+            if itself {
                 let (src, dst) = (b.src, b.dst);
                 self.lint(i, LintKind::BlitOverlap { src, dst });
             }
@@ -740,7 +745,7 @@ impl Executor<'_> {
                     model, &source, b.src, target, b.dst, b.filter, scissor, frame,
                 );
             }
-            self.trace_blit(i, b, (src, dst), aspect);
+            self.trace_blit(i, b, (src, dst), aspect, frame.overlap);
         }
         // GL 4.6 §2.4: a blit is a rendering command (§9.4.2 applies to it).
         self.undefined_outside_intersection();

@@ -80,7 +80,7 @@ impl Rule {
             Rule::UndefinedContents => "GL 4.6 §8.5: storage never written has undefined contents",
             Rule::Unmodelled => "outside what the oracle models (see the lint)",
             Rule::ClippedVertex => "GL 4.6 §13.7: a vertex made by clipping is snapped like any other; coverage near a clipped edge and the clipped depth depend on where",
-            Rule::BlitOverlap => "GL 4.6 §18.3.1: blit within one buffer with overlapping rectangles, undefined",
+            Rule::BlitOverlap => "GL 4.6 §18.3.1: blit overlapping itself in one buffer, undefined in every buffer it writes",
         }
     }
 }

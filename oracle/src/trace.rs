@@ -548,9 +548,11 @@ impl Executor<'_> {
         b: &Blit,
         (src, dst): (ImageId, ImageId),
         aspect: Aspect,
+        overlap: Option<crate::blit::Overlap>,
     ) {
         for i in 0..self.trace_pixels.len() {
-            self.trace_blit_at(command, b, (src, dst), aspect, self.trace_pixels[i]);
+            let at = self.trace_pixels[i];
+            self.trace_blit_at(command, b, (src, dst), aspect, overlap, at);
         }
     }
 
@@ -560,6 +562,7 @@ impl Executor<'_> {
         b: &Blit,
         (src, dst): (ImageId, ImageId),
         aspect: Aspect,
+        overlap: Option<crate::blit::Overlap>,
         (x, y): (u32, u32),
     ) {
         let ax = Axis::new(b.src[0], b.src[2], b.dst[0], b.dst[2]);
@@ -589,11 +592,15 @@ impl Executor<'_> {
         };
         let (sf, df) = (self.format_of(src), self.format_of(dst));
         let copy = !ax.is_scaled() && !ay.is_scaled();
-        let overlap = (src == dst && crate::blit::rects_overlap(b.src, b.dst)).then(|| {
-            let o = self.overlap(dst, b);
+        let overlap = overlap.map(|o| {
             let width = self.memory.image(dst).width;
             let read = crate::blit::overlap_read(self.model, o, ax, ay, b.filter, width);
-            format!("; overlapping itself: {}", read.describe(o.rows))
+            let what = if src == dst {
+                "overlapping itself"
+            } else {
+                "overlapping itself in another buffer"
+            };
+            format!("; {what}: {}", read.describe(o.rows))
         });
         let lines = vec![
             format!(

@@ -97,6 +97,33 @@ fn overlapping(what: &str, src: [i32; 4], dst: [i32; 4], filter: Filter) -> Scen
     s
 }
 
+/// The pattern blitted within texture 0 (shifted right 2) through draw buffers 0 and 1 of a
+/// framebuffer whose COLOR1 is texture 1 (cleared blue): draw buffer 0 writes texture 1 from the
+/// untouched source, draw buffer 1 overlaps. The blit's whole result is undefined (§18.3.1), so
+/// texture 1's destination is too, although it overlaps nothing.
+fn overlapping_through_two_draw_buffers() -> Scene {
+    let (mut s, mut c) = with_pattern("blit-overlapping-itself-every-draw-buffer-undefined");
+    s.textures.push(texture(Format::Rgba8, W, H, 1));
+    s.framebuffers.push(texture_fbo(1, 0));
+    let other = s.framebuffers.len() as u32 - 1;
+    s.framebuffers.push(fbo(vec![
+        (AttachmentPoint::Color(0), tex(0, 0)),
+        (AttachmentPoint::Color(1), tex(1, 0)),
+    ]));
+    let both = s.framebuffers.len() as u32 - 1;
+    c.extend([
+        Command::BindFramebuffer(FramebufferRef::Fbo(other)),
+        clear(Some(BLUE), None, None),
+        Command::BindFramebuffer(FramebufferRef::Fbo(both)),
+        Command::ReadBuffer(ColorBuffer::Attachment(0)),
+        Command::DrawBuffers(vec![ColorBuffer::Attachment(1), ColorBuffer::Attachment(0)]),
+        color_blit([0, 0, 6, 8], [2, 0, 8, 8], Filter::Nearest),
+    ]);
+    c.extend(read_color(ColorBuffer::Attachment(1)));
+    s.commands = c;
+    s
+}
+
 /// Every scene of the family.
 pub fn all() -> Vec<Scene> {
     vec![
@@ -110,5 +137,6 @@ pub fn all() -> Vec<Scene> {
             [0, 0, 8, 8],
             Filter::Linear,
         ),
+        overlapping_through_two_draw_buffers(),
     ]
 }

@@ -203,6 +203,55 @@ fn the_draw_framebuffer_scene_is_undefined_beyond_the_intersection_in_spec_mode(
     );
 }
 
+/// The pattern's 0/1 colour at `(x, y)` in UNORM8 (blit_frames.rs).
+fn pattern_rgba8(x: u32, y: u32) -> [f64; 4] {
+    let k = (5 * x + 3 * y) % 7 + 1;
+    let c = [0, 1, 2].map(|b| ((k >> b) & 1) as f64 * 255.0);
+    [c[0], c[1], c[2], 255.0]
+}
+
+/// GL 4.6 §18.3.1: "the result of the blit operation" is undefined, not only the buffer that
+/// overlaps: draw buffer 0 (texture 1) is written first, from the untouched source, and spec
+/// mode still admits anything there. The drivers copy it (the profile's shifted pattern).
+#[test]
+fn an_overlapping_blit_leaves_every_draw_buffer_undefined_in_spec_mode() {
+    let s = family_scene("blit-overlapping-itself-every-draw-buffer-undefined");
+    let spec = predict(&s, Model::GL_SPEC);
+    let plane = &spec.readbacks[0].plane;
+    let anything = [123.0, 45.0, 6.0, 7.0];
+    for y in 0..8 {
+        for x in 0..2 {
+            let t = plane.texel(x, y);
+            assert!(
+                t.is_exact() && t.admits(&[0.0, 0.0, 255.0, 255.0], 4),
+                "{t:?}"
+            );
+        }
+        for x in 2..8 {
+            let t = plane.texel(x, y);
+            assert!(t.rules.contains(Rule::BlitOverlap), "({x}, {y}) {t:?}");
+            assert!(t.admits(&anything, 4), "({x}, {y}) {t:?}");
+        }
+    }
+    // The trace of texture 1's pixel says why it is open.
+    let traced = explain(&s, Model::GL_SPEC, 4, 4);
+    let text: Vec<&str> = traced.trace.iter().map(|e| e.text.as_str()).collect();
+    assert!(
+        text.iter()
+            .any(|t| t.contains("overlapping itself in another buffer: undefined")),
+        "{text:?}"
+    );
+    let llvmpipe = predict(&s, Model::profile(Driver::Llvmpipe));
+    let copied = &llvmpipe.readbacks[0].plane;
+    for y in 0..8 {
+        for x in 2..8 {
+            let t = copied.texel(x, y);
+            assert!(t.is_exact(), "{t:?}");
+            assert!(t.admits(&pattern_rgba8(x - 2, y), 4), "({x}, {y}) {t:?}");
+        }
+    }
+}
+
 #[test]
 fn profiles_copy_an_overlapping_blit_first() {
     let llvmpipe = Model::profile(Driver::Llvmpipe);
