@@ -804,6 +804,41 @@ fn a_normalized_blit_to_another_fixed_point_format_keeps_its_conversion() {
 }
 
 #[test]
+fn a_spec_linear_weight_may_be_rounded_either_way_to_four_subtexel_bits() {
+    // Taps 0 and 255 (RGBA8), 2 -> 5: pixel 1's u is 0.6, so the weight on texel 1 is 0.1, off
+    // the 1/16 grid (GL 4.6 §8.14.2 lets it be rounded to 1/16 or 2/16, MIN_SUBTEXEL_BITS = 4):
+    // 255 w spans 15.94..31.88 before conversion, not just 25.5's neighbours.
+    let s = two_texel_blit("Rgba8", "Rgba8", 0.0, 1.0, "Linear", "(0, 0, 5, 1)");
+    let p = umbra_oracle::predict(&s, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(1, 0).clone();
+    for r in [16.0, 25.0, 26.0, 31.0] {
+        assert!(t.admits(&[r, r, r, 255.0], 4), "{r}: {t:?}");
+    }
+    for r in [14.0, 33.0] {
+        assert!(!t.admits(&[r, r, r, 255.0], 4), "{r}: {t:?}");
+    }
+}
+
+#[test]
+fn a_float_linear_blit_at_a_texel_centre_reads_that_texel_within_float_accuracy() {
+    // 2x1 -> 2x2 into RGBA32F: y scaled, so u carries float error on x too (GL 4.6 §2.3.4.1).
+    // Pixel 0's x sits on texel 0's centre: u within 1e-5 |u| of 1/2 may fall in the cell to
+    // its left (texel 0 clamped twice) or its own (texel 0 with a weight under 1e-5 on texel
+    // 1), never in the cell to its right (texel 1); the mix is then accurate to 1e-5 |a|.
+    let (a, b) = (0.3f32, 0.7f32);
+    let s = two_texel_blit("Rgba32f", "Rgba32f", a, b, "Linear", "(0, 0, 2, 2)");
+    let p = umbra_oracle::predict(&s, Model::GL_SPEC);
+    let t = p.readbacks[0].plane.texel(0, 0).clone();
+    let red = t.hull()[0];
+    assert!(red.contains(a as f64), "{t:?}");
+    assert!(
+        red.lo >= a as f64 - 1e-5 && red.hi <= a as f64 + 1e-5,
+        "{t:?}"
+    );
+    assert!(!t.admits(&[b as f64, b as f64, b as f64, 1.0], 4), "{t:?}");
+}
+
+#[test]
 fn a_float_linear_blit_of_equal_taps_is_exact() {
     // Both texels 0.3, scaled 2x: every pixel mixes 0.3 with 0.3, exactly 0.3 in any
     // floating-point arithmetic.
