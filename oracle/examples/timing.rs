@@ -2,10 +2,10 @@
 //! 1), per model, best of a few rounds: a quick look at what `umbra bench` reports as "oracle
 //! ms", without building the GPU backends. `--effects`: the lecture's effect scenes at 64x64
 //! instead, with each scene's time; `--each`: each scene's time whatever the scenes (the slow
-//! ones are where the time goes).
+//! ones are where the time goes); `--scene NAME` (repeatable): only those scenes (to profile one).
 //!
 //! `cargo run --release -p umbra-oracle --example timing -- [--cases N] [--rounds R] [--effects]
-//! [--each] [MODEL...]`
+//! [--each] [--scene NAME]... [MODEL...]`
 
 use std::time::Instant;
 
@@ -21,6 +21,7 @@ fn model(name: &str) -> Option<Model> {
 fn main() -> Result<(), String> {
     let (mut cases, mut rounds, mut names) = (1000, 3, Vec::new());
     let (mut effects, mut each) = (false, false);
+    let mut only = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut number = |what: &str| -> Result<usize, String> {
@@ -33,17 +34,21 @@ fn main() -> Result<(), String> {
             "--rounds" => rounds = number("--rounds")?,
             "--effects" => effects = true,
             "--each" => each = true,
+            "--scene" => only.push(args.next().ok_or("--scene needs a name")?),
             _ => names.push(a),
         }
     }
     if names.is_empty() {
         names = vec!["spec".into(), "llvmpipe".into()];
     }
-    let scenes = if effects {
+    let mut scenes = if effects {
         umbra_cases::scenes::effects::all(64)
     } else {
         umbra_cases::strategy::generate(1, cases)
     };
+    if !only.is_empty() {
+        scenes.retain(|s| only.contains(&s.name));
+    }
     let mut total = 0.0;
     for name in &names {
         let m = model(name).ok_or(format!("unknown model {name}"))?;

@@ -2,6 +2,7 @@
 //! a depth sample and a stencil value that hold together. The planes keep each aspect's values
 //! (the marginals of the outcomes); [`JointRecord`]s keep the tuples where they are correlated.
 
+use std::collections::hash_map::Entry;
 use std::hash::Hasher;
 
 use rustc_hash::{FxHashMap, FxHasher};
@@ -110,6 +111,19 @@ pub fn read(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
     match valid_record(memory, targets, x, y) {
         Some(record) => record.outcomes.clone(),
         None => product(memory, targets, x, y),
+    }
+}
+
+/// [`read`] for a fragment that will [`store`] the pixel's outcomes again: a valid record's
+/// outcomes are moved out, not copied (the record stays, emptied, until `store` replaces or
+/// removes it; nothing reads the pixel in between).
+pub fn take(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
+    if valid_record(memory, targets, x, y).is_none() {
+        return product(memory, targets, x, y);
+    }
+    match memory.joint.get_mut(&(x, y)) {
+        Some(record) => std::mem::take(&mut record.outcomes),
+        None => unreachable!("a valid record is in the table"),
     }
 }
 
@@ -277,12 +291,12 @@ pub const LINEAR_DISTINCT: usize = 8;
 
 /// [`push_unique`] of every outcome of `items`, in order: the same set, in the same order.
 pub fn extend_unique(set: &mut Outcomes, items: impl ExactSizeIterator<Item = PixelOutcome>) {
+    // Room for every item at once: growing by doubling copies each ~300-byte outcome again.
+    set.reserve(items.len());
     if set.len() + items.len() <= LINEAR_DISTINCT {
         items.for_each(|o| push_unique(set, o));
         return;
     }
-    // Room for every item at once: growing by doubling copies each ~300-byte outcome again.
-    set.reserve(items.len());
     extend_hashed(set, items, value_hash, same_outcome, |kept, o| {
         kept.why = kept.why.union(o.why)
     });
@@ -397,15 +411,28 @@ fn same_values(a: &PixelOutcome, b: &PixelOutcome) -> bool {
 }
 
 /// Keeps `outcomes` as the pixel's joint record when they are several (and not too many),
-/// else forgets any record of the pixel.
-pub fn store(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32, outcomes: &[PixelOutcome]) {
+/// else forgets any record of the pixel. The pixel's record, if it has one, is rewritten in
+/// place.
+pub fn store(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32, outcomes: Outcomes) {
     if outcomes.len() > 1 && outcomes.len() <= MAX_OUTCOMES {
-        let record = JointRecord {
-            targets: targets.clone(),
-            stamps: stamps(memory, targets),
-            outcomes: outcomes.iter().cloned().collect(),
-        };
-        memory.joint.insert((x, y), record);
+        let stamps = stamps(memory, targets);
+        match memory.joint.entry((x, y)) {
+            Entry::Occupied(mut e) => {
+                let record = e.get_mut();
+                if record.targets != *targets {
+                    record.targets = targets.clone();
+                }
+                record.stamps = stamps;
+                record.outcomes = outcomes;
+            }
+            Entry::Vacant(e) => {
+                e.insert(JointRecord {
+                    targets: targets.clone(),
+                    stamps,
+                    outcomes,
+                });
+            }
+        }
     } else if !memory.joint.is_empty() {
         memory.joint.remove(&(x, y));
     }

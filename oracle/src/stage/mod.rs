@@ -166,7 +166,7 @@ impl Executor<'_> {
             lanes[0].untested();
             outcome::Outcomes::new()
         } else {
-            let before = outcome::read(&self.memory, &targets.set, x, y);
+            let before = outcome::take(&mut self.memory, &targets.set, x, y);
             existence::split(before, f, pair, lanes)
         };
         self.stencil_compare(&mut record, lanes);
@@ -187,7 +187,14 @@ impl Executor<'_> {
             };
             let after = std::slice::from_ref(&lanes[0].outcome);
             self.write_back(targets, (x, y), after, &record, (writes_color, changed));
-            outcome::store(&mut self.memory, &targets.set, x, y, after);
+            // One outcome: no record kept.
+            outcome::store(
+                &mut self.memory,
+                &targets.set,
+                x,
+                y,
+                outcome::Outcomes::new(),
+            );
         } else {
             outcome::extend_unique(&mut after, lanes.drain(..).map(|lane| lane.outcome));
             if let Some(role) = pair.filter(|r| !r.first) {
@@ -200,7 +207,7 @@ impl Executor<'_> {
                 &record,
                 (writes_color, Changed::ALL),
             );
-            outcome::store(&mut self.memory, &targets.set, x, y, &after);
+            outcome::store(&mut self.memory, &targets.set, x, y, after);
         }
         if let Some(notes) = record.notes {
             let tested = Tested {
