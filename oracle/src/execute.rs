@@ -650,15 +650,26 @@ impl Executor<'_> {
 
     /// glBlitFramebuffer (GL 4.6 §18.3.1): errors first, then each buffer.
     fn blit(&mut self, i: usize, b: &Blit) {
+        let (read, draw) = (self.ctx.read_framebuffer, self.ctx.draw_framebuffer);
+        if self.blit_invalid_operation(b) {
+            // An incomplete framebuffer's INVALID_FRAMEBUFFER_OPERATION applies as well.
+            self.fail(i, &[GlError::InvalidOperation], &[read, draw]);
+            return;
+        }
+        let blit = *b;
+        self.when_ready(i, &[read, draw], move |e| e.blit_pixels(i, &blit));
+    }
+
+    /// GL 4.6 §18.3.1: LINEAR is INVALID_OPERATION with depth or stencil, and so are depth or
+    /// stencil formats that differ when both buffers exist.
+    pub(crate) fn blit_invalid_operation(&self, b: &Blit) -> bool {
         let scene = self.scene;
         let (read, draw) = (self.ctx.read_framebuffer, self.ctx.draw_framebuffer);
-        // GL 4.6 §18.3.1: LINEAR is INVALID_OPERATION with depth or stencil, and so are depth
-        // or stencil formats that differ when both buffers exist.
         let mismatch = |src: Option<ImageId>, dst: Option<ImageId>| match (src, dst) {
             (Some(s), Some(d)) => self.memory.image(s).format != self.memory.image(d).format,
             _ => false,
         };
-        if (b.filter == Filter::Linear && (b.mask.depth || b.mask.stencil))
+        (b.filter == Filter::Linear && (b.mask.depth || b.mask.stencil))
             || (b.mask.depth
                 && mismatch(
                     framebuffer::depth_image(scene, read),
@@ -669,13 +680,6 @@ impl Executor<'_> {
                     framebuffer::stencil_image(scene, read),
                     framebuffer::stencil_image(scene, draw),
                 ))
-        {
-            // An incomplete framebuffer's INVALID_FRAMEBUFFER_OPERATION applies as well.
-            self.fail(i, &[GlError::InvalidOperation], &[read, draw]);
-            return;
-        }
-        let blit = *b;
-        self.when_ready(i, &[read, draw], move |e| e.blit_pixels(i, &blit));
     }
 
     fn blit_pixels(&mut self, i: usize, b: &Blit) {

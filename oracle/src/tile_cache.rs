@@ -139,9 +139,12 @@ impl Executor<'_> {
     /// Whether blit `b` never reaches softpipe, so that it writes nothing back: Mesa refuses it
     /// on an incomplete framebuffer (INVALID_FRAMEBUFFER_OPERATION; measured: blits from a
     /// framebuffer with no attachment in seed 1's gen-1-123 and gen-1-361 leave the held
-    /// clear), or clips it to nothing, a rectangle with no pixel inside its framebuffer
-    /// (measured: such a blit between a clear and a blend of a 1x1 default framebuffer leaves
-    /// the held clear, gen-1-403 of seed 1).
+    /// clear) or as an INVALID_OPERATION (measured: LINEAR with the depth or the stencil bit,
+    /// and depth formats that differ, each between a clear and a blend:
+    /// cases/corpus/measured-softpipe-refused-blit-keeps-held-clear.ron), or clips it to
+    /// nothing, a rectangle with no pixel inside its framebuffer (measured: such a blit between
+    /// a clear and a blend of a 1x1 default framebuffer leaves the held clear, gen-1-403 of
+    /// seed 1).
     pub(crate) fn blit_clipped_away(&self, b: &Blit) -> bool {
         let (read, draw) = (self.ctx.read_framebuffer, self.ctx.draw_framebuffer);
         let complete = |fb| {
@@ -149,7 +152,7 @@ impl Executor<'_> {
                 .iter()
                 .all(|s| *s == FramebufferStatus::Complete)
         };
-        if !complete(read) || !complete(draw) {
+        if !complete(read) || !complete(draw) || self.blit_invalid_operation(b) {
             return true;
         }
         let ax = Axis::new(b.src[0], b.src[2], b.dst[0], b.dst[2]);

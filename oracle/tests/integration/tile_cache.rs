@@ -123,6 +123,34 @@ fn an_empty_or_wholly_outside_blit_leaves_the_cache_held() {
 }
 
 #[test]
+fn a_blit_refused_as_an_invalid_operation_leaves_the_cache_held() {
+    // GL 4.6 §18.3.1's INVALID_OPERATION blits (LINEAR with the depth bit, with the stencil bit,
+    // depth formats that differ) between a clear of G 1.5 and the blend: Mesa refuses each
+    // before softpipe sees it, so every read-back blends the held 1.5: 255 (measured).
+    let s = corpus_scene("measured-softpipe-refused-blit-keeps-held-clear.ron");
+    let green = |m: Model| -> Vec<f64> {
+        let p = predict(&s, m);
+        assert_eq!(p.readbacks.len(), 3);
+        let t = |k: usize| p.readbacks[k].plane.texel(0, 0).alternatives[0].value[1].lo;
+        (0..3).map(t).collect()
+    };
+    assert_eq!(green(Model::profile(Driver::Softpipe)), [255.0; 3]);
+    assert_eq!(green(Model::profile(Driver::Llvmpipe)), [191.0; 3]);
+    // The same blits made valid (NEAREST, the depth formats alike) write the cache back.
+    let mut valid = s.clone();
+    valid.renderbuffers[5].format = Format::Depth24Stencil8;
+    for c in &mut valid.commands {
+        if let Command::Blit(b) = c {
+            b.filter = Filter::Nearest;
+        }
+    }
+    let p = predict(&valid, Model::profile(Driver::Softpipe));
+    for r in &p.readbacks {
+        assert_eq!(r.plane.texel(0, 0).alternatives[0].value[1].lo, 191.0);
+    }
+}
+
+#[test]
 fn a_one_aspect_depth_stencil_clear_flushes_the_cache() {
     // The same after a stencil-only clear between the colour clear and the draw: softpipe maps
     // the depth/stencil image to clear one aspect, which writes the colour tiles back
