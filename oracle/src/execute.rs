@@ -384,9 +384,10 @@ impl Executor<'_> {
         let flush_after =
             tile_cache::writes_back_after(c, stencil_mask) && self.tile_cache.is_dirty();
         let clipped_away = matches!(c, Command::Blit(b) if self.blit_clipped_away(b));
-        if tile_cache::writes_back(c, stencil_mask, self.ctx.draw_framebuffer) && !clipped_away {
+        if tile_cache::writes_back(c, stencil_mask) && !clipped_away {
             self.tile_cache.flush();
         }
+        self.set_tile_slots(c);
         match c {
             Command::BindDrawFramebuffer(fb) => {
                 self.ctx.draw_framebuffer = *fb;

@@ -2,18 +2,16 @@
 //! binary16 colour buffer's tiles are held as binary32 values while they are drawn to. A clear fills them with
 //! the clear colour as given (not clamped or converted); a fragment written without blending
 //! is held as the shader wrote it; blending reads and writes the held values. The buffer gets
-//! the converted values when the cache is flushed (a read-back, a blit, a framebuffer or
-//! draw-buffer change, a clear that maps a depth/stencil image: [`writes_back`],
-//! [`writes_back_after`]), which are the raw
+//! the converted values when the cache is flushed (a read-back, a blit, a clear that maps a
+//! depth/stencil image: [`writes_back`], [`writes_back_after`]; a slot's cache when the slot's
+//! image changes at the next draw or clear: [`Executor::set_tile_slots`]), which are the raw
 //! values the oracle stores all along. Reading held
 //! values, not stored ones, is a softpipe bug for values outside [0, 1] (GL 4.6 §17.3.6: blending
 //! reads the framebuffer) and within them a precision the spec allows.
 
 use std::collections::HashMap;
 
-use umbra_cases::ir::{
-    BlendState, Blit, ChannelType, Clear, Command, FramebufferRef, FramebufferStatus,
-};
+use umbra_cases::ir::{BlendState, Blit, ChannelType, Clear, Command, FramebufferStatus};
 
 use crate::blend::{snorm, softpipe};
 use crate::blit::Axis;
@@ -34,6 +32,9 @@ pub struct TileCache {
     /// softpipe has drawn or cleared since the last flush (its `dirty_render_cache`): only then
     /// does mapping a bound image write the cache back.
     dirty: bool,
+    /// The colour image of each slot as softpipe last had its framebuffer set (at the last
+    /// draw or clear): `None` before the first.
+    slots: Option<Vec<Option<ImageId>>>,
 }
 
 /// One image's held values: a slot per texel, row-major.
@@ -79,6 +80,23 @@ impl TileCache {
         self.dirty = false;
     }
 
+    /// softpipe's framebuffer set to colour images `slots` (sp_set_framebuffer_state): the
+    /// cache of each slot whose image changes is written back, the others keep what they hold.
+    pub fn set_slots(&mut self, slots: Vec<Option<ImageId>>) {
+        if let Some(old) = &self.slots {
+            let n = old.len().max(slots.len());
+            let at = |v: &[Option<ImageId>], i: usize| v.get(i).copied().flatten();
+            for i in 0..n {
+                if at(old, i) != at(&slots, i) {
+                    if let Some(id) = at(old, i) {
+                        self.held.remove(&id);
+                    }
+                }
+            }
+        }
+        self.slots = Some(slots);
+    }
+
     /// softpipe rendered (a draw, a clear, a blit or mipmap generation, which draw through
     /// its blitter) since the last flush.
     pub fn rendered(&mut self) {
@@ -101,23 +119,29 @@ fn maps_depth_stencil(clear: &Clear, stencil_write_mask: u32) -> bool {
     clear.depth.is_some() != clear.stencil.is_some() && !masked_stencil
 }
 
-/// Whether softpipe writes its cache back before command `c` (sp_tile_cache.c), `draw` being the
-/// bound draw framebuffer: when the framebuffer's surfaces change (binding the framebuffer
-/// already bound changes nothing: measured, a blend after a clear and a rebind of the default
-/// framebuffer reads the held clear, seed 4's gen-4-42), before a blit (one Mesa clips to
-/// nothing never reaches softpipe: [`Executor::blit_clipped_away`]) or mipmap generation reads
-/// images, before a read-back, and when a clear maps the depth/stencil image
+/// Whether softpipe writes its whole cache back before command `c` (sp_tile_cache.c): before a
+/// blit (one Mesa refuses or clips to nothing never reaches softpipe:
+/// [`Executor::blit_clipped_away`]) or mipmap generation reads images, before a read-back, and
+/// when a clear maps the depth/stencil image
 /// ([`maps_depth_stencil`]; measured: a stencil-only clear between a colour clear and a blend
 /// makes the blend read the stored colour). Such a clear also writes back after it: it clears
 /// colour first ([`writes_back_after`]).
-pub fn writes_back(c: &Command, stencil_write_mask: u32, draw: FramebufferRef) -> bool {
+pub fn writes_back(c: &Command, stencil_write_mask: u32) -> bool {
     match c {
-        Command::BindDrawFramebuffer(fb) | Command::BindFramebuffer(fb) => *fb != draw,
-        Command::DrawBuffers(_)
-        | Command::Blit(_)
-        | Command::GenerateMipmap(_)
-        | Command::ReadBack(_) => true,
+        Command::Blit(_) | Command::GenerateMipmap(_) | Command::ReadBack(_) => true,
         Command::Clear(clear) => maps_depth_stencil(clear, stencil_write_mask),
+        _ => false,
+    }
+}
+
+/// Whether command `c` sets softpipe's framebuffer (Mesa validates it lazily, at the next draw
+/// or clear; binds and glDrawBuffers only mark it changed): [`Executor::set_tile_slots`].
+pub fn sets_framebuffer(c: &Command) -> bool {
+    match c {
+        Command::Draw(_) => true,
+        Command::Clear(clear) => {
+            clear.color.is_some() || clear.depth.is_some() || clear.stencil.is_some()
+        }
         _ => false,
     }
 }
@@ -166,6 +190,28 @@ impl Executor<'_> {
             || misses(ay.dst_span(), dh)
             || misses(ax.src_span(), rw)
             || misses(ay.src_span(), rh)
+    }
+
+    /// Before a draw or clear on a complete framebuffer (`c`, [`sets_framebuffer`]): softpipe's
+    /// framebuffer set to the draw framebuffer's colour images, slot by slot, writing back the
+    /// cache of each slot whose image changed (measured: a bind of another framebuffer and back,
+    /// or glDrawBuffers that leaves the slots as they were, between a clear and a blend leaves
+    /// the held clear; cases/corpus/measured-softpipe-lazy-framebuffer-keeps-held-clear.ron).
+    pub(crate) fn set_tile_slots(&mut self, c: &Command) {
+        let draw = self.ctx.draw_framebuffer;
+        let complete = completeness::status(self.model, self.scene, draw)
+            .iter()
+            .all(|s| *s == FramebufferStatus::Complete);
+        if !self.model.has(DriverBug::SoftpipeTileCache) || !sets_framebuffer(c) || !complete {
+            return;
+        }
+        let slots = self
+            .ctx
+            .draw_buffers_of(draw)
+            .into_iter()
+            .map(|b| framebuffer::color_image(self.scene, draw, b))
+            .collect();
+        self.tile_cache.set_slots(slots);
     }
 
     /// True when softpipe's tile cache holds image `id`: the softpipe profile, UNORM, SNORM or

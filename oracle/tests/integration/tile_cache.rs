@@ -47,7 +47,9 @@ fn a_command_that_changes_nothing_leaves_the_cache_held() {
             191.0,
             "{file}"
         );
-        // A bind of another framebuffer, or a blit that writes, does write the cache back.
+        // A clear of another framebuffer bound in between (softpipe's framebuffer is set at
+        // it: tile_cache.rs set_tile_slots), or a blit that writes, does write the cache back
+        // (measured: /tmp scenes of session 24, 191 on gl-softpipe).
         let mut other = s.clone();
         other.commands[1] = match &s.commands[1] {
             Command::Blit(b) => Command::Blit(umbra_cases::ir::Blit {
@@ -65,9 +67,16 @@ fn a_command_that_changes_nothing_leaves_the_cache_held() {
                 levels: 1,
             });
             other.framebuffers.push(kit::texture_fbo(0, 0));
+            other.commands.insert(
+                2,
+                Command::Clear(Clear {
+                    color: Some([0.0; 4]),
+                    ..Clear::default()
+                }),
+            );
             other
                 .commands
-                .insert(2, Command::BindFramebuffer(FramebufferRef::Default));
+                .insert(3, Command::BindFramebuffer(FramebufferRef::Default));
         }
         assert_eq!(
             first_texel(&other, Model::profile(Driver::Softpipe))[1],
@@ -120,6 +129,27 @@ fn an_empty_or_wholly_outside_blit_leaves_the_cache_held() {
         .insert(3, Command::BindReadFramebuffer(FramebufferRef::Default));
     let green = first_texel(&refused, Model::profile(Driver::Softpipe))[1];
     assert_eq!(green, 255.0);
+}
+
+#[test]
+fn softpipe_sets_its_framebuffer_at_the_next_draw_or_clear() {
+    // Between a clear of G 1.5 and the blend: a bind of another framebuffer and back, or
+    // glDrawBuffers away and back, leaves softpipe's slots as they were, so it blends the held
+    // 1.5 (255); a clear of the other framebuffer in between sets the slot to it, which writes
+    // the first back (191). Measured on gl-softpipe; llvmpipe reads the stored 1.0 each time.
+    let s = corpus_scene("measured-softpipe-lazy-framebuffer-keeps-held-clear.ron");
+    let green = |m: Model| -> Vec<f64> {
+        let p = predict(&s, m);
+        let t = |r: &umbra_oracle::prediction::ExpectedReadback| {
+            r.plane.texel(0, 0).alternatives[0].value[1].lo
+        };
+        p.readbacks.iter().map(t).collect()
+    };
+    assert_eq!(
+        green(Model::profile(Driver::Softpipe)),
+        [255.0, 255.0, 191.0]
+    );
+    assert_eq!(green(Model::profile(Driver::Llvmpipe)), [191.0; 3]);
 }
 
 #[test]
