@@ -89,6 +89,7 @@
 
 mod axis;
 pub mod layout;
+mod rectangle;
 mod softpipe;
 
 use std::collections::hash_map::DefaultHasher;

@@ -1,0 +1,189 @@
+//! The rectangle Mesa draws for a blit through u_blitter (blit.rs module docs), as the softpipe
+//! profile follows it: st_cb_blit.c's rectangles in the driver's rows,
+//! u_blitter's four corners and texture coordinates, and the draw module's clip of a triangle
+//! reaching beyond the view volume.
+
+use super::{Axis, Job};
+
+/// The row `y` of the destination in the driver's rows (a top-down framebuffer's GL row `y` is
+/// its row `height - 1 - y`).
+pub(super) fn driver_row(job: &Job, y: i64) -> i64 {
+    if job.top_down.1 {
+        job.dst_size.1 as i64 - 1 - y
+    } else {
+        y
+    }
+}
+
+/// u_blitter's rectangle for `job`, corners in fan order: (d0, d0), (d1, d0), (d1, d1), (d0, d1)
+/// of the destination box run forwards, in the driver's rows.
+pub(super) fn corners(job: &Job) -> [BlitVertex; 4] {
+    let src = (job.src.width, job.src.height);
+    let dst = job.dst_size;
+    // st_cb_blit.c inverts y for a top-down framebuffer: `height - y`, in the driver's rows.
+    let invert = |v: i64, height: u32, on: bool| if on { height as i64 - v } else { v };
+    let (sd, dd) = job.top_down;
+    let ay = Axis {
+        s0: invert(job.ay.s0, src.1, sd),
+        s1: invert(job.ay.s1, src.1, sd),
+        d0: invert(job.ay.d0, dst.1, dd),
+        d1: invert(job.ay.d1, dst.1, dd),
+    };
+    let ax = job.ax;
+    // st_cb_blit.c: rectangles reversed on y in both swap ends, then the destination box runs
+    // forwards on each axis (the source box keeps the matching end, its extent maybe negative).
+    let ay = if ay.s0 > ay.s1 && ay.d0 > ay.d1 {
+        Axis {
+            s0: ay.s1,
+            s1: ay.s0,
+            d0: ay.d1,
+            d1: ay.d0,
+        }
+    } else {
+        ay
+    };
+    let forwards = |a: Axis| {
+        if a.d0 < a.d1 {
+            a
+        } else {
+            Axis {
+                s0: a.s1,
+                s1: a.s0,
+                d0: a.d1,
+                d1: a.d0,
+            }
+        }
+    };
+    let (ax, ay) = (forwards(ax), forwards(ay));
+    // u_blitter's get_texcoords: each source end divided by the level's size in binary32.
+    let tex = |v: i64, size: u32| v as f32 / size as f32;
+    let (s1, s2) = (tex(ax.s0, src.0), tex(ax.s1, src.0));
+    let (t1, t2) = (tex(ay.s0, src.1), tex(ay.s1, src.1));
+    // blitter_set_rectangle's clip position `v / size * 2 - 1`, and the draw module's viewport
+    // transform `p * (size / 2) + size / 2`, each operation rounded to binary32.
+    let ndc = |v: i64, size: u32| v as f32 / size as f32 * 2.0 - 1.0;
+    let window = |c: f32, size: u32| c * (0.5 * size as f32) + 0.5 * size as f32;
+    let corner = |dx: i64, dy: i64, st: [f32; 2]| {
+        let clip = [ndc(dx, dst.0), ndc(dy, dst.1)];
+        BlitVertex {
+            clip,
+            x: window(clip[0], dst.0),
+            y: window(clip[1], dst.1),
+            st,
+        }
+    };
+    [
+        corner(ax.d0, ay.d0, [s1, t1]),
+        corner(ax.d1, ay.d0, [s2, t1]),
+        corner(ax.d1, ay.d1, [s2, t2]),
+        corner(ax.d0, ay.d1, [s1, t2]),
+    ]
+}
+
+/// The rectangle drawn as a triangle fan: (v0, v1, v2) then (v0, v2, v3), each clipped to the
+/// view volume (draw_pipe_clip.c), in the order the driver receives them.
+pub(super) fn fan(v: [BlitVertex; 4], dst: (u32, u32)) -> Vec<[BlitVertex; 3]> {
+    [[v[0], v[1], v[2]], [v[0], v[2], v[3]]]
+        .into_iter()
+        .flat_map(|t| clip_triangle(t, dst))
+        .collect()
+}
+
+/// A vertex of u_blitter's rectangle: clip-space x and y (z is 0, w is 1), window x and y, and
+/// its texture coordinate.
+#[derive(Clone, Copy)]
+pub(super) struct BlitVertex {
+    pub clip: [f32; 2],
+    pub x: f32,
+    pub y: f32,
+    pub st: [f32; 2],
+}
+
+/// The draw module's distance of `v` to view-volume plane `p` (0: x <= w, 1: x >= -w, 2: y <= w,
+/// 3: y >= -w), its dot product summed in order; the z planes never clip a blit (z is 0).
+fn clip_dist(v: &BlitVertex, p: usize) -> f32 {
+    let n = [[-1.0f32, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]][p];
+    v.clip[0] * n[0] + v.clip[1] * n[1] + 1.0
+}
+
+/// draw_cliptest's clip mask: bit `p` where `v` lies outside plane `p` (no guard band).
+fn clip_mask(v: &BlitVertex) -> u32 {
+    (0..4)
+        .filter(|&p| {
+            let d = clip_dist(v, p);
+            d < 0.0 || d.is_nan()
+        })
+        .fold(0, |m, p| m | 1 << p)
+}
+
+/// draw_pipe_clip.c's interp: the vertex `t` of the way from `out` to `in`, its window position
+/// from the interpolated clip position, and (the blitter's texcoord is LINEAR) its texcoord at
+/// the window-space fraction recomputed on the first of x, y that differs.
+fn clip_interp(t: f32, out: &BlitVertex, inn: &BlitVertex, dst: (u32, u32)) -> BlitVertex {
+    let clip: [f32; 2] = std::array::from_fn(|k| out.clip[k] + t * (inn.clip[k] - out.clip[k]));
+    // The viewport transform `p * (1 / w) * scale + translate`, w being 1.
+    let window = |c: f32, size: u32| c * (0.5 * size as f32) + 0.5 * size as f32;
+    let tn = (0..2)
+        .find(|&k| inn.clip[k] != out.clip[k])
+        .map_or(t, |k| (clip[k] - out.clip[k]) / (inn.clip[k] - out.clip[k]));
+    BlitVertex {
+        clip,
+        x: window(clip[0], dst.0),
+        y: window(clip[1], dst.1),
+        st: std::array::from_fn(|c| out.st[c] + tn * (inn.st[c] - out.st[c])),
+    }
+}
+
+/// draw_pipe_clip.c's do_clip_tri: triangle `v` clipped plane by plane (lowest set bit of the
+/// vertices' masks first), then emitted as a fan `(p[i - 1], p[i], p[0])`; none when every
+/// vertex lies outside one plane, itself when none lies outside any.
+fn clip_triangle(v: [BlitVertex; 3], dst: (u32, u32)) -> Vec<[BlitVertex; 3]> {
+    let masks = v.map(|v| clip_mask(&v));
+    let mut todo = masks[0] | masks[1] | masks[2];
+    if todo == 0 {
+        return vec![v];
+    }
+    if masks[0] & masks[1] & masks[2] != 0 {
+        return Vec::new();
+    }
+    let mut poly = v.to_vec();
+    while todo != 0 && poly.len() >= 3 {
+        let p = todo.trailing_zeros() as usize;
+        todo &= !(1 << p);
+        let mut out = Vec::new();
+        let mut prev = poly[0];
+        let mut dp_prev = clip_dist(&prev, p);
+        for i in 1..=poly.len() {
+            let vert = poly[i % poly.len()];
+            let dp = clip_dist(&vert, p);
+            let crosses = if dp_prev >= 0.0 {
+                out.push(prev);
+                dp < 0.0
+            } else {
+                dp >= 0.0 || dp.is_nan()
+            };
+            if crosses {
+                let denom = dp - dp_prev;
+                // The fraction is taken from the vertex nearer the plane's far side.
+                let new = if dp < 0.0 {
+                    if -dp < dp_prev {
+                        clip_interp(dp / denom, &vert, &prev, dst)
+                    } else {
+                        clip_interp(-dp_prev / denom, &prev, &vert, dst)
+                    }
+                } else if -dp_prev < dp {
+                    clip_interp(-dp_prev / denom, &prev, &vert, dst)
+                } else {
+                    clip_interp(dp / denom, &vert, &prev, dst)
+                };
+                out.push(new);
+            }
+            prev = vert;
+            dp_prev = dp;
+        }
+        poly = out;
+    }
+    (2..poly.len().max(2))
+        .map(|i| [poly[i - 1], poly[i], poly[0]])
+        .collect()
+}
