@@ -36,8 +36,8 @@
 //! in-range pixels untouched and writes some out-of-range ones (clamped): measured, not modelled
 //! bit for bit; the GL profiles admit both for every pixel of such a blit (Rule::Unmodelled).
 //!
-//! Profiles (measured with /tmp C programs against Mesa 22.3.6; zink not reachable on this
-//! machine, assumed to share llvmpipe's blitter as it goes through lavapipe's llvmpipe):
+//! Profiles (measured with /tmp C programs against Mesa 22.3.6; zink, whose blit runs on
+//! lavapipe's llvmpipe, measured for LINEAR below and elsewhere assumed to share llvmpipe's):
 //! - NEAREST off ties: `floor(u)` on every driver (7200 1D and 12342 2D pixels, 0 mismatches).
 //! - NEAREST ties, llvmpipe/zink, on an axis where both rectangles are their whole buffers: the
 //!   blitter's quad is interpolated in binary32 from its far vertex, `k = fl(1 / D)`, `a0 =
@@ -48,9 +48,36 @@
 //!   coordinate (below), texel `floor(s * size)` clamped to the texture (sp_tex_sample.c). Seed
 //!   1's first 1000 generated cases on gl-softpipe: 5 scenes' profile findings gone (gen-1-486,
 //!   -578, -583, -773, -79), none new; seed 4's first 200: none left (gen-4-94 was one).
-//! - LINEAR, llvmpipe/zink, UNORM8 to UNORM8: `s = rne(u * 256) - 128` on the exact `u`, then
-//!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches). Other formats:
-//!   sampling.rs's binary32 filter on `fl(u)`.
+//! - LINEAR, llvmpipe/zink, from UNORM8: `s = rne(u * 256) - 128` on the exact `u`, then
+//!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches).
+//! - LINEAR, llvmpipe/zink, from any other format (RGBA8_SNORM, RGBA16F, RGBA32F), a blit scaled
+//!   on either axis: the chain to the sampled coordinate (gallivm.rs). The rectangle as for
+//!   softpipe (st_cb_blit.c, u_blitter, draw_pipe_clip.c; rectangle.rs), but draw_llvm.c's
+//!   viewport fuses its multiply-add, `fma(c, size / 2, size / 2)` (vertices the clip makes keep
+//!   the C pipeline's two roundings). Into an FBO: lp_setup_vbuf.c's fan, triangles (v0, v1, v2)
+//!   and (v0, v2, v3); lp_setup_tri.c snaps `fl(fl(x - 0.5) * 256)` to the nearest integer, a
+//!   negative fixed-point area swaps v0 and v1, edges `c = dcdx x_i - dcdy y_i` (+1 on a left
+//!   edge, or a bottom one: u_blitter's bottom_edge_rule), a pixel covered when every
+//!   `c + dcdy Y - dcdx X > 0` (so one triangle each). Into the window-system buffer (B8G8R8A8,
+//!   for which lp_state_derived.c permits the linear rasterizer: a guard band, no clip) the fan
+//!   is one rectangle (lp_setup_rect.c): the corners reordered as do_rect_ccw does, one plane over
+//!   (rv0, rv2, rv1), the pixel box `[(min + 255) >> 8, ((max + 255) >> 8) - 1]` on x, one more
+//!   unit on y. lp_state_setup.c's plane, every operation rounded: `ooa = 1 / (dx01 dy20 - dy01
+//!   dx20)`, `dadx = da01 dy20 ooa - da20 dy01 ooa`, `dady = da20 dx01 ooa - da01 dx20 ooa`,
+//!   `a0 = a_0 - (dadx (x_0 - 0.5) + dady (y_0 - 0.5))`; lp_bld_interp.c `fma(dady, y,
+//!   fma(dadx, x, a0))` at the pixel's integer position; lp_bld_sample_soa.c's CLAMP_TO_EDGE
+//!   `p = max(min(s * size, size) - 0.5, 0)`, texel `trunc(p)`, weight `p - trunc(p)`, lerps
+//!   fused (sampling.rs). Measured with a C program (EGL surfaceless) that fills RGBA8_SNORM,
+//!   RGBA16F and RGBA32F sources (up to 48x48) with random texels, blits random rectangles
+//!   (scaled up and down on either axis, mirrored) with GL_LINEAR into RGBA8, RGBA32F, RGBA16F
+//!   and RGB32F FBO textures (up to 64x64) holding random values, and compares every pixel of
+//!   the destination bit for bit with this chain in C: on llvmpipe 8000 blits, 1000 each plain,
+//!   scissored, reaching up to 8 pixels beyond the buffer, both, and the same four with half the
+//!   blits into the 64x48 pbuffer (RGBA8, top-down), 12584792 pixels, 0 mismatches (the previous
+//!   `fl(u)` model: 318628; into the pbuffer the two triangles instead of the rectangle: 30
+//!   mismatches in 500 blits); on zink 1200 blits (plain, scissored and outside, and both with
+//!   the pbuffer), 1923365 pixels, 0 mismatches (`fl(u)`: 40989; triangles into the pbuffer: 6 in
+//!   300).
 //! - LINEAR, softpipe, a blit scaled on either axis (u_blitter takes one scaled on neither as
 //!   NEAREST): the chain to the sampled coordinate, all binary32 without FMA. st_cb_blit.c
 //!   inverts y (`height - y`) for a top-down framebuffer, swaps the ends of both rectangles when
@@ -88,6 +115,7 @@
 //!   contracted into an FMA (no generated case tells the two apart).
 
 mod axis;
+mod gallivm;
 pub mod layout;
 mod rectangle;
 mod softpipe;
@@ -675,9 +703,16 @@ impl Job<'_> {
             } else {
                 (0, h as i64 - 1)
             };
-            let (v, mut r, raw) = if self.softpipe_blitter() {
-                // No other alternative: profiles never clamp to the rectangle.
-                match self.softpipe_linear(x, y) {
+            // No other alternative for the drawn blits: profiles never clamp to the rectangle.
+            let drawn = if self.softpipe_blitter() {
+                Some(self.softpipe_linear(x, y))
+            } else if self.gallivm_blitter() {
+                Some(self.gallivm_linear(x, y))
+            } else {
+                None
+            };
+            let (v, mut r, raw) = if let Some(drawn) = drawn {
+                match drawn {
                     Some((v, r)) => (v, r, false),
                     None => return vec![Read::Outside],
                 }
@@ -801,6 +836,9 @@ impl Job<'_> {
                         let cell = |t: Ratio| (t.floor(), t.fract() as f32);
                         (cell(tx), cell(ty))
                     } else {
+                        // Mesa's drivers reach here only with a blit scaled on neither axis
+                        // (texel centres, read exactly): a scaled one is drawn (softpipe.rs,
+                        // gallivm.rs).
                         let cell = |t: Ratio| f32_cell(u_of(t).to_f32());
                         (cell(tx), cell(ty))
                     };

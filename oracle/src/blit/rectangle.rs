@@ -1,9 +1,18 @@
-//! The rectangle Mesa draws for a blit through u_blitter (blit.rs module docs), as the softpipe
-//! profile follows it: st_cb_blit.c's rectangles in the driver's rows,
+//! The rectangle Mesa draws for a blit through u_blitter (blit.rs module docs), shared by the
+//! softpipe and gallivm (llvmpipe, zink) profiles: st_cb_blit.c's rectangles in the driver's rows,
 //! u_blitter's four corners and texture coordinates, and the draw module's clip of a triangle
 //! reaching beyond the view volume.
 
 use super::{Axis, Job};
+
+/// How the draw module maps a corner's clip position to the window: the C pipeline's
+/// `p * (size / 2) + size / 2`, two roundings (softpipe), or draw_llvm.c's viewport, whose
+/// multiply-add LLVM fuses (`fmuladd`, one rounding: llvmpipe, and zink through lavapipe).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Viewport {
+    Separate,
+    Fused,
+}
 
 /// The row `y` of the destination in the driver's rows (a top-down framebuffer's GL row `y` is
 /// its row `height - 1 - y`).
@@ -17,7 +26,7 @@ pub(super) fn driver_row(job: &Job, y: i64) -> i64 {
 
 /// u_blitter's rectangle for `job`, corners in fan order: (d0, d0), (d1, d0), (d1, d1), (d0, d1)
 /// of the destination box run forwards, in the driver's rows.
-pub(super) fn corners(job: &Job) -> [BlitVertex; 4] {
+pub(super) fn corners(job: &Job, viewport: Viewport) -> [BlitVertex; 4] {
     let src = (job.src.width, job.src.height);
     let dst = job.dst_size;
     // st_cb_blit.c inverts y for a top-down framebuffer: `height - y`, in the driver's rows.
@@ -59,10 +68,16 @@ pub(super) fn corners(job: &Job) -> [BlitVertex; 4] {
     let tex = |v: i64, size: u32| v as f32 / size as f32;
     let (s1, s2) = (tex(ax.s0, src.0), tex(ax.s1, src.0));
     let (t1, t2) = (tex(ay.s0, src.1), tex(ay.s1, src.1));
-    // blitter_set_rectangle's clip position `v / size * 2 - 1`, and the draw module's viewport
-    // transform `p * (size / 2) + size / 2`, each operation rounded to binary32.
+    // blitter_set_rectangle's clip position `v / size * 2 - 1`, each operation rounded to
+    // binary32, then the draw module's viewport transform.
     let ndc = |v: i64, size: u32| v as f32 / size as f32 * 2.0 - 1.0;
-    let window = |c: f32, size: u32| c * (0.5 * size as f32) + 0.5 * size as f32;
+    let window = |c: f32, size: u32| {
+        let half = 0.5 * size as f32;
+        match viewport {
+            Viewport::Separate => c * half + half,
+            Viewport::Fused => c.mul_add(half, half),
+        }
+    };
     let corner = |dx: i64, dy: i64, st: [f32; 2]| {
         let clip = [ndc(dx, dst.0), ndc(dy, dst.1)];
         BlitVertex {

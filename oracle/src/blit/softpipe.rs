@@ -4,7 +4,7 @@
 
 use umbra_cases::ir::ChannelType;
 
-use super::rectangle::{corners, driver_row, fan, BlitVertex};
+use super::rectangle::{corners, driver_row, fan, BlitVertex, Viewport};
 use super::{wgpu_emulated, Job};
 use crate::model::Driver;
 use crate::range::{Range, Rgba};
@@ -107,7 +107,7 @@ fn softpipe_bilinear(plane: &Plane, (i0, a): (i64, f32), (j0, b): (i64, f32), fl
 /// `job`, `None` where no triangle covers it (module docs): a later triangle of the fan wins a
 /// pixel an earlier one covers too.
 fn softpipe_texcoord(job: &Job, x: i64, y: i64) -> Option<[f32; 2]> {
-    let v = corners(job);
+    let v = corners(job, Viewport::Separate);
     let y = driver_row(job, y);
     fan(v, job.dst_size)
         .iter()

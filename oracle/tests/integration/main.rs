@@ -9,6 +9,7 @@ mod blend_snorm;
 mod blit;
 mod blit_axis;
 mod blit_frames;
+mod blit_gallivm_linear;
 mod blit_linear_edges;
 mod blit_origins;
 mod blit_softpipe_linear;
