@@ -49,7 +49,10 @@
 //!   1's first 1000 generated cases on gl-softpipe: 5 scenes' profile findings gone (gen-1-486,
 //!   -578, -583, -773, -79), none new; seed 4's first 200: none left (gen-4-94 was one).
 //! - LINEAR, llvmpipe/zink, from UNORM8: `s = rne(u * 256) - 128` on the exact `u`, then
-//!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches).
+//!   sampling.rs's 8-bit filter, no rectangle clamp (8510 pixels, 0 mismatches; re-measured with
+//!   the chain's C program below: 1200 blits to RGBA8, RGBA32F, RGBA16F and RGB32F, scissored and
+//!   reaching outside, 1249284 pixels, 0 mismatches); into a float destination the 8-bit result
+//!   reads `fl(r * fl(1/255))` (`fl(r / 255)`: 33749 of 321230 RGBA32F pixels wrong).
 //! - LINEAR, llvmpipe/zink, from any other format (RGBA8_SNORM, RGBA16F, RGBA32F), a blit scaled
 //!   on either axis: the chain to the sampled coordinate (gallivm.rs). The rectangle as for
 //!   softpipe (st_cb_blit.c, u_blitter, draw_pipe_clip.c; rectangle.rs), but draw_llvm.c's
@@ -829,8 +832,10 @@ impl Job<'_> {
                     if let Some((v, rules)) = unknown_block(plane, cx.0, cy.0) {
                         return (v, rules, false);
                     }
+                    // The 8-bit result reads as `fl(r * fl(1/255))` (into a float destination:
+                    // module docs).
                     let raw = bilinear8(plane, cx, cy);
-                    decode(plane, raw.map(|v| Range::exact(v as f64)))
+                    decode_profile(d, plane, raw.map(|v| Range::exact(v as f64)))
                 } else {
                     let (cx, cy) = if emulated {
                         let cell = |t: Ratio| (t.floor(), t.fract() as f32);

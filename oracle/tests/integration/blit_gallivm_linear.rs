@@ -143,3 +143,26 @@ fn window_system_destination_draws_one_rectangle() {
         assert_eq!(got, [127.0, 96.0, 64.0, 96.0], "{d:?}");
     }
 }
+
+#[test]
+fn unorm8_into_float_reads_the_reciprocal() {
+    // UNORM8 keeps gallivm's 8-bit filter; its result reaches a float destination as
+    // fl(r * fl(1/255)) (measured: 300 RGBA8 -> RGBA32F blits, 0 mismatches; fl(r / 255): 33749
+    // of 321230 pixels). A 2x1 source of r = 3 blitted to 4x1: every pixel 0.011764707 on
+    // llvmpipe and zink (fl(3/255) is 0.0117647061).
+    let src = source(Format::Rgba8, 2, 1, &[[3.0, 3.0, 3.0, 255.0]; 2]);
+    let dst = Plane::filled(
+        Format::Rgba32f,
+        Aspect::Color,
+        4,
+        1,
+        [0.0; 4].map(Range::exact),
+    );
+    let k = 1.0f32 / 255.0;
+    for d in GALLIVM {
+        let got = blitted(d, &src, [0, 0, 2, 1], &dst, [0, 0, 4, 1], None, (1, 0));
+        assert_eq!(f32_bits(got)[0], (3.0f32 * k).to_bits(), "{d:?}");
+        assert_ne!(f32_bits(got)[0], (3.0f32 / 255.0).to_bits());
+        assert_eq!(got[3], 1.0, "{d:?}");
+    }
+}
