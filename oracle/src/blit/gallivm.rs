@@ -3,7 +3,10 @@
 //! lp_setup_tri.c's two triangles (fixed-point edges, bottom-left fill rule) or, into a
 //! window-system buffer, lp_setup_rect.c's one rectangle, lp_state_setup.c's binary32 planes,
 //! lp_bld_interp.c's fused interpolation at the pixel, and lp_bld_sample_soa.c's binary32
-//! CLAMP_TO_EDGE filter with fused lerps.
+//! CLAMP_TO_EDGE filter with fused lerps. Measured bit for bit with a C program running this
+//! chain beside the driver (blit.rs module docs): 8000 random blits on llvmpipe and 1200 on zink
+//! from RGBA8_SNORM, RGBA16F and RGBA32F into RGBA8, RGBA32F, RGBA16F, RGB32F and the
+//! window-system buffer, 0 mismatching pixels.
 
 use umbra_cases::ir::ChannelType;
 
