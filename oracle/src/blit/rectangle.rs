@@ -202,3 +202,99 @@ fn clip_triangle(v: [BlitVertex; 3], dst: (u32, u32)) -> Vec<[BlitVertex; 3]> {
         .map(|i| [poly[i - 1], poly[i], poly[0]])
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DST: (u32, u32) = (8, 8);
+
+    fn vertex(x: f32, y: f32, s: f32) -> BlitVertex {
+        let window = |c: f32, size: u32| c * (0.5 * size as f32) + 0.5 * size as f32;
+        BlitVertex {
+            clip: [x, y],
+            x: window(x, DST.0),
+            y: window(y, DST.1),
+            st: [s, 0.25],
+        }
+    }
+
+    fn bits(v: &BlitVertex) -> [u32; 6] {
+        [v.clip[0], v.clip[1], v.x, v.y, v.st[0], v.st[1]].map(f32::to_bits)
+    }
+
+    #[test]
+    fn a_vertex_on_a_plane_is_inside_it() {
+        // draw_cliptest: outside a plane only where the distance is below zero.
+        assert_eq!(clip_mask(&vertex(1.0, -1.0, 0.0)), 0);
+        assert_eq!(clip_mask(&vertex(-1.0, 1.0, 0.0)), 0);
+        assert_eq!(clip_mask(&vertex(1.5, 0.0, 0.0)), 0b0001);
+        assert_eq!(clip_mask(&vertex(-1.5, 1.5, 0.0)), 0b0110);
+    }
+
+    /// The edge from `from` to `to` crossing plane x <= w, interpolated as do_clip_tri does
+    /// from the end nearer the plane, at a tie from the end inside it: `t = d_near / (d_near -
+    /// d_far)` of the way from that end.
+    fn from_nearer(from: &BlitVertex, to: &BlitVertex) -> (BlitVertex, BlitVertex) {
+        let (df, dt) = (clip_dist(from, 0), clip_dist(to, 0));
+        let near_first = df.abs() < dt.abs() || (df.abs() == dt.abs() && df >= 0.0);
+        let (near, far, dn, dfar) = if near_first {
+            (from, to, df, dt)
+        } else {
+            (to, from, dt, df)
+        };
+        let nearer = clip_interp(dn / (dn - dfar), near, far, DST);
+        let other = clip_interp(dfar / (dfar - dn), far, near, DST);
+        (nearer, other)
+    }
+
+    #[test]
+    fn a_crossing_is_interpolated_from_the_end_nearer_the_plane() {
+        // Triangles (a, b, c) with b alone beyond x = w: the polygon is a, the crossing of a-b
+        // (going out), the crossing of b-c (going in), c; its fan starts (a-b, b-c, a).
+        let cases = [
+            // b just beyond the plane: b is the nearer end of both edges.
+            (
+                vertex(-0.83, -0.61, 0.1),
+                vertex(1.13, 0.07, 0.7),
+                vertex(-0.37, 0.89, 0.3),
+            ),
+            // b far beyond it, a and c just inside: they are the nearer ends.
+            (
+                vertex(0.91, -0.61, 0.1),
+                vertex(3.71, 0.13, 0.7),
+                vertex(0.97, 0.89, 0.3),
+            ),
+            // b and c equally far from the plane: do_clip_tri takes c, the end inside.
+            (
+                vertex(-0.83, -0.61, 0.1),
+                vertex(1.25, 0.07, 0.7),
+                vertex(0.75, 0.41, 0.3),
+            ),
+            // a and b equally far from it: a, the end inside.
+            (
+                vertex(0.75, 0.41, 0.3),
+                vertex(1.25, 0.07, 0.7),
+                vertex(-0.6, 0.9, 0.2),
+            ),
+        ];
+        let mut directions_differ = false;
+        for (a, b, c) in cases {
+            let out = clip_triangle([a, b, c], DST);
+            assert_eq!(out.len(), 2);
+            let (ab, ab_other) = from_nearer(&a, &b);
+            let (bc, bc_other) = from_nearer(&b, &c);
+            assert_eq!(bits(&out[0][0]), bits(&ab));
+            assert_eq!(bits(&out[0][1]), bits(&bc));
+            assert_eq!(bits(&out[0][2]), bits(&a));
+            assert_eq!(bits(&out[1][1]), bits(&c));
+            // Each crossing lies on the plane, to binary32.
+            for v in [&out[0][0], &out[0][1]] {
+                assert!((v.clip[0] - 1.0).abs() < 1e-6, "{:?}", v.clip);
+            }
+            directions_differ |= bits(&ab) != bits(&ab_other) || bits(&bc) != bits(&bc_other);
+        }
+        // The other direction rounds otherwise somewhere: the test tells the two apart.
+        assert!(directions_differ);
+    }
+}
