@@ -135,8 +135,10 @@ fn an_empty_or_wholly_outside_blit_leaves_the_cache_held() {
 fn softpipe_sets_its_framebuffer_at_the_next_draw_or_clear() {
     // Between a clear of G 1.5 and the blend: a bind of another framebuffer and back, or
     // glDrawBuffers away and back, leaves softpipe's slots as they were, so it blends the held
-    // 1.5 (255); a clear of the other framebuffer in between sets the slot to it, which writes
-    // the first back (191). Measured on gl-softpipe; llvmpipe reads the stored 1.0 each time.
+    // 1.5 (255); a clear of the other framebuffer in between, a draw there, or a stencil-only
+    // clear under a partial write mask there (drawn, not mapped) sets the slot to it, which
+    // writes the first back (191). Measured on gl-softpipe; llvmpipe reads the stored 1.0 each
+    // time.
     let s = corpus_scene("measured-softpipe-lazy-framebuffer-keeps-held-clear.ron");
     let green = |m: Model| -> Vec<f64> {
         let p = predict(&s, m);
@@ -147,9 +149,9 @@ fn softpipe_sets_its_framebuffer_at_the_next_draw_or_clear() {
     };
     assert_eq!(
         green(Model::profile(Driver::Softpipe)),
-        [255.0, 255.0, 191.0]
+        [255.0, 255.0, 191.0, 191.0, 191.0]
     );
-    assert_eq!(green(Model::profile(Driver::Llvmpipe)), [191.0; 3]);
+    assert_eq!(green(Model::profile(Driver::Llvmpipe)), [191.0; 5]);
 }
 
 #[test]
