@@ -869,3 +869,16 @@ fn a_blit_is_traced_as_overlapping_itself_only_within_one_image() {
     assert!(!blit_trace([1, 0, 3, 1], true).contains("overlapping itself"));
     assert!(!blit_trace([2, 0, 4, 1], false).contains("overlapping itself"));
 }
+
+#[test]
+fn a_blit_is_traced_as_a_copy_only_when_scaled_on_neither_axis() {
+    // GL 4.6 §18.3.1: equal dimensions apply no filter. x 0..2 to 2..4 is a copy; to 0..4 it is
+    // scaled on x alone, which the trace must not call a copy.
+    let copied = blit_trace([2, 0, 4, 1], true);
+    assert!(copied.contains("same size (copied)"), "{copied}");
+    let scaled = blit_trace([0, 0, 4, 1], true);
+    assert!(
+        scaled.contains(", scaled") && !scaled.contains("copied"),
+        "{scaled}"
+    );
+}
