@@ -233,13 +233,26 @@ fn an_overlapping_blit_leaves_every_draw_buffer_undefined_in_spec_mode() {
             assert!(t.admits(&anything, 4), "({x}, {y}) {t:?}");
         }
     }
-    // The trace of texture 1's pixel says why it is open.
+    // The trace of texture 1's pixel says why it is open; texture 0's, that it overlaps.
     let traced = explain(&s, Model::GL_SPEC, 4, 4);
     let text: Vec<&str> = traced.trace.iter().map(|e| e.text.as_str()).collect();
+    let blit_to = |image: &str| -> Vec<&str> {
+        let to = format!("to {image} (Rgba8)");
+        text.iter().copied().filter(|t| t.contains(&to)).collect()
+    };
+    let (other, itself) = (blit_to("texture 1 level 0"), blit_to("texture 0 level 0"));
+    assert!(!other.is_empty() && !itself.is_empty(), "{text:?}");
     assert!(
-        text.iter()
-            .any(|t| t.contains("overlapping itself in another buffer: undefined")),
-        "{text:?}"
+        other
+            .iter()
+            .all(|t| t.contains("; overlapping itself in another buffer: undefined")),
+        "{other:?}"
+    );
+    assert!(
+        itself
+            .iter()
+            .all(|t| t.contains("; overlapping itself: undefined")),
+        "{itself:?}"
     );
     let llvmpipe = predict(&s, Model::profile(Driver::Llvmpipe));
     let copied = &llvmpipe.readbacks[0].plane;
