@@ -294,6 +294,12 @@ pub fn blit_framed(
         filter,
         mesa_clip,
         top_down: frame.top_down,
+        drawn: &Drawn::Not,
+    };
+    let drawn = Drawn::of(&job);
+    let job = Job {
+        drawn: &drawn,
+        ..job
     };
     if let Some(o) = frame
         .overlap
@@ -472,6 +478,28 @@ struct Job<'a> {
     mesa_clip: bool,
     /// Frame::top_down.
     top_down: (bool, bool),
+    /// The driver's drawn rectangle, set up once per blit (softpipe.rs, gallivm.rs).
+    drawn: &'a Drawn,
+}
+
+/// What a driver draws for a blit it takes as a textured rectangle.
+enum Drawn {
+    /// Not a drawn blit (or not set up yet).
+    Not,
+    Softpipe(softpipe::SpDraw),
+    Gallivm(gallivm::LpDraw),
+}
+
+impl Drawn {
+    fn of(job: &Job) -> Drawn {
+        if job.softpipe_blitter() {
+            Drawn::Softpipe(softpipe::SpDraw::of(job))
+        } else if job.filter == Filter::Linear && job.gallivm_blitter() {
+            Drawn::Gallivm(gallivm::LpDraw::of(job))
+        } else {
+            Drawn::Not
+        }
+    }
 }
 
 /// What one read of the source gives a destination pixel.

@@ -11,7 +11,7 @@
 use umbra_cases::ir::ChannelType;
 
 use super::rectangle::{corners, driver_row, fan, BlitVertex, Viewport};
-use super::{wgpu_emulated, Job};
+use super::{wgpu_emulated, Drawn, Job};
 use crate::model::Driver;
 use crate::range::Rgba;
 use crate::rule::Rules;
@@ -58,30 +58,50 @@ impl Job<'_> {
     }
 }
 
+/// What llvmpipe draws for a blit, set up once per blit: one rectangle (or nothing), or the
+/// triangles of the fan in order.
+pub(super) enum LpDraw {
+    Rect(Option<Rect>),
+    Triangles(Vec<LpTriangle>),
+}
+
+impl LpDraw {
+    pub(super) fn of(job: &Job) -> LpDraw {
+        let v = corners(job, Viewport::Fused);
+        // A window-system buffer is B8G8R8A8, for which llvmpipe permits its linear rasterizer
+        // (lp_state_derived.c): the draw module then clips within a guard band only (a blit
+        // never reaches it), and a fan of four vertices is tried as one rectangle.
+        let guard_band = job.top_down.1;
+        if guard_band {
+            if let Some(rect) = Rect::setup(&v) {
+                return LpDraw::Rect(rect);
+            }
+        }
+        let triangles = if guard_band {
+            vec![[v[0], v[1], v[2]], [v[0], v[2], v[3]]]
+        } else {
+            fan(v, job.dst_size)
+        };
+        LpDraw::Triangles(triangles.iter().filter_map(LpTriangle::setup).collect())
+    }
+
+    fn texcoord(&self, x: i64, y: i64) -> Option<[f32; 2]> {
+        match self {
+            LpDraw::Rect(rect) => rect.as_ref().and_then(|r| r.texcoord(x, y)),
+            // Each pixel lies in one triangle at most (the fill rule); a later one would win.
+            LpDraw::Triangles(t) => t.iter().rev().find_map(|t| t.texcoord(x, y)),
+        }
+    }
+}
+
 /// The normalized texture coordinate llvmpipe interpolates at destination pixel `(x, y)` of
 /// `job`, `None` where the rectangle does not cover it.
 fn gallivm_texcoord(job: &Job, x: i64, y: i64) -> Option<[f32; 2]> {
-    let v = corners(job, Viewport::Fused);
     let y = driver_row(job, y);
-    // A window-system buffer is B8G8R8A8, for which llvmpipe permits its linear rasterizer
-    // (lp_state_derived.c): the draw module then clips within a guard band only (a blit never
-    // reaches it), and a fan of four vertices is tried as one rectangle.
-    let guard_band = job.top_down.1;
-    if guard_band {
-        if let Some(rect) = Rect::setup(&v) {
-            return rect.and_then(|r| r.texcoord(x, y));
-        }
+    match job.drawn {
+        Drawn::Gallivm(d) => d.texcoord(x, y),
+        _ => LpDraw::of(job).texcoord(x, y),
     }
-    let triangles = if guard_band {
-        vec![[v[0], v[1], v[2]], [v[0], v[2], v[3]]]
-    } else {
-        fan(v, job.dst_size)
-    };
-    // Each pixel lies in one triangle at most (the fill rule); a later one would win.
-    triangles
-        .iter()
-        .rev()
-        .find_map(|t| LpTriangle::setup(t).and_then(|t| t.texcoord(x, y)))
 }
 
 /// lp_setup_tri.c's `subpixel_snap(v - 0.5)`: `fl(fl(v - 0.5) * 256)` rounded to the nearest
@@ -113,7 +133,7 @@ fn interpolate(planes: &[[f32; 3]; 2], x: i64, y: i64) -> [f32; 2] {
 }
 
 /// A triangle as lp_setup_tri.c bins it: its three edge functions in fixed point and the planes.
-struct LpTriangle {
+pub(super) struct LpTriangle {
     /// Per edge: `c`, `dcdx`, `dcdy` (fill rule applied to `c`).
     edges: [(i64, i64, i64); 3],
     planes: [[f32; 3]; 2],
@@ -160,7 +180,7 @@ impl LpTriangle {
 }
 
 /// A rectangle as lp_setup_rect.c bins it: an inclusive pixel box and one plane.
-struct Rect {
+pub(super) struct Rect {
     box_: [i64; 4],
     planes: [[f32; 3]; 2],
 }

@@ -5,7 +5,7 @@
 use umbra_cases::ir::ChannelType;
 
 use super::rectangle::{corners, driver_row, fan, BlitVertex, Viewport};
-use super::{wgpu_emulated, Job};
+use super::{wgpu_emulated, Drawn, Job};
 use crate::model::Driver;
 use crate::range::{Range, Rgba};
 use crate::rule::Rules;
@@ -103,16 +103,31 @@ fn softpipe_bilinear(plane: &Plane, (i0, a): (i64, f32), (j0, b): (i64, f32), fl
     })
 }
 
+/// The triangles softpipe draws for a blit, set up once per blit: the clipped fan, in order.
+pub(super) struct SpDraw(Vec<SpTriangle>);
+
+impl SpDraw {
+    pub(super) fn of(job: &Job) -> SpDraw {
+        let v = corners(job, Viewport::Separate);
+        SpDraw(
+            fan(v, job.dst_size)
+                .iter()
+                .filter_map(SpTriangle::setup)
+                .collect(),
+        )
+    }
+}
+
 /// The normalized texture coordinate softpipe interpolates at destination pixel `(x, y)` of
 /// `job`, `None` where no triangle covers it (module docs): a later triangle of the fan wins a
 /// pixel an earlier one covers too.
 fn softpipe_texcoord(job: &Job, x: i64, y: i64) -> Option<[f32; 2]> {
-    let v = corners(job, Viewport::Separate);
     let y = driver_row(job, y);
-    fan(v, job.dst_size)
-        .iter()
-        .rev()
-        .find_map(|t| SpTriangle::setup(t).and_then(|t| t.texcoord(x, y)))
+    let texcoord = |d: &SpDraw| d.0.iter().rev().find_map(|t| t.texcoord(x, y));
+    match job.drawn {
+        Drawn::Softpipe(d) => texcoord(d),
+        _ => texcoord(&SpDraw::of(job)),
+    }
 }
 
 /// sp_setup.c's triangle: vertices sorted by y, edges, and plane coefficients of `st`.
