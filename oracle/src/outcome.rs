@@ -105,18 +105,10 @@ fn valid_record<'a>(
         .filter(|r| r.targets == *targets && r.stamps == stamps(memory, targets))
 }
 
-/// The pixel's outcomes: its joint record if one is valid, else every combination of the
-/// marginals (merged past [`MAX_OUTCOMES`]).
-pub fn read(memory: &Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
-    match valid_record(memory, targets, x, y) {
-        Some(record) => record.outcomes.clone(),
-        None => product(memory, targets, x, y),
-    }
-}
-
-/// [`read`] for a fragment that will [`store`] the pixel's outcomes again: a valid record's
-/// outcomes are moved out, not copied (the record stays, emptied, until `store` replaces or
-/// removes it; nothing reads the pixel in between).
+/// The pixel's outcomes, for a fragment that will [`store`] them again: its joint record's if
+/// one is valid, moved out, not copied (the record stays, emptied, until `store` replaces or
+/// removes it; nothing reads the pixel in between), else every combination of the marginals
+/// (merged past [`MAX_OUTCOMES`]).
 pub fn take(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32) -> Outcomes {
     if valid_record(memory, targets, x, y).is_none() {
         return product(memory, targets, x, y);
@@ -129,7 +121,7 @@ pub fn take(memory: &mut Memory, targets: &TargetSet, x: u32, y: u32) -> Outcome
 
 /// The pixel's outcome written into `into` when it holds exactly one (no valid joint record,
 /// one value in every aspect: the common case, and every profile's); `false` when it holds
-/// several ([`read`] gives them; `into` holds nothing of use). Written field by field where
+/// several ([`take`] gives them; `into` holds nothing of use). Written field by field where
 /// the caller keeps it: the record is large, and copying it cost more than reading it.
 pub fn read_single(
     memory: &Memory,

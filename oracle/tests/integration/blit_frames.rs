@@ -273,17 +273,12 @@ fn profiles_copy_an_overlapping_blit_first() {
         llvmpipe,
     );
     let shifted = &shift.readbacks[0].plane;
-    // Pixel x + 2 holds what pixel x held before the blit: the pattern's (5x + 3y) % 7 + 1.
+    // Pixel x + 2 holds what pixel x held before the blit.
     for y in 0..8 {
         for x in 0..6 {
-            let k = (5 * x + 3 * y) % 7 + 1;
-            let want = [0, 1, 2].map(|b| ((k >> b) & 1) as f64 * 255.0);
             let t = shifted.texel(x + 2, y);
             assert!(t.is_exact(), "{t:?}");
-            assert!(
-                t.admits(&[want[0], want[1], want[2], 255.0], 4),
-                "({x}, {y}) {t:?}"
-            );
+            assert!(t.admits(&pattern_rgba8(x, y), 4), "({x}, {y}) {t:?}");
         }
     }
 }

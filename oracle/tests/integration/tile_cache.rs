@@ -16,6 +16,17 @@ fn first_texel(scene: &umbra_cases::ir::Scene, model: Model) -> Vec<f64> {
     t.alternatives[0].value.iter().map(|r| r.lo).collect()
 }
 
+/// Green of texel (0, 0) of every read-back, raw, each texel exact.
+fn readback_greens(scene: &umbra_cases::ir::Scene, model: Model) -> Vec<f64> {
+    let p = predict(scene, model);
+    let green = |r: &umbra_oracle::prediction::ExpectedReadback| {
+        let t = r.plane.texel(0, 0);
+        assert!(t.is_exact(), "{t:?}");
+        t.alternatives[0].value[1].lo
+    };
+    p.readbacks.iter().map(green).collect()
+}
+
 #[test]
 fn softpipe_blends_with_the_clear_colour_it_holds() {
     // Clear (-0.5, 1.5, 0.25, 0.5), then ReverseSubtract One One with (0.25, 0.25, 0, 0):
@@ -140,18 +151,14 @@ fn softpipe_sets_its_framebuffer_at_the_next_draw_or_clear() {
     // writes the first back (191). Measured on gl-softpipe; llvmpipe reads the stored 1.0 each
     // time.
     let s = corpus_scene("measured-softpipe-lazy-framebuffer-keeps-held-clear.ron");
-    let green = |m: Model| -> Vec<f64> {
-        let p = predict(&s, m);
-        let t = |r: &umbra_oracle::prediction::ExpectedReadback| {
-            r.plane.texel(0, 0).alternatives[0].value[1].lo
-        };
-        p.readbacks.iter().map(t).collect()
-    };
     assert_eq!(
-        green(Model::profile(Driver::Softpipe)),
+        readback_greens(&s, Model::profile(Driver::Softpipe)),
         [255.0, 255.0, 191.0, 191.0, 191.0]
     );
-    assert_eq!(green(Model::profile(Driver::Llvmpipe)), [191.0; 5]);
+    assert_eq!(
+        readback_greens(&s, Model::profile(Driver::Llvmpipe)),
+        [191.0; 5]
+    );
 }
 
 #[test]
@@ -160,14 +167,14 @@ fn a_blit_refused_as_an_invalid_operation_leaves_the_cache_held() {
     // depth formats that differ) between a clear of G 1.5 and the blend: Mesa refuses each
     // before softpipe sees it, so every read-back blends the held 1.5: 255 (measured).
     let s = corpus_scene("measured-softpipe-refused-blit-keeps-held-clear.ron");
-    let green = |m: Model| -> Vec<f64> {
-        let p = predict(&s, m);
-        assert_eq!(p.readbacks.len(), 3);
-        let t = |k: usize| p.readbacks[k].plane.texel(0, 0).alternatives[0].value[1].lo;
-        (0..3).map(t).collect()
-    };
-    assert_eq!(green(Model::profile(Driver::Softpipe)), [255.0; 3]);
-    assert_eq!(green(Model::profile(Driver::Llvmpipe)), [191.0; 3]);
+    assert_eq!(
+        readback_greens(&s, Model::profile(Driver::Softpipe)),
+        [255.0; 3]
+    );
+    assert_eq!(
+        readback_greens(&s, Model::profile(Driver::Llvmpipe)),
+        [191.0; 3]
+    );
     // The same blits made valid (NEAREST, the depth formats alike) write the cache back.
     let mut valid = s.clone();
     valid.renderbuffers[5].format = Format::Depth24Stencil8;
@@ -176,10 +183,10 @@ fn a_blit_refused_as_an_invalid_operation_leaves_the_cache_held() {
             b.filter = Filter::Nearest;
         }
     }
-    let p = predict(&valid, Model::profile(Driver::Softpipe));
-    for r in &p.readbacks {
-        assert_eq!(r.plane.texel(0, 0).alternatives[0].value[1].lo, 191.0);
-    }
+    assert_eq!(
+        readback_greens(&valid, Model::profile(Driver::Softpipe)),
+        [191.0; 3]
+    );
 }
 
 #[test]
