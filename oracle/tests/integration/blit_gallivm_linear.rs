@@ -15,6 +15,17 @@ use umbra_oracle::{Driver, Model};
 
 const GALLIVM: [Driver; 2] = [Driver::Llvmpipe, Driver::Zink];
 
+/// An RGBA32F destination `w` x `h` holding zeros.
+fn float_zeros(w: u32, h: u32) -> Plane {
+    Plane::filled(
+        Format::Rgba32f,
+        Aspect::Color,
+        w,
+        h,
+        [0.0; 4].map(Range::exact),
+    )
+}
+
 /// A `format` plane `w` x `h` holding raw `texels` row by row from row 0.
 fn source(format: Format, w: u32, h: u32, texels: &[[f64; 4]]) -> Plane {
     let mut p = Plane::filled(format, Aspect::Color, w, h, [0.0; 4].map(Range::exact));
@@ -64,13 +75,7 @@ fn rgba32f_mirrored_column_reads_the_interpolated_coordinate() {
         [1.0, 1.0, 1.0, 0.75],
     ];
     let src = source(Format::Rgba32f, 1, 3, &texels);
-    let dst = Plane::filled(
-        Format::Rgba32f,
-        Aspect::Color,
-        7,
-        6,
-        [0.0; 4].map(Range::exact),
-    );
+    let dst = float_zeros(7, 6);
     for d in GALLIVM {
         let got = blitted(d, &src, [0, 1, 1, 0], &dst, [5, 4, 1, 6], None, (2, 4));
         assert_eq!(
@@ -93,13 +98,7 @@ fn snorm8_row_into_float_reads_the_interpolated_coordinate() {
         [122.0, 92.0, -123.0, 53.0],
     ];
     let src = source(Format::Rgba8Snorm, 3, 1, &raw);
-    let dst = Plane::filled(
-        Format::Rgba32f,
-        Aspect::Color,
-        8,
-        8,
-        [0.0; 4].map(Range::exact),
-    );
+    let dst = float_zeros(8, 8);
     for d in GALLIVM {
         let got = blitted(d, &src, [1, 0, 3, 1], &dst, [0, 3, 7, 0], None, (0, 0));
         assert_eq!(
@@ -151,13 +150,7 @@ fn unorm8_into_float_reads_the_reciprocal() {
     // of 321230 pixels). A 2x1 source of r = 3 blitted to 4x1: every pixel 0.011764707 on
     // llvmpipe and zink (fl(3/255) is 0.0117647061).
     let src = source(Format::Rgba8, 2, 1, &[[3.0, 3.0, 3.0, 255.0]; 2]);
-    let dst = Plane::filled(
-        Format::Rgba32f,
-        Aspect::Color,
-        4,
-        1,
-        [0.0; 4].map(Range::exact),
-    );
+    let dst = float_zeros(4, 1);
     let k = 1.0f32 / 255.0;
     for d in GALLIVM {
         let got = blitted(d, &src, [0, 0, 2, 1], &dst, [0, 0, 4, 1], None, (1, 0));
